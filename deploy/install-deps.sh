@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Installs everything seek needs to build and run, from Debian 12 packages.
+# Idempotent: packages already present are left alone, and nothing runs apt-get when all are.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build pkg-config clang libclang-rt-14-dev
+  # RPC and serialisation
+  libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
+  # maths and optimisation
+  libeigen3-dev libnlopt-cxx-dev
+  # telemetry
+  cyclonedds-dev cyclonedds-tools
+  # simulation (MuJoCo's CMake target names libqhull's headers)
+  libmujoco-dev libqhull-dev
+  # command lines, logs, storage, metrics, hashing
+  libcli11-dev libspdlog-dev libsqlite3-dev prometheus-cpp-dev libssl-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$package")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "seek: all ${#packages[@]} Debian packages are installed"
+  exit 0
+fi
+
+echo "seek: installing ${#missing[@]} missing Debian packages: ${missing[*]}"
+if [[ $(id -u) -ne 0 ]]; then
+  if command -v sudo >/dev/null; then
+    as_root=(sudo)
+  else
+    echo "seek: installing packages needs root; run this script as root (or install sudo)" >&2
+    exit 1
+  fi
+else
+  as_root=()
+fi
+"${as_root[@]}" apt-get update -q
+DEBIAN_FRONTEND=noninteractive "${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+echo "seek: dependencies installed"

@@ -1,0 +1,20 @@
+# The planner's pure core (common/, learn/, plan/: no I/O, no threads), its conversion layer to
+# seek.v1 messages (convert/), and the gRPC server around them (server/).
+seek_add_library(seek_common
+  SOURCES common/error.cpp common/channel.cpp common/content_hash.cpp common/random.cpp
+  PRIVATE_DEPS OpenSSL::Crypto)
+
+seek_add_library(seek_learn
+  SOURCES
+    learn/demonstration.cpp
+    learn/demonstration_csv.cpp
+    learn/search_frame.cpp
+    learn/gaussian.cpp
+    learn/mixture_fit.cpp
+    learn/skill.cpp
+    learn/fit_skill.cpp
+  DEPS seek_common Eigen3::Eigen)
+
+seek_add_library(seek_convert
+  SOURCES convert/json.cpp convert/message_hash.cpp convert/skill_convert.cpp
+  DEPS seek_learn seek_proto)

@@ -1,0 +1,16 @@
+#pragma once
+// seekctl's subcommands. Each adds itself to the CLI11 app and sets `run` when chosen.
+//
+// Exit codes: 0 ok, 2 bad input (a file, an option, a request the server rejected as invalid),
+// 1 anything else (an internal error, an unreachable server).
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace seek::cli {
+
+using Action = std::function<void()>;
+
+void add_fit_command(CLI::App& app, Action& run);
+
+}  // namespace seek::cli

@@ -1,0 +1,95 @@
+// seekctl fit: demonstrations (CSV) -> skill (JSON), with a human summary.
+
+#include <cstdio>
+#include <memory>
+
+#include "clients/seekctl/commands.h"
+#include "clients/seekctl/files.h"
+#include "clients/seekctl/skill_summary.h"
+#include "services/planner/convert/json.h"
+#include "services/planner/convert/skill_convert.h"
+#include "services/planner/learn/demonstration_csv.h"
+#include "services/planner/learn/fit_skill.h"
+
+namespace seek::cli {
+namespace {
+
+struct FitArguments {
+  std::vector<std::string> demonstrations;
+  std::string motion = "x,y";
+  std::string wrench;
+  std::string components = "1";
+  int max_components = 5;
+  int dynamics_components = 1;
+  double rotation_length_scale = 0.01;
+  double resample_period = 0;
+  int restarts = 3;
+  std::uint64_t seed = 0;
+  std::string output;
+  bool quiet = false;
+};
+
+void run_fit(const FitArguments& args) {
+  learn::FitOptions options;
+  options.motion = parse_channel_list(args.motion, true, "--motion");
+  options.wrench = parse_channel_list(args.wrench, false, "--wrench");
+  options.rotation_length_scale = args.rotation_length_scale;
+  options.settings.components = learn::ComponentCount::parse(args.components, "--components");
+  options.settings.components.max_count = args.max_components;
+  options.settings.dynamics_components = args.dynamics_components;
+  options.settings.resample_period = args.resample_period;
+  options.settings.em_restarts = args.restarts;
+  options.settings.seed = args.seed;
+
+  std::vector<learn::Demonstration> demonstrations;
+  for (const std::string& path : args.demonstrations) {
+    demonstrations.push_back(learn::parse_demonstration_csv(read_text_file(path), path));
+  }
+  learn::Skill skill = learn::fit_skill(demonstrations, options);
+  const v1::Skill message = convert::to_proto(skill);
+  skill.id = message.id();
+  if (!args.output.empty()) write_text_file(args.output, convert::to_json(message));
+  if (!args.quiet) std::fputs(format_skill_summary(skill).c_str(), stdout);
+  if (!args.output.empty()) std::fprintf(stdout, "\nwrote %s\n", args.output.c_str());
+}
+
+}  // namespace
+
+void add_fit_command(CLI::App& app, Action& run) {
+  auto args = std::make_shared<FitArguments>();
+  CLI::App* fit = app.add_subcommand(
+      "fit", "Fit a skill (exploration distribution, dynamics, timing) from demonstration CSVs.");
+  fit->add_option("demonstrations", args->demonstrations,
+                  "Demonstration CSV files: a header row naming t plus any of x y z rx ry rz "
+                  "(m, rad) and fx fy fz tx ty tz (N, Nm)")
+      ->required();
+  fit->add_option("--motion", args->motion,
+                  "Search coordinates, comma-separated (paper: x,y for 2-D, x,y,rz for 3-D)")
+      ->capture_default_str();
+  fit->add_option("--wrench", args->wrench,
+                  "Wrench components of the feed-forward dynamics model, e.g. fx,fy; empty for "
+                  "none");
+  fit->add_option("--components", args->components,
+                  "Gaussian components of the exploration distribution: a count, or auto (BIC)")
+      ->capture_default_str();
+  fit->add_option("--max-components", args->max_components, "Largest K that auto tries")
+      ->capture_default_str();
+  fit->add_option("--dynamics-components", args->dynamics_components,
+                  "Gaussian components of the dynamics model (GMR when > 1)")
+      ->capture_default_str();
+  fit->add_option("--rotation-length-scale", args->rotation_length_scale,
+                  "Metres per radian when distances mix translation and rotation")
+      ->capture_default_str();
+  fit->add_option("--resample-period", args->resample_period,
+                  "Resample every demonstration to this period (s); 0 resamples only "
+                  "irregular ones, at their median period")
+      ->capture_default_str();
+  fit->add_option("--restarts", args->restarts, "EM restarts (k-means++ initialisations)")
+      ->capture_default_str();
+  fit->add_option("--seed", args->seed, "Seed of the EM initialisation")->capture_default_str();
+  fit->add_option("-o,--output", args->output, "Write the skill as JSON (protobuf mapping) here");
+  fit->add_flag("-q,--quiet", args->quiet, "Do not print the summary");
+  fit->callback([&run, args] { run = [args] { run_fit(*args); }; });
+}
+
+}  // namespace seek::cli

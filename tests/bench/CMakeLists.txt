@@ -1,0 +1,8 @@
+# Benchmarks: they print what they measure and assert nothing. Run from build/bin.
+function(seek_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  seek_add_executable(${name} SOURCES ${ARG_SOURCES} DEPS ${ARG_DEPS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE SEEK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+seek_add_benchmark(gmm_bench SOURCES gmm_bench.cpp DEPS seek_learn)

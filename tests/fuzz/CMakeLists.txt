@@ -1,0 +1,49 @@
+# libFuzzer targets, built with clang (the rest of the tree builds with g++), and a bounded
+# fuzzing run of each as a test. Seeds come from the example demonstrations.
+find_program(SEEK_CLANGXX NAMES clang++ clang++-14)
+if(NOT SEEK_CLANGXX)
+  message(WARNING "clang++ not found: fuzz targets are not built (install clang)")
+  return()
+endif()
+get_target_property(SEEK_EIGEN_INCLUDES Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+
+# seek_add_fuzzer(name SOURCES...): the sources are compiled together into one fuzzer binary.
+function(seek_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;SEEDS" ${ARGN})
+  set(output ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${name})
+  set(sources)
+  foreach(source ${ARG_SOURCES})
+    list(APPEND sources ${PROJECT_SOURCE_DIR}/${source})
+  endforeach()
+  add_custom_command(
+    OUTPUT ${output}
+    COMMAND ${SEEK_CLANGXX} -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined
+            -fno-sanitize-recover=all -I${PROJECT_SOURCE_DIR} -isystem ${SEEK_EIGEN_INCLUDES}
+            -MD -MF ${CMAKE_CURRENT_BINARY_DIR}/${name}.d ${sources} -o ${output}
+    DEPFILE ${CMAKE_CURRENT_BINARY_DIR}/${name}.d
+    DEPENDS ${sources}
+    COMMENT "Building fuzzer ${name} with clang"
+    VERBATIM)
+  add_custom_target(${name}_target ALL DEPENDS ${output})
+
+  # A writable corpus in the build tree, seeded afresh at configure time.
+  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/${name}_corpus)
+  file(REMOVE_RECURSE ${corpus})
+  file(MAKE_DIRECTORY ${corpus})
+  foreach(seed ${ARG_SEEDS})
+    file(COPY ${seed} DESTINATION ${corpus})
+  endforeach()
+  add_test(NAME fuzz.${name}
+           COMMAND ${output} -max_total_time=20 -seed=1 -max_len=4096 -timeout=5 ${corpus})
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 120)
+endfunction()
+
+file(GLOB SEEK_DEMO_SEEDS ${PROJECT_SOURCE_DIR}/clients/data/demos/peg2d/*.csv)
+seek_add_fuzzer(demonstration_csv_fuzzer
+  SOURCES
+    tests/fuzz/demonstration_csv_fuzzer.cpp
+    services/planner/learn/demonstration_csv.cpp
+    services/planner/learn/demonstration.cpp
+    services/planner/common/channel.cpp
+    services/planner/common/error.cpp
+  SEEDS ${SEEK_DEMO_SEEDS})

@@ -1,0 +1,16 @@
+seek_add_test(common_tests
+  SOURCES common/channel_test.cpp common/content_hash_test.cpp common/random_test.cpp
+  DEPS seek_common)
+
+seek_add_test(learn_tests
+  SOURCES
+    learn/demonstration_csv_test.cpp
+    learn/search_frame_test.cpp
+    learn/gaussian_test.cpp
+    learn/mixture_fit_test.cpp
+    learn/fit_skill_test.cpp
+  DEPS seek_learn)
+
+seek_add_test(convert_tests
+  SOURCES convert/skill_convert_test.cpp
+  DEPS seek_convert)

@@ -16,6 +16,8 @@ packages=(
   libmujoco-dev libqhull-dev
   # command lines, logs, storage, metrics, hashing
   libcli11-dev libspdlog-dev libsqlite3-dev prometheus-cpp-dev libssl-dev
+  # nearest-neighbour search (itinerary candidate lists)
+  libnanoflann-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )

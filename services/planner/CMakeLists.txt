@@ -15,6 +15,19 @@ seek_add_library(seek_learn
     learn/fit_skill.cpp
   DEPS seek_common Eigen3::Eigen)
 
+seek_add_library(seek_plan
+  SOURCES
+    plan/sampling.cpp
+    plan/nearest_neighbours.cpp
+    plan/itinerary.cpp
+    plan/savitzky_golay.cpp
+    plan/ergodic_metric.cpp
+    plan/time_parameterisation.cpp
+    plan/feed_forward.cpp
+    plan/paths.cpp
+    plan/planner.cpp
+  DEPS seek_learn nanoflann::nanoflann)
+
 seek_add_library(seek_convert
-  SOURCES convert/json.cpp convert/message_hash.cpp convert/skill_convert.cpp
-  DEPS seek_learn seek_proto)
+  SOURCES convert/json.cpp convert/message_hash.cpp convert/skill_convert.cpp convert/plan_convert.cpp
+  DEPS seek_learn seek_plan seek_proto)

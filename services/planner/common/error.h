@@ -29,6 +29,13 @@ class InputError : public std::runtime_error {
   std::string detail_;
 };
 
+// Input beyond a documented limit (too many samples, too many waypoints): the request may be
+// fine in itself but asks for more than seek serves. The gRPC layer answers RESOURCE_EXHAUSTED.
+class LimitError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // A broken invariant inside seek: never the user's fault.
 class InternalError : public std::logic_error {
  public:

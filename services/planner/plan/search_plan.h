@@ -1,0 +1,89 @@
+#pragma once
+// What a planner is asked for and what it returns: PlanRequest and SearchPlan.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "services/planner/common/channel.h"
+
+namespace seek::plan {
+
+// Where TSHIX draws its points from.
+enum class SamplingTarget {
+  kDistribution,     // rho itself: the paper's TSHIX
+  kCoverageMatched,  // rho^2 normalised: a constant-speed tour then spends time in proportion to rho
+};
+
+// How Savitzky-Golay smoothing treats the first and last half-window (scipy's modes).
+enum class SmoothingEdge { kInterp, kMirror, kNearest, kConstant };
+
+// TSHIX (paper Sec. III-B-1): sample points, shortest open itinerary from the start, smooth.
+struct TshixOptions {
+  int samples = 300;
+  SamplingTarget sampling = SamplingTarget::kDistribution;
+  int smoothing_window = 5;  // itinerary points, odd; 1 = no smoothing
+  int smoothing_order = 2;
+  SmoothingEdge smoothing_edge = SmoothingEdge::kInterp;
+  bool resample_by_arc_length = false;  // uniform spacing along the path before smoothing
+  int solver_kicks = 0;                 // iterated local search budget; 0 = the default for N
+};
+
+// Archimedean spiral r = pitch * theta / (2 pi) from the start, in the first two translations.
+struct SpiralOptions {
+  double pitch = 0;       // m per turn; 0 = from the skill's spread
+  double max_radius = 0;  // m; 0 = from the skill's spread
+};
+
+// Correlated random walk confined to the skill's exploration region (Abu-Dakka et al. 2014).
+struct RandomWalkOptions {
+  double step_length = 0;  // m (scaled); 0 = the demonstrators' speed times 0.1 s
+  double length = 0;       // m (scaled); 0 = the expected length of a 300-point TSHIX itinerary
+  double turn_std = 0.6;   // rad: heading change per step
+};
+
+// How a path becomes waypoints in time.
+struct TimingOptions {
+  double speed = 0;              // m/s (scaled); 0 = the demonstrators' moving median speed
+  double duration = 0;           // s; if set, the speed is chosen to take this long (speed must be 0)
+  double period = 0;             // s between waypoints; 0 = the skill's sample period
+  double max_acceleration = 0.1; // m/s^2 (scaled) at start and end
+};
+
+using PlannerOptions = std::variant<TshixOptions, SpiralOptions, RandomWalkOptions>;
+
+std::string_view planner_name(const PlannerOptions& options);
+
+struct PlanRequest {
+  PlannerOptions planner = TshixOptions{};
+  TimingOptions timing;
+  bool feed_forward = true;       // false: zero wrench (the paper's controller analysis)
+  bool include_itinerary = false; // keep TSHIX's sampled points and visit order in the plan
+  std::uint64_t seed = 0;
+  Eigen::VectorXd start;          // search-frame start; empty = the origin (continuations set it)
+};
+
+struct PlanStatistics {
+  double itinerary_length = 0;  // m (scaled) through the sampled points, before smoothing
+  double path_length = 0;       // m (scaled) of the waypoints
+  double duration = 0;          // s
+  double ergodic_metric = 0;    // coverage of the skill's exploration distribution (lower is better)
+};
+
+struct SearchPlan {
+  std::string id;        // content hash, assigned where the plan is serialised
+  std::string skill_id;
+  PlanRequest request;
+  std::vector<Channel> motion;
+  std::vector<Channel> wrench;
+  Eigen::VectorXd t;             // s from the start of the plan, strictly increasing
+  Eigen::MatrixXd pose;          // one row per waypoint, Skill::motion order, search frame
+  Eigen::MatrixXd feed_forward;  // one row per waypoint, Skill::wrench order (N, Nm)
+  Eigen::MatrixXd itinerary_points;  // TSHIX with include_itinerary: sampled points, one per row
+  std::vector<int> itinerary_order;  // visit order: indices into itinerary_points
+  PlanStatistics statistics;
+};
+
+}  // namespace seek::plan

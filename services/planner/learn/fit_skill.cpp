@@ -105,7 +105,9 @@ TimingStatistics timing_statistics(const std::vector<Demonstration>& prepared,
   TimingStatistics t;
   const auto n = static_cast<double>(speeds.size());
   const auto demos = static_cast<double>(prepared.size());
-  t.sample_period = quantile(periods, 0.5);
+  // Recorders sample at whole microseconds; the median of differences of decimal timestamps
+  // is that period up to rounding.
+  t.sample_period = std::max(1e-6, std::round(quantile(periods, 0.5) * 1e6) * 1e-6);
   double sum = 0;
   for (double s : speeds) sum += s;
   t.speed_mean = sum / n;

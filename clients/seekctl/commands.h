@@ -11,6 +11,18 @@ namespace seek::cli {
 
 using Action = std::function<void()>;
 
+// A CLI11 check that a number is positive, with a message that says so.
+inline const CLI::Validator kPositive(
+    [](std::string& text) -> std::string {
+      try {
+        return std::stod(text) > 0 ? std::string() : "must be positive, got " + text;
+      } catch (const std::exception&) {
+        return "must be a positive number, got " + text;
+      }
+    },
+    "POSITIVE", "positive");
+
 void add_fit_command(CLI::App& app, Action& run);
+void add_plan_command(CLI::App& app, Action& run);
 
 }  // namespace seek::cli

@@ -15,9 +15,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", SEEK_VERSION);
   app.footer("Exit codes: 0 ok, 2 bad input, 1 internal or connection error.");
+  app.failure_message([](const CLI::App*, const CLI::Error& error) {
+    return "seekctl: error: " + std::string(error.what()) + "\nRun with --help for more information.\n";
+  });
 
   seek::cli::Action run;
   seek::cli::add_fit_command(app, run);
+  seek::cli::add_plan_command(app, run);
 
   try {
     app.parse(argc, argv);

@@ -6,3 +6,4 @@ function(seek_add_benchmark name)
 endfunction()
 
 seek_add_benchmark(gmm_bench SOURCES gmm_bench.cpp DEPS seek_learn)
+seek_add_benchmark(plan_bench SOURCES plan_bench.cpp DEPS seek_plan)

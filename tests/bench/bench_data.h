@@ -52,4 +52,27 @@ inline Eigen::MatrixXd gmm_benchmark_data(Eigen::Index n, std::uint64_t seed = 2
   return data;
 }
 
+// n points uniform in the unit cube [0, 1]^d.
+inline Eigen::MatrixXd uniform_points(Eigen::Index n, int d, std::uint64_t seed) {
+  SplitMix64 random(seed);
+  Eigen::MatrixXd p(n, d);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (int j = 0; j < d; ++j) p(i, j) = random.uniform();
+  }
+  return p;
+}
+
+// n points from the standard normal in d dimensions (Box-Muller on SplitMix64).
+inline Eigen::MatrixXd gaussian_points(Eigen::Index n, int d, std::uint64_t seed) {
+  SplitMix64 random(seed);
+  Eigen::MatrixXd p(n, d);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (int j = 0; j < d; ++j) {
+      const double radius = std::sqrt(-2.0 * std::log(1.0 - random.uniform()));
+      p(i, j) = radius * std::cos(2.0 * std::numbers::pi * random.uniform());
+    }
+  }
+  return p;
+}
+
 }  // namespace seek::bench

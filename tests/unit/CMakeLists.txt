@@ -14,3 +14,13 @@ seek_add_test(learn_tests
 seek_add_test(convert_tests
   SOURCES convert/skill_convert_test.cpp
   DEPS seek_convert)
+
+seek_add_test(plan_tests
+  SOURCES
+    plan/sampling_test.cpp
+    plan/itinerary_test.cpp
+    plan/savitzky_golay_test.cpp
+    plan/time_parameterisation_test.cpp
+    plan/ergodic_metric_test.cpp
+    plan/planner_test.cpp
+  DEPS seek_plan)

@@ -1,0 +1,178 @@
+// seekctl plan: skill (JSON) -> search plan (CSV or JSON), in-process.
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include "clients/seekctl/commands.h"
+#include "clients/seekctl/documents.h"
+#include "services/planner/common/error.h"
+#include "services/planner/convert/plan_convert.h"
+#include "services/planner/plan/planner.h"
+
+namespace seek::cli {
+namespace {
+
+struct PlanArguments {
+  std::string skill;
+  std::string planner = "tshix";
+  int samples = 300;
+  std::uint64_t seed = 0;
+  std::string sampling = "paper";
+  int window = 5;
+  int order = 2;
+  std::string edge = "interp";
+  bool arc_length = false;
+  int kicks = 0;
+  double speed = 0;
+  double duration = 0;
+  double period = 0;
+  double max_acceleration = 0.1;
+  bool no_feed_forward = false;
+  bool include_itinerary = false;
+  std::vector<double> start;
+  double pitch = 0;
+  double max_radius = 0;
+  double step_length = 0;
+  double length = 0;
+  std::string output;
+  bool quiet = false;
+};
+
+// The request fields of the planner core, as seekctl's options.
+const std::map<std::string, std::string> kOptionOfField = {
+    {"tshix.samples", "--samples"},          {"tshix.smoothing_window", "--window"},
+    {"tshix.solver_kicks", "--kicks"},       {"timing.speed", "--speed"},
+    {"timing.duration", "--duration"},       {"timing.period", "--period"},
+    {"timing.max_acceleration", "--max-acceleration"},
+    {"start", "--start"},                    {"spiral.pitch", "--pitch"},
+    {"spiral.max_radius", "--max-radius"},   {"random_walk.step_length", "--step-length"},
+    {"random_walk.length", "--length"}};
+
+[[noreturn]] void rethrow_as_option(const InputError& e) {
+  const auto option = kOptionOfField.find(e.where());
+  const std::string where = option != kOptionOfField.end() ? option->second : e.where();
+  if (dynamic_cast<const LimitError*>(&e)) throw LimitError(where, e.detail());
+  throw InputError(where, e.detail());
+}
+
+plan::PlanRequest request_from(const PlanArguments& args) {
+  plan::PlanRequest request;
+  if (args.planner == "tshix") {
+    plan::TshixOptions o;
+    o.samples = args.samples;
+    o.sampling = args.sampling == "coverage" ? plan::SamplingTarget::kCoverageMatched
+                                             : plan::SamplingTarget::kDistribution;
+    o.smoothing_window = args.window;
+    o.smoothing_order = args.order;
+    o.smoothing_edge = args.edge == "mirror"    ? plan::SmoothingEdge::kMirror
+                       : args.edge == "nearest" ? plan::SmoothingEdge::kNearest
+                       : args.edge == "constant" ? plan::SmoothingEdge::kConstant
+                                                 : plan::SmoothingEdge::kInterp;
+    o.resample_by_arc_length = args.arc_length;
+    o.solver_kicks = args.kicks;
+    request.planner = o;
+  } else if (args.planner == "spiral") {
+    request.planner = plan::SpiralOptions{args.pitch, args.max_radius};
+  } else {
+    plan::RandomWalkOptions o;
+    o.step_length = args.step_length;
+    o.length = args.length;
+    request.planner = o;
+  }
+  request.timing = {args.speed, args.duration, args.period, args.max_acceleration};
+  request.feed_forward = !args.no_feed_forward;
+  request.include_itinerary = args.include_itinerary;
+  request.seed = args.seed;
+  request.start = Eigen::Map<const Eigen::VectorXd>(args.start.data(), static_cast<Eigen::Index>(args.start.size()));
+  return request;
+}
+
+void print_summary(const v1::SearchPlan& message, double seconds) {
+  const v1::PlanStatistics& s = message.statistics();
+  std::printf("plan %s (%s) for skill %s\n", message.id().c_str(), message.planner().c_str(),
+              message.skill_id().c_str());
+  std::printf("  waypoints %u over %.2f s; path %.1f mm", s.waypoint_count(), s.duration(), s.path_length() * 1000);
+  if (message.planner() == "tshix") std::printf(" (itinerary through the samples %.1f mm)", s.itinerary_length() * 1000);
+  std::printf("\n  ergodic metric %.4g against the exploration distribution\n", s.ergodic_metric());
+  std::printf("  planned in %.2f ms\n", seconds * 1000);
+}
+
+void run_plan(const PlanArguments& args) {
+  const LoadedSkill loaded = load_skill(args.skill);
+  const plan::PlanRequest request = request_from(args);
+  const auto begin = std::chrono::steady_clock::now();
+  plan::SearchPlan plan;
+  try {
+    plan = plan::make_plan(loaded.skill, request);
+  } catch (const InputError& e) {
+    rethrow_as_option(e);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  const v1::SearchPlan message = convert::to_proto(plan);
+  if (!args.output.empty()) write_plan(args.output, message, plan);
+  if (!args.quiet) {
+    print_summary(message, seconds);
+    if (!args.output.empty()) std::printf("wrote %s\n", args.output.c_str());
+  }
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app, Action& run) {
+  auto args = std::make_shared<PlanArguments>();
+  CLI::App* plan = app.add_subcommand("plan", "Plan a search from a skill: TSHIX, or a spiral or random-walk baseline.");
+  plan->add_option("skill", args->skill, "Skill JSON written by `seekctl fit`")->required();
+  plan->add_option("--planner", args->planner, "tshix (the paper's), spiral or random_walk (baselines)")
+      ->check(CLI::IsMember({"tshix", "spiral", "random_walk"}))
+      ->capture_default_str();
+  plan->add_option("--seed", args->seed, "Random seed: the same skill, options and seed give the same plan")
+      ->capture_default_str();
+
+  const std::string tshix = "TSHIX";
+  plan->add_option("--samples", args->samples, "Points sampled from the exploration distribution (2..20000)")
+      ->capture_default_str()->group(tshix);
+  plan->add_option("--sampling", args->sampling,
+                   "paper: sample rho, as the paper; coverage: sample rho^2 so that the tour's time matches rho")
+      ->check(CLI::IsMember({"paper", "coverage"}))->capture_default_str()->group(tshix);
+  plan->add_option("--window", args->window, "Savitzky-Golay window in itinerary points, odd; 1 = no smoothing")
+      ->capture_default_str()->group(tshix);
+  plan->add_option("--order", args->order, "Savitzky-Golay polynomial order, below the window")
+      ->capture_default_str()->group(tshix);
+  plan->add_option("--edge", args->edge, "Savitzky-Golay edge mode (as scipy): interp, mirror, nearest, constant")
+      ->check(CLI::IsMember({"interp", "mirror", "nearest", "constant"}))->capture_default_str()->group(tshix);
+  plan->add_flag("--arc-length", args->arc_length, "Resample the itinerary uniformly by arc length before smoothing")
+      ->group(tshix);
+  plan->add_option("--kicks", args->kicks, "Itinerary solver budget (iterated local search kicks); 0 = one per sample")
+      ->capture_default_str()->group(tshix);
+  plan->add_flag("--include-itinerary", args->include_itinerary,
+                 "Keep the sampled points and visit order in plan.json (for plots)")
+      ->group(tshix);
+
+  const std::string baselines = "Baselines";
+  plan->add_option("--pitch", args->pitch, "spiral: m per turn; 0 = from the skill")->group(baselines);
+  plan->add_option("--max-radius", args->max_radius, "spiral: m; 0 = from the skill")->group(baselines);
+  plan->add_option("--step-length", args->step_length, "random_walk: m per step; 0 = from the skill")->group(baselines);
+  plan->add_option("--length", args->length, "random_walk: m in all; 0 = a 300-point TSHIX plan's")->group(baselines);
+
+  const std::string timing = "Timing";
+  auto* speed = plan->add_option("--speed", args->speed, "m/s along the path; default the demonstrators' speed")
+                    ->check(kPositive)->group(timing);
+  plan->add_option("--duration", args->duration, "s for the whole plan, instead of a speed")
+      ->check(kPositive)->excludes(speed)->group(timing);
+  plan->add_option("--period", args->period, "s between waypoints; default the demonstrations' sample period")
+      ->check(kPositive)->group(timing);
+  plan->add_option("--max-acceleration", args->max_acceleration, "m/s^2 at the start and the end")
+      ->check(kPositive)->capture_default_str()->group(timing);
+  plan->add_flag("--no-feed-forward", args->no_feed_forward, "Zero wrench at every waypoint (no dynamics model)")
+      ->group(timing);
+  plan->add_option("--start", args->start, "Search-frame start, one value per motion coordinate (continuations)")
+      ->delimiter(',')->group(timing);
+
+  plan->add_option("-o,--output", args->output, "Write the plan: .csv (t, pose, wrench) or .json (everything)");
+  plan->add_flag("-q,--quiet", args->quiet, "Do not print the summary");
+  plan->callback([&run, args] { run = [args] { run_plan(*args); }; });
+}
+
+}  // namespace seek::cli

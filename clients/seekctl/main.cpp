@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   seek::cli::Action run;
   seek::cli::add_fit_command(app, run);
   seek::cli::add_plan_command(app, run);
+  seek::cli::add_score_command(app, run);
 
   try {
     app.parse(argc, argv);

@@ -32,6 +32,14 @@ struct PlanArguments {
   bool no_feed_forward = false;
   bool include_itinerary = false;
   std::vector<double> start;
+  std::string algorithm = "pto";
+  std::string initialisation = "smc";
+  std::string integrator = "single";
+  int coefficients = 0;
+  double ergodic_length = 0;
+  int match_samples = 300;
+  int steps = 0;
+  int iterations = 100;
   double pitch = 0;
   double max_radius = 0;
   double step_length = 0;
@@ -48,7 +56,10 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"timing.max_acceleration", "--max-acceleration"},
     {"start", "--start"},                    {"spiral.pitch", "--pitch"},
     {"spiral.max_radius", "--max-radius"},   {"random_walk.step_length", "--step-length"},
-    {"random_walk.length", "--length"}};
+    {"random_walk.length", "--length"},      {"ergodic.coefficients", "--coefficients"},
+    {"ergodic.length", "--ergodic-length"},  {"ergodic.match_samples", "--match-samples"},
+    {"ergodic.steps", "--steps"},            {"ergodic.iterations", "--iterations"},
+    {"ergodic", "--planner ergodic"}};
 
 [[noreturn]] void rethrow_as_option(const InputError& e) {
   const auto option = kOptionOfField.find(e.where());
@@ -72,6 +83,20 @@ plan::PlanRequest request_from(const PlanArguments& args) {
                                                  : plan::SmoothingEdge::kInterp;
     o.resample_by_arc_length = args.arc_length;
     o.solver_kicks = args.kicks;
+    request.planner = o;
+  } else if (args.planner == "ergodic") {
+    plan::ErgodicOptions o;
+    o.algorithm = args.algorithm == "smc"      ? plan::ErgodicAlgorithm::kSmc
+                  : args.algorithm == "direct" ? plan::ErgodicAlgorithm::kDirect
+                                               : plan::ErgodicAlgorithm::kPto;
+    o.initialisation = args.initialisation == "tshix" ? plan::ErgodicInitialisation::kTshix
+                                                      : plan::ErgodicInitialisation::kSmc;
+    o.integrator = args.integrator == "double" ? plan::Integrator::kDouble : plan::Integrator::kSingle;
+    o.coefficients = args.coefficients;
+    o.length = args.ergodic_length;
+    o.match_samples = args.match_samples;
+    o.steps = args.steps;
+    o.iterations = args.iterations;
     request.planner = o;
   } else if (args.planner == "spiral") {
     request.planner = plan::SpiralOptions{args.pitch, args.max_radius};
@@ -124,8 +149,9 @@ void add_plan_command(CLI::App& app, Action& run) {
   auto args = std::make_shared<PlanArguments>();
   CLI::App* plan = app.add_subcommand("plan", "Plan a search from a skill: TSHIX, or a spiral or random-walk baseline.");
   plan->add_option("skill", args->skill, "Skill JSON written by `seekctl fit`")->required();
-  plan->add_option("--planner", args->planner, "tshix (the paper's), spiral or random_walk (baselines)")
-      ->check(CLI::IsMember({"tshix", "spiral", "random_walk"}))
+  plan->add_option("--planner", args->planner,
+                   "tshix or ergodic (the paper's two), spiral or random_walk (baselines)")
+      ->check(CLI::IsMember({"tshix", "ergodic", "spiral", "random_walk"}))
       ->capture_default_str();
   plan->add_option("--seed", args->seed, "Random seed: the same skill, options and seed give the same plan")
       ->capture_default_str();
@@ -149,6 +175,26 @@ void add_plan_command(CLI::App& app, Action& run) {
   plan->add_flag("--include-itinerary", args->include_itinerary,
                  "Keep the sampled points and visit order in plan.json (for plots)")
       ->group(tshix);
+
+  const std::string ergodic = "Ergodic";
+  plan->add_option("--algorithm", args->algorithm,
+                   "smc (feedback law), pto (Miller & Murphey's optimiser) or direct (L-BFGS on the waypoints)")
+      ->check(CLI::IsMember({"smc", "pto", "direct"}))->capture_default_str()->group(ergodic);
+  plan->add_option("--initialisation", args->initialisation, "Where pto and direct start: smc or tshix")
+      ->check(CLI::IsMember({"smc", "tshix"}))->capture_default_str()->group(ergodic);
+  plan->add_option("--integrator", args->integrator, "pto's dynamics: single or double integrator")
+      ->check(CLI::IsMember({"single", "double"}))->capture_default_str()->group(ergodic);
+  plan->add_option("--coefficients", args->coefficients, "Fourier coefficients per dimension; 0 = 10 in 2-D, 8 in 3-D")
+      ->capture_default_str()->group(ergodic);
+  plan->add_option("--ergodic-length", args->ergodic_length,
+                   "m along the path; 0 = the length of a TSHIX plan of --match-samples points")
+      ->capture_default_str()->group(ergodic);
+  plan->add_option("--match-samples", args->match_samples, "TSHIX sample count whose length the plan matches")
+      ->capture_default_str()->group(ergodic);
+  plan->add_option("--steps", args->steps, "Path discretisation; 0 = from the basis resolution")
+      ->capture_default_str()->group(ergodic);
+  plan->add_option("--iterations", args->iterations, "Budget: pto iterations or direct evaluations")
+      ->capture_default_str()->group(ergodic);
 
   const std::string baselines = "Baselines";
   plan->add_option("--pitch", args->pitch, "spiral: m per turn; 0 = from the skill")->group(baselines);

@@ -25,8 +25,9 @@ seek_add_library(seek_plan
     plan/time_parameterisation.cpp
     plan/feed_forward.cpp
     plan/paths.cpp
+    plan/ergodic.cpp
     plan/planner.cpp
-  DEPS seek_learn nanoflann::nanoflann)
+  DEPS seek_learn nanoflann::nanoflann NLopt::nlopt)
 
 seek_add_library(seek_convert
   SOURCES convert/json.cpp convert/message_hash.cpp convert/skill_convert.cpp convert/plan_convert.cpp

@@ -7,3 +7,4 @@ endfunction()
 
 seek_add_benchmark(gmm_bench SOURCES gmm_bench.cpp DEPS seek_learn)
 seek_add_benchmark(plan_bench SOURCES plan_bench.cpp DEPS seek_plan)
+seek_add_benchmark(ergodic_bench SOURCES ergodic_bench.cpp DEPS seek_plan)

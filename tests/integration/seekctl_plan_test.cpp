@@ -78,6 +78,33 @@ TEST(SeekctlPlan, BaselinesPlanToo) {
   }
 }
 
+TEST(SeekctlPlan, ErgodicPlansComeOutOfEveryAlgorithmAndScoreBetterThanTshix) {
+  const std::string dir = testing::scratch_directory("SeekctlPlan.Ergodic");
+  const std::string skill = fitted_skill(dir);
+  ASSERT_EQ(run_process({binary("seekctl"), "plan", skill, "-q", "-o", dir + "/tshix.json"}).exit_code, 0);
+  for (const char* algorithm : {"smc", "pto", "direct"}) {
+    const auto r = run_process({binary("seekctl"), "plan", skill, "--planner", "ergodic", "--algorithm", algorithm,
+                                "--iterations", "30", "-o", dir + "/" + algorithm + ".json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("(ergodic)"));
+  }
+  const auto score = run_process({binary("seekctl"), "score", skill, dir + "/tshix.json", dir + "/smc.json",
+                                  dir + "/direct.json", std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/teacher_a_north.csv"});
+  ASSERT_EQ(score.exit_code, 0) << score.err;
+  // One line per file, each with its metric; the optimised plan scores lowest.
+  auto metric_of = [&](const std::string& name) {
+    const size_t at = score.out.find(name);
+    EXPECT_NE(at, std::string::npos) << name;
+    return std::stod(score.out.substr(at + name.size()));
+  };
+  EXPECT_LT(metric_of("direct.json"), metric_of("smc.json"));
+  EXPECT_LT(metric_of("smc.json"), metric_of("tshix.json"));
+  EXPECT_GT(metric_of("teacher_a_north.csv"), 0);
+
+  const auto missing = run_process({binary("seekctl"), "score", skill, std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/gmm/VERSIONS.csv"});
+  EXPECT_EQ(missing.exit_code, 2);
+}
+
 TEST(SeekctlPlan, BadOptionsNameTheOptionAndExitWithTwo) {
   const std::string dir = testing::scratch_directory("SeekctlPlan.Bad");
   const std::string skill = fitted_skill(dir);
@@ -97,6 +124,8 @@ TEST(SeekctlPlan, BadOptionsNameTheOptionAndExitWithTwo) {
       {{"--start", "0.01"}, "--start: has 1 values; expected 2"},
       {{"-o", dir + "/plan.txt"}, "--output: '" + dir + "/plan.txt' must end in .csv or .json"},
       {{"--planner", "ergodicish"}, "--planner: ergodicish not in"},
+      {{"--planner", "ergodic", "--iterations", "0"}, "--iterations: must be at least 1"},
+      {{"--planner", "ergodic", "--coefficients", "41"}, "--coefficients: must be in 1..40"},
   };
   for (const Case& c : cases) {
     std::vector<std::string> argv = {binary("seekctl"), "plan", skill};

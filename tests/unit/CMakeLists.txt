@@ -23,4 +23,5 @@ seek_add_test(plan_tests
     plan/time_parameterisation_test.cpp
     plan/ergodic_metric_test.cpp
     plan/planner_test.cpp
+    plan/ergodic_test.cpp
   DEPS seek_plan)

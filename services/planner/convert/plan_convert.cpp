@@ -80,6 +80,27 @@ void rethrow_with_path_prefix(const InputError& error, const std::string& prefix
 plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& path) {
   plan::PlanRequest request;
   switch (message.planner_case()) {
+    case v1::PlanOptions::kErgodic: {
+      const v1::ErgodicOptions& m = message.ergodic();
+      const std::string at = path + ".ergodic";
+      plan::ErgodicOptions o;
+      o.algorithm = m.algorithm() == v1::ERGODIC_ALGORITHM_SMC      ? plan::ErgodicAlgorithm::kSmc
+                    : m.algorithm() == v1::ERGODIC_ALGORITHM_DIRECT ? plan::ErgodicAlgorithm::kDirect
+                                                                     : plan::ErgodicAlgorithm::kPto;
+      o.initialisation = m.initialisation() == v1::ERGODIC_INITIALISATION_TSHIX ? plan::ErgodicInitialisation::kTshix
+                                                                                : plan::ErgodicInitialisation::kSmc;
+      o.integrator = m.integrator() == v1::INTEGRATOR_DOUBLE ? plan::Integrator::kDouble : plan::Integrator::kSingle;
+      o.coefficients = checked_count(m.coefficients(), at + ".coefficients");
+      o.length = m.length();
+      if (m.match_samples() != 0) o.match_samples = checked_count(m.match_samples(), at + ".match_samples");
+      o.steps = checked_count(m.steps(), at + ".steps");
+      if (m.iterations() != 0) o.iterations = checked_count(m.iterations(), at + ".iterations");
+      if (m.has_control_weight()) o.weights.control = m.control_weight();
+      if (m.has_speed_weight()) o.weights.speed = m.speed_weight();
+      if (m.has_barrier_weight()) o.weights.barrier = m.barrier_weight();
+      request.planner = o;
+      break;
+    }
     case v1::PlanOptions::kSpiral: {
       plan::SpiralOptions o;
       o.pitch = message.spiral().pitch();
@@ -132,6 +153,22 @@ v1::PlanOptions to_proto(const plan::PlanRequest& request) {
     m->set_smoothing_edge(edge_to_proto(o->smoothing_edge));
     m->set_resample_by_arc_length(o->resample_by_arc_length);
     m->set_solver_kicks(static_cast<std::uint32_t>(o->solver_kicks));
+  } else if (const auto* e = std::get_if<plan::ErgodicOptions>(&request.planner)) {
+    v1::ErgodicOptions* m = out.mutable_ergodic();
+    m->set_algorithm(e->algorithm == plan::ErgodicAlgorithm::kSmc      ? v1::ERGODIC_ALGORITHM_SMC
+                     : e->algorithm == plan::ErgodicAlgorithm::kDirect ? v1::ERGODIC_ALGORITHM_DIRECT
+                                                                        : v1::ERGODIC_ALGORITHM_PTO);
+    m->set_initialisation(e->initialisation == plan::ErgodicInitialisation::kTshix ? v1::ERGODIC_INITIALISATION_TSHIX
+                                                                                   : v1::ERGODIC_INITIALISATION_SMC);
+    m->set_integrator(e->integrator == plan::Integrator::kDouble ? v1::INTEGRATOR_DOUBLE : v1::INTEGRATOR_SINGLE);
+    m->set_coefficients(static_cast<std::uint32_t>(e->coefficients));
+    m->set_length(e->length);
+    m->set_match_samples(static_cast<std::uint32_t>(e->match_samples));
+    m->set_steps(static_cast<std::uint32_t>(e->steps));
+    m->set_iterations(static_cast<std::uint32_t>(e->iterations));
+    m->set_control_weight(e->weights.control);
+    m->set_speed_weight(e->weights.speed);
+    m->set_barrier_weight(e->weights.barrier);
   } else if (const auto* s = std::get_if<plan::SpiralOptions>(&request.planner)) {
     out.mutable_spiral()->set_pitch(s->pitch);
     out.mutable_spiral()->set_max_radius(s->max_radius);

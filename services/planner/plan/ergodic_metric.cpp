@@ -7,6 +7,13 @@
 
 namespace seek::plan {
 
+int moving_dimension(const learn::GaussianMixture& distribution) {
+  const Eigen::MatrixXd covariance = distribution.covariance();
+  int count = 0;
+  for (Eigen::Index i = 0; i < covariance.rows(); ++i) count += covariance(i, i) > 0 ? 1 : 0;
+  return count;
+}
+
 int default_coefficients_per_dimension(int dimension) {
   switch (dimension) {
     case 1: return 20;
@@ -134,6 +141,35 @@ void ErgodicBasis::evaluate_with_gradient(const Eigen::VectorXd& u, Eigen::Vecto
   }
 }
 
+Eigen::VectorXd ErgodicBasis::weighted_gradient(const Eigen::VectorXd& weights, const Eigen::VectorXd& u) const {
+  Eigen::MatrixXd cos_table, sin_table;
+  cosines(u, cos_table, &sin_table);
+  const int d = dimension();
+  const Eigen::VectorXd scaled = weights.cwiseProduct(inverse_norm_);
+  Eigen::VectorXd gradient(d);
+  Eigen::VectorXd current, next;
+  for (int a = 0; a < d; ++a) {
+    // Contract dimension 0, then 1, ...: each pass sums the fastest index against its vector,
+    // cos(k pi u_b) for b != a and d/du_a cos(k pi u_a) = -k pi sin(k pi u_a) for b == a.
+    current = scaled;
+    for (int b = 0; b < d; ++b) {
+      const Eigen::Index rest = current.size() / per_dimension_;
+      next.setZero(rest);
+      for (Eigen::Index j = 0; j < rest; ++j) {
+        double sum = 0;
+        for (int k = 0; k < per_dimension_; ++k) {
+          const double factor = b == a ? -k * std::numbers::pi * sin_table(k, b) : cos_table(k, b);
+          sum += current[j * per_dimension_ + k] * factor;
+        }
+        next[j] = sum;
+      }
+      current.swap(next);
+    }
+    gradient[a] = current[0];
+  }
+  return gradient;
+}
+
 Eigen::VectorXd ErgodicBasis::distribution_coefficients(const learn::GaussianMixture& distribution) const {
   const int d = dimension();
   SEEK_CHECK(d <= 16);
@@ -215,12 +251,10 @@ double ergodic_metric(const learn::GaussianMixture& distribution, const Eigen::V
                       const Eigen::MatrixXd& points, int coefficients_per_dimension,
                       Eigen::Index max_samples) {
   SEEK_CHECK(t.size() == points.rows() && t.size() > 0);
-  Eigen::Index active = 0;
-  const Eigen::MatrixXd covariance = distribution.covariance();
-  for (Eigen::Index i = 0; i < covariance.rows(); ++i) active += covariance(i, i) > 0 ? 1 : 0;
+  const int active = moving_dimension(distribution);
   if (active == 0) return 0;
   const int k = coefficients_per_dimension > 0 ? coefficients_per_dimension
-                                               : default_coefficients_per_dimension(static_cast<int>(active));
+                                               : default_coefficients_per_dimension(active);
   const ErgodicBasis basis(distribution, k, 4.0, points.topRows(1));
 
   // Time-uniform resampling when there are more samples than the basis can tell apart.

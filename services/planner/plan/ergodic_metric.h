@@ -22,6 +22,9 @@
 
 namespace seek::plan {
 
+// How many coordinates of a mixture have variance (the dimension of its ergodic basis).
+int moving_dimension(const learn::GaussianMixture& distribution);
+
 // Coefficients per dimension by default: 10 in 2-D (100 terms), 8 in 3-D (512), fewer above.
 int default_coefficients_per_dimension(int dimension);
 
@@ -49,6 +52,8 @@ class ErgodicBasis {
   // F_k(u) and dF_k/du_i (count x d), at box coordinates u.
   void evaluate_with_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& values,
                               Eigen::MatrixXd& gradient) const;
+  // sum_k weights_k grad_u F_k(u), by sequential tensor contraction: O(d K^d), no count x d matrix.
+  Eigen::VectorXd weighted_gradient(const Eigen::VectorXd& weights, const Eigen::VectorXd& u) const;
 
   // phi_k of a Gaussian mixture over the full coordinates, in closed form.
   Eigen::VectorXd distribution_coefficients(const learn::GaussianMixture& distribution) const;

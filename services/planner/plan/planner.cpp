@@ -4,6 +4,7 @@
 
 #include "services/planner/common/error.h"
 #include "services/planner/common/number_format.h"
+#include "services/planner/plan/ergodic.h"
 #include "services/planner/plan/ergodic_metric.h"
 #include "services/planner/plan/feed_forward.h"
 #include "services/planner/plan/paths.h"
@@ -39,12 +40,36 @@ void validate_tshix(const TshixOptions& o) {
   validate_savitzky_golay(o.smoothing_window, o.smoothing_order, o.samples + 1, "tshix.smoothing_window");
 }
 
+void validate_ergodic(const learn::Skill& skill, const ErgodicOptions& o) {
+  require(o.coefficients >= 0 && o.coefficients <= 40, "ergodic.coefficients",
+          "must be in 1..40 per dimension (0 = the default)");
+  require(finite_non_negative(o.length), "ergodic.length", "must be >= 0 m (0 = a TSHIX plan's length)");
+  require(o.match_samples >= 2 && o.match_samples <= kMaxTshixSamples, "ergodic.match_samples",
+          "must be in 2..20000");
+  require(o.steps >= 0 && o.steps <= 20000, "ergodic.steps", "must be in 0..20000 (0 = from the basis)");
+  if (o.iterations > 100000) throw LimitError("ergodic.iterations", "must be at most 100000");
+  require(o.iterations >= 1, "ergodic.iterations", "must be at least 1");
+  require(finite_non_negative(o.weights.control) && finite_non_negative(o.weights.speed) &&
+              finite_non_negative(o.weights.barrier),
+          "ergodic.weights", "must be >= 0");
+  const int moving = moving_dimension(skill.exploration.mixture);
+  require(moving >= 1 && moving <= kMaxErgodicDimensions, "ergodic",
+          "ergodic planning serves 1 to " + std::to_string(kMaxErgodicDimensions) +
+              " moving coordinates; this skill has " + std::to_string(moving));
+  const int k = o.coefficients > 0 ? o.coefficients : default_coefficients_per_dimension(moving);
+  if (std::pow(static_cast<double>(k), moving) > 200000) {
+    throw LimitError("ergodic.coefficients", std::to_string(k) + "^" + std::to_string(moving) +
+                                                 " basis functions are above the limit of 200000");
+  }
+}
+
 double default_speed(const learn::Skill& skill) { return skill.timing.moving_speed_median; }
 
 }  // namespace
 
 std::string_view planner_name(const PlannerOptions& options) {
   return std::visit(Overloaded{[](const TshixOptions&) { return "tshix"; },
+                               [](const ErgodicOptions&) { return "ergodic"; },
                                [](const SpiralOptions&) { return "spiral"; },
                                [](const RandomWalkOptions&) { return "random_walk"; }},
                     options);
@@ -54,6 +79,7 @@ void validate_plan_request(const learn::Skill& skill, const PlanRequest& request
   const auto d = static_cast<Eigen::Index>(skill.motion.size());
   require(d > 0, "skill.motion", "the skill has no motion coordinates");
   std::visit(Overloaded{[](const TshixOptions& o) { validate_tshix(o); },
+                        [&skill](const ErgodicOptions& o) { validate_ergodic(skill, o); },
                         [](const SpiralOptions& o) {
                           require(finite_non_negative(o.pitch), "spiral.pitch", "must be >= 0 m (0 = from the skill)");
                           require(finite_non_negative(o.max_radius), "spiral.max_radius",
@@ -95,6 +121,7 @@ SearchPlan make_plan(const learn::Skill& skill, const PlanRequest& request,
 
   const GeometricPath geometry = std::visit(
       Overloaded{[&](const TshixOptions& o) { return tshix_path(skill, o, start, request.seed, cancelled); },
+                 [&](const ErgodicOptions& o) { return ergodic_path(skill, o, start, request.seed, cancelled); },
                  [&](const SpiralOptions& o) { return spiral_path(skill, o, start); },
                  [&](const RandomWalkOptions& o) {
                    return random_walk_path(skill, o, start, request.seed, cancelled);

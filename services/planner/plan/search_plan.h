@@ -44,6 +44,29 @@ struct RandomWalkOptions {
   double turn_std = 0.6;   // rad: heading change per step
 };
 
+// Ergodic planning (paper Sec. III-B-2; ergodic.h has the maths).
+enum class ErgodicAlgorithm { kSmc, kPto, kDirect };
+enum class ErgodicInitialisation { kSmc, kTshix };
+enum class Integrator { kSingle, kDouble };
+
+struct ErgodicWeights {
+  double control = 1e-4;  // effort, relative to moving at the step bound
+  double speed = 1e-2;    // steps away from the bound (holds the length)
+  double barrier = 100;   // leaving the metric's box
+};
+
+struct ErgodicOptions {
+  ErgodicAlgorithm algorithm = ErgodicAlgorithm::kPto;
+  ErgodicInitialisation initialisation = ErgodicInitialisation::kSmc;
+  Integrator integrator = Integrator::kSingle;  // PTO's dynamics
+  int coefficients = 0;     // per dimension; 0 = 10 in 2-D, 8 in 3-D
+  double length = 0;        // m (scaled); 0 = that of a TSHIX plan of match_samples points
+  int match_samples = 300;
+  int steps = 0;            // path discretisation; 0 = enough for the basis
+  int iterations = 100;     // PTO descent iterations / direct objective evaluations
+  ErgodicWeights weights;
+};
+
 // How a path becomes waypoints in time.
 struct TimingOptions {
   double speed = 0;              // m/s (scaled); 0 = the demonstrators' moving median speed
@@ -52,7 +75,7 @@ struct TimingOptions {
   double max_acceleration = 0.1; // m/s^2 (scaled) at start and end
 };
 
-using PlannerOptions = std::variant<TshixOptions, SpiralOptions, RandomWalkOptions>;
+using PlannerOptions = std::variant<TshixOptions, ErgodicOptions, SpiralOptions, RandomWalkOptions>;
 
 std::string_view planner_name(const PlannerOptions& options);
 

@@ -16,6 +16,8 @@ packages=(
   libmujoco-dev libqhull-dev
   # command lines, logs, storage, metrics, hashing
   libcli11-dev libspdlog-dev libsqlite3-dev prometheus-cpp-dev libssl-dev
+  # tests: TLS certificates made at test time, the metrics endpoint read over HTTP
+  openssl curl
   # nearest-neighbour search (itinerary candidate lists)
   libnanoflann-dev
   # tests and benchmarks

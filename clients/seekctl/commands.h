@@ -25,5 +25,6 @@ inline const CLI::Validator kPositive(
 void add_fit_command(CLI::App& app, Action& run);
 void add_plan_command(CLI::App& app, Action& run);
 void add_score_command(CLI::App& app, Action& run);
+void add_health_command(CLI::App& app, Action& run);
 
 }  // namespace seek::cli

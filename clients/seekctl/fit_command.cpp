@@ -5,6 +5,9 @@
 
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/files.h"
+#include "clients/seekctl/remote.h"
+#include "seek/v1/planner.grpc.pb.h"
+#include "services/planner/convert/fit_convert.h"
 #include "clients/seekctl/skill_summary.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/skill_convert.h"
@@ -27,7 +30,52 @@ struct FitArguments {
   std::uint64_t seed = 0;
   std::string output;
   bool quiet = false;
+  RemoteOptions remote;
 };
+
+// Requests above this go as an UploadDemonstrations stream (gRPC's default limit is 4 MiB).
+constexpr std::size_t kUnaryRequestBytes = 3 << 20;
+constexpr int kSamplesPerChunk = 20000;
+
+v1::Skill fit_remotely(const std::vector<learn::Demonstration>& demonstrations, const learn::FitOptions& options,
+                       const RemoteOptions& remote) {
+  v1::FitSkillRequest request;
+  for (const learn::Demonstration& demo : demonstrations) *request.add_demonstrations() = convert::to_proto(demo);
+  *request.mutable_options() = convert::to_proto(options);
+  const auto stub = v1::Planner::NewStub(open_channel(remote));
+  grpc::ClientContext context;
+  set_deadline(context, remote);
+  v1::Skill skill;
+  if (request.ByteSizeLong() <= kUnaryRequestBytes) {
+    const grpc::Status status = stub->FitSkill(&context, request, &skill);
+    if (!status.ok()) throw_status(status, remote, "FitSkill");
+    return skill;
+  }
+  // Stream: the options first, then every demonstration in chunks of samples.
+  const auto writer = stub->UploadDemonstrations(&context, &skill);
+  bool first = true;
+  for (int d = 0; d < request.demonstrations_size(); ++d) {
+    const v1::Demonstration& demo = request.demonstrations(d);
+    for (int begin = 0; begin < std::max(1, demo.samples_size()); begin += kSamplesPerChunk) {
+      v1::DemonstrationChunk chunk;
+      if (first) *chunk.mutable_options() = request.options();
+      first = false;
+      chunk.set_demonstration(static_cast<std::uint32_t>(d));
+      if (begin == 0) {
+        chunk.set_name(demo.name());
+        *chunk.mutable_channels() = demo.channels();
+      }
+      for (int i = begin; i < std::min(demo.samples_size(), begin + kSamplesPerChunk); ++i) {
+        *chunk.add_samples() = demo.samples(i);
+      }
+      if (!writer->Write(chunk)) break;  // the server ended the call; Finish says why
+    }
+  }
+  writer->WritesDone();
+  const grpc::Status status = writer->Finish();
+  if (!status.ok()) throw_status(status, remote, "UploadDemonstrations");
+  return skill;
+}
 
 void run_fit(const FitArguments& args) {
   learn::FitOptions options;
@@ -45,12 +93,19 @@ void run_fit(const FitArguments& args) {
   for (const std::string& path : args.demonstrations) {
     demonstrations.push_back(learn::parse_demonstration_csv(read_text_file(path), path));
   }
-  learn::Skill skill = learn::fit_skill(demonstrations, options);
-  const v1::Skill message = convert::to_proto(skill);
-  skill.id = message.id();
+  v1::Skill message;
+  learn::Skill skill;
+  if (args.remote.remote()) {
+    message = fit_remotely(demonstrations, options, args.remote);
+    skill = convert::from_proto(message, "skill");
+  } else {
+    skill = learn::fit_skill(demonstrations, options);
+    message = convert::to_proto(skill);
+    skill.id = message.id();
+  }
   if (!args.output.empty()) write_text_file(args.output, convert::to_json(message));
   if (!args.quiet) std::fputs(format_skill_summary(skill).c_str(), stdout);
-  if (!args.output.empty()) std::fprintf(stdout, "\nwrote %s\n", args.output.c_str());
+  if (!args.quiet && !args.output.empty()) std::fprintf(stdout, "\nwrote %s\n", args.output.c_str());
 }
 
 }  // namespace
@@ -89,6 +144,7 @@ void add_fit_command(CLI::App& app, Action& run) {
   fit->add_option("--seed", args->seed, "Seed of the EM initialisation")->capture_default_str();
   fit->add_option("-o,--output", args->output, "Write the skill as JSON (protobuf mapping) here");
   fit->add_flag("-q,--quiet", args->quiet, "Do not print the summary");
+  add_remote_options(fit, args->remote);
   fit->callback([&run, args] { run = [args] { run_fit(*args); }; });
 }
 

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "clients/seekctl/commands.h"
+#include "clients/seekctl/remote.h"
 #include "services/planner/common/error.h"
 
 int main(int argc, char** argv) {
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   seek::cli::add_fit_command(app, run);
   seek::cli::add_plan_command(app, run);
   seek::cli::add_score_command(app, run);
+  seek::cli::add_health_command(app, run);
 
   try {
     app.parse(argc, argv);
@@ -37,6 +39,9 @@ int main(int argc, char** argv) {
   } catch (const seek::InputError& error) {
     std::fprintf(stderr, "seekctl: error: %s\n", error.what());
     return 2;
+  } catch (const seek::cli::RemoteError& error) {
+    std::fprintf(stderr, "seekctl: error: %s\n", error.what());
+    return 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "seekctl: internal error: %s\n", error.what());
     return 1;

@@ -7,6 +7,8 @@
 
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/documents.h"
+#include "clients/seekctl/remote.h"
+#include "seek/v1/planner.grpc.pb.h"
 #include "services/planner/common/error.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/plan/planner.h"
@@ -46,6 +48,7 @@ struct PlanArguments {
   double length = 0;
   std::string output;
   bool quiet = false;
+  RemoteOptions remote;
 };
 
 // The request fields of the planner core, as seekctl's options.
@@ -124,18 +127,49 @@ void print_summary(const v1::SearchPlan& message, double seconds) {
   std::printf("  planned in %.2f ms\n", seconds * 1000);
 }
 
+v1::SearchPlan plan_remotely(const LoadedSkill& loaded, const plan::PlanRequest& request, const RemoteOptions& remote) {
+  v1::PlanRequest message;
+  *message.mutable_skill() = loaded.message;
+  *message.mutable_options() = convert::to_proto(request);
+  const auto stub = v1::Planner::NewStub(open_channel(remote));
+  grpc::ClientContext context;
+  set_deadline(context, remote);
+  v1::SearchPlan reply;
+  const grpc::Status status = stub->PlanSearch(&context, message, &reply);
+  if (!status.ok()) throw_status(status, remote, "PlanSearch");
+  return reply;
+}
+
 void run_plan(const PlanArguments& args) {
   const LoadedSkill loaded = load_skill(args.skill);
   const plan::PlanRequest request = request_from(args);
   const auto begin = std::chrono::steady_clock::now();
+  v1::SearchPlan message;
   plan::SearchPlan plan;
-  try {
-    plan = plan::make_plan(loaded.skill, request);
-  } catch (const InputError& e) {
-    rethrow_as_option(e);
+  if (args.remote.remote()) {
+    // Errors name the request's fields (options.tshix.samples); seekctl names its options.
+    try {
+      message = plan_remotely(loaded, request, args.remote);
+    } catch (const InputError& e) {
+      const std::string detail = e.detail();
+      const size_t colon = detail.find(": ");
+      const std::string field = colon == std::string::npos ? "" : detail.substr(0, colon);
+      if (field.rfind("options.", 0) == 0) {
+        rethrow_as_option(dynamic_cast<const LimitError*>(&e) ? LimitError(field.substr(8), detail.substr(colon + 2))
+                                                              : InputError(field.substr(8), detail.substr(colon + 2)));
+      }
+      throw;
+    }
+    plan = convert::from_proto(message, "plan");
+  } else {
+    try {
+      plan = plan::make_plan(loaded.skill, request);
+    } catch (const InputError& e) {
+      rethrow_as_option(e);
+    }
+    message = convert::to_proto(plan);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-  const v1::SearchPlan message = convert::to_proto(plan);
   if (!args.output.empty()) write_plan(args.output, message, plan);
   if (!args.quiet) {
     print_summary(message, seconds);
@@ -218,6 +252,7 @@ void add_plan_command(CLI::App& app, Action& run) {
 
   plan->add_option("-o,--output", args->output, "Write the plan: .csv (t, pose, wrench) or .json (everything)");
   plan->add_flag("-q,--quiet", args->quiet, "Do not print the summary");
+  add_remote_options(plan, args->remote);
   plan->callback([&run, args] { run = [args] { run_plan(*args); }; });
 }
 

@@ -6,13 +6,14 @@
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/documents.h"
 #include "clients/seekctl/files.h"
+#include "clients/seekctl/remote.h"
+#include "seek/v1/planner.grpc.pb.h"
+#include "services/planner/convert/skill_convert.h"
 #include "services/planner/common/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/learn/demonstration_csv.h"
-#include "services/planner/learn/search_frame.h"
-#include "services/planner/plan/ergodic_metric.h"
-#include "services/planner/plan/time_parameterisation.h"
+#include "services/planner/plan/score.h"
 
 namespace seek::cli {
 namespace {
@@ -21,25 +22,33 @@ struct ScoreArguments {
   std::string skill;
   std::vector<std::string> trajectories;
   int coefficients = 0;
+  RemoteOptions remote;
 };
 
-struct Timed {
-  Eigen::VectorXd t;
-  Eigen::MatrixXd pose;  // the skill's motion coordinates, search frame
-};
+plan::TrajectoryScore score_remotely(const LoadedSkill& loaded, const std::string& path, const RemoteOptions& remote,
+                                     int coefficients) {
+  v1::ScoreRequest request;
+  *request.mutable_skill() = loaded.message;
+  request.set_coefficients(static_cast<std::uint32_t>(coefficients));
+  if (is_csv(path)) {
+    *request.mutable_demonstration() = convert::to_proto(learn::parse_demonstration_csv(read_text_file(path), path));
+  } else {
+    convert::from_json(read_text_file(path), path, request.mutable_plan());
+  }
+  const auto stub = v1::Planner::NewStub(open_channel(remote));
+  grpc::ClientContext context;
+  set_deadline(context, remote);
+  v1::ScoreReply reply;
+  const grpc::Status status = stub->ScorePlan(&context, request, &reply);
+  if (!status.ok()) throw_status(status, remote, "ScorePlan");
+  return {reply.ergodic_metric(), static_cast<int>(reply.coefficients()), reply.duration(), reply.path_length()};
+}
 
 // A plan JSON, or any CSV with t and the skill's motion columns (a plan CSV or a
 // demonstration, which is first put in its search frame).
-Timed load_trajectory(const std::string& path, const learn::Skill& skill) {
+plan::TimedTrajectory load_trajectory(const std::string& path, const learn::Skill& skill) {
   if (is_csv(path)) {
-    const learn::Demonstration demo =
-        learn::to_search_frame(learn::unwrap_rotations(learn::parse_demonstration_csv(read_text_file(path), path)));
-    learn::require_channels(demo, skill.motion, "as a motion coordinate of the skill");
-    Timed out{demo.t.array() - demo.t[0], Eigen::MatrixXd(demo.samples(), static_cast<Eigen::Index>(skill.motion.size()))};
-    for (size_t j = 0; j < skill.motion.size(); ++j) {
-      out.pose.col(static_cast<Eigen::Index>(j)) = demo.values.col(*demo.column(skill.motion[j]));
-    }
-    return out;
+    return plan::demonstration_trajectory(skill, learn::parse_demonstration_csv(read_text_file(path), path));
   }
   v1::SearchPlan message;
   convert::from_json(read_text_file(path), path, &message);
@@ -59,16 +68,22 @@ Timed load_trajectory(const std::string& path, const learn::Skill& skill) {
 void run_score(const ScoreArguments& args) {
   const LoadedSkill loaded = load_skill(args.skill);
   const learn::Skill& skill = loaded.skill;
-  const int moving = plan::moving_dimension(skill.exploration.mixture);
-  const int k = args.coefficients > 0 ? args.coefficients : plan::default_coefficients_per_dimension(moving);
-  std::printf("ergodic metric against skill %s (%d coefficients per dimension, %d moving coordinates; lower "
-              "is better)\n",
-              skill.id.c_str(), k, moving);
+  bool header = false;
   for (const std::string& path : args.trajectories) {
-    const Timed timed = load_trajectory(path, skill);
-    const double metric = plan::ergodic_metric(skill.exploration.mixture, timed.t, timed.pose, k);
-    std::printf("  %-48s %10.4g   %7.2f s  %8.1f mm\n", path.c_str(), metric, timed.t[timed.t.size() - 1],
-                1000 * plan::polyline_length(timed.pose, skill.length_scales()));
+    plan::TrajectoryScore score;
+    if (args.remote.remote()) {
+      score = score_remotely(loaded, path, args.remote, args.coefficients);
+    } else {
+      const plan::TimedTrajectory trajectory = load_trajectory(path, skill);
+      score = plan::score_trajectory(skill, trajectory.t, trajectory.pose, args.coefficients);
+    }
+    if (!header) {
+      std::printf("ergodic metric against skill %s (%d coefficients per dimension; lower is better)\n",
+                  skill.id.c_str(), score.coefficients);
+      header = true;
+    }
+    std::printf("  %-48s %10.4g   %7.2f s  %8.1f mm\n", path.c_str(), score.ergodic_metric, score.duration,
+                1000 * score.path_length);
   }
 }
 
@@ -84,6 +99,7 @@ void add_score_command(CLI::App& app, Action& run) {
       ->required();
   score->add_option("--coefficients", args->coefficients, "Per dimension; 0 = 10 in 2-D, 8 in 3-D")
       ->capture_default_str();
+  add_remote_options(score, args->remote);
   score->callback([&run, args] { run = [args] { run_score(*args); }; });
 }
 

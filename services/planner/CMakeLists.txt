@@ -26,9 +26,17 @@ seek_add_library(seek_plan
     plan/feed_forward.cpp
     plan/paths.cpp
     plan/ergodic.cpp
+    plan/score.cpp
     plan/planner.cpp
   DEPS seek_learn nanoflann::nanoflann NLopt::nlopt)
 
 seek_add_library(seek_convert
-  SOURCES convert/json.cpp convert/message_hash.cpp convert/skill_convert.cpp convert/plan_convert.cpp
+  SOURCES convert/json.cpp convert/message_hash.cpp convert/skill_convert.cpp convert/plan_convert.cpp convert/fit_convert.cpp
   DEPS seek_learn seek_plan seek_proto)
+
+# The gRPC shell: seek-planner.
+seek_add_library(seek_planner_server
+  SOURCES server/call_metrics.cpp server/planner_service.cpp server/planner_server.cpp
+  DEPS seek_convert seek_plan spdlog::spdlog gRPC::grpc++ gRPC::grpc++_reflection prometheus-cpp::core
+       prometheus-cpp::pull)
+seek_add_executable(seek-planner SOURCES server/main.cpp DEPS seek_planner_server CLI11::CLI11)

@@ -8,3 +8,6 @@ endfunction()
 seek_add_benchmark(gmm_bench SOURCES gmm_bench.cpp DEPS seek_learn)
 seek_add_benchmark(plan_bench SOURCES plan_bench.cpp DEPS seek_plan)
 seek_add_benchmark(ergodic_bench SOURCES ergodic_bench.cpp DEPS seek_plan)
+
+# A load generator, not a Google Benchmark: it runs against a seek-planner process.
+seek_add_executable(planner_load SOURCES planner_load.cpp DEPS seek_convert seek_plan CLI11::CLI11 gRPC::grpc++)

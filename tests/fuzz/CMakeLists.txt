@@ -9,19 +9,21 @@ get_target_property(SEEK_EIGEN_INCLUDES Eigen3::Eigen INTERFACE_INCLUDE_DIRECTOR
 
 # seek_add_fuzzer(name SOURCES...): the sources are compiled together into one fuzzer binary.
 function(seek_add_fuzzer name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;SEEDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;GENERATED;LIBRARIES;DEPENDS;SEEDS" ${ARGN})
   set(output ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${name})
   set(sources)
   foreach(source ${ARG_SOURCES})
     list(APPEND sources ${PROJECT_SOURCE_DIR}/${source})
   endforeach()
+  list(APPEND sources ${ARG_GENERATED})
   add_custom_command(
     OUTPUT ${output}
     COMMAND ${SEEK_CLANGXX} -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined
             -fno-sanitize-recover=all -I${PROJECT_SOURCE_DIR} -isystem ${SEEK_EIGEN_INCLUDES}
-            -MD -MF ${CMAKE_CURRENT_BINARY_DIR}/${name}.d ${sources} -o ${output}
+            -isystem ${PROJECT_BINARY_DIR}/proto
+            -MD -MF ${CMAKE_CURRENT_BINARY_DIR}/${name}.d ${sources} ${ARG_LIBRARIES} -o ${output}
     DEPFILE ${CMAKE_CURRENT_BINARY_DIR}/${name}.d
-    DEPENDS ${sources}
+    DEPENDS ${sources} ${ARG_DEPENDS}
     COMMENT "Building fuzzer ${name} with clang"
     VERBATIM)
   add_custom_target(${name}_target ALL DEPENDS ${output})
@@ -47,3 +49,22 @@ seek_add_fuzzer(demonstration_csv_fuzzer
     services/planner/common/channel.cpp
     services/planner/common/error.cpp
   SEEDS ${SEEK_DEMO_SEEDS})
+
+# The skill JSON reader with the conversion layer's validation; seeded with a fitted skill.
+set(SEEK_PROTO_OUT ${PROJECT_BINARY_DIR}/proto/seek/v1)
+seek_add_fuzzer(skill_json_fuzzer
+  SOURCES
+    tests/fuzz/skill_json_fuzzer.cpp
+    services/planner/convert/json.cpp
+    services/planner/convert/message_hash.cpp
+    services/planner/convert/skill_convert.cpp
+    services/planner/learn/skill.cpp
+    services/planner/learn/gaussian.cpp
+    services/planner/learn/demonstration.cpp
+    services/planner/common/channel.cpp
+    services/planner/common/error.cpp
+    services/planner/common/content_hash.cpp
+  GENERATED ${SEEK_PROTO_OUT}/skill.pb.cc ${SEEK_PROTO_OUT}/demonstration.pb.cc
+  LIBRARIES -lprotobuf -lcrypto
+  DEPENDS seek_proto
+  SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/skills/example_skill.json)

@@ -7,3 +7,14 @@ seek_add_test(seekctl_tests
   SOURCES seekctl_fit_test.cpp seekctl_plan_test.cpp
   DEPS seek_test_support seek_convert)
 add_dependencies(seekctl_tests seekctl)
+
+seek_add_test(planner_service_tests
+  SOURCES planner_service_test.cpp
+  DEPS seek_test_support seek_planner_server)
+
+# Talks to the seek-planner process only: it links the reflection client messages, which
+# the server library also holds.
+seek_add_test(planner_process_tests
+  SOURCES planner_process_test.cpp
+  DEPS seek_test_support seek_proto seek_reflection_client_proto)
+add_dependencies(planner_process_tests seek-planner seekctl)

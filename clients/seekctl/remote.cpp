@@ -1,0 +1,64 @@
+#include "clients/seekctl/remote.h"
+
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+
+#include "clients/seekctl/files.h"
+#include "services/planner/common/error.h"
+
+namespace seek::cli {
+
+void add_remote_options(CLI::App* command, RemoteOptions& options) {
+  const std::string group = "Remote";
+  command->add_option("--server", options.server, "Ask seek-planner at HOST:PORT instead of computing in-process")
+      ->envname("SEEK_SERVER")->group(group);
+  command->add_option("--timeout", options.timeout, "Deadline of each call to the server, s")
+      ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
+  command->add_option("--tls-ca", options.tls_ca, "Talk TLS, trusting this CA certificate (PEM)")->group(group);
+  command->add_option("--tls-cert", options.tls_cert, "Client certificate (PEM) for mTLS")->group(group);
+  command->add_option("--tls-key", options.tls_key, "Client private key (PEM) for mTLS")->group(group);
+}
+
+std::shared_ptr<grpc::Channel> open_channel(const RemoteOptions& options) {
+  grpc::ChannelArguments arguments;
+  arguments.SetMaxReceiveMessageSize(256 << 20);
+  arguments.SetMaxSendMessageSize(256 << 20);
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  if (!options.tls_ca.empty()) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = read_text_file(options.tls_ca);
+    if (!options.tls_cert.empty()) {
+      ssl.pem_cert_chain = read_text_file(options.tls_cert);
+      ssl.pem_private_key = read_text_file(options.tls_key);
+    }
+    credentials = grpc::SslCredentials(ssl);
+  }
+  return grpc::CreateCustomChannel(options.server, credentials, arguments);
+}
+
+void set_deadline(grpc::ClientContext& context, const RemoteOptions& options) {
+  context.set_deadline(std::chrono::system_clock::now() +
+                       std::chrono::microseconds(static_cast<long>(options.timeout * 1e6)));
+}
+
+void throw_status(const grpc::Status& status, const RemoteOptions& options, const std::string& method) {
+  const std::string message = status.error_message();
+  switch (status.error_code()) {
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      throw InputError("", message);
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      throw LimitError("", message);
+    case grpc::StatusCode::UNAVAILABLE:
+      throw RemoteError("cannot reach seek-planner at " + options.server + " (" + message +
+                        "); is it running? Start it with build/bin/seek-planner --listen " + options.server);
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      throw RemoteError(method + " did not finish within " + std::to_string(options.timeout) +
+                        " s; raise --timeout or ask for less work");
+    case grpc::StatusCode::UNAUTHENTICATED:
+      throw RemoteError("seek-planner refused the client's credentials (" + message + "); check --tls-*");
+    default:
+      throw RemoteError(method + " failed: " + message);
+  }
+}
+
+}  // namespace seek::cli

@@ -1,0 +1,38 @@
+#pragma once
+// seekctl as a client of seek-planner: channels, deadlines, and status codes as exit codes.
+
+#include <grpcpp/channel.h>
+#include <grpcpp/client_context.h>
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace seek::cli {
+
+struct RemoteOptions {
+  std::string server;   // host:port; empty: run in-process
+  double timeout = 60;  // s, the deadline of every call
+  std::string tls_ca;   // PEM file: use TLS, trusting this CA
+  std::string tls_cert; // PEM files: present a client certificate (mTLS)
+  std::string tls_key;
+
+  bool remote() const { return !server.empty(); }
+};
+
+// A failure of the call itself (unreachable server, deadline, internal error): exit code 1.
+class RemoteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void add_remote_options(CLI::App* command, RemoteOptions& options);
+std::shared_ptr<grpc::Channel> open_channel(const RemoteOptions& options);
+void set_deadline(grpc::ClientContext& context, const RemoteOptions& options);
+
+// INVALID_ARGUMENT and RESOURCE_EXHAUSTED become InputError (exit code 2), everything else a
+// RemoteError that says what to do next.
+[[noreturn]] void throw_status(const grpc::Status& status, const RemoteOptions& options, const std::string& method);
+
+}  // namespace seek::cli

@@ -1,0 +1,397 @@
+// seek.v1.Planner over a real gRPC channel on loopback, against the real server object.
+
+#include <gmock/gmock.h>
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <sstream>
+#include <thread>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "seek/v1/planner.grpc.pb.h"
+#include "services/planner/convert/plan_convert.h"
+#include "services/planner/convert/skill_convert.h"
+#include "services/planner/learn/demonstration_csv.h"
+#include "services/planner/plan/planner.h"
+#include "services/planner/server/planner_server.h"
+#include "tests/support/process.h"
+
+namespace seek {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+v1::FitSkillRequest example_fit_request() {
+  v1::FitSkillRequest request;
+  for (const char* name : {"teacher_a_north.csv", "teacher_b_west.csv", "teacher_c_south_irregular.csv"}) {
+    const std::string path = std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/" + name;
+    *request.add_demonstrations() = convert::to_proto(learn::parse_demonstration_csv(read_file(path), name));
+  }
+  request.mutable_options()->add_motion("x");
+  request.mutable_options()->add_motion("y");
+  request.mutable_options()->add_wrench("fx");
+  request.mutable_options()->add_wrench("fy");
+  return request;
+}
+
+std::chrono::system_clock::time_point in(double seconds) {
+  return std::chrono::system_clock::now() + std::chrono::microseconds(static_cast<long>(seconds * 1e6));
+}
+
+class PlannerServiceTest : public ::testing::Test {
+ protected:
+  void start(server::ServerOptions options = {}) {
+    options.listen = "127.0.0.1:0";
+    server_ = std::make_unique<server::PlannerServer>(options);
+    grpc::ChannelArguments arguments;
+    arguments.SetMaxSendMessageSize(256 << 20);
+    arguments.SetMaxReceiveMessageSize(256 << 20);
+    channel_ = grpc::CreateCustomChannel(server_->address(), grpc::InsecureChannelCredentials(), arguments);
+    stub_ = v1::Planner::NewStub(channel_);
+  }
+  void SetUp() override { start(); }
+
+  v1::Skill fit() {
+    grpc::ClientContext context;
+    context.set_deadline(in(30));
+    v1::Skill skill;
+    const grpc::Status status = stub_->FitSkill(&context, example_fit_request(), &skill);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return skill;
+  }
+
+  grpc::Status call_plan(const v1::PlanRequest& request, v1::SearchPlan* reply, double deadline = 30) {
+    grpc::ClientContext context;
+    context.set_deadline(in(deadline));
+    return stub_->PlanSearch(&context, request, reply);
+  }
+
+  v1::PlanRequest tshix_request(const v1::Skill& skill, int samples, std::uint64_t seed) {
+    v1::PlanRequest request;
+    *request.mutable_skill() = skill;
+    request.mutable_options()->mutable_tshix()->set_samples(static_cast<std::uint32_t>(samples));
+    request.mutable_options()->set_seed(seed);
+    return request;
+  }
+
+  std::unique_ptr<server::PlannerServer> server_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::Planner::Stub> stub_;
+};
+
+TEST_F(PlannerServiceTest, FitPlanAndScoreRoundTrip) {
+  const v1::Skill skill = fit();
+  EXPECT_EQ(skill.id(), convert::skill_content_id(skill));
+  EXPECT_EQ(skill.motion_size(), 2);
+
+  v1::SearchPlan plan;
+  ASSERT_TRUE(call_plan(tshix_request(skill, 300, 5), &plan).ok());
+  EXPECT_EQ(plan.skill_id(), skill.id());
+  EXPECT_EQ(plan.planner(), "tshix");
+  EXPECT_GT(plan.t_size(), 100);
+
+  // The same bytes as in-process planning.
+  const learn::Skill core_skill = convert::from_proto(skill, "skill");
+  const plan::PlanRequest core_request = convert::from_proto(tshix_request(skill, 300, 5).options(), "options");
+  EXPECT_EQ(convert::to_proto(plan::make_plan(core_skill, core_request)).SerializeAsString(), plan.SerializeAsString());
+
+  v1::ScoreRequest score;
+  *score.mutable_skill() = skill;
+  *score.mutable_plan() = plan;
+  v1::ScoreReply reply;
+  grpc::ClientContext context;
+  ASSERT_TRUE(stub_->ScorePlan(&context, score, &reply).ok());
+  EXPECT_DOUBLE_EQ(reply.ergodic_metric(), plan.statistics().ergodic_metric());
+  EXPECT_EQ(reply.coefficients(), 10u);
+
+  *score.mutable_demonstration() = example_fit_request().demonstrations(0);
+  grpc::ClientContext demo_context;
+  ASSERT_TRUE(stub_->ScorePlan(&demo_context, score, &reply).ok());
+  EXPECT_GT(reply.ergodic_metric(), 0);
+}
+
+TEST_F(PlannerServiceTest, ErgodicPlansAreServedToo) {
+  const v1::Skill skill = fit();
+  v1::PlanRequest request;
+  *request.mutable_skill() = skill;
+  request.mutable_options()->mutable_ergodic()->set_algorithm(v1::ERGODIC_ALGORITHM_DIRECT);
+  request.mutable_options()->mutable_ergodic()->set_iterations(20);
+  v1::SearchPlan plan;
+  ASSERT_TRUE(call_plan(request, &plan).ok());
+  EXPECT_EQ(plan.planner(), "ergodic");
+}
+
+// A demonstration of `samples` samples: ~48 bytes each on the wire.
+v1::Demonstration long_demonstration(int samples) {
+  v1::Demonstration demo;
+  demo.set_name("long");
+  for (const char* c : {"x", "y", "fx", "fy"}) demo.add_channels(c);
+  for (int i = 0; i < samples; ++i) {
+    v1::DemonstrationSample* s = demo.add_samples();
+    s->set_t(0.001 * i);
+    const double phase = 0.0005 * i;
+    for (double v : {0.01 * std::sin(phase), 0.01 * std::sin(1.3 * phase), -std::cos(phase), -std::sin(phase)}) {
+      s->add_values(v);
+    }
+  }
+  return demo;
+}
+
+TEST_F(PlannerServiceTest, StreamsDemonstrationsLargerThanTheMessageLimit) {
+  server::ServerOptions options;
+  options.max_message_bytes = 4 << 20;  // gRPC's usual default
+  start(options);
+  const v1::Demonstration demo = long_demonstration(150000);
+  ASSERT_GT(demo.ByteSizeLong(), 5u << 20);
+
+  // Unary: too big.
+  v1::FitSkillRequest request = example_fit_request();
+  *request.add_demonstrations() = demo;
+  {
+    grpc::ClientContext context;
+    v1::Skill skill;
+    EXPECT_EQ(stub_->FitSkill(&context, request, &skill).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  }
+  // Streamed in chunks: fine.
+  grpc::ClientContext context;
+  context.set_deadline(in(60));
+  v1::Skill skill;
+  auto writer = stub_->UploadDemonstrations(&context, &skill);
+  for (int d = 0; d < request.demonstrations_size(); ++d) {
+    const v1::Demonstration& source = request.demonstrations(d);
+    for (int begin = 0; begin < source.samples_size(); begin += 10000) {
+      v1::DemonstrationChunk chunk;
+      if (d == 0 && begin == 0) *chunk.mutable_options() = request.options();
+      chunk.set_demonstration(static_cast<std::uint32_t>(d));
+      if (begin == 0) {
+        chunk.set_name(source.name());
+        *chunk.mutable_channels() = source.channels();
+      }
+      for (int i = begin; i < std::min(source.samples_size(), begin + 10000); ++i) *chunk.add_samples() = source.samples(i);
+      ASSERT_TRUE(writer->Write(chunk));
+    }
+  }
+  writer->WritesDone();
+  const grpc::Status status = writer->Finish();
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(skill.provenance().demonstrations_size(), 4);
+  EXPECT_EQ(skill.provenance().demonstrations(3).samples(), 150000u);
+}
+
+struct Failure {
+  grpc::StatusCode code;
+  std::string message;
+};
+
+TEST_F(PlannerServiceTest, EveryValidationErrorNamesItsFieldWithTheRightCode) {
+  const v1::Skill skill = fit();
+  auto fit_failure = [&](const v1::FitSkillRequest& request) {
+    grpc::ClientContext context;
+    v1::Skill reply;
+    const grpc::Status s = stub_->FitSkill(&context, request, &reply);
+    return Failure{s.error_code(), s.error_message()};
+  };
+  auto plan_failure = [&](const v1::PlanRequest& request) {
+    v1::SearchPlan reply;
+    const grpc::Status s = call_plan(request, &reply);
+    return Failure{s.error_code(), s.error_message()};
+  };
+
+  v1::FitSkillRequest bad_time = example_fit_request();
+  bad_time.mutable_demonstrations(1)->mutable_samples(40)->set_t(bad_time.demonstrations(1).samples(39).t());
+  v1::FitSkillRequest no_motion = example_fit_request();
+  no_motion.mutable_options()->clear_motion();
+  v1::FitSkillRequest bad_channel = example_fit_request();
+  bad_channel.mutable_options()->set_motion(1, "q");
+  v1::FitSkillRequest missing_column = example_fit_request();
+  missing_column.mutable_options()->add_motion("rz");
+
+  const std::vector<std::pair<Failure, Failure>> cases = {
+      {fit_failure(bad_time),
+       {grpc::StatusCode::INVALID_ARGUMENT,
+        "demonstrations[1].samples[40].t: duplicate timestamp"}},
+      {fit_failure(no_motion), {grpc::StatusCode::INVALID_ARGUMENT, "options.motion: at least one motion coordinate"}},
+      {fit_failure(bad_channel), {grpc::StatusCode::INVALID_ARGUMENT, "options.motion[1]: 'q' is not a pose coordinate"}},
+      {fit_failure(missing_column), {grpc::StatusCode::INVALID_ARGUMENT, "demonstrations[0].channels: no channel 'rz'"}},
+      {plan_failure(tshix_request(skill, 1, 0)), {grpc::StatusCode::INVALID_ARGUMENT, "options.tshix.samples: 1 is too few"}},
+      {plan_failure(tshix_request(skill, 30000, 0)),
+       {grpc::StatusCode::RESOURCE_EXHAUSTED, "options.tshix.samples: 30000 is above the limit"}},
+  };
+  for (const auto& [actual, expected] : cases) {
+    EXPECT_EQ(actual.code, expected.code) << actual.message;
+    EXPECT_THAT(actual.message, StartsWith(expected.message));
+  }
+
+  v1::PlanRequest no_skill = tshix_request(skill, 100, 0);
+  no_skill.clear_skill();
+  EXPECT_THAT(plan_failure(no_skill).message, StartsWith("skill: is missing"));
+  v1::PlanRequest edited = tshix_request(skill, 100, 0);
+  edited.mutable_skill()->set_rotation_length_scale(0.5);
+  EXPECT_THAT(plan_failure(edited).message, StartsWith("skill.id: "));
+  v1::PlanRequest asymmetric = tshix_request(skill, 100, 0);
+  asymmetric.mutable_skill()->clear_id();
+  asymmetric.mutable_skill()->mutable_exploration()->mutable_mixture()->mutable_components(0)->set_covariance(1, 1);
+  EXPECT_THAT(plan_failure(asymmetric).message,
+              StartsWith("skill.exploration.mixture.components[0].covariance: is not symmetric"));
+  v1::PlanRequest bad_period = tshix_request(skill, 100, 0);
+  bad_period.mutable_options()->mutable_timing()->set_period(5);
+  EXPECT_THAT(plan_failure(bad_period).message, StartsWith("options.timing.period: must be between"));
+  v1::PlanRequest bad_start = tshix_request(skill, 100, 0);
+  bad_start.mutable_options()->add_start(std::nan(""));
+  EXPECT_THAT(plan_failure(bad_start).message, StartsWith("options.start[0]: must be a finite number"));
+
+  // Score without a trajectory; upload without options.
+  v1::ScoreRequest score;
+  *score.mutable_skill() = skill;
+  grpc::ClientContext score_context;
+  v1::ScoreReply score_reply;
+  const grpc::Status score_status = stub_->ScorePlan(&score_context, score, &score_reply);
+  EXPECT_EQ(score_status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(score_status.error_message(), StartsWith("trajectory: is missing"));
+  grpc::ClientContext upload_context;
+  v1::Skill uploaded;
+  auto writer = stub_->UploadDemonstrations(&upload_context, &uploaded);
+  v1::DemonstrationChunk chunk;
+  chunk.set_name("no options");
+  writer->Write(chunk);
+  writer->WritesDone();
+  const grpc::Status upload_status = writer->Finish();
+  EXPECT_EQ(upload_status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(upload_status.error_message(), StartsWith("chunks[0].options: the first chunk must carry"));
+}
+
+TEST_F(PlannerServiceTest, ALongErgodicPlanStopsAtItsDeadline) {
+  const v1::Skill skill = fit();
+  v1::PlanRequest request;
+  *request.mutable_skill() = skill;
+  request.mutable_options()->mutable_ergodic()->set_algorithm(v1::ERGODIC_ALGORITHM_PTO);
+  request.mutable_options()->mutable_ergodic()->set_iterations(100000);
+  request.mutable_options()->mutable_ergodic()->set_steps(5000);
+  const auto started = std::chrono::steady_clock::now();
+  v1::SearchPlan reply;
+  const grpc::Status status = call_plan(request, &reply, 0.5);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_LT(seconds, 5.0);
+  // The server is free again at once.
+  v1::SearchPlan next;
+  EXPECT_TRUE(call_plan(tshix_request(skill, 100, 1), &next).ok());
+}
+
+TEST_F(PlannerServiceTest, HealthGoesNotServingOnShutdownWhileInFlightCallsFinish) {
+  const v1::Skill skill = fit();
+  auto health = grpc::health::v1::Health::NewStub(channel_);
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service(server::kPlannerServiceName);
+  grpc::ClientContext watch_context;
+  auto watch = health->Watch(&watch_context, request);
+  grpc::health::v1::HealthCheckResponse response;
+  ASSERT_TRUE(watch->Read(&response));
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+
+  // A call in flight, then shutdown with a grace period.
+  v1::PlanRequest slow;
+  *slow.mutable_skill() = skill;
+  slow.mutable_options()->mutable_ergodic()->set_iterations(1500);
+  auto in_flight = std::async(std::launch::async, [&] {
+    v1::SearchPlan reply;
+    return call_plan(slow, &reply).error_code();
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::thread stopper([&] { server_->shutdown(std::chrono::seconds(20)); });
+  ASSERT_TRUE(watch->Read(&response));
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  watch_context.TryCancel();  // the watch is a call in flight too
+  EXPECT_EQ(in_flight.get(), grpc::StatusCode::OK);
+  stopper.join();
+  // After shutdown, nothing is served.
+  v1::SearchPlan reply;
+  EXPECT_EQ(call_plan(tshix_request(skill, 100, 1), &reply, 2).error_code(), grpc::StatusCode::UNAVAILABLE);
+}
+
+TEST_F(PlannerServiceTest, ManyClientsAtOnceGetTheSameAnswersAsOneAtATime) {
+  const v1::Skill skill = fit();
+  std::vector<std::string> sequential;
+  for (int seed = 0; seed < 24; ++seed) {
+    v1::SearchPlan reply;
+    ASSERT_TRUE(call_plan(tshix_request(skill, 200, static_cast<std::uint64_t>(seed)), &reply).ok());
+    sequential.push_back(reply.SerializeAsString());
+  }
+  std::vector<std::future<std::string>> concurrent;
+  for (int seed = 0; seed < 24; ++seed) {
+    concurrent.push_back(std::async(std::launch::async, [&, seed] {
+      auto stub = v1::Planner::NewStub(grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials()));
+      grpc::ClientContext context;
+      context.set_deadline(in(60));
+      v1::SearchPlan reply;
+      const grpc::Status status = stub->PlanSearch(&context, tshix_request(skill, 200, static_cast<std::uint64_t>(seed)), &reply);
+      return status.ok() ? reply.SerializeAsString() : "error: " + status.error_message();
+    }));
+  }
+  for (int seed = 0; seed < 24; ++seed) EXPECT_EQ(concurrent[static_cast<size_t>(seed)].get(), sequential[static_cast<size_t>(seed)]);
+}
+
+// ---- TLS, with certificates made for this test ----
+
+void make_certificates(const std::string& dir) {
+  const std::string script =
+      "set -e; cd '" + dir + "';"
+      "openssl req -x509 -newkey rsa:2048 -nodes -keyout ca.key -out ca.pem -days 1 -subj /CN=seek-test-ca 2>/dev/null;"
+      "for who in server client; do "
+      "  openssl req -newkey rsa:2048 -nodes -keyout $who.key -out $who.csr -subj /CN=$who 2>/dev/null;"
+      "  printf 'subjectAltName=IP:127.0.0.1,DNS:localhost' > $who.ext;"
+      "  openssl x509 -req -in $who.csr -CA ca.pem -CAkey ca.key -CAcreateserial -out $who.pem -days 1 "
+      "    -extfile $who.ext 2>/dev/null;"
+      "done";
+  const testing::ProcessResult result = testing::run_process({"/bin/sh", "-c", script});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+}
+
+TEST(PlannerServiceTls, RoundTripsOverTlsAndRequiresClientCertificatesForMtls) {
+  const std::string dir = testing::scratch_directory("PlannerServiceTls");
+  make_certificates(dir);
+  server::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.tls_certificate_pem = read_file(dir + "/server.pem");
+  options.tls_private_key_pem = read_file(dir + "/server.key");
+  options.tls_client_ca_pem = read_file(dir + "/ca.pem");
+  server::PlannerServer server(options);
+
+  auto call = [&](bool with_client_certificate) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = read_file(dir + "/ca.pem");
+    if (with_client_certificate) {
+      ssl.pem_cert_chain = read_file(dir + "/client.pem");
+      ssl.pem_private_key = read_file(dir + "/client.key");
+    }
+    auto stub = v1::Planner::NewStub(grpc::CreateChannel(server.address(), grpc::SslCredentials(ssl)));
+    grpc::ClientContext context;
+    context.set_deadline(in(10));
+    v1::Skill skill;
+    return stub->FitSkill(&context, example_fit_request(), &skill);
+  };
+  const grpc::Status with = call(true);
+  EXPECT_TRUE(with.ok()) << with.error_message();
+  EXPECT_FALSE(call(false).ok());
+  // Plaintext to a TLS port fails too.
+  auto plain = v1::Planner::NewStub(grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  context.set_deadline(in(5));
+  v1::Skill skill;
+  EXPECT_FALSE(plain->FitSkill(&context, example_fit_request(), &skill).ok());
+}
+
+}  // namespace
+}  // namespace seek

@@ -1,1 +1,3 @@
 # The robot side: FRI wire format (fri/), control laws (control/), seek-agent and seek-sim.
+add_subdirectory(fri)
+add_subdirectory(sim)

@@ -68,3 +68,9 @@ seek_add_fuzzer(skill_json_fuzzer
   LIBRARIES -lprotobuf -lcrypto
   DEPENDS seek_proto
   SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/skills/example_skill.json)
+
+# The FRI decoders, seeded with a valid measurement and command (tests/fixtures/fri, made by
+# encoding known packets).
+seek_add_fuzzer(fri_decoder_fuzzer
+  SOURCES tests/fuzz/fri_decoder_fuzzer.cpp robot_agent/fri/packets.cpp
+  SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/fri/measurement.bin ${PROJECT_SOURCE_DIR}/tests/fixtures/fri/command.bin)

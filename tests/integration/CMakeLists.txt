@@ -18,3 +18,8 @@ seek_add_test(planner_process_tests
   SOURCES planner_process_test.cpp
   DEPS seek_test_support seek_proto seek_reflection_client_proto)
 add_dependencies(planner_process_tests seek-planner seekctl)
+
+seek_add_test(sim_process_tests
+  SOURCES sim_process_test.cpp
+  DEPS seek_test_support seek_sim)
+add_dependencies(sim_process_tests seek-sim)

@@ -25,3 +25,11 @@ seek_add_test(plan_tests
     plan/planner_test.cpp
     plan/ergodic_test.cpp
   DEPS seek_plan)
+
+seek_add_test(fri_tests
+  SOURCES fri/packets_test.cpp fri/link_statistics_test.cpp fri/udp_test.cpp
+  DEPS seek_fri)
+
+seek_add_test(sim_tests
+  SOURCES sim/cell_test.cpp sim/krc_test.cpp
+  DEPS seek_sim)

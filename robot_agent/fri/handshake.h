@@ -1,0 +1,70 @@
+#pragma once
+// The robot-program contract of seek over FRI's KRL data fields: how the controller (the KRL
+// program on a real KRC, or seek-sim) and seek-agent sequence trials. FRI itself only carries
+// the fields; this is seek's convention, implemented alike by seek-sim, seek-agent and the KRL
+// program in deploy/krc/.
+//
+// Measurement ($FRI_TO_INT[i] is ints[i-1]):
+//   $FRI_TO_INT[1]  program state (ProgramState)
+//   $FRI_TO_INT[2]  trial number the program is on (1, 2, ...)
+//   $FRI_TO_INT[3]  trials in the campaign (0: open-ended)
+// Command ($FRI_FRM_INT[i] is ints[i-1]):
+//   $FRI_FRM_INT[1] remote state (RemoteState)
+//   $FRI_FRM_INT[2] trial number the remote state refers to
+//   $FRI_FRM_INT[3] outcome of that trial (TrialOutcome), with kDone
+//
+// A trial:
+//   program: kTrialReady(n), robot holding still in monitor mode
+//   remote:  fetches a plan (the robot keeps holding), then kReady(n)
+//   program: once the link has been good for a while, friStart: command mode, kTrialRunning(n)
+//   remote:  runs the plan, ramps to a hold, then kDone(n, outcome)
+//   program: friStop: monitor mode, kTrialDone(n); resets for n + 1 or ends with kStopped
+// The remote may send kStop at any time to end the campaign after the current trial.
+
+#include <cstdint>
+
+namespace seek::fri {
+
+enum class ProgramState : std::int32_t {
+  kIdle = 0,
+  kTrialReady = 1,
+  kTrialRunning = 2,
+  kTrialDone = 3,
+  kStopped = 4,
+};
+
+enum class RemoteState : std::int32_t {
+  kIdle = 0,
+  kReady = 1,
+  kRunning = 2,
+  kDone = 3,
+  kStop = 4,
+};
+
+enum class TrialOutcome : std::int32_t {
+  kNone = 0,
+  kSuccess = 1,
+  kPlanExhausted = 2,   // every plan (and continuation) ran out without success
+  kForceLimit = 3,
+  kDeviation = 4,       // the tool strayed too far from its setpoint
+  kTimeout = 5,
+  kLinkQuality = 6,
+  kPlannerUnavailable = 7,
+  kStopped = 8,         // stopped by the operator
+  kControllerFault = 9, // the controller left command mode on its own
+};
+
+const char* to_string(ProgramState state);
+const char* to_string(RemoteState state);
+const char* to_string(TrialOutcome outcome);
+
+namespace krl {
+inline constexpr int kProgramState = 0;  // $FRI_TO_INT[1]
+inline constexpr int kTrial = 1;         // $FRI_TO_INT[2]
+inline constexpr int kTrials = 2;        // $FRI_TO_INT[3]
+inline constexpr int kRemoteState = 0;   // $FRI_FRM_INT[1]
+inline constexpr int kRemoteTrial = 1;   // $FRI_FRM_INT[2]
+inline constexpr int kOutcome = 2;       // $FRI_FRM_INT[3]
+}  // namespace krl
+
+}  // namespace seek::fri

@@ -1,0 +1,136 @@
+#include "robot_agent/sim/campaign.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace seek::sim {
+
+RobotProgram::RobotProgram(const Scene& scene, const CampaignOptions& options)
+    : scene_(scene), options_(options), random_(options.seed) {}
+
+void RobotProgram::offer_next_trial(KrcController& krc) {
+  ++trial_;
+  // A uniform start in the (half) disc, by rejection.
+  Eigen::Vector2d offset;
+  do {
+    offset = Eigen::Vector2d(2 * random_.uniform() - 1, 2 * random_.uniform() - 1) * options_.start_radius;
+  } while (offset.norm() > options_.start_radius || (options_.northern_half && offset.y() < 0));
+  offset += options_.start_centre;
+  const double rz = options_.start_rz * (2 * random_.uniform() - 1);
+  const double c = std::cos(scene_.hole[2]), s = std::sin(scene_.hole[2]);
+  const ToolVector start(scene_.hole[0] + c * offset.x() - s * offset.y(),
+                         scene_.hole[1] + s * offset.x() + c * offset.y(), options_.start_height, scene_.hole[2] + rz);
+  krc.hold_at(start);
+  current_ = TrialTruth{};
+  current_.trial = trial_;
+  current_.start_offset = {offset.x(), offset.y(), rz};
+  trial_time_ = 0;
+  deep_time_ = 0;
+  state_ = fri::ProgramState::kIdle;  // settling; offered once still
+  state_time_ = 0;
+}
+
+void RobotProgram::track(KrcController& krc) {
+  SimulationCell& cell = krc.cell();
+  const ToolVector pose = cell.pose();
+  const double depth = -pose[2];
+  current_.max_depth = std::max(current_.max_depth, depth);
+  current_.min_distance = std::min(current_.min_distance, std::hypot(pose[0] - scene_.hole[0], pose[1] - scene_.hole[1]));
+  current_.max_force = std::max(current_.max_force, cell.contact_wrench().head<3>().norm());
+  if (depth >= scene_.insertion_depth) {
+    if (deep_time_ == 0) deep_since_ = trial_time_;
+    deep_time_ += krc.period();
+    if (!current_.inserted && deep_time_ >= 0.05) {
+      current_.inserted = true;
+      current_.time_to_insertion = deep_since_;
+    }
+  } else {
+    deep_time_ = 0;
+  }
+}
+
+void RobotProgram::finish_trial(KrcController& krc, const std::string& override_reason) {
+  krc.fri_stop();
+  current_.duration = trial_time_;
+  current_.agent_outcome = static_cast<fri::TrialOutcome>(krc.remote_krl().ints[fri::krl::kOutcome]);
+  current_.controller_fault = krc.fault();
+  const double radius = scene_.hole_radius;
+  if (current_.inserted) {
+    current_.reason = "inserted";
+  } else if (!override_reason.empty()) {
+    current_.reason = override_reason;
+  } else if (current_.max_depth >= 0.001) {
+    current_.reason = "jammed";
+  } else if (current_.min_distance <= radius) {
+    current_.reason = "slid past";
+  } else if (current_.min_distance <= 2 * radius) {
+    current_.reason = "near miss";
+  } else {
+    current_.reason = "never reached";
+  }
+  completed_.push_back(current_);
+  state_ = fri::ProgramState::kTrialDone;
+  state_time_ = 0;
+}
+
+void RobotProgram::tick(KrcController& krc) {
+  const double dt = krc.period();
+  state_time_ += dt;
+  const fri::KrlData& remote = krc.remote_krl();
+  const auto remote_state = static_cast<fri::RemoteState>(remote.ints[fri::krl::kRemoteState]);
+  const int remote_trial = remote.ints[fri::krl::kRemoteTrial];
+  if (remote_state == fri::RemoteState::kStop && state_ != fri::ProgramState::kTrialRunning) {
+    state_ = fri::ProgramState::kStopped;
+  }
+
+  switch (state_) {
+    case fri::ProgramState::kIdle:
+      if (trial_ == 0) offer_next_trial(krc);
+      if (state_time_ >= options_.settle_time) {
+        state_ = fri::ProgramState::kTrialReady;
+        state_time_ = 0;
+      }
+      break;
+    case fri::ProgramState::kTrialReady:
+      if (remote_state == fri::RemoteState::kReady && remote_trial == trial_ &&
+          krc.good_link_time() >= options_.good_link_before_start && krc.fri_start()) {
+        state_ = fri::ProgramState::kTrialRunning;
+        state_time_ = 0;
+      }
+      break;
+    case fri::ProgramState::kTrialRunning:
+      trial_time_ += dt;
+      track(krc);
+      if (krc.state() != fri::State::kCommand) {
+        finish_trial(krc, "controller fault");
+      } else if (remote_state == fri::RemoteState::kDone && remote_trial == trial_) {
+        finish_trial(krc, "");
+      } else if (trial_time_ > options_.trial_time_limit) {
+        finish_trial(krc, "program timeout");
+      }
+      break;
+    case fri::ProgramState::kTrialDone:
+      if (state_time_ >= options_.done_hold) {
+        if (options_.trials > 0 && trial_ >= options_.trials) {
+          state_ = fri::ProgramState::kStopped;
+        } else {
+          offer_next_trial(krc);
+        }
+      }
+      break;
+    case fri::ProgramState::kStopped:
+      break;
+  }
+  fri::KrlData& out = krc.program_krl();
+  out.ints[fri::krl::kProgramState] = static_cast<std::int32_t>(state_);
+  out.ints[fri::krl::kTrial] = trial_;
+  out.ints[fri::krl::kTrials] = options_.trials;
+}
+
+std::vector<TrialTruth> RobotProgram::take_completed() {
+  std::vector<TrialTruth> out;
+  out.swap(completed_);
+  return out;
+}
+
+}  // namespace seek::sim

@@ -1,0 +1,76 @@
+#pragma once
+// The robot program of seek-sim: trial campaigns over the KRL handshake (fri/handshake.h), with
+// seeded random starts and the ground truth of every trial.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "robot_agent/fri/handshake.h"
+#include "robot_agent/sim/krc.h"
+#include "services/planner/common/random.h"
+
+namespace seek::sim {
+
+struct CampaignOptions {
+  int trials = 0;                      // 0: one trial after another until the remote sends kStop
+  std::uint64_t seed = 1;
+  // Starts: uniform in a disc around `start_centre` (target frame), optionally only its half
+  // with y >= centre (the socket's "northern hemisphere"), and an angle uniform in +-start_rz.
+  Eigen::Vector2d start_centre{0.0, 0.010};
+  double start_radius = 0.015;
+  bool northern_half = false;
+  double start_rz = 0.0;
+  double start_height = 0.0005;        // m above the surface, held until command mode
+  double settle_time = 0.05;           // s held still before offering the trial
+  double good_link_before_start = 0.2; // s of at least OK link quality before friStart
+  double trial_time_limit = 900;       // s of simulated time: the program's own watchdog
+  double done_hold = 0.05;             // s held after a trial
+};
+
+struct TrialTruth {
+  int trial = 0;
+  Eigen::Vector3d start_offset = Eigen::Vector3d::Zero();
+  bool inserted = false;
+  double time_to_insertion = 0;
+  double duration = 0;
+  double max_force = 0;
+  double min_distance = 1e9;
+  double max_depth = 0;
+  std::string reason;
+  fri::TrialOutcome agent_outcome = fri::TrialOutcome::kNone;
+  KrcFault controller_fault = KrcFault::kNone;
+};
+
+class RobotProgram {
+ public:
+  RobotProgram(const Scene& scene, const CampaignOptions& options);
+
+  // Once per period, after the controller advanced.
+  void tick(KrcController& krc);
+  bool finished() const { return state_ == fri::ProgramState::kStopped; }
+  int trial() const { return trial_; }
+  fri::ProgramState state() const { return state_; }
+  // Trials completed since the last call (for the shell to write and report).
+  std::vector<TrialTruth> take_completed();
+
+ private:
+  void offer_next_trial(KrcController& krc);
+  void track(KrcController& krc);
+  void finish_trial(KrcController& krc, const std::string& override_reason);
+
+  Scene scene_;
+  CampaignOptions options_;
+  Random random_;
+  fri::ProgramState state_ = fri::ProgramState::kIdle;
+  int trial_ = 0;
+  double state_time_ = 0;    // s in the current state
+  double trial_time_ = 0;    // s in command mode
+  double deep_time_ = 0;     // s continuously past the insertion depth
+  double deep_since_ = 0;
+  TrialTruth current_;
+  std::vector<TrialTruth> completed_;
+};
+
+}  // namespace seek::sim

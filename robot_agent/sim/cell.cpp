@@ -1,0 +1,119 @@
+#include "robot_agent/sim/cell.h"
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <stdexcept>
+
+namespace seek::sim {
+
+SimulationCell::SimulationCell(const Scene& scene) : scene_(scene) {
+  // Load from memory through MuJoCo's virtual file system: no file on disk.
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  const char* name = "scene.xml";
+  if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(scene.mjcf.size())) != 0) {
+    throw std::runtime_error("MuJoCo VFS refused the scene");
+  }
+  std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, name)], scene.mjcf.data(), scene.mjcf.size());
+  char error[1024] = "";
+  model_ = mj_loadXML(name, &vfs, error, sizeof error);
+  mj_deleteVFS(&vfs);
+  if (!model_) throw std::runtime_error(std::string("MuJoCo could not load the scene: ") + error);
+  data_ = mj_makeData(model_);
+  tool_body_ = mj_name2id(model_, mjOBJ_BODY, "tool");
+  if (tool_body_ < 0 || model_->nq != 4 || model_->nv != 4) {
+    throw std::runtime_error("scene has no four-joint tool body");
+  }
+  scene_mass_ = model_->body_mass[tool_body_];
+  inertia_z_ = model_->body_inertia[3 * tool_body_ + 2];
+  mj_forward(model_, data_);
+}
+
+SimulationCell::~SimulationCell() {
+  if (data_) mj_deleteData(data_);
+  if (model_) mj_deleteModel(model_);
+}
+
+void SimulationCell::reset(const ToolVector& pose) {
+  for (int i = 0; i < 4; ++i) {
+    data_->qpos[i] = pose[i];
+    data_->qvel[i] = 0;
+    data_->qfrc_applied[i] = 0;
+  }
+  mj_forward(model_, data_);
+}
+
+double SimulationCell::timestep() const { return model_->opt.timestep; }
+
+void SimulationCell::apply(const ToolVector& force) {
+  for (int i = 0; i < 4; ++i) data_->qfrc_applied[i] = force[i];
+}
+
+void SimulationCell::step(const ImpedanceTarget& target, double duration) {
+  const int steps = std::max(1, static_cast<int>(std::lround(duration / model_->opt.timestep)));
+  const ToolVector mass(scene_mass_, scene_mass_, scene_mass_, inertia_z_);
+  for (int s = 0; s < steps; ++s) {
+    mj_step1(model_, data_);
+    ToolVector force;
+    for (int i = 0; i < 4; ++i) {
+      double error = target.setpoint[i] - data_->qpos[i];
+      if (i == 3) error = std::remainder(error, 2 * std::numbers::pi);
+      const double damping = 2 * target.damping_ratio[i] * std::sqrt(std::max(target.stiffness[i], 0.0) * mass[i]);
+      force[i] = target.stiffness[i] * error - damping * data_->qvel[i] + target.added_wrench[i];
+    }
+    apply(force);
+    mj_step2(model_, data_);
+  }
+}
+
+void SimulationCell::step_with_force(const ToolVector& force, double duration) {
+  const int steps = std::max(1, static_cast<int>(std::lround(duration / model_->opt.timestep)));
+  for (int s = 0; s < steps; ++s) {
+    mj_step1(model_, data_);
+    apply(force);
+    mj_step2(model_, data_);
+  }
+}
+
+ToolVector SimulationCell::pose() const { return {data_->qpos[0], data_->qpos[1], data_->qpos[2], data_->qpos[3]}; }
+
+ToolVector SimulationCell::velocity() const { return {data_->qvel[0], data_->qvel[1], data_->qvel[2], data_->qvel[3]}; }
+
+Eigen::Matrix<double, 6, 1> SimulationCell::contact_wrench() const {
+  Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
+  const Eigen::Vector3d tcp(data_->qpos[0], data_->qpos[1], data_->qpos[2]);
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& contact = data_->contact[i];
+    const bool tool1 = model_->geom_bodyid[contact.geom1] == tool_body_;
+    const bool tool2 = model_->geom_bodyid[contact.geom2] == tool_body_;
+    if (tool1 == tool2) continue;
+    mjtNum local[6];
+    mj_contactForce(model_, data_, i, local);
+    // The contact frame's rows are its axes (normal first); the force acts on geom2, pointing
+    // from geom1 to geom2 along the normal.
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();
+    for (int axis = 0; axis < 3; ++axis) {
+      force += local[axis] * Eigen::Vector3d(contact.frame[3 * axis], contact.frame[3 * axis + 1], contact.frame[3 * axis + 2]);
+    }
+    if (tool1) force = -force;
+    const Eigen::Vector3d at(contact.pos[0], contact.pos[1], contact.pos[2]);
+    wrench.head<3>() += force;
+    wrench.tail<3>() += (at - tcp).cross(force);
+  }
+  return wrench;
+}
+
+double SimulationCell::time() const { return data_->time; }
+
+int SimulationCell::warnings() const {
+  int total = 0;
+  for (int i = 0; i < mjNWARNING; ++i) total += data_->warning[i].number;
+  return total;
+}
+
+}  // namespace seek::sim

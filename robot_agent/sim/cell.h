@@ -1,0 +1,66 @@
+#pragma once
+// The simulated cell: MuJoCo physics of the tool against the fixture, driven by the KRC's
+// Cartesian impedance law (FRI.md), per tool coordinate q = (x, y, z, rz):
+//   f = K (q_cmd - q) - 2 zeta sqrt(K m) dq/dt + f_add
+// with the commanded stiffness K, normalised damping zeta and superposed wrench f_add (world
+// axes), m the tool's mass (inertia for rz). The law runs between mj_step1 and mj_step2, where
+// MuJoCo expects user forces. Joint friction (frictionloss) and damping act on top, as the
+// LWR's joints do; gravity is compensated (off).
+
+#include <Eigen/Core>
+#include <string>
+
+#include "robot_agent/sim/scene.h"
+
+struct mjModel_;
+struct mjData_;
+
+namespace seek::sim {
+
+using ToolVector = Eigen::Vector4d;  // x, y, z (m), rz (rad)
+
+struct ImpedanceTarget {
+  ToolVector setpoint = ToolVector::Zero();
+  ToolVector stiffness = ToolVector::Zero();      // N/m x3, Nm/rad
+  ToolVector damping_ratio = ToolVector::Zero();  // normalised
+  ToolVector added_wrench = ToolVector::Zero();   // Fx Fy Fz (N), Tz (Nm), world axes
+};
+
+class SimulationCell {
+ public:
+  // Loads the scene's MJCF; throws std::runtime_error with MuJoCo's message if it fails.
+  explicit SimulationCell(const Scene& scene);
+  ~SimulationCell();
+  SimulationCell(const SimulationCell&) = delete;
+  SimulationCell& operator=(const SimulationCell&) = delete;
+
+  // Puts the tool at `pose` at rest.
+  void reset(const ToolVector& pose);
+  // Advances by `duration` (a whole number of physics steps) under the impedance law.
+  void step(const ImpedanceTarget& target, double duration);
+  // With a hand's force on the tool instead (zero stiffness: gravity-compensation mode).
+  void step_with_force(const ToolVector& force, double duration);
+
+  ToolVector pose() const;
+  ToolVector velocity() const;
+  // The wrench the fixture exerts on the tool, about the TCP, world axes [Fx Fy Fz Tx Ty Tz].
+  Eigen::Matrix<double, 6, 1> contact_wrench() const;
+  double time() const;
+  // MuJoCo warnings raised so far (any is a fault of the scene or the step).
+  int warnings() const;
+  const Scene& scene() const { return scene_; }
+  double timestep() const;
+  double mass() const { return scene_mass_; }
+
+ private:
+  void apply(const ToolVector& force);
+
+  Scene scene_;
+  mjModel_* model_ = nullptr;
+  mjData_* data_ = nullptr;
+  int tool_body_ = -1;
+  double scene_mass_ = 0;
+  double inertia_z_ = 0;
+};
+
+}  // namespace seek::sim

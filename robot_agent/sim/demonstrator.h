@@ -1,0 +1,43 @@
+#pragma once
+// A scripted blind teacher, as the paper's were (eyes closed, hand-guiding the robot in
+// gravity-compensation mode). The robot has zero stiffness: only the teacher's hand moves it,
+// against the joints' friction. The hand presses the tool onto the surface and sweeps an
+// Archimedean spiral around the teacher's belief of where the hole is (a guess between the
+// start and the hole, drifting as they go), with tremor; on the socket it also turns the plug
+// back and forth. It stops once the tool has dropped into the hole. What the F/T sensor at the
+// wrist reads (the environment's wrench on the tool) is recorded with the pose.
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "robot_agent/sim/cell.h"
+#include "services/planner/learn/demonstration.h"
+
+namespace seek::sim {
+
+struct TeacherOptions {
+  double speed = 0.012;           // m/s along the spiral
+  double pitch = 0.0025;          // m between loops
+  double press_force = 12;        // N into the surface
+  double hand_stiffness = 2000;   // N/m of the hand's pull towards its target
+  double hand_damping_ratio = 0.9;
+  double belief_fraction = 0.35;  // how far from the start towards the hole the teacher guesses
+  double belief_error = 0.003;    // m, std of the guess
+  double tremor = 0.0002;         // m, std of the hand's jitter around its target
+  double turn_amplitude = 0.12;   // rad (socket): back-and-forth about z
+  double turn_period = 4.0;       // s
+  double sample_period = 0.01;    // s between recorded samples
+  double max_time = 90;           // s: give up
+};
+
+struct DemonstrationResult {
+  learn::Demonstration demonstration;
+  bool inserted = false;
+  double time = 0;
+};
+
+// Records one demonstration from `start` (x, y, z, rz); `rotate`: the teacher also turns about z.
+DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, bool rotate,
+                                const TeacherOptions& options, std::uint64_t seed);
+
+}  // namespace seek::sim

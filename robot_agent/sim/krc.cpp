@@ -1,0 +1,196 @@
+#include "robot_agent/sim/krc.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace seek::sim {
+namespace {
+
+// The KRC's own position hold in monitor mode.
+ImpedanceTarget hold_target(const ToolVector& pose) {
+  ImpedanceTarget t;
+  t.setpoint = pose;
+  t.stiffness = {4000, 4000, 4000, 200};
+  t.damping_ratio = {0.8, 0.8, 0.8, 0.8};
+  return t;
+}
+
+bool all_zero(const fri::Frame& frame) {
+  for (float v : frame) {
+    if (v != 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string_view to_string(KrcFault fault) {
+  switch (fault) {
+    case KrcFault::kNone: return "none";
+    case KrcFault::kLinkQuality: return "link quality below OK in command mode";
+    case KrcFault::kFlagsChanged: return "cmdFlags changed during command mode";
+    case KrcFault::kUninitialisedSetpoint: return "FRI interpolation error: uninitialised Cartesian setpoint";
+    case KrcFault::kSetpointJump: return "Cartesian setpoint jump";
+    case KrcFault::kLimitsExceeded: return "stiffness, damping or wrench outside limits";
+  }
+  return "unknown";
+}
+
+ToolVector tool_pose_of(const fri::Frame& f) {
+  return {f[3], f[7], f[11], std::atan2(static_cast<double>(f[4]), static_cast<double>(f[0]))};
+}
+
+fri::Frame frame_of(const ToolVector& pose) {
+  const double c = std::cos(pose[3]), s = std::sin(pose[3]);
+  return {static_cast<float>(c),  static_cast<float>(-s), 0, static_cast<float>(pose[0]),
+          static_cast<float>(s),  static_cast<float>(c),  0, static_cast<float>(pose[1]),
+          0,                      0,                      1, static_cast<float>(pose[2])};
+}
+
+KrcController::KrcController(SimulationCell& cell, double period, KrcLimits limits)
+    : cell_(cell), period_(period), limits_(limits) {
+  hold_at(cell.pose());
+}
+
+void KrcController::hold_at(const ToolVector& pose) {
+  cell_.reset(pose);
+  commanded_ = pose;
+  target_ = hold_target(pose);
+}
+
+void KrcController::measure(fri::Measurement* m, std::uint16_t sequence, double now) {
+  statistics_.sent(sequence, now);
+  last_sequence_ = sequence;
+  link_summary_ = statistics_.summary();
+  quality_ = fri::grade(link_summary_, period_);
+
+  m->header.send_sequence = sequence;
+  m->header.reflected_sequence = 0;
+  m->krl = program_krl_;
+  fri::InterfaceState& s = m->interface;
+  s.timestamp = static_cast<float>(cell_.time());
+  s.state = state_;
+  s.quality = quality_;
+  s.desired_measurement_period = static_cast<float>(period_);
+  s.desired_command_period = static_cast<float>(period_);
+  s.safety_limits = 0;
+  s.answer_rate = link_summary_.answer_rate;
+  s.latency = link_summary_.latency;
+  s.jitter = link_summary_.jitter;
+  s.miss_rate = link_summary_.miss_rate;
+  s.miss_counter = link_summary_.miss_counter;
+  m->robot.power = 0x7F;
+  m->robot.control = state_ == fri::State::kCommand ? fri::ControlStrategy::kCartesianImpedance
+                                                    : fri::ControlStrategy::kJointPosition;
+  m->robot.error = fault_ == KrcFault::kNone ? 0 : static_cast<std::uint16_t>(fault_);
+  m->robot.warning = 0;
+
+  const ToolVector pose = cell_.pose();
+  // A Cartesian robot: the "joints" are x, y, z, rz.
+  m->measured_joint_position = {static_cast<float>(pose[0]), static_cast<float>(pose[1]), static_cast<float>(pose[2]),
+                                static_cast<float>(pose[3]), 0, 0, 0};
+  m->commanded_joint_position = {static_cast<float>(commanded_[0]), static_cast<float>(commanded_[1]),
+                                 static_cast<float>(commanded_[2]), static_cast<float>(commanded_[3]), 0, 0, 0};
+  m->commanded_joint_offset = {};
+  m->measured_cartesian_pose = frame_of(pose);
+  m->commanded_cartesian_pose = frame_of(commanded_);
+  m->commanded_cartesian_offset = frame_of(ToolVector::Zero());
+  // The environment's wrench on the tool, in the tool frame (rotated by rz).
+  const Eigen::Matrix<double, 6, 1> world = cell_.contact_wrench();
+  const double c = std::cos(pose[3]), sn = std::sin(pose[3]);
+  Eigen::Matrix<double, 6, 1> tool;
+  tool << c * world[0] + sn * world[1], -sn * world[0] + c * world[1], world[2], c * world[3] + sn * world[4],
+      -sn * world[3] + c * world[4], world[5];
+  m->estimated_external_wrench = fri::to_wrench(tool);
+  m->measured_joint_torque = {};
+  m->estimated_external_joint_torque = {};
+  m->jacobian = {};
+  m->mass_matrix = {};
+  m->gravity = {};
+}
+
+KrcFault KrcController::check(const fri::Command& command) const {
+  if (command.flags != command_flags_) return KrcFault::kFlagsChanged;
+  if (all_zero(command.cartesian_pose)) return KrcFault::kUninitialisedSetpoint;
+  const ToolVector setpoint = tool_pose_of(command.cartesian_pose);
+  if ((setpoint.head<3>() - commanded_.head<3>()).norm() > limits_.max_step ||
+      std::abs(std::remainder(setpoint[3] - commanded_[3], 2 * std::numbers::pi)) > limits_.max_step_rz) {
+    return KrcFault::kSetpointJump;
+  }
+  const auto& k = command.cartesian_stiffness;
+  const auto& d = command.cartesian_damping;
+  for (int i = 0; i < 3; ++i) {
+    if (k[static_cast<size_t>(i)] < limits_.min_stiffness || k[static_cast<size_t>(i)] > limits_.max_stiffness) {
+      return KrcFault::kLimitsExceeded;
+    }
+  }
+  if (k[3] < limits_.min_stiffness_rz || k[3] > limits_.max_stiffness_rz) return KrcFault::kLimitsExceeded;
+  for (int i = 0; i < 4; ++i) {
+    if (d[static_cast<size_t>(i)] < limits_.min_damping || d[static_cast<size_t>(i)] > limits_.max_damping) {
+      return KrcFault::kLimitsExceeded;
+    }
+  }
+  const auto& w = command.additional_wrench;
+  if (std::hypot(w[0], w[1], w[2]) > limits_.max_force || std::abs(w[3]) > limits_.max_torque) {
+    return KrcFault::kLimitsExceeded;
+  }
+  return KrcFault::kNone;
+}
+
+void KrcController::advance(const fri::Command* command, double now) {
+  if (command && command->header.reflected_sequence == last_sequence_) {
+    statistics_.answered(command->header.reflected_sequence, now);
+    remote_krl_ = command->krl;
+  } else {
+    command = nullptr;  // an answer to an older measurement is stale
+  }
+  good_link_time_ = quality_ >= fri::Quality::kOk ? good_link_time_ + period_ : 0;
+
+  if (state_ == fri::State::kCommand) {
+    if (quality_ < fri::Quality::kOk) {
+      drop_to_monitor(KrcFault::kLinkQuality);
+    } else if (command) {
+      const KrcFault fault = check(*command);
+      if (fault != KrcFault::kNone) {
+        drop_to_monitor(fault);
+      } else {
+        const ToolVector setpoint = tool_pose_of(command->cartesian_pose);
+        commanded_ = setpoint;
+        const auto& k = command->cartesian_stiffness;
+        const auto& d = command->cartesian_damping;
+        const double c = std::cos(cell_.pose()[3]), s = std::sin(cell_.pose()[3]);
+        const auto& w = command->additional_wrench;  // tool frame [Fx Fy Fz Tz Ty Tx]
+        target_.setpoint = setpoint;
+        target_.stiffness = {k[0], k[1], k[2], k[3]};
+        target_.damping_ratio = {d[0], d[1], d[2], d[3]};
+        target_.added_wrench = {c * w[0] - s * w[1], s * w[0] + c * w[1], w[2], w[3]};
+      }
+    }
+    // A missed packet: hold the last command (the KRC's extrapolation of a held setpoint).
+  }
+  cell_.step(target_, period_);
+}
+
+bool KrcController::fri_start() {
+  if (state_ != fri::State::kMonitor || quality_ < fri::Quality::kOk) return false;
+  state_ = fri::State::kCommand;
+  fault_ = KrcFault::kNone;
+  command_flags_ = fri::flags::kCartesianImpedance;
+  return true;
+}
+
+void KrcController::fri_stop() {
+  if (state_ == fri::State::kCommand) {
+    state_ = fri::State::kMonitor;
+    const ToolVector here = cell_.pose();
+    commanded_ = here;
+    target_ = hold_target(here);
+  }
+}
+
+void KrcController::drop_to_monitor(KrcFault fault) {
+  fault_ = fault;
+  fri_stop();
+}
+
+}  // namespace seek::sim

@@ -1,0 +1,97 @@
+#pragma once
+// The controller role of seek-sim: what a KRC running FRI does each sample period.
+//
+// Monitor mode: the robot holds its commanded pose (a stiff position hold); measurements flow;
+// commands are answered to but not acted on. Command mode (entered only by the robot program's
+// friStart, and only while the link quality is at least OK): the remote's Cartesian impedance
+// command drives the tool (cell.h's law). The controller drops back to monitor mode and holds
+// the tool where it is, with an error, when
+//   - the link quality falls below OK (single missed packets are bridged by holding the last
+//     command);
+//   - cmdFlags change during command mode;
+//   - the setpoint is uninitialised (all zero: "FRI interpolation error") or jumps more than
+//     the jump limit in one period;
+//   - stiffness, damping or the superposed wrench leave their documented ranges.
+//
+// Real-time safe per tick: no allocation, no locks, no I/O (the sockets are the shell's).
+
+#include <cstdint>
+#include <string_view>
+
+#include "robot_agent/fri/link_statistics.h"
+#include "robot_agent/fri/packets.h"
+#include "robot_agent/sim/cell.h"
+
+namespace seek::sim {
+
+struct KrcLimits {
+  double max_step = 0.002;            // m of setpoint change per period
+  double max_step_rz = 0.02;          // rad per period
+  double min_stiffness = 0.01, max_stiffness = 5000;          // N/m
+  double min_stiffness_rz = 0.01, max_stiffness_rz = 300;     // Nm/rad
+  double min_damping = 0.1, max_damping = 1.0;
+  double max_force = 150, max_torque = 15;                    // N, Nm
+};
+
+enum class KrcFault {
+  kNone,
+  kLinkQuality,
+  kFlagsChanged,
+  kUninitialisedSetpoint,
+  kSetpointJump,
+  kLimitsExceeded,
+};
+std::string_view to_string(KrcFault fault);
+
+class KrcController {
+ public:
+  KrcController(SimulationCell& cell, double period, KrcLimits limits = {});
+
+  // Fills the measurement for this period (state, quality, statistics, poses, wrench, the
+  // robot program's KRL data) and records that it is being sent at wall time `now` (s).
+  void measure(fri::Measurement* out, std::uint16_t sequence, double now);
+  // The remote's answer to the last measurement, or nullptr if none came in time; then the
+  // physics advances one period.
+  void advance(const fri::Command* command, double now);
+
+  // Robot program interface.
+  bool fri_start();  // false unless in monitor mode with a link of at least OK quality
+  void fri_stop();
+  void hold_at(const ToolVector& pose);  // monitor-mode reset: tool teleported and held
+  fri::State state() const { return state_; }
+  fri::Quality quality() const { return quality_; }
+  KrcFault fault() const { return fault_; }
+  const fri::KrlData& remote_krl() const { return remote_krl_; }
+  fri::KrlData& program_krl() { return program_krl_; }
+  // Seconds the link has been at least OK without a break.
+  double good_link_time() const { return good_link_time_; }
+  const fri::LinkSummary& link() const { return link_summary_; }
+  SimulationCell& cell() { return cell_; }
+  double period() const { return period_; }
+
+ private:
+  void drop_to_monitor(KrcFault fault);
+  KrcFault check(const fri::Command& command) const;
+
+  SimulationCell& cell_;
+  double period_;
+  KrcLimits limits_;
+  fri::State state_ = fri::State::kMonitor;
+  fri::Quality quality_ = fri::Quality::kBad;
+  KrcFault fault_ = KrcFault::kNone;
+  fri::LinkStatistics statistics_;
+  fri::LinkSummary link_summary_;
+  std::uint16_t last_sequence_ = 0;
+  double good_link_time_ = 0;
+  ImpedanceTarget target_;            // what the servo tracks now
+  ToolVector commanded_ = ToolVector::Zero();  // the commanded pose (cmdCartPos)
+  std::uint32_t command_flags_ = 0;   // latched at friStart
+  fri::KrlData remote_krl_{};         // $FRI_FRM_* of the last command
+  fri::KrlData program_krl_{};        // $FRI_TO_* the program sends
+};
+
+// The tool pose (x, y, z, rz) of an FRI frame (rotations about x and y ignored) and back.
+ToolVector tool_pose_of(const fri::Frame& frame);
+fri::Frame frame_of(const ToolVector& pose);
+
+}  // namespace seek::sim

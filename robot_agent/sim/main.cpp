@@ -1,0 +1,296 @@
+// seek-sim: a MuJoCo LWR4+ cell that plays the KUKA controller over FRI, for seek-agent or any
+// FRI remote; and the scripted blind demonstrator.
+
+#include <google/protobuf/util/json_util.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "robot_agent/fri/udp.h"
+#include "robot_agent/sim/campaign.h"
+#include "robot_agent/sim/demonstrator.h"
+#include "seek/v1/campaign.pb.h"
+#include "services/planner/learn/demonstration_csv.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+std::atomic<bool> stop_requested{false};
+
+void on_signal(int) { stop_requested = true; }
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string truth_line(const seek::sim::TrialTruth& t, const seek::sim::Scene& scene, const std::string& kind,
+                       std::uint64_t seed) {
+  seek::v1::TrialTruth m;
+  m.set_trial(static_cast<std::uint32_t>(t.trial));
+  m.set_scene(kind);
+  m.set_campaign_seed(seed);
+  for (int i = 0; i < 3; ++i) m.add_hole(scene.hole[i]);
+  for (int i = 0; i < 3; ++i) m.add_start_offset(t.start_offset[i]);
+  m.set_inserted(t.inserted);
+  m.set_time_to_insertion(t.time_to_insertion);
+  m.set_duration(t.duration);
+  m.set_max_force(t.max_force);
+  m.set_min_distance(t.min_distance);
+  m.set_max_depth(t.max_depth);
+  m.set_reason(t.reason);
+  m.set_agent_outcome(seek::fri::to_string(t.agent_outcome));
+  if (t.controller_fault != seek::sim::KrcFault::kNone) {
+    m.set_controller_fault(std::string(seek::sim::to_string(t.controller_fault)));
+  }
+  std::string line;
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  options.always_print_primitive_fields = true;
+  (void)google::protobuf::util::MessageToJsonString(m, &line, options);
+  return line;
+}
+
+// Period jitter of real-time mode: how late each measurement left against its deadline.
+struct Lateness {
+  std::vector<double> samples;
+  void add(double seconds) {
+    if (samples.size() < 4'000'000) samples.push_back(seconds);
+  }
+  double quantile(double q) {
+    if (samples.empty()) return 0;
+    std::sort(samples.begin(), samples.end());
+    return samples[static_cast<size_t>(q * static_cast<double>(samples.size() - 1))];
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"seek-sim: a simulated KUKA LWR4+ cell that plays the KRC over FRI (MuJoCo), with trial\n"
+               "campaigns and ground truth, and a scripted blind demonstrator.",
+               "seek-sim"};
+  seek::sim::SceneParameters scene_parameters;
+  seek::sim::CampaignOptions campaign;
+  seek::sim::TeacherOptions teacher;
+  std::string scene_name = "peg", remote = "127.0.0.1:49938", mode = "lockstep", output;
+  double period = 0.001, answer_timeout = 0.02, duration = 0;
+  int demonstrations = 0;
+  bool quiet = false, realtime_priority = false;
+  std::vector<double> hole_xy, start_centre;
+
+  app.add_option("--scene", scene_name, "peg (2-D peg-in-hole) or socket (3-D Europlug-in-socket)")
+      ->check(CLI::IsMember({"peg", "socket"}))->capture_default_str();
+  app.add_option("--remote", remote, "HOST:PORT where the FRI remote listens")->capture_default_str();
+  app.add_option("--period", period, "FRI sample period, s")->check(CLI::Range(0.001, 0.1))->capture_default_str();
+  app.add_option("--mode", mode, "lockstep: step when the answer arrives (as fast as the remote); realtime: keep the "
+                                 "wall-clock period")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))->capture_default_str();
+  app.add_option("--answer-timeout", answer_timeout, "lockstep: s to wait for an answer before counting a miss")
+      ->check(CLI::Range(0.0001, 10.0))->capture_default_str();
+  app.add_option("--duration", duration, "Stop after this many simulated seconds (0: when the campaign ends)");
+  app.add_option("-o,--output", output, "Folder for truth.jsonl, scene.xml and demonstrations");
+  app.add_flag("--realtime-priority", realtime_priority, "SCHED_FIFO and locked memory (needs privileges)");
+  app.add_flag("-q,--quiet", quiet, "No progress lines");
+
+  const std::string scene_group = "Scene";
+  app.add_option("--hole", hole_xy, "Target position x,y in the world, m")->delimiter(',')->expected(2)->group(scene_group);
+  app.add_option("--hole-angle", scene_parameters.hole_angle, "Socket orientation about z, rad")->group(scene_group);
+  app.add_option("--friction", scene_parameters.friction, "Sliding friction tool-fixture")->capture_default_str()->group(scene_group);
+  app.add_option("--joint-friction", scene_parameters.tool.joint_friction, "Coulomb friction of each translation, N")
+      ->capture_default_str()->group(scene_group);
+  app.add_option("--tool-mass", scene_parameters.tool.mass, "kg")->capture_default_str()->group(scene_group);
+  app.add_option("--hole-radius", scene_parameters.peg.hole_radius, "peg: m")->capture_default_str()->group(scene_group);
+  app.add_option("--clearance", scene_parameters.peg.clearance, "peg: m between peg and hole")->capture_default_str()->group(scene_group);
+  app.add_option("--chamfer", scene_parameters.peg.chamfer, "peg: m, 45-degree bevel of the hole")->capture_default_str()->group(scene_group);
+  app.add_option("--insertion-depth", scene_parameters.peg.insertion_depth, "m below the surface that counts as in")
+      ->capture_default_str()->group(scene_group);
+  app.add_option("--valley-width", scene_parameters.socket.valley_width, "socket: m")->capture_default_str()->group(scene_group);
+  app.add_option("--valley-depth", scene_parameters.socket.valley_depth, "socket: m")->capture_default_str()->group(scene_group);
+
+  const std::string campaign_group = "Campaign";
+  app.add_option("--trials", campaign.trials, "Trials (0: until the remote sends stop)")->capture_default_str()->group(campaign_group);
+  app.add_option("--seed", campaign.seed, "Seed of the start offsets")->capture_default_str()->group(campaign_group);
+  app.add_option("--start-centre", start_centre, "Centre of the start region relative to the target, x,y m")
+      ->delimiter(',')->expected(2)->group(campaign_group);
+  app.add_option("--start-radius", campaign.start_radius, "Radius of the start region, m")->capture_default_str()->group(campaign_group);
+  app.add_flag("--northern", campaign.northern_half, "Only the half of the start region with y >= its centre")->group(campaign_group);
+  app.add_option("--start-rz", campaign.start_rz, "Start angle uniform in +-this, rad")->capture_default_str()->group(campaign_group);
+  app.add_option("--trial-time-limit", campaign.trial_time_limit, "Simulated s before the program ends a trial")
+      ->capture_default_str()->group(campaign_group);
+
+  const std::string teacher_group = "Demonstrator";
+  app.add_option("--demonstrate", demonstrations, "Record this many blind demonstrations into --output and exit")
+      ->group(teacher_group);
+  app.add_option("--teacher-speed", teacher.speed, "m/s")->capture_default_str()->group(teacher_group);
+  app.add_option("--teacher-press", teacher.press_force, "N")->capture_default_str()->group(teacher_group);
+  app.add_option("--teacher-tremor", teacher.tremor, "m")->capture_default_str()->group(teacher_group);
+  CLI11_PARSE(app, argc, argv);
+
+  scene_parameters.kind = seek::sim::parse_scene_kind(scene_name);
+  if (hole_xy.size() == 2) scene_parameters.hole_position = {hole_xy[0], hole_xy[1]};
+  if (start_centre.size() == 2) {
+    campaign.start_centre = {start_centre[0], start_centre[1]};
+  } else if (scene_parameters.kind == seek::sim::SceneKind::kSocket) {
+    campaign.start_centre = {0, 0};  // the socket's middle; --northern for the paper's half
+    campaign.start_radius = std::min(campaign.start_radius, 0.008);
+  }
+
+  std::unique_ptr<seek::sim::SimulationCell> cell;
+  seek::sim::Scene scene;
+  try {
+    scene = seek::sim::build_scene(scene_parameters);
+    cell = std::make_unique<seek::sim::SimulationCell>(scene);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "seek-sim: error: %s\n", e.what());
+    return 2;
+  }
+  if (!output.empty()) {
+    std::filesystem::create_directories(output);
+    std::ofstream(output + "/scene.xml") << scene.mjcf;
+  }
+
+  // ---- demonstrations ----
+  if (demonstrations > 0) {
+    if (output.empty()) {
+      std::fprintf(stderr, "seek-sim: error: --demonstrate needs --output DIR for the CSV files\n");
+      return 2;
+    }
+    const bool socket = scene_parameters.kind == seek::sim::SceneKind::kSocket;
+    seek::Random random(campaign.seed);
+    int written = 0;
+    for (int i = 0; i < demonstrations; ++i) {
+      // Worst-case starts, as in the paper: around the hole at the edge of the search area.
+      const double angle = 2 * 3.14159265358979 * (static_cast<double>(i) + 0.3 * random.uniform()) / demonstrations;
+      const double distance = socket ? 0.005 + 0.002 * random.uniform() : 0.018 + 0.006 * random.uniform();
+      const seek::sim::ToolVector start(scene.hole[0] + distance * std::cos(angle), scene.hole[1] + distance * std::sin(angle),
+                                        campaign.start_height, scene.hole[2] + (socket ? 0.15 * (2 * random.uniform() - 1) : 0));
+      seek::sim::DemonstrationResult r = seek::sim::demonstrate(*cell, start, socket, teacher, campaign.seed * 1000 + static_cast<std::uint64_t>(i));
+      char name[64];
+      std::snprintf(name, sizeof name, "demo_%02d.csv", i + 1);
+      std::ofstream(output + "/" + name) << seek::learn::format_demonstration_csv(r.demonstration);
+      ++written;
+      if (!quiet) {
+        std::printf("demonstration %d/%d: %s after %.1f s (%ld samples) -> %s/%s\n", i + 1, demonstrations,
+                    r.inserted ? "inserted" : "gave up", r.time, static_cast<long>(r.demonstration.samples()),
+                    output.c_str(), name);
+        std::fflush(stdout);
+      }
+    }
+    if (cell->warnings() > 0) std::fprintf(stderr, "seek-sim: warning: MuJoCo raised %d warnings\n", cell->warnings());
+    return written == demonstrations ? 0 : 1;
+  }
+
+  // ---- the KRC ----
+  std::unique_ptr<seek::fri::FriControllerSocket> socket;
+  try {
+    const auto [host, port] = seek::fri::split_address(remote);
+    socket = std::make_unique<seek::fri::FriControllerSocket>(host, port);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "seek-sim: error: --remote %s: %s\n", remote.c_str(), e.what());
+    return 2;
+  }
+  if (realtime_priority) {
+    sched_param priority{};
+    priority.sched_priority = 80;
+    if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      std::fprintf(stderr, "seek-sim: warning: no real-time priority (run as root or with CAP_SYS_NICE)\n");
+    }
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  prctl(PR_SET_TIMERSLACK, 1UL);  // wake when asked, not up to 50 us later
+
+  seek::sim::KrcController krc(*cell, period);
+  seek::sim::RobotProgram program(scene, campaign);
+  std::ofstream truth;
+  if (!output.empty()) truth.open(output + "/truth.jsonl", std::ios::app);
+  if (!quiet) {
+    std::printf("seek-sim: %s scene (%d geoms), streaming FRI to %s every %.1f ms in %s mode; %s\n", scene_name.c_str(),
+                scene.geoms, remote.c_str(), period * 1000, mode.c_str(),
+                campaign.trials > 0 ? (std::to_string(campaign.trials) + " trials").c_str() : "trials until stopped");
+    std::fflush(stdout);
+  }
+
+  const bool realtime = mode == "realtime";
+  const auto start = Clock::now();
+  auto deadline = start;
+  const auto period_duration = std::chrono::nanoseconds(static_cast<long>(period * 1e9));
+  seek::fri::Measurement measurement;
+  seek::fri::Command command;
+  std::uint16_t sequence = 0;
+  Lateness lateness;
+  int inserted = 0, trials_done = 0, warnings_reported = 0;
+  double linger = 0;
+  auto last_progress = start;
+  while (!stop_requested) {
+    if (realtime) {
+      // Sleep to just before the deadline, then spin: wake-up latency stays out of the period.
+      std::this_thread::sleep_until(deadline - std::chrono::microseconds(300));
+      while (Clock::now() < deadline) {
+      }
+      lateness.add(std::chrono::duration<double>(Clock::now() - deadline).count());
+    }
+    krc.measure(&measurement, ++sequence, seconds_since(start));
+    socket->send(measurement);
+    // Wait for the answer to this measurement; older ones are drained and ignored.
+    bool answered = false;
+    const auto wait_until = realtime ? deadline + period_duration - std::chrono::microseconds(200)
+                                     : Clock::now() + std::chrono::microseconds(static_cast<long>(answer_timeout * 1e6));
+    while (!answered) {
+      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(wait_until - Clock::now());
+      if (left.count() <= 0) break;
+      if (socket->receive(&command, left) && command.header.reflected_sequence == sequence) answered = true;
+    }
+    krc.advance(answered ? &command : nullptr, seconds_since(start));
+    program.tick(krc);
+    deadline += period_duration;
+
+    for (const seek::sim::TrialTruth& t : program.take_completed()) {
+      ++trials_done;
+      inserted += t.inserted ? 1 : 0;
+      if (truth.is_open()) truth << truth_line(t, scene, scene_name, campaign.seed) << std::endl;
+      if (!quiet) {
+        std::printf("trial %d%s: %s%s, agent: %s, %.1f s simulated, max force %.1f N (%d/%d inserted; %.1fx real time)\n",
+                    t.trial, campaign.trials > 0 ? ("/" + std::to_string(campaign.trials)).c_str() : "", t.reason.c_str(),
+                    t.inserted ? (" after " + std::to_string(t.time_to_insertion).substr(0, 5) + " s").c_str() : "",
+                    seek::fri::to_string(t.agent_outcome), t.duration, t.max_force, inserted, trials_done,
+                    cell->time() / seconds_since(start));
+        std::fflush(stdout);
+      }
+    }
+    if (cell->warnings() > warnings_reported) {
+      warnings_reported = cell->warnings();
+      std::fprintf(stderr, "seek-sim: warning: MuJoCo raised a warning (%d so far)\n", warnings_reported);
+    }
+    if (!quiet && std::chrono::duration<double>(Clock::now() - last_progress).count() > 10) {
+      last_progress = Clock::now();
+      std::printf("  %.0f s simulated (%.1fx real time), FRI %s, quality %d, program: %s trial %d\n", cell->time(),
+                  cell->time() / seconds_since(start), krc.state() == seek::fri::State::kCommand ? "command" : "monitor",
+                  static_cast<int>(krc.quality()), seek::fri::to_string(program.state()), program.trial());
+      std::fflush(stdout);
+    }
+    // After the campaign, keep streaming a moment so the remote sees the program stopped.
+    if (program.finished()) linger += period;
+    if (linger > 0.5 || (duration > 0 && cell->time() >= duration)) break;
+  }
+  const double wall = seconds_since(start);
+  if (!quiet) {
+    std::printf("seek-sim: %d/%d trials inserted; %.1f s simulated in %.1f s (%.1fx real time)\n", inserted, trials_done,
+                cell->time(), wall, cell->time() / wall);
+    if (realtime) {
+      std::printf("period lateness: p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n", lateness.quantile(0.5) * 1e6,
+                  lateness.quantile(0.99) * 1e6, lateness.quantile(0.999) * 1e6, lateness.quantile(1.0) * 1e6);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,152 @@
+// seek-sim as a process, driven over real UDP by a test remote through the robot-program
+// handshake: a peg pressed over the hole inserts, one pressed 10 mm off does not, and a remote
+// that stops answering makes the controller drop to monitor mode and hold.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include "robot_agent/sim/krc.h"
+#include "tests/support/fri_test_remote.h"
+#include "tests/support/process.h"
+
+extern char** environ;
+
+namespace seek {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::FriTestRemote;
+
+class SimProcess {
+ public:
+  explicit SimProcess(const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {testing::binary("seek-sim")};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> raw;
+    for (auto& a : argv) raw.push_back(a.data());
+    raw.push_back(nullptr);
+    strings_ = std::move(argv);
+    posix_spawn(&pid_, raw[0], nullptr, nullptr, raw.data(), environ);
+  }
+  ~SimProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  int wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = 0;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+ private:
+  pid_t pid_ = 0;
+  std::vector<std::string> strings_;
+};
+
+std::vector<std::string> read_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+sim::ToolVector measured(const fri::Measurement& m) { return sim::tool_pose_of(m.measured_cartesian_pose); }
+
+// Runs the handshake for `trial` up to command mode.
+void enter_command_mode(FriTestRemote& remote, int trial) {
+  ASSERT_TRUE(remote.until([&](const fri::Measurement& m) {
+    return FriTestRemote::program_state(m) == fri::ProgramState::kTrialReady && FriTestRemote::trial(m) == trial;
+  }, 20000));
+  remote.set_remote_state(fri::RemoteState::kReady, trial);
+  ASSERT_TRUE(remote.until([](const fri::Measurement& m) { return m.interface.state == fri::State::kCommand; }, 5000));
+  remote.set_remote_state(fri::RemoteState::kRunning, trial);
+}
+
+TEST(SimProcess, APegOverTheHoleInsertsAndOneTenMillimetresOffDoesNot) {
+  const std::string dir = testing::scratch_directory("SimProcess.Inserts");
+  FriTestRemote remote;
+  SimProcess sim({"--remote", "127.0.0.1:" + std::to_string(remote.port()), "--trials", "2", "--start-centre",
+                  "0.0015,0", "--start-radius", "0", "-o", dir, "-q"});
+
+  // Trial 1: press down where it stands, over the hole.
+  enter_command_mode(remote, 1);
+  const double depth = 0.005;
+  const bool inserted = remote.until([&](const fri::Measurement& m) { return measured(m)[2] < -depth; }, 3000,
+                                     [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[2] = -10; });
+  EXPECT_TRUE(inserted);
+  int held = 0;  // stay in a moment: inserted means past the depth for 50 ms
+  remote.until([&](const fri::Measurement&) { return ++held > 100; }, 200,
+               [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[2] = -10; });
+  remote.set_remote_state(fri::RemoteState::kDone, 1, fri::TrialOutcome::kSuccess);
+  ASSERT_TRUE(remote.until([](const fri::Measurement& m) { return m.interface.state == fri::State::kMonitor; }, 1000));
+
+  // Trial 2: first 10 mm away (held up), then press.
+  enter_command_mode(remote, 2);
+  const sim::ToolVector start = measured(remote.last());
+  int cycles = 0;
+  remote.until([&](const fri::Measurement&) { return ++cycles > 2500; }, 3000,
+               [&](const fri::Measurement&, fri::Command& c) {
+                 sim::ToolVector set = sim::tool_pose_of(c.cartesian_pose);
+                 set[0] = std::min(start[0] + 0.010, set[0] + 0.00001);  // 10 mm/s
+                 c.cartesian_pose = sim::frame_of(set);
+                 c.cartesian_stiffness[2] = 2000;  // z held at the start height while moving
+                 if (cycles > 1200) {
+                   c.cartesian_stiffness[2] = 10;
+                   c.additional_wrench[2] = -10;
+                 }
+               });
+  EXPECT_GT(measured(remote.last())[2], -0.001);  // on the surface, not in the hole
+  remote.set_remote_state(fri::RemoteState::kDone, 2, fri::TrialOutcome::kPlanExhausted);
+  remote.until([](const fri::Measurement& m) { return FriTestRemote::program_state(m) == fri::ProgramState::kStopped; },
+               2000);
+  // The campaign is over; seek-sim exits by itself.
+  while (remote.cycle({}, true, std::chrono::milliseconds(500))) {
+  }
+  EXPECT_EQ(sim.wait(), 0);
+
+  const std::vector<std::string> truth = read_lines(dir + "/truth.jsonl");
+  ASSERT_EQ(truth.size(), 2u);
+  EXPECT_THAT(truth[0], HasSubstr("\"inserted\":true"));
+  EXPECT_THAT(truth[0], HasSubstr("\"agent_outcome\":\"success\""));
+  EXPECT_THAT(truth[1], HasSubstr("\"inserted\":false"));
+  EXPECT_THAT(truth[1], HasSubstr("\"agent_outcome\":\"plan exhausted\""));
+}
+
+TEST(SimProcess, AnUnansweringRemoteDropsTheControllerToMonitorModeWhereItHolds) {
+  const std::string dir = testing::scratch_directory("SimProcess.Drop");
+  FriTestRemote remote;
+  SimProcess sim({"--remote", "127.0.0.1:" + std::to_string(remote.port()), "--trials", "1", "--start-centre",
+                  "0.02,0", "--start-radius", "0", "--answer-timeout", "0.002", "-o", dir, "-q"});
+  enter_command_mode(remote, 1);
+  remote.until([](const fri::Measurement&) { return false; }, 200);  // a while in command mode
+  // Silence: measurements keep coming, unanswered.
+  for (int i = 0; i < 60; ++i) ASSERT_TRUE(remote.cycle({}, false));
+  // Answering again: the controller is in monitor mode with an error and holds still.
+  remote.cycle();
+  EXPECT_EQ(remote.last().interface.state, fri::State::kMonitor);
+  EXPECT_NE(remote.last().robot.error, 0);
+  EXPECT_LT(remote.last().interface.quality, fri::Quality::kOk);
+  const sim::ToolVector held = measured(remote.last());
+  remote.until([](const fri::Measurement&) { return false; }, 300);
+  EXPECT_LT((measured(remote.last()) - held).head<3>().norm(), 1e-4);
+  remote.set_remote_state(fri::RemoteState::kStop, 1);
+  while (remote.cycle({}, true, std::chrono::milliseconds(500))) {
+  }
+  EXPECT_EQ(sim.wait(), 0);
+  const std::vector<std::string> truth = read_lines(dir + "/truth.jsonl");
+  ASSERT_EQ(truth.size(), 1u);
+  EXPECT_THAT(truth[0], HasSubstr("\"reason\":\"controller fault\""));
+  EXPECT_THAT(truth[0], HasSubstr("link quality below OK"));
+}
+
+}  // namespace
+}  // namespace seek

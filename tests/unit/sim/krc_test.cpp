@@ -1,0 +1,144 @@
+// The controller role, in-process: the handshake, command mode and every way out of it.
+
+#include "robot_agent/sim/krc.h"
+
+#include <gtest/gtest.h>
+
+#include "robot_agent/sim/campaign.h"
+
+namespace seek::sim {
+namespace {
+
+class KrcTest : public ::testing::Test {
+ protected:
+  KrcTest() : cell_(build_scene({})), krc_(cell_, 0.001) {}
+  void TearDown() override { EXPECT_EQ(cell_.warnings(), 0); }
+
+  // One period: measure, then the remote's answer (mirroring unless told), then physics.
+  void cycle(const std::function<void(const fri::Measurement&, fri::Command&)>& remote, bool answer = true) {
+    fri::Measurement m;
+    krc_.measure(&m, ++sequence_, time_);
+    last_ = m;
+    fri::Command c;
+    c.header.reflected_sequence = m.header.send_sequence;
+    c.flags = fri::flags::kCartesianImpedance;
+    c.cartesian_pose = m.commanded_cartesian_pose;
+    c.cartesian_stiffness = {1000, 1000, 10, 50, 50, 50};
+    c.cartesian_damping = {0.7f, 0.7f, 0.7f, 0.7f, 0.7f, 0.7f};
+    if (remote) remote(m, c);
+    time_ += 0.001;
+    krc_.advance(answer ? &c : nullptr, time_ - 0.00097);
+  }
+  void run(int cycles, const std::function<void(const fri::Measurement&, fri::Command&)>& remote = {}) {
+    for (int i = 0; i < cycles; ++i) cycle(remote);
+  }
+
+  SimulationCell cell_;
+  KrcController krc_;
+  std::uint16_t sequence_ = 0;
+  double time_ = 0;
+  fri::Measurement last_;
+};
+
+TEST_F(KrcTest, MonitorModeUntilTheLinkIsGoodAndTheProgramStarts) {
+  EXPECT_FALSE(krc_.fri_start());  // no link yet
+  run(300);
+  EXPECT_EQ(krc_.quality(), fri::Quality::kPerfect);
+  EXPECT_GT(krc_.good_link_time(), 0.2);
+  EXPECT_EQ(last_.interface.state, fri::State::kMonitor);
+  EXPECT_TRUE(krc_.fri_start());
+  run(1);
+  EXPECT_EQ(last_.interface.state, fri::State::kCommand);
+  EXPECT_EQ(last_.robot.control, fri::ControlStrategy::kCartesianImpedance);
+}
+
+TEST_F(KrcTest, CommandsMoveThePegOverTheHoleAndItInserts) {
+  krc_.hold_at(ToolVector(0.006, 0.0, 0.0005, 0));
+  run(300);
+  ASSERT_TRUE(krc_.fri_start());
+  // Walk the setpoint to the hole at 10 mm/s, pressing down with 10 N.
+  run(2000, [&](const fri::Measurement&, fri::Command& c) {
+    const ToolVector setpoint = tool_pose_of(c.cartesian_pose);
+    c.cartesian_pose = frame_of(ToolVector(std::max(0.0, setpoint[0] - 0.00001), 0, setpoint[2], 0));
+    c.additional_wrench = {0, 0, -10, 0, 0, 0};
+  });
+  EXPECT_EQ(krc_.state(), fri::State::kCommand);
+  EXPECT_LT(cell_.pose()[2], -cell_.scene().insertion_depth);
+  EXPECT_GT(last_.estimated_external_wrench[2], 1.0);  // the hole's bottom pushes back
+}
+
+TEST_F(KrcTest, MissedAnswersDegradeTheLinkAndTheControllerHolds) {
+  run(300);
+  ASSERT_TRUE(krc_.fri_start());
+  run(50);
+  for (int i = 0; i < 20; ++i) cycle({}, false);
+  EXPECT_EQ(krc_.state(), fri::State::kMonitor);
+  EXPECT_EQ(krc_.fault(), KrcFault::kLinkQuality);
+  EXPECT_LT(krc_.quality(), fri::Quality::kOk);
+  EXPECT_NE(last_.robot.error, 0);
+  EXPECT_FALSE(krc_.fri_start());  // not until the link is good again
+}
+
+TEST_F(KrcTest, EveryBadCommandEndsCommandMode) {
+  const std::vector<std::pair<KrcFault, std::function<void(const fri::Measurement&, fri::Command&)>>> cases = {
+      {KrcFault::kFlagsChanged, [](const fri::Measurement&, fri::Command& c) { c.flags = fri::flags::kJointPosition; }},
+      {KrcFault::kUninitialisedSetpoint, [](const fri::Measurement&, fri::Command& c) { c.cartesian_pose = {}; }},
+      {KrcFault::kSetpointJump, [](const fri::Measurement&, fri::Command& c) { c.cartesian_pose[3] += 0.01f; }},
+      {KrcFault::kLimitsExceeded, [](const fri::Measurement&, fri::Command& c) { c.cartesian_stiffness[0] = 6000; }},
+      {KrcFault::kLimitsExceeded, [](const fri::Measurement&, fri::Command& c) { c.cartesian_damping[1] = 0.05f; }},
+      {KrcFault::kLimitsExceeded, [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[2] = -200; }},
+  };
+  for (const auto& [fault, bad] : cases) {
+    krc_.hold_at(ToolVector(0.02, 0, 0.0005, 0));
+    run(300);
+    ASSERT_TRUE(krc_.fri_start());
+    run(10);
+    const ToolVector before = cell_.pose();
+    cycle(bad);
+    EXPECT_EQ(krc_.state(), fri::State::kMonitor) << to_string(fault);
+    EXPECT_EQ(krc_.fault(), fault) << to_string(fault);
+    run(200);  // and it holds where it was
+    EXPECT_LT((cell_.pose() - before).head<2>().norm(), 1e-4) << to_string(fault);
+  }
+}
+
+TEST_F(KrcTest, TheRobotProgramSequencesTrialsThroughTheKrlHandshake) {
+  CampaignOptions options;
+  options.trials = 2;
+  options.start_centre = {0.0015, 0};
+  options.start_radius = 0;
+  RobotProgram program(cell_.scene(), options);
+  auto remote = [&](fri::RemoteState state, int trial, fri::TrialOutcome outcome = fri::TrialOutcome::kNone) {
+    return [=](const fri::Measurement&, fri::Command& c) {
+      c.krl.ints[fri::krl::kRemoteState] = static_cast<std::int32_t>(state);
+      c.krl.ints[fri::krl::kRemoteTrial] = trial;
+      c.krl.ints[fri::krl::kOutcome] = static_cast<std::int32_t>(outcome);
+      if (state == fri::RemoteState::kRunning) c.additional_wrench = {0, 0, -10, 0, 0, 0};
+    };
+  };
+  auto step = [&](const std::function<void(const fri::Measurement&, fri::Command&)>& r) {
+    cycle(r);
+    program.tick(krc_);
+  };
+  for (int i = 0; i < 100; ++i) step(remote(fri::RemoteState::kIdle, 0));
+  EXPECT_EQ(last_.krl.ints[fri::krl::kProgramState], static_cast<int>(fri::ProgramState::kTrialReady));
+  EXPECT_EQ(last_.krl.ints[fri::krl::kTrial], 1);
+  for (int i = 0; i < 300 && krc_.state() != fri::State::kCommand; ++i) step(remote(fri::RemoteState::kReady, 1));
+  ASSERT_EQ(krc_.state(), fri::State::kCommand);
+  for (int i = 0; i < 1000; ++i) step(remote(fri::RemoteState::kRunning, 1));
+  step(remote(fri::RemoteState::kDone, 1, fri::TrialOutcome::kSuccess));
+  EXPECT_EQ(krc_.state(), fri::State::kMonitor);
+  const std::vector<TrialTruth> done = program.take_completed();
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_TRUE(done[0].inserted);
+  EXPECT_EQ(done[0].reason, "inserted");
+  EXPECT_EQ(done[0].agent_outcome, fri::TrialOutcome::kSuccess);
+  EXPECT_GT(done[0].time_to_insertion, 0);
+  for (int i = 0; i < 200; ++i) step(remote(fri::RemoteState::kDone, 1, fri::TrialOutcome::kSuccess));
+  EXPECT_EQ(last_.krl.ints[fri::krl::kTrial], 2);
+  step(remote(fri::RemoteState::kStop, 1));
+  EXPECT_TRUE(program.finished());
+}
+
+}  // namespace
+}  // namespace seek::sim

@@ -36,6 +36,7 @@ const char* to_string(TrialOutcome outcome) {
     case TrialOutcome::kPlannerUnavailable: return "planner unavailable";
     case TrialOutcome::kStopped: return "stopped";
     case TrialOutcome::kControllerFault: return "controller fault";
+    case TrialOutcome::kInterrupted: return "interrupted";
   }
   return "unknown";
 }

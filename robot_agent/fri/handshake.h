@@ -8,6 +8,8 @@
 //   $FRI_TO_INT[1]  program state (ProgramState)
 //   $FRI_TO_INT[2]  trial number the program is on (1, 2, ...)
 //   $FRI_TO_INT[3]  trials in the campaign (0: open-ended)
+//   $FRI_TO_INT[4]  campaign id: unique per campaign (seek-sim: its start time, unix s), so that
+//                   robot/campaign/trial names a trial for good
 // Command ($FRI_FRM_INT[i] is ints[i-1]):
 //   $FRI_FRM_INT[1] remote state (RemoteState)
 //   $FRI_FRM_INT[2] trial number the remote state refers to
@@ -19,7 +21,10 @@
 //   program: once the link has been good for a while, friStart: command mode, kTrialRunning(n)
 //   remote:  runs the plan, ramps to a hold, then kDone(n, outcome)
 //   program: friStop: monitor mode, kTrialDone(n); resets for n + 1 or ends with kStopped
-// The remote may send kStop at any time to end the campaign after the current trial.
+// The remote may send kDone(n, outcome) while the program offers trial n (kTrialReady): the trial
+// is given up without command mode (no plan came). kStop ends the campaign after the current
+// trial. A remote that finds a trial running it did not start (it restarted mid-trial) holds
+// the commanded pose and sends kDone(n, kInterrupted).
 
 #include <cstdint>
 
@@ -52,6 +57,7 @@ enum class TrialOutcome : std::int32_t {
   kPlannerUnavailable = 7,
   kStopped = 8,         // stopped by the operator
   kControllerFault = 9, // the controller left command mode on its own
+  kInterrupted = 10,    // the remote restarted during the trial and ended it on return
 };
 
 const char* to_string(ProgramState state);
@@ -62,6 +68,7 @@ namespace krl {
 inline constexpr int kProgramState = 0;  // $FRI_TO_INT[1]
 inline constexpr int kTrial = 1;         // $FRI_TO_INT[2]
 inline constexpr int kTrials = 2;        // $FRI_TO_INT[3]
+inline constexpr int kCampaign = 3;      // $FRI_TO_INT[4]
 inline constexpr int kRemoteState = 0;   // $FRI_FRM_INT[1]
 inline constexpr int kRemoteTrial = 1;   // $FRI_FRM_INT[2]
 inline constexpr int kOutcome = 2;       // $FRI_FRM_INT[3]

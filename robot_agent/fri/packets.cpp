@@ -254,6 +254,17 @@ Frame to_frame(const Eigen::Isometry3d& pose) {
   return f;
 }
 
+Eigen::Vector4d tool_pose_of(const Frame& f) {
+  return {f[3], f[7], f[11], std::atan2(static_cast<double>(f[4]), static_cast<double>(f[0]))};
+}
+
+Frame frame_of(const Eigen::Vector4d& pose) {
+  const double c = std::cos(pose[3]), s = std::sin(pose[3]);
+  return {static_cast<float>(c), static_cast<float>(-s), 0, static_cast<float>(pose[0]),
+          static_cast<float>(s), static_cast<float>(c),  0, static_cast<float>(pose[1]),
+          0,                     0,                      1, static_cast<float>(pose[2])};
+}
+
 Eigen::Matrix<double, 6, 1> to_force_torque(const Wrench& w) {
   Eigen::Matrix<double, 6, 1> out;
   out << w[0], w[1], w[2], w[5], w[4], w[3];

@@ -138,6 +138,10 @@ DecodeError decode(std::span<const std::uint8_t> bytes, Command* out);
 Eigen::Isometry3d to_isometry(const Frame& frame);
 Frame to_frame(const Eigen::Isometry3d& pose);
 
+// The pose (x, y, z, rz) of a tool whose rotations about x and y are held fixed, and back.
+Eigen::Vector4d tool_pose_of(const Frame& frame);
+Frame frame_of(const Eigen::Vector4d& pose);
+
 // [Fx Fy Fz Tx Ty Tz] (Eigen's natural order) <-> FRI's [Fx Fy Fz Tz Ty Tx].
 Eigen::Matrix<double, 6, 1> to_force_torque(const Wrench& wrench);
 Wrench to_wrench(const Eigen::Matrix<double, 6, 1>& force_torque);

@@ -18,12 +18,17 @@ void RobotProgram::offer_next_trial(KrcController& krc) {
   offset += options_.start_centre;
   const double rz = options_.start_rz * (2 * random_.uniform() - 1);
   const double c = std::cos(scene_.hole[2]), s = std::sin(scene_.hole[2]);
-  const ToolVector start(scene_.hole[0] + c * offset.x() - s * offset.y(),
-                         scene_.hole[1] + s * offset.x() + c * offset.y(), options_.start_height, scene_.hole[2] + rz);
+  ToolVector start(scene_.hole[0] + c * offset.x() - s * offset.y(), scene_.hole[1] + s * offset.x() + c * offset.y(),
+                   options_.start_height, scene_.hole[2] + rz);
+  if (options_.teach) {
+    const bool socket = scene_.pins > 0;
+    start = teacher_start(scene_, trial_ - 1, std::max(options_.trials, 1), socket, random_, options_.start_height);
+    teacher_ = std::make_unique<Teacher>(scene_, start, socket, options_.teacher, options_.seed * 1000 + static_cast<std::uint64_t>(trial_));
+  }
   krc.hold_at(start);
   current_ = TrialTruth{};
   current_.trial = trial_;
-  current_.start_offset = {offset.x(), offset.y(), rz};
+  current_.start_offset = {start[0] - scene_.hole[0], start[1] - scene_.hole[1], start[3] - scene_.hole[2]};
   trial_time_ = 0;
   deep_time_ = 0;
   state_ = fri::ProgramState::kIdle;  // settling; offered once still
@@ -51,6 +56,7 @@ void RobotProgram::track(KrcController& krc) {
 
 void RobotProgram::finish_trial(KrcController& krc, const std::string& override_reason) {
   krc.fri_stop();
+  krc.set_external_force(ToolVector::Zero());
   current_.duration = trial_time_;
   current_.agent_outcome = static_cast<fri::TrialOutcome>(krc.remote_krl().ints[fri::krl::kOutcome]);
   current_.controller_fault = krc.fault();
@@ -96,11 +102,21 @@ void RobotProgram::tick(KrcController& krc) {
           krc.good_link_time() >= options_.good_link_before_start && krc.fri_start()) {
         state_ = fri::ProgramState::kTrialRunning;
         state_time_ = 0;
+      } else if (remote_state == fri::RemoteState::kDone && remote_trial == trial_) {
+        finish_trial(krc, "not started");  // the remote gave the trial up (no plan)
       }
       break;
     case fri::ProgramState::kTrialRunning:
       trial_time_ += dt;
       track(krc);
+      if (teacher_) {
+        krc.set_external_force(teacher_->hand_force(krc.cell().pose(), krc.cell().velocity(), trial_time_));
+        if (teacher_->done(krc.cell().pose(), dt) || trial_time_ > options_.teacher.max_time) {
+          krc.set_external_force(ToolVector::Zero());
+          finish_trial(krc, "");
+          break;
+        }
+      }
       if (krc.state() != fri::State::kCommand) {
         finish_trial(krc, "controller fault");
       } else if (remote_state == fri::RemoteState::kDone && remote_trial == trial_) {
@@ -125,6 +141,7 @@ void RobotProgram::tick(KrcController& krc) {
   out.ints[fri::krl::kProgramState] = static_cast<std::int32_t>(state_);
   out.ints[fri::krl::kTrial] = trial_;
   out.ints[fri::krl::kTrials] = options_.trials;
+  out.ints[fri::krl::kCampaign] = options_.campaign_id;
 }
 
 std::vector<TrialTruth> RobotProgram::take_completed() {

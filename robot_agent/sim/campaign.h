@@ -4,10 +4,12 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <vector>
 
 #include "robot_agent/fri/handshake.h"
+#include "robot_agent/sim/demonstrator.h"
 #include "robot_agent/sim/krc.h"
 #include "services/planner/common/random.h"
 
@@ -16,6 +18,7 @@ namespace seek::sim {
 struct CampaignOptions {
   int trials = 0;                      // 0: one trial after another until the remote sends kStop
   std::uint64_t seed = 1;
+  std::int32_t campaign_id = 0;        // on the KRL; seek-sim uses its start time
   // Starts: uniform in a disc around `start_centre` (target frame), optionally only its half
   // with y >= centre (the socket's "northern hemisphere"), and an angle uniform in +-start_rz.
   Eigen::Vector2d start_centre{0.0, 0.010};
@@ -27,6 +30,11 @@ struct CampaignOptions {
   double good_link_before_start = 0.2; // s of at least OK link quality before friStart
   double trial_time_limit = 900;       // s of simulated time: the program's own watchdog
   double done_hold = 0.05;             // s held after a trial
+  // Teaching: each trial the scripted blind teacher guides the robot (in command mode with
+  // the remote commanding zero stiffness: gravity compensation) from a worst-case start until
+  // the tool drops into the hole; the program then ends the trial.
+  bool teach = false;
+  TeacherOptions teacher;
 };
 
 struct TrialTruth {
@@ -70,6 +78,7 @@ class RobotProgram {
   double deep_time_ = 0;     // s continuously past the insertion depth
   double deep_since_ = 0;
   TrialTruth current_;
+  std::unique_ptr<Teacher> teacher_;
   std::vector<TrialTruth> completed_;
 };
 

@@ -4,56 +4,67 @@
 #include <numbers>
 #include <vector>
 
-#include "services/planner/common/random.h"
 
 namespace seek::sim {
 
-DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, bool rotate,
-                                const TeacherOptions& o, std::uint64_t seed) {
-  Random random(seed);
-  const Scene& scene = cell.scene();
-  cell.reset(start);
-  const double dt = cell.timestep();
-  const double mass = cell.mass();
-  const double hand_damping = 2 * o.hand_damping_ratio * std::sqrt(o.hand_stiffness * mass);
-
+Teacher::Teacher(const Scene& scene, const ToolVector& start, bool rotate, const TeacherOptions& options,
+                 std::uint64_t seed)
+    : scene_(scene), options_(options), random_(seed), start_(start), rotate_(rotate) {
   // The teacher's guess of the hole: part of the way there, with an error.
-  Eigen::Vector2d belief = start.head<2>() + o.belief_fraction * (scene.hole.head<2>() - start.head<2>());
-  belief += Eigen::Vector2d(random.normal(), random.normal()) * o.belief_error;
-  double angle = 2 * std::numbers::pi * random.uniform();
-  double radius = 0.001;
-  Eigen::Vector2d jitter = Eigen::Vector2d::Zero();
+  belief_ = start.head<2>() + options.belief_fraction * (scene.hole.head<2>() - start.head<2>());
+  belief_ += Eigen::Vector2d(random_.normal(), random_.normal()) * options.belief_error;
+  angle_ = 2 * std::numbers::pi * random_.uniform();
+}
 
+ToolVector Teacher::hand_force(const ToolVector& pose, const ToolVector& velocity, double time) {
+  const TeacherOptions& o = options_;
+  // Sweep: the target runs along the spiral at the teacher's speed; the belief drifts.
+  while (time >= next_update_) {
+    const double turn = o.speed * o.sample_period / std::max(radius_, 0.002);
+    angle_ += turn;
+    radius_ += o.pitch * turn / (2 * std::numbers::pi);
+    belief_ += Eigen::Vector2d(random_.normal(), random_.normal()) * 0.00003;
+    jitter_ = 0.8 * jitter_ + Eigen::Vector2d(random_.normal(), random_.normal()) * o.tremor * 0.6;
+    next_update_ += o.sample_period;
+  }
+  const Eigen::Vector2d target = belief_ + radius_ * Eigen::Vector2d(std::cos(angle_), std::sin(angle_)) + jitter_;
+  const double hand_damping = 2 * o.hand_damping_ratio * std::sqrt(o.hand_stiffness * mass_);
+  ToolVector force;
+  force.head<2>() = o.hand_stiffness * (target - pose.head<2>()) - hand_damping * velocity.head<2>();
+  force[2] = -o.press_force;
+  force[3] = 0;
+  if (rotate_) {
+    const double rz_target = start_[3] + o.turn_amplitude * std::sin(2 * std::numbers::pi * time / o.turn_period);
+    const double k = 0.05;  // Nm/rad of the wrist's turn
+    force[3] = k * std::remainder(rz_target - pose[3], 2 * std::numbers::pi) - 2 * 0.9 * std::sqrt(k * 2e-4) * velocity[3];
+  }
+  return force;
+}
+
+bool Teacher::done(const ToolVector& pose, double dt) {
+  deep_time_ = -pose[2] >= scene_.insertion_depth ? deep_time_ + dt : 0;
+  return deep_time_ >= 0.3;
+}
+
+ToolVector teacher_start(const Scene& scene, int index, int count, bool socket, Random& random, double height) {
+  const double angle = 2 * std::numbers::pi * (static_cast<double>(index) + 0.3 * random.uniform()) / count;
+  const double distance = socket ? 0.005 + 0.002 * random.uniform() : 0.018 + 0.006 * random.uniform();
+  return {scene.hole[0] + distance * std::cos(angle), scene.hole[1] + distance * std::sin(angle), height,
+          scene.hole[2] + (socket ? 0.15 * (2 * random.uniform() - 1) : 0)};
+}
+
+DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, bool rotate, const TeacherOptions& o,
+                                std::uint64_t seed) {
+  cell.reset(start);
+  Teacher teacher(cell.scene(), start, rotate, o, seed);
+  const double dt = cell.timestep();
   std::vector<double> t;
   std::vector<Eigen::Matrix<double, 8, 1>> rows;  // x y z rz fx fy fz tz
-  double next_sample = 0, deep_time = 0;
+  double next_sample = 0;
   DemonstrationResult result;
-  const int steps_per_sample = std::max(1, static_cast<int>(std::lround(o.sample_period / dt)));
   for (long step = 0;; ++step) {
     const double time = static_cast<double>(step) * dt;
-    const ToolVector pose = cell.pose();
-    const ToolVector velocity = cell.velocity();
-
-    // Sweep: the target runs along the spiral at the teacher's speed; the belief drifts.
-    if (step % steps_per_sample == 0) {
-      const double turn = o.speed * o.sample_period / std::max(radius, 0.002);
-      angle += turn;
-      radius += o.pitch * turn / (2 * std::numbers::pi);
-      belief += Eigen::Vector2d(random.normal(), random.normal()) * 0.00003;
-      jitter = 0.8 * jitter + Eigen::Vector2d(random.normal(), random.normal()) * o.tremor * 0.6;
-    }
-    const Eigen::Vector2d target = belief + radius * Eigen::Vector2d(std::cos(angle), std::sin(angle)) + jitter;
-    ToolVector force;
-    force.head<2>() = o.hand_stiffness * (target - pose.head<2>()) - hand_damping * velocity.head<2>();
-    force[2] = -o.press_force;
-    force[3] = 0;
-    if (rotate) {
-      const double rz_target = start[3] + o.turn_amplitude * std::sin(2 * std::numbers::pi * time / o.turn_period);
-      const double k = 0.05;  // Nm/rad of the wrist's turn
-      force[3] = k * std::remainder(rz_target - pose[3], 2 * std::numbers::pi) - 2 * 0.9 * std::sqrt(k * 2e-4) * velocity[3];
-    }
-    cell.step_with_force(force, dt);
-
+    cell.step_with_force(teacher.hand_force(cell.pose(), cell.velocity(), time), dt);
     if (time >= next_sample) {
       const Eigen::Matrix<double, 6, 1> wrench = cell.contact_wrench();
       Eigen::Matrix<double, 8, 1> row;
@@ -64,8 +75,7 @@ DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, b
       next_sample += o.sample_period;
     }
     // Done: dropped into the hole and stayed there a moment; or out of time.
-    deep_time = -cell.pose()[2] >= scene.insertion_depth ? deep_time + dt : 0;
-    if (deep_time >= 0.3) {
+    if (teacher.done(cell.pose(), dt)) {
       result.inserted = true;
       result.time = time;
       break;

@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "robot_agent/sim/cell.h"
+#include "services/planner/common/random.h"
 #include "services/planner/learn/demonstration.h"
 
 namespace seek::sim {
@@ -30,11 +31,38 @@ struct TeacherOptions {
   double max_time = 90;           // s: give up
 };
 
+// The teacher's hand, step by step: the force it puts on the tool.
+class Teacher {
+ public:
+  Teacher(const Scene& scene, const ToolVector& start, bool rotate, const TeacherOptions& options, std::uint64_t seed);
+
+  // The hand's force (x, y, z, tz) at `time` s for the tool's pose and velocity; call once per
+  // sample period or faster.
+  ToolVector hand_force(const ToolVector& pose, const ToolVector& velocity, double time);
+  // True once the tool has been in the hole for 0.3 s (call every `dt`).
+  bool done(const ToolVector& pose, double dt);
+
+ private:
+  const Scene& scene_;
+  TeacherOptions options_;
+  Random random_;
+  ToolVector start_;
+  bool rotate_;
+  double mass_ = 0.5;
+  Eigen::Vector2d belief_;
+  double angle_ = 0, radius_ = 0.001, next_update_ = 0, deep_time_ = 0;
+  Eigen::Vector2d jitter_ = Eigen::Vector2d::Zero();
+};
+
 struct DemonstrationResult {
   learn::Demonstration demonstration;
   bool inserted = false;
   double time = 0;
 };
+
+// The worst-case start of teacher `index` of `count`, as in the paper: at the edge of the
+// search area, around the target.
+ToolVector teacher_start(const Scene& scene, int index, int count, bool socket, Random& random, double height);
 
 // Records one demonstration from `start` (x, y, z, rz); `rotate`: the teacher also turns about z.
 DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, bool rotate,

@@ -36,17 +36,6 @@ std::string_view to_string(KrcFault fault) {
   return "unknown";
 }
 
-ToolVector tool_pose_of(const fri::Frame& f) {
-  return {f[3], f[7], f[11], std::atan2(static_cast<double>(f[4]), static_cast<double>(f[0]))};
-}
-
-fri::Frame frame_of(const ToolVector& pose) {
-  const double c = std::cos(pose[3]), s = std::sin(pose[3]);
-  return {static_cast<float>(c),  static_cast<float>(-s), 0, static_cast<float>(pose[0]),
-          static_cast<float>(s),  static_cast<float>(c),  0, static_cast<float>(pose[1]),
-          0,                      0,                      1, static_cast<float>(pose[2])};
-}
-
 KrcController::KrcController(SimulationCell& cell, double period, KrcLimits limits)
     : cell_(cell), period_(period), limits_(limits) {
   hold_at(cell.pose());
@@ -117,18 +106,18 @@ KrcFault KrcController::check(const fri::Command& command) const {
       std::abs(std::remainder(setpoint[3] - commanded_[3], 2 * std::numbers::pi)) > limits_.max_step_rz) {
     return KrcFault::kSetpointJump;
   }
+  // The limits apply to the float32 values on the wire.
+  auto outside = [](float value, double low, double high) {
+    return value < static_cast<float>(low) || value > static_cast<float>(high);
+  };
   const auto& k = command.cartesian_stiffness;
   const auto& d = command.cartesian_damping;
   for (int i = 0; i < 3; ++i) {
-    if (k[static_cast<size_t>(i)] < limits_.min_stiffness || k[static_cast<size_t>(i)] > limits_.max_stiffness) {
-      return KrcFault::kLimitsExceeded;
-    }
+    if (outside(k[static_cast<size_t>(i)], limits_.min_stiffness, limits_.max_stiffness)) return KrcFault::kLimitsExceeded;
   }
-  if (k[3] < limits_.min_stiffness_rz || k[3] > limits_.max_stiffness_rz) return KrcFault::kLimitsExceeded;
+  if (outside(k[3], limits_.min_stiffness_rz, limits_.max_stiffness_rz)) return KrcFault::kLimitsExceeded;
   for (int i = 0; i < 4; ++i) {
-    if (d[static_cast<size_t>(i)] < limits_.min_damping || d[static_cast<size_t>(i)] > limits_.max_damping) {
-      return KrcFault::kLimitsExceeded;
-    }
+    if (outside(d[static_cast<size_t>(i)], limits_.min_damping, limits_.max_damping)) return KrcFault::kLimitsExceeded;
   }
   const auto& w = command.additional_wrench;
   if (std::hypot(w[0], w[1], w[2]) > limits_.max_force || std::abs(w[3]) > limits_.max_torque) {
@@ -168,7 +157,9 @@ void KrcController::advance(const fri::Command* command, double now) {
     }
     // A missed packet: hold the last command (the KRC's extrapolation of a held setpoint).
   }
-  cell_.step(target_, period_);
+  ImpedanceTarget acting = target_;
+  acting.added_wrench += external_force_;
+  cell_.step(acting, period_);
 }
 
 bool KrcController::fri_start() {

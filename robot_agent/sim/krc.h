@@ -58,6 +58,8 @@ class KrcController {
   bool fri_start();  // false unless in monitor mode with a link of at least OK quality
   void fri_stop();
   void hold_at(const ToolVector& pose);  // monitor-mode reset: tool teleported and held
+  // A force on the tool from outside the controller (a teacher's hand), world axes.
+  void set_external_force(const ToolVector& force) { external_force_ = force; }
   fri::State state() const { return state_; }
   fri::Quality quality() const { return quality_; }
   KrcFault fault() const { return fault_; }
@@ -84,14 +86,14 @@ class KrcController {
   std::uint16_t last_sequence_ = 0;
   double good_link_time_ = 0;
   ImpedanceTarget target_;            // what the servo tracks now
+  ToolVector external_force_ = ToolVector::Zero();
   ToolVector commanded_ = ToolVector::Zero();  // the commanded pose (cmdCartPos)
   std::uint32_t command_flags_ = 0;   // latched at friStart
   fri::KrlData remote_krl_{};         // $FRI_FRM_* of the last command
   fri::KrlData program_krl_{};        // $FRI_TO_* the program sends
 };
 
-// The tool pose (x, y, z, rz) of an FRI frame (rotations about x and y ignored) and back.
-ToolVector tool_pose_of(const fri::Frame& frame);
-fri::Frame frame_of(const ToolVector& pose);
+using fri::frame_of;
+using fri::tool_pose_of;
 
 }  // namespace seek::sim

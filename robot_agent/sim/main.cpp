@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -81,7 +82,6 @@ int main(int argc, char** argv) {
                "seek-sim"};
   seek::sim::SceneParameters scene_parameters;
   seek::sim::CampaignOptions campaign;
-  seek::sim::TeacherOptions teacher;
   std::string scene_name = "peg", remote = "127.0.0.1:49938", mode = "lockstep", output;
   double period = 0.001, answer_timeout = 0.02, duration = 0;
   int demonstrations = 0;
@@ -131,9 +131,13 @@ int main(int argc, char** argv) {
   const std::string teacher_group = "Demonstrator";
   app.add_option("--demonstrate", demonstrations, "Record this many blind demonstrations into --output and exit")
       ->group(teacher_group);
-  app.add_option("--teacher-speed", teacher.speed, "m/s")->capture_default_str()->group(teacher_group);
-  app.add_option("--teacher-press", teacher.press_force, "N")->capture_default_str()->group(teacher_group);
-  app.add_option("--teacher-tremor", teacher.tremor, "m")->capture_default_str()->group(teacher_group);
+  app.add_flag("--teach", campaign.teach,
+               "Teaching campaign over FRI: the scripted teacher guides the robot each trial while the remote "
+               "(seek-agent --record) commands zero stiffness and records")
+      ->group(teacher_group);
+  app.add_option("--teacher-speed", campaign.teacher.speed, "m/s")->capture_default_str()->group(teacher_group);
+  app.add_option("--teacher-press", campaign.teacher.press_force, "N")->capture_default_str()->group(teacher_group);
+  app.add_option("--teacher-tremor", campaign.teacher.tremor, "m")->capture_default_str()->group(teacher_group);
   CLI11_PARSE(app, argc, argv);
 
   scene_parameters.kind = seek::sim::parse_scene_kind(scene_name);
@@ -170,11 +174,9 @@ int main(int argc, char** argv) {
     int written = 0;
     for (int i = 0; i < demonstrations; ++i) {
       // Worst-case starts, as in the paper: around the hole at the edge of the search area.
-      const double angle = 2 * 3.14159265358979 * (static_cast<double>(i) + 0.3 * random.uniform()) / demonstrations;
-      const double distance = socket ? 0.005 + 0.002 * random.uniform() : 0.018 + 0.006 * random.uniform();
-      const seek::sim::ToolVector start(scene.hole[0] + distance * std::cos(angle), scene.hole[1] + distance * std::sin(angle),
-                                        campaign.start_height, scene.hole[2] + (socket ? 0.15 * (2 * random.uniform() - 1) : 0));
-      seek::sim::DemonstrationResult r = seek::sim::demonstrate(*cell, start, socket, teacher, campaign.seed * 1000 + static_cast<std::uint64_t>(i));
+      const seek::sim::ToolVector start =
+          seek::sim::teacher_start(scene, i, demonstrations, socket, random, campaign.start_height);
+      seek::sim::DemonstrationResult r = seek::sim::demonstrate(*cell, start, socket, campaign.teacher, campaign.seed * 1000 + static_cast<std::uint64_t>(i));
       char name[64];
       std::snprintf(name, sizeof name, "demo_%02d.csv", i + 1);
       std::ofstream(output + "/" + name) << seek::learn::format_demonstration_csv(r.demonstration);
@@ -210,6 +212,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   prctl(PR_SET_TIMERSLACK, 1UL);  // wake when asked, not up to 50 us later
 
+  campaign.campaign_id = static_cast<std::int32_t>(std::time(nullptr));
   seek::sim::KrcController krc(*cell, period);
   seek::sim::RobotProgram program(scene, campaign);
   std::ofstream truth;

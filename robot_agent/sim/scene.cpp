@@ -177,6 +177,7 @@ Scene build_scene(const SceneParameters& p) {
          << g.plug_half_x - r << " 0 " << g.pin_length + r << "\" size=\"" << r << "\"/>\n";
     scene.insertion_depth = g.insertion_depth;
     scene.hole_radius = g.hole_radius_large;
+    scene.pins = 2;
   }
   tool << "      <site name=\"tcp\" pos=\"0 0 0\" size=\"0.001\"/>\n";
   scene.mjcf = document(p, fixture.xml(), tool.str());

@@ -68,6 +68,7 @@ struct Scene {
   double insertion_depth = 0;       // m below the surface that counts as inserted
   double hole_radius = 0;           // m (socket: the larger hole)
   Eigen::Vector3d hole{0, 0, 0};    // x, y, angle of the target
+  int pins = 0;                     // 0: a peg; 2: the Europlug's pins
   int geoms = 0;
 };
 

@@ -23,3 +23,12 @@ seek_add_test(sim_process_tests
   SOURCES sim_process_test.cpp
   DEPS seek_test_support seek_sim)
 add_dependencies(sim_process_tests seek-sim)
+
+seek_add_test(agent_process_tests
+  SOURCES agent_process_test.cpp
+  DEPS seek_test_support seek_agent)
+add_dependencies(agent_process_tests seek-agent seek-sim seek-planner seekctl)
+
+seek_add_test(journal_tests
+  SOURCES journal_test.cpp
+  DEPS seek_test_support seek_agent)

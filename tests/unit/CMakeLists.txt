@@ -33,3 +33,12 @@ seek_add_test(fri_tests
 seek_add_test(sim_tests
   SOURCES sim/cell_test.cpp sim/krc_test.cpp
   DEPS seek_sim)
+
+seek_add_test(control_tests
+  SOURCES control/trajectory_test.cpp control/search_controller_test.cpp control/trial_runner_test.cpp
+  DEPS seek_control seek_sim)
+
+# Its own binary: it replaces the global operator new to count allocations.
+seek_add_test(control_realtime_tests
+  SOURCES control/realtime_allocation_test.cpp
+  DEPS seek_control seek_sim)

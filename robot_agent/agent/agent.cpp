@@ -1,0 +1,353 @@
+#include "robot_agent/agent/agent.h"
+
+#include <google/protobuf/util/json_util.h>
+#include <sched.h>
+#include <spdlog/spdlog.h>
+#include <sys/mman.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "services/planner/learn/demonstration_csv.h"
+
+namespace seek::agent {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double unix_now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::string trial_id(const std::string& robot, std::int32_t campaign, int trial) {
+  return robot + "/" + std::to_string(campaign) + "/" + std::to_string(trial);
+}
+
+bool aborted(fri::TrialOutcome o) {
+  return o != fri::TrialOutcome::kSuccess && o != fri::TrialOutcome::kPlanExhausted &&
+         o != fri::TrialOutcome::kPlannerUnavailable && o != fri::TrialOutcome::kNone;
+}
+
+}  // namespace
+
+void LatencyHistogram::add(double us) {
+  ++cycles;
+  max_us = std::max(max_us, us);
+  const int bin = us < 0 ? 0 : us >= kBins ? kBins : static_cast<int>(us);
+  ++bins[static_cast<size_t>(bin)];
+}
+
+LatencyHistogram::Summary LatencyHistogram::summary() const {
+  Summary t;
+  t.cycles = cycles;
+  t.missed = missed;
+  t.max_us = max_us;
+  if (cycles == 0) return t;
+  auto quantile = [&](double q) {
+    const auto target = static_cast<std::uint64_t>(q * static_cast<double>(cycles - 1));
+    std::uint64_t seen = 0;
+    for (int b = 0; b <= kBins; ++b) {
+      seen += bins[static_cast<size_t>(b)];
+      if (seen > target) return static_cast<double>(b) + 0.5;
+    }
+    return static_cast<double>(kBins);
+  };
+  t.p50_us = quantile(0.5);
+  t.p99_us = quantile(0.99);
+  t.p999_us = quantile(0.999);
+  return t;
+}
+
+// The runner's side of the real-time boundary: queues and atomics only.
+class Agent::Io : public control::TrialIo {
+ public:
+  explicit Io(Agent& agent) : agent_(agent) {}
+  void request_plan(const control::PlanRequest& r) override {
+    if (agent_.plans_) agent_.plans_->request(r);
+  }
+  control::ExecutablePlan* take_plan() override { return agent_.plans_ ? agent_.plans_->take() : nullptr; }
+  bool planner_gave_up(int trial) override { return !agent_.plans_ || agent_.plans_->gave_up(trial); }
+  void retire_plan(control::ExecutablePlan* plan) override {
+    if (agent_.plans_) agent_.plans_->retire(plan);
+  }
+  void event(const control::TrialEvent& e) override {
+    AgentEvent out{e, {}, false};
+    if (e.kind == control::TrialEvent::Kind::kBegin) {
+      agent_.latency_.reset();
+    } else {
+      out.timing = agent_.latency_.summary();
+      // Keep the last cycles of an aborted trial, if the writer is free.
+      if (aborted(e.outcome) && !agent_.flight_.empty() && !agent_.snapshot_busy_.exchange(true)) {
+        const std::size_t n = agent_.flight_.size();
+        for (std::size_t i = 0; i < n; ++i) {
+          agent_.flight_snapshot_[i] = agent_.flight_[(agent_.flight_next_ + i) % n];
+        }
+        out.flight_record = true;
+      }
+    }
+    agent_.events_.push(out);
+  }
+  void record(const control::RecordingSample& sample) override { agent_.recording_.push(sample); }
+
+ private:
+  Agent& agent_;
+};
+
+Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
+  const v1::AgentConfig& c = settings_.config;
+  const auto [host, port] = fri::split_address(c.fri_listen());
+  socket_ = std::make_unique<fri::FriRemoteSocket>(host, port);
+  journal_ = std::make_unique<Journal>(c.journal());
+  // Trials an earlier run began and never finished: they were interrupted.
+  for (const v1::TrialBegin& begin : journal_->unfinished()) {
+    v1::JournalEntry entry;
+    v1::TrialRecord* r = entry.mutable_outcome();
+    r->set_trial_id(begin.trial_id());
+    r->set_robot_id(begin.robot_id());
+    r->set_campaign(begin.campaign());
+    r->set_trial(begin.trial());
+    *r->mutable_start_pose() = begin.start_pose();
+    r->set_success(false);
+    r->set_outcome("interrupted (agent restarted)");
+    r->set_skill_id(settings_.skill_id);
+    r->set_started_at(begin.started_at());
+    r->set_finished_at(unix_now());
+    r->set_agent_version(SEEK_VERSION);
+    journal_->append(entry);
+    spdlog::warn("trial {} was interrupted by a restart; recorded as such", begin.trial_id());
+  }
+  if (journal_->torn_bytes_dropped() > 0) {
+    spdlog::warn("journal {}: dropped {} bytes of a torn last line", c.journal(), journal_->torn_bytes_dropped());
+  }
+  if (c.flight_recorder_cycles() > 0 && !c.flight_recorder().empty()) {
+    flight_.resize(c.flight_recorder_cycles());
+    flight_snapshot_.resize(c.flight_recorder_cycles());
+  }
+  recorded_.reserve(100000);
+  io_ = std::make_unique<Io>(*this);
+  runner_ = std::make_unique<control::TrialRunner>(settings_.controller, settings_.limits, settings_.trial, *io_);
+}
+
+void Agent::set_plan_client(std::unique_ptr<PlanClient> plans) { plans_ = std::move(plans); }
+
+Agent::~Agent() {
+  runner_.reset();  // retires its plan first
+  plans_.reset();
+}
+
+int Agent::run() {
+  spdlog::info("seek-agent {}: FRI remote on {}, {}; journal {}", settings_.config.robot_id(),
+               settings_.config.fri_listen(),
+               settings_.trial.recording ? "recording demonstrations into " + settings_.config.record_demonstrations()
+                                         : "planner " + (settings_.config.planner().empty() ? std::string("in-process")
+                                                                                             : settings_.config.planner()),
+               settings_.config.journal());
+  std::thread events([this] { event_loop(); });
+  std::thread fri([this] { fri_loop(); });
+  fri.join();
+  events.join();
+  spdlog::info("seek-agent stopped after {} trial(s)", trials_finished_.load());
+  return 0;
+}
+
+void Agent::fri_loop() {
+  if (settings_.config.realtime_priority()) {
+    sched_param priority{};
+    priority.sched_priority = 80;
+    if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      events_.push(AgentEvent{});  // (logged by the event thread as a plain wake-up)
+    }
+  }
+  fri::Measurement measurement;
+  fri::Command command;
+  std::uint16_t sequence = 0, last_received = 0;
+  bool first = true;
+  double stopped_time = 0;
+  const std::uint32_t max_trials = settings_.config.max_trials();
+  int silent = 0;  // receive timeouts in a row
+  while (true) {
+    if (!socket_->receive(&measurement, std::chrono::milliseconds(100))) {
+      // Half a second without a measurement: the controller is gone; the trial cannot go on.
+      if (++silent == 5) runner_->connection_lost();
+      if (stop_requested_ && runner_->phase() == control::Phase::kIdle) break;
+      continue;
+    }
+    silent = 0;
+    const auto received = Clock::now();
+    if (!first) latency_.missed += static_cast<std::uint16_t>(measurement.header.send_sequence - last_received - 1);
+    first = false;
+    last_received = measurement.header.send_sequence;
+    const control::RobotState state = control::robot_state_of(measurement);
+    if (stop_requested_ || (max_trials > 0 && static_cast<std::uint32_t>(trials_finished_.load()) >= max_trials)) {
+      runner_->request_stop();
+    }
+    const double dt = measurement.interface.desired_command_period > 0 ? measurement.interface.desired_command_period : 0.001;
+    runner_->cycle(state, dt, &command);
+    command.header.send_sequence = ++sequence;
+    command.header.reflected_sequence = measurement.header.send_sequence;
+    socket_->send(command);
+    latency_.add(std::chrono::duration<double, std::micro>(Clock::now() - received).count());
+
+    if (!flight_.empty() && !snapshot_busy_.load(std::memory_order_relaxed)) {
+      CycleRecord& r = flight_[flight_next_];
+      r.time = state.time;
+      const control::ToolVector setpoint = control::tool_pose_of(command.cartesian_pose);
+      for (int i = 0; i < 4; ++i) {
+        r.pose[i] = static_cast<float>(state.pose[i]);
+        r.setpoint[i] = static_cast<float>(setpoint[i]);
+        r.wrench[i] = static_cast<float>(state.wrench[i]);
+        r.command_wrench[i] = command.additional_wrench[static_cast<size_t>(i)];
+      }
+      r.phase = static_cast<std::uint8_t>(runner_->phase());
+      r.fri_state = static_cast<std::uint8_t>(state.fri_state);
+      r.quality = static_cast<std::uint8_t>(state.quality);
+      flight_next_ = (flight_next_ + 1) % flight_.size();
+    }
+
+    // Done when asked to stop, or when the robot program has ended its campaign.
+    if (runner_->stopped()) break;
+    const bool program_over = state.program == fri::ProgramState::kStopped && runner_->phase() == control::Phase::kIdle;
+    stopped_time = program_over ? stopped_time + dt : 0;
+    if (stopped_time > 0.2) break;
+  }
+  fri_done_ = true;
+}
+
+void Agent::event_loop() {
+  AgentEvent event;
+  control::RecordingSample sample;
+  while (true) {
+    bool idle = true;
+    while (events_.pop(event)) {
+      idle = false;
+      handle(event);
+    }
+    while (recording_.pop(sample)) {
+      idle = false;
+      recorded_.push_back(sample);
+      if (sample.last) write_recording(sample.trial, 0);
+    }
+    if (idle) {
+      if (fri_done_ && events_.empty() && recording_.empty()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+}
+
+void Agent::handle(const AgentEvent& event) {
+  const v1::AgentConfig& c = settings_.config;
+  const control::TrialEvent& e = event.trial;
+  if (e.trial == 0) {
+    spdlog::warn("no real-time priority for the FRI thread (run as root or with CAP_SYS_NICE)");
+    return;
+  }
+  const std::string id = trial_id(c.robot_id(), e.campaign, e.trial);
+  if (begin_time_.size() <= static_cast<size_t>(e.trial)) begin_time_.resize(static_cast<size_t>(e.trial) + 1, 0);
+  v1::JournalEntry entry;
+  if (e.kind == control::TrialEvent::Kind::kBegin) {
+    begin_time_[static_cast<size_t>(e.trial)] = unix_now();
+    v1::TrialBegin* b = entry.mutable_begin();
+    b->set_trial_id(id);
+    b->set_robot_id(c.robot_id());
+    b->set_campaign(e.campaign);
+    b->set_trial(static_cast<std::uint32_t>(e.trial));
+    for (int i = 0; i < 4; ++i) b->add_start_pose(e.start_pose[i]);
+    b->set_started_at(begin_time_[static_cast<size_t>(e.trial)]);
+    journal_->append(entry);
+    spdlog::info("trial {}: started at ({:.1f}, {:.1f}) mm", id, 1000 * e.start_pose[0], 1000 * e.start_pose[1]);
+    return;
+  }
+  v1::TrialRecord* r = entry.mutable_outcome();
+  r->set_trial_id(id);
+  r->set_robot_id(c.robot_id());
+  r->set_campaign(e.campaign);
+  r->set_trial(static_cast<std::uint32_t>(e.trial));
+  r->set_skill_id(settings_.skill_id);
+  if (e.first_plan_id[0]) r->add_plan_ids(e.first_plan_id.data());
+  if (e.plans > 1 && e.last_plan_id[0]) r->add_plan_ids(e.last_plan_id.data());
+  r->set_planner(settings_.planner_name);
+  *r->mutable_options() = c.plan();
+  r->mutable_options()->set_seed(e.seed);
+  r->set_seed(e.seed);
+  for (int i = 0; i < 4; ++i) r->add_start_pose(e.start_pose[i]);
+  r->set_success(e.outcome == fri::TrialOutcome::kSuccess);
+  r->set_outcome(fri::to_string(e.outcome));
+  r->set_time_to_success(e.time_to_success);
+  r->set_duration(e.duration);
+  r->set_path_covered(e.path_covered);
+  r->set_max_force(e.max_force);
+  r->set_plans(static_cast<std::uint32_t>(e.plans));
+  v1::LoopTiming* timing = r->mutable_timing();
+  timing->set_cycles(event.timing.cycles);
+  timing->set_missed(event.timing.missed);
+  timing->set_latency_p50_us(event.timing.p50_us);
+  timing->set_latency_p99_us(event.timing.p99_us);
+  timing->set_latency_p999_us(event.timing.p999_us);
+  timing->set_latency_max_us(event.timing.max_us);
+  r->set_started_at(begin_time_[static_cast<size_t>(e.trial)]);
+  r->set_finished_at(unix_now());
+  r->set_agent_version(SEEK_VERSION);
+  journal_->append(entry);
+  ++trials_finished_;
+  if (settings_.trial.recording) {
+    spdlog::info("trial {}: demonstration recorded ({:.1f} s)", id, e.duration);
+    return;
+  }
+  spdlog::info("trial {}: {}{} after {:.1f} s, {:.0f} mm covered, max force {:.1f} N, answer latency p99 {:.0f} us", id,
+               fri::to_string(e.outcome),
+               e.outcome == fri::TrialOutcome::kSuccess ? " in " + std::to_string(e.time_to_success).substr(0, 5) + " s" : "",
+               e.duration, 1000 * e.path_covered, e.max_force, event.timing.p99_us);
+  if (event.flight_record) write_flight_record(id);
+}
+
+void Agent::write_flight_record(const std::string& id) {
+  std::string name = id;
+  for (char& ch : name) {
+    if (ch == '/') ch = '_';
+  }
+  const std::filesystem::path dir(settings_.config.flight_recorder());
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / ("flight_" + name + ".csv");
+  std::ofstream out(file);
+  out << "t,x,y,z,rz,setpoint_x,setpoint_y,setpoint_z,setpoint_rz,fx,fy,fz,tz,command_fx,command_fy,command_fz,"
+         "command_tz,phase,fri_state,quality\n";
+  for (const CycleRecord& r : flight_snapshot_) {
+    if (r.time == 0 && r.pose[0] == 0) continue;  // never written
+    out << r.time;
+    for (const float* block : {r.pose, r.setpoint, r.wrench, r.command_wrench}) {
+      for (int i = 0; i < 4; ++i) out << ',' << block[i];
+    }
+    out << ',' << control::to_string(static_cast<control::Phase>(r.phase)) << ',' << int(r.fri_state) << ','
+        << int(r.quality) << '\n';
+  }
+  snapshot_busy_ = false;
+  spdlog::warn("trial {}: flight record of the last {} cycles in {}", id, flight_snapshot_.size(), file.string());
+}
+
+void Agent::write_recording(int trial, std::int32_t) {
+  learn::Demonstration demo;
+  demo.channels = {Channel::kX, Channel::kY, Channel::kZ, Channel::kRz, Channel::kFx, Channel::kFy, Channel::kFz, Channel::kTz};
+  demo.t.resize(static_cast<Eigen::Index>(recorded_.size()));
+  demo.values.resize(static_cast<Eigen::Index>(recorded_.size()), 8);
+  for (size_t i = 0; i < recorded_.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    demo.t[k] = recorded_[i].time;
+    demo.values.row(k) << recorded_[i].pose.transpose(), recorded_[i].wrench.transpose();
+  }
+  recorded_.clear();
+  const std::filesystem::path dir(settings_.config.record_demonstrations());
+  std::filesystem::create_directories(dir);
+  char name[64];
+  std::snprintf(name, sizeof name, "%s_demo_%03d.csv", settings_.config.robot_id().c_str(), trial);
+  if (demo.samples() < learn::kMinDemonstrationSamples) {
+    spdlog::warn("trial {}: only {} samples recorded; not written", trial, demo.samples());
+    return;
+  }
+  std::ofstream(dir / name) << learn::format_demonstration_csv(demo);
+  spdlog::info("trial {}: demonstration of {:.1f} s written to {}", trial, demo.t[demo.samples() - 1],
+               (dir / name).string());
+}
+
+}  // namespace seek::agent

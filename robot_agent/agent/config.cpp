@@ -1,0 +1,114 @@
+#include "robot_agent/agent/config.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "robot_agent/fri/udp.h"
+#include "services/planner/common/error.h"
+#include "services/planner/convert/json.h"
+#include "services/planner/convert/plan_convert.h"
+#include "services/planner/convert/skill_convert.h"
+#include "services/planner/plan/planner.h"
+
+namespace seek::agent {
+namespace {
+
+std::string read_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(what, "cannot read '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+double in_range(double value, double low, double high, const std::string& field, const std::string& unit) {
+  if (!std::isfinite(value) || value < low || value > high) {
+    throw InputError(field, "must be in " + std::to_string(low).substr(0, 6) + ".." + std::to_string(high).substr(0, 8) +
+                                " " + unit + ", got " + std::to_string(value));
+  }
+  return value;
+}
+
+// A zero field takes its default; anything set must be in range.
+double or_default(double value, double fallback, double low, double high, const std::string& field, const std::string& unit) {
+  return value == 0 ? fallback : in_range(value, low, high, field, unit);
+}
+
+}  // namespace
+
+v1::AgentConfig read_config(const std::string& path) {
+  v1::AgentConfig config;
+  convert::from_json(read_file(path, "--config"), path, &config);
+  return config;
+}
+
+AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
+  AgentSettings s;
+  if (c.robot_id().empty()) c.set_robot_id("robot-1");
+  for (char ch : c.robot_id()) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.') {
+      throw InputError("robot_id", "'" + c.robot_id() + "' may hold letters, digits, '-', '_' and '.' only");
+    }
+  }
+  if (c.fri_listen().empty()) c.set_fri_listen("127.0.0.1:" + std::to_string(fri::kDefaultRemotePort));
+  try {
+    fri::split_address(c.fri_listen());
+  } catch (const std::exception& e) {
+    throw InputError("fri_listen", e.what());
+  }
+  if (c.journal().empty()) c.set_journal("seek-agent.journal");
+  c.set_planner_timeout(or_default(c.planner_timeout(), 10, 0.01, 3600, "planner_timeout", "s"));
+  c.set_planner_patience(or_default(c.planner_patience(), 60, 0.0, 86400, "planner_patience", "s"));
+  if (c.flight_recorder_cycles() == 0) c.set_flight_recorder_cycles(5000);
+  if (c.flight_recorder_cycles() > 600000) throw InputError("flight_recorder_cycles", "must be at most 600000");
+
+  const v1::ControllerConfig& k = c.controller();
+  s.controller.motion_aligned_stiffness = !k.has_motion_aligned_stiffness() || k.motion_aligned_stiffness();
+  s.controller.stiffness_along = or_default(k.stiffness_along(), 1500, 0.01, 5000, "controller.stiffness_along", "N/m");
+  s.controller.stiffness_perpendicular =
+      or_default(k.stiffness_perpendicular(), 300, 0.01, 5000, "controller.stiffness_perpendicular", "N/m");
+  s.controller.stiffness_z = or_default(k.stiffness_z(), 100, 0.01, 5000, "controller.stiffness_z", "N/m");
+  s.controller.stiffness_rz = or_default(k.stiffness_rz(), 20, 0.01, 300, "controller.stiffness_rz", "Nm/rad");
+  s.controller.damping = or_default(k.damping(), 0.7, 0.1, 1.0, "controller.damping", "(normalised)");
+  s.controller.pressing_force = or_default(k.pressing_force(), 10, 0.0, 60, "controller.pressing_force", "N");
+  s.controller.feed_forward = !c.plan().without_feed_forward();
+
+  const v1::TrialConfig& t = c.trial();
+  s.trial.success_depth = or_default(t.success_depth(), 0.005, 0.0001, 0.1, "trial.success_depth", "m");
+  s.trial.success_hold = or_default(t.success_hold(), 0.05, 0.001, 5, "trial.success_hold", "s");
+  s.trial.force_limit = or_default(t.force_limit(), 80, 1, 150, "trial.force_limit", "N");
+  s.trial.deviation_limit = or_default(t.deviation_limit(), 0.025, 0.0005, 0.5, "trial.deviation_limit", "m");
+  s.trial.trial_timeout = or_default(t.trial_timeout(), 600, 0.1, 86400, "trial.trial_timeout", "s");
+  s.trial.max_continuations = t.has_max_continuations() ? static_cast<int>(t.max_continuations()) : 2;
+  if (s.trial.max_continuations > 100) throw InputError("trial.max_continuations", "must be at most 100");
+  s.trial.ramp_time = or_default(t.ramp_time(), 0.3, 0.01, 10, "trial.ramp_time", "s");
+  s.trial.recording = !c.record_demonstrations().empty();
+  s.trial.recording_period = or_default(c.recording_period(), 0.01, 0.001, 1, "recording_period", "s");
+
+  if (!s.trial.recording) {
+    if (c.skill().empty()) throw InputError("skill", "is needed to plan (or set record_demonstrations to record)");
+    v1::Skill message;
+    convert::from_json(read_file(c.skill(), "skill"), c.skill(), &message);
+    try {
+      *skill = convert::from_proto(message, "skill");
+    } catch (const InputError& e) {
+      throw InputError(c.skill() + ": " + e.where(), e.detail());
+    }
+    s.skill_id = skill->id;
+    // The plan options are checked against the skill now, not at the first trial.
+    try {
+      plan::validate_plan_request(*skill, convert::from_proto(c.plan(), "plan"));
+    } catch (const InputError& e) {
+      convert::rethrow_with_path_prefix(e, "plan");
+    }
+    s.planner_name = c.plan().planner_case() == v1::PlanOptions::kErgodic      ? "ergodic"
+                     : c.plan().planner_case() == v1::PlanOptions::kSpiral     ? "spiral"
+                     : c.plan().planner_case() == v1::PlanOptions::kRandomWalk ? "random_walk"
+                                                                               : "tshix";
+  }
+  s.config = std::move(c);
+  return s;
+}
+
+}  // namespace seek::agent

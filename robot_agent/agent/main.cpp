@@ -1,0 +1,105 @@
+// seek-agent: the FRI remote that runs search plans on the robot (or seek-sim) and records every
+// trial.
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+
+#include "robot_agent/agent/config.h"
+#include "services/planner/common/error.h"
+#include "services/planner/convert/skill_convert.h"
+
+namespace {
+seek::agent::Agent* running = nullptr;
+void on_signal(int) {
+  if (running) running->stop();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"seek-agent: the FRI remote beside a KUKA LWR4+ (or seek-sim). It asks seek-planner for a plan per\n"
+               "trial, runs it in the 1 kHz Cartesian impedance loop with the plan's feed-forward wrenches, detects\n"
+               "success, aborts safely, and journals every trial. Flags override the configuration file.",
+               "seek-agent"};
+  std::string config_path, log_level = "info";
+  seek::v1::AgentConfig overrides;
+  std::string robot_id, fri_listen, planner, skill, journal, flight_recorder, record, planner_type;
+  int samples = 0, max_trials = -1;
+  long long seed = -1;
+  bool no_feed_forward = false, realtime = false, constant_stiffness = false;
+  app.add_option("-c,--config", config_path, "Configuration file (JSON of seek.v1.AgentConfig, proto/seek/v1/agent.proto)");
+  app.add_option("--robot-id", robot_id, "Names this robot in every record");
+  app.add_option("--fri-listen", fri_listen, "HOST:PORT of the FRI remote (default 127.0.0.1:49938)");
+  app.add_option("--planner", planner, "seek-planner HOST:PORT (default: plan in-process)");
+  app.add_option("--skill", skill, "Skill JSON to plan with");
+  app.add_option("--planner-type", planner_type, "tshix, ergodic, spiral or random_walk (overrides the file's plan)")
+      ->check(CLI::IsMember({"tshix", "ergodic", "spiral", "random_walk"}));
+  app.add_option("--samples", samples, "TSHIX samples per plan");
+  app.add_option("--seed", seed, "Base of the per-trial seeds");
+  app.add_flag("--no-feed-forward", no_feed_forward, "No superposed wrench (the paper's controller analysis)");
+  app.add_flag("--constant-stiffness", constant_stiffness, "The same planar stiffness in every direction");
+  app.add_option("--journal", journal, "Outcome journal file (default seek-agent.journal)");
+  app.add_option("--flight-recorder", flight_recorder, "Folder for flight records of aborted trials");
+  app.add_option("--max-trials", max_trials, "Stop after this many trials (0: until the program stops)");
+  app.add_option("--record", record, "Recording mode: zero stiffness, write demonstrations into this folder");
+  app.add_flag("--realtime-priority", realtime, "SCHED_FIFO and locked memory for the FRI thread");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))->capture_default_str();
+  app.footer("Exit codes: 0 done, 2 bad configuration, 1 a failure at run time.");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
+
+  std::unique_ptr<seek::agent::Agent> agent;
+  try {
+    seek::v1::AgentConfig config;
+    if (!config_path.empty()) config = seek::agent::read_config(config_path);
+    if (!robot_id.empty()) config.set_robot_id(robot_id);
+    if (!fri_listen.empty()) config.set_fri_listen(fri_listen);
+    if (!planner.empty()) config.set_planner(planner == "in-process" ? "" : planner);
+    if (!skill.empty()) config.set_skill(skill);
+    if (!journal.empty()) config.set_journal(journal);
+    if (!flight_recorder.empty()) config.set_flight_recorder(flight_recorder);
+    if (!record.empty()) config.set_record_demonstrations(record);
+    if (max_trials >= 0) config.set_max_trials(static_cast<std::uint32_t>(max_trials));
+    if (seed >= 0) config.set_seed(static_cast<std::uint64_t>(seed));
+    if (realtime) config.set_realtime_priority(true);
+    if (constant_stiffness) config.mutable_controller()->set_motion_aligned_stiffness(false);
+    if (no_feed_forward) config.mutable_plan()->set_without_feed_forward(true);
+    if (planner_type == "tshix") config.mutable_plan()->mutable_tshix();
+    if (planner_type == "ergodic") config.mutable_plan()->mutable_ergodic();
+    if (planner_type == "spiral") config.mutable_plan()->mutable_spiral();
+    if (planner_type == "random_walk") config.mutable_plan()->mutable_random_walk();
+    if (samples > 0) config.mutable_plan()->mutable_tshix()->set_samples(static_cast<std::uint32_t>(samples));
+
+    seek::learn::Skill loaded;
+    seek::agent::AgentSettings settings = seek::agent::settle(config, &loaded);
+    std::unique_ptr<seek::agent::PlanClient> plans;
+    if (!settings.trial.recording) {
+      seek::agent::PlanClientOptions options;
+      options.address = settings.config.planner();
+      options.timeout = settings.config.planner_timeout();
+      options.patience = settings.config.planner_patience();
+      options.skill_message = seek::convert::to_proto(loaded);
+      options.skill = loaded;
+      options.options = settings.config.plan();
+      options.seed = settings.config.seed();
+      options.robot_id = settings.config.robot_id();
+      plans = std::make_unique<seek::agent::PlanClient>(std::move(options));
+    }
+    agent = std::make_unique<seek::agent::Agent>(std::move(settings));
+    agent->set_plan_client(std::move(plans));
+  } catch (const seek::InputError& e) {
+    std::fprintf(stderr, "seek-agent: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "seek-agent: error: %s\n", e.what());
+    return 1;
+  }
+  running = agent.get();
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return agent->run();
+}

@@ -1,0 +1,177 @@
+#include "robot_agent/agent/plan_client.h"
+
+#include <grpcpp/create_channel.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstring>
+
+#include "seek/v1/planner.grpc.pb.h"
+#include "services/planner/common/error.h"
+#include "services/planner/convert/plan_convert.h"
+#include "services/planner/plan/planner.h"
+
+namespace seek::agent {
+namespace {
+
+int tool_column(Channel c) {
+  switch (c) {
+    case Channel::kX: case Channel::kFx: return 0;
+    case Channel::kY: case Channel::kFy: return 1;
+    case Channel::kZ: case Channel::kFz: return 2;
+    case Channel::kRz: case Channel::kTz: return 3;
+    default: return -1;
+  }
+}
+
+std::uint64_t mix(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+PlanClient::PlanClient(PlanClientOptions options) : options_(std::move(options)) {
+  const auto& motion = options_.skill.motion;
+  const auto& wrench = options_.skill.wrench;
+  if (motion.size() > 4) throw std::runtime_error("the skill has more motion coordinates than x, y, z, rz");
+  for (size_t i = 0; i < motion.size(); ++i) {
+    motion_column_[i] = tool_column(motion[i]);
+    if (motion_column_[i] < 0) {
+      throw std::runtime_error("the skill moves in " + std::string(channel_name(motion[i])) +
+                               "; this robot searches in x, y, z and rz (rotations about x and y are fixed)");
+    }
+  }
+  for (size_t i = 0; i < wrench.size() && i < 4; ++i) {
+    wrench_column_[i] = tool_column(wrench[i]);
+    if (wrench_column_[i] < 0) {
+      throw std::runtime_error("the skill's wrench has " + std::string(channel_name(wrench[i])) +
+                               "; this robot superposes fx, fy, fz and tz");
+    }
+    pressing_ = pressing_ || wrench[i] == Channel::kFz;
+  }
+  thread_ = std::thread([this] { run(); });
+}
+
+PlanClient::~PlanClient() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+  control::ExecutablePlan* plan = nullptr;
+  while (ready_.pop(plan)) delete plan;
+  while (retired_.pop(plan)) delete plan;
+}
+
+control::ExecutablePlan* PlanClient::take() {
+  control::ExecutablePlan* plan = nullptr;
+  return ready_.pop(plan) ? plan : nullptr;
+}
+
+std::uint64_t PlanClient::seed_for(int trial, int continuation) const {
+  std::uint64_t robot = 1469598103934665603ull;  // FNV-1a of the robot id
+  for (char c : options_.robot_id) robot = (robot ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return mix(options_.seed ^ mix(robot ^ mix(static_cast<std::uint64_t>(trial) * 1024 + static_cast<std::uint64_t>(continuation))));
+}
+
+std::unique_ptr<control::ExecutablePlan> PlanClient::executable(const v1::SearchPlan& message) const {
+  const plan::SearchPlan plan = convert::from_proto(message, "plan");
+  const Eigen::Index n = plan.t.size();
+  control::ExecutablePlan::Matrix pose = control::ExecutablePlan::Matrix::Zero(n, 4);
+  control::ExecutablePlan::Matrix wrench = control::ExecutablePlan::Matrix::Zero(n, 4);
+  for (size_t j = 0; j < plan.motion.size(); ++j) {
+    const int column = tool_column(plan.motion[j]);
+    if (column < 0) throw std::runtime_error("the plan moves in " + std::string(channel_name(plan.motion[j])));
+    pose.col(column) = plan.pose.col(static_cast<Eigen::Index>(j));
+  }
+  bool pressing = false;
+  for (size_t j = 0; j < plan.wrench.size(); ++j) {
+    const int column = tool_column(plan.wrench[j]);
+    if (column < 0) continue;  // a component this robot cannot superpose
+    wrench.col(column) = plan.feed_forward.col(static_cast<Eigen::Index>(j));
+    pressing = pressing || plan.wrench[j] == Channel::kFz;
+  }
+  auto out = std::make_unique<control::ExecutablePlan>(plan.t, std::move(pose), std::move(wrench), pressing);
+  std::strncpy(out->plan_id.data(), message.id().c_str(), out->plan_id.size() - 1);
+  out->seed = message.options().seed();
+  return out;
+}
+
+v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
+  v1::PlanOptions options = options_.options;
+  options.set_seed(seed_for(request.trial, request.continuation));
+  options.clear_start();
+  if (request.continuation > 0) {
+    for (size_t j = 0; j < options_.skill.motion.size(); ++j) options.add_start(request.start[motion_column_[j]]);
+  }
+  if (options_.address.empty()) {
+    return convert::to_proto(plan::make_plan(options_.skill, convert::from_proto(options, "options")));
+  }
+  static thread_local std::unique_ptr<v1::Planner::Stub> stub;
+  if (!stub) stub = v1::Planner::NewStub(grpc::CreateChannel(options_.address, grpc::InsecureChannelCredentials()));
+  v1::PlanRequest message;
+  *message.mutable_skill() = options_.skill_message;
+  *message.mutable_options() = options;
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() +
+                       std::chrono::microseconds(static_cast<long>(options_.timeout * 1e6)));
+  v1::SearchPlan reply;
+  const grpc::Status status = stub->PlanSearch(&context, message, &reply);
+  if (!status.ok()) {
+    // Bad requests will not get better by trying again.
+    if (status.error_code() == grpc::StatusCode::INVALID_ARGUMENT ||
+        status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+      throw InputError("PlanSearch", status.error_message());
+    }
+    throw std::runtime_error(status.error_message());
+  }
+  return reply;
+}
+
+void PlanClient::run() {
+  using Clock = std::chrono::steady_clock;
+  while (!stop_) {
+    control::ExecutablePlan* old = nullptr;
+    while (retired_.pop(old)) delete old;
+    control::PlanRequest request;
+    if (!requests_.pop(request)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
+    if (gave_up_trial_.load() != request.trial) gave_up_trial_ = -1;
+    const auto started = Clock::now();
+    double backoff = 0.1;
+    for (int attempt = 1; !stop_; ++attempt) {
+      try {
+        ++calls_;
+        std::unique_ptr<control::ExecutablePlan> plan = executable(fetch(request));
+        plan->continuation = request.continuation;
+        spdlog::info("trial {}: plan {} ({} s{})", request.trial, plan->plan_id.data(), plan->duration(),
+                     request.continuation ? ", continuation " + std::to_string(request.continuation) : "");
+        if (!ready_.push(plan.get())) throw std::runtime_error("plan queue full");
+        plan.release();
+        break;
+      } catch (const InputError& e) {
+        ++failures_;
+        spdlog::error("trial {}: the planner rejects the request: {}", request.trial, e.what());
+        gave_up_trial_ = request.trial;
+        break;
+      } catch (const std::exception& e) {
+        ++failures_;
+        const double waited = std::chrono::duration<double>(Clock::now() - started).count();
+        if (waited + backoff > options_.patience) {
+          spdlog::error("trial {}: no plan after {} attempts in {:.0f} s ({}); giving the trial up", request.trial,
+                        attempt, waited, e.what());
+          gave_up_trial_ = request.trial;
+          break;
+        }
+        spdlog::warn("trial {}: planner unavailable ({}); the robot holds, retrying in {:.1f} s", request.trial, e.what(),
+                     backoff);
+        std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(backoff * 1e6)));
+        backoff = std::min(backoff * 2, 5.0);
+      }
+    }
+  }
+}
+
+}  // namespace seek::agent

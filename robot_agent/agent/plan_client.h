@@ -1,0 +1,75 @@
+#pragma once
+// Plans for the real-time loop, fetched off it. The loop asks through a lock-free queue; this
+// client's thread calls seek-planner's PlanSearch (or plans in-process when no planner is
+// configured) with a deadline, retrying with exponential backoff while the planner is down -
+// the trial waits, the robot holds - and gives the trial up after the configured patience.
+// Finished plans go back to the loop through another queue; retired ones come back here to be
+// freed, so the loop never allocates or frees.
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "robot_agent/agent/spsc_queue.h"
+#include "robot_agent/control/trial_runner.h"
+#include "seek/v1/plan.pb.h"
+#include "seek/v1/skill.pb.h"
+#include "services/planner/learn/skill.h"
+
+namespace seek::agent {
+
+struct PlanClientOptions {
+  std::string address;          // seek-planner HOST:PORT; empty: in-process
+  double timeout = 10;          // s per call
+  double patience = 60;         // s of retries for one plan
+  v1::Skill skill_message;
+  learn::Skill skill;
+  v1::PlanOptions options;      // the seed and the start are set per request
+  std::uint64_t seed = 0;
+  std::string robot_id;
+};
+
+// What a plan was, for the trial's record (read by the event thread).
+struct PlanIdentity {
+  std::array<char, 40> plan_id{};
+  std::uint64_t seed = 0;
+};
+
+class PlanClient {
+ public:
+  // Throws std::runtime_error if the skill's coordinates are not x, y, z, rz (and fx, fy, fz, tz).
+  explicit PlanClient(PlanClientOptions options);
+  ~PlanClient();
+
+  // Real-time side.
+  bool request(const control::PlanRequest& request) { return requests_.push(request); }
+  control::ExecutablePlan* take();
+  void retire(control::ExecutablePlan* plan) { retired_.push(plan); }
+  bool gave_up(int trial) const { return gave_up_trial_.load(std::memory_order_acquire) == trial; }
+
+  // The seed of a request, the same on every run: base, robot, trial, continuation.
+  std::uint64_t seed_for(int trial, int continuation) const;
+  // The plan (as the loop will run it) for a planner reply; throws on a plan it cannot run.
+  std::unique_ptr<control::ExecutablePlan> executable(const v1::SearchPlan& plan) const;
+  std::uint64_t calls() const { return calls_.load(); }
+  std::uint64_t failures() const { return failures_.load(); }
+
+ private:
+  void run();
+  v1::SearchPlan fetch(const control::PlanRequest& request);
+
+  PlanClientOptions options_;
+  std::array<int, 4> motion_column_{};  // skill motion coordinate -> tool column
+  std::array<int, 4> wrench_column_{};
+  bool pressing_ = false;
+  SpscQueue<control::PlanRequest, 16> requests_;
+  SpscQueue<control::ExecutablePlan*, 16> ready_;
+  SpscQueue<control::ExecutablePlan*, 64> retired_;
+  std::atomic<int> gave_up_trial_{-1};
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> calls_{0}, failures_{0};
+  std::thread thread_;
+};
+
+}  // namespace seek::agent

@@ -1,0 +1,81 @@
+#pragma once
+// The search law of the 1 kHz loop (paper Sec. III-D, eqs. 9-10): each cycle the plan's
+// search-frame waypoint becomes a base-frame impedance setpoint, and its feed-forward wrench
+// the superposed wrench:
+//   setpoint = origin + Rz(rz0) s(t)   (translations; rz = rz0 + s_rz(t))
+//   wrench   = Rz(rz0) a*(t)            (+ the pressing force along -z if the plan has no Fz)
+// with origin and rz0 the tool's pose when the trial started. Stiffness: the paper's policy
+// (stiff along the motion, compliant across it, so the peg can find the hole's slope) projected
+// onto the axes FRI's diagonal Cartesian stiffness has:
+//   K_x = K_perp + (K_along - K_perp) d_x^2,  K_y likewise, with d the unit planar velocity;
+// or a constant planar stiffness. z is compliant (the tool presses; it may sink into the hole).
+//
+// Every command then passes CommandFilter: finite, within documented limits, and the setpoint
+// moves at most a step per cycle (never a jump). Real-time safe: fixed-size maths only.
+
+#include "robot_agent/control/trajectory.h"
+#include "robot_agent/control/types.h"
+
+namespace seek::control {
+
+struct ControllerSettings {
+  bool motion_aligned_stiffness = true;
+  double stiffness_along = 1500;         // N/m
+  double stiffness_perpendicular = 300;  // N/m
+  double stiffness_z = 100;              // N/m
+  double stiffness_rz = 20;              // Nm/rad
+  double damping = 0.7;                  // normalised
+  double pressing_force = 10;            // N along -z, when the plan carries none
+  bool feed_forward = true;              // superpose the plan's wrench (paper: yes)
+};
+
+struct CommandLimits {
+  double max_step = 0.0015;    // m of setpoint change per cycle (the KRC faults at 2 mm)
+  double max_step_rz = 0.015;  // rad per cycle
+  double min_stiffness = 0.01, max_stiffness = 5000;
+  double min_stiffness_rz = 0.01, max_stiffness_rz = 300;
+  double min_damping = 0.1, max_damping = 1.0;
+  double max_force = 100, max_torque = 10;
+};
+
+class SearchController {
+ public:
+  explicit SearchController(const ControllerSettings& settings) : settings_(settings) {}
+
+  // The trial's search frame: the tool's pose when command mode began.
+  void set_origin(const ToolVector& origin) { origin_ = origin; }
+  const ToolVector& origin() const { return origin_; }
+
+  // The command for a plan sample.
+  ImpedanceCommand command(const ExecutablePlan::Sample& sample, bool plan_presses);
+  // A search-frame pose in the base frame, and back.
+  ToolVector to_base(const ToolVector& search) const;
+  ToolVector to_search(const ToolVector& base) const;
+  const ControllerSettings& settings() const { return settings_; }
+
+ private:
+  ControllerSettings settings_;
+  ToolVector origin_ = ToolVector::Zero();
+  Eigen::Vector2d last_direction_ = Eigen::Vector2d::UnitX();
+};
+
+class CommandFilter {
+ public:
+  explicit CommandFilter(const CommandLimits& limits) : limits_(limits) {}
+
+  // Starts from where the controller holds now (the first command equals the last commanded).
+  void reset(const ToolVector& commanded) { last_setpoint_ = commanded; }
+  // Clamps to the limits, rate-limits the setpoint, replaces anything non-finite by a hold.
+  // Returns false if something had to be replaced (a bug upstream; the caller aborts).
+  bool apply(ImpedanceCommand& command);
+  const ToolVector& last_setpoint() const { return last_setpoint_; }
+
+ private:
+  CommandLimits limits_;
+  ToolVector last_setpoint_ = ToolVector::Zero();
+};
+
+// A command that holds the controller where it is (monitor mode mirroring, safe holds).
+ImpedanceCommand hold_command(const ToolVector& at, const ControllerSettings& settings);
+
+}  // namespace seek::control

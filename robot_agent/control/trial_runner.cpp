@@ -1,0 +1,306 @@
+#include "robot_agent/control/trial_runner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace seek::control {
+namespace {
+
+constexpr double kRotationLength = 0.01;  // m per rad in the path covered
+
+void set_krl(fri::Command* out, fri::RemoteState state, int trial, fri::TrialOutcome outcome) {
+  out->krl.ints[fri::krl::kRemoteState] = static_cast<std::int32_t>(state);
+  out->krl.ints[fri::krl::kRemoteTrial] = trial;
+  out->krl.ints[fri::krl::kOutcome] = static_cast<std::int32_t>(outcome);
+}
+
+}  // namespace
+
+const char* to_string(Phase phase) {
+  switch (phase) {
+    case Phase::kIdle: return "idle";
+    case Phase::kAwaitingPlan: return "awaiting plan";
+    case Phase::kReady: return "ready";
+    case Phase::kRunning: return "running";
+    case Phase::kContinuing: return "continuing";
+    case Phase::kRampDown: return "ramp down";
+    case Phase::kFinishing: return "finishing";
+    case Phase::kRecording: return "recording";
+  }
+  return "unknown";
+}
+
+TrialRunner::TrialRunner(const ControllerSettings& controller, const CommandLimits& limits,
+                         const TrialSettings& trial, TrialIo& io)
+    : controller_(controller), filter_(limits), settings_(trial), io_(io) {}
+
+TrialRunner::~TrialRunner() {
+  if (plan_) io_.retire_plan(plan_);
+}
+
+void TrialRunner::begin_trial(const RobotState& state) {
+  trial_ = state.trial;
+  campaign_ = state.campaign;
+  record_ = TrialEvent{};
+  record_.kind = TrialEvent::Kind::kBegin;
+  record_.trial = trial_;
+  record_.campaign = campaign_;
+  record_.start_pose = state.pose;
+  io_.event(record_);
+  outcome_pending_ = true;
+  continuations_ = 0;
+  outcome_ = fri::TrialOutcome::kNone;
+  phase_time_ = 0;
+  if (settings_.recording) {
+    phase_ = Phase::kReady;  // no plan: straight to command mode
+  } else {
+    io_.request_plan({trial_, 0, ToolVector::Zero()});
+    phase_ = Phase::kAwaitingPlan;
+  }
+}
+
+void TrialRunner::start_plan(ExecutablePlan* plan) {
+  if (plan_) io_.retire_plan(plan_);
+  plan_ = plan;
+  cursor_ = 0;
+  plan_time_ = 0;
+  if (++record_.plans == 1) {
+    record_.first_plan_id = plan->plan_id;
+    record_.seed = plan->seed;
+  }
+  record_.last_plan_id = plan->plan_id;
+}
+
+void TrialRunner::finish(fri::TrialOutcome outcome, bool ramp) {
+  outcome_ = outcome;
+  phase_time_ = 0;
+  phase_ = ramp ? Phase::kRampDown : Phase::kFinishing;
+}
+
+void TrialRunner::emit_outcome(const RobotState&) {
+  record_.kind = TrialEvent::Kind::kOutcome;
+  record_.outcome = outcome_;
+  record_.duration = trial_time_;
+  io_.event(record_);
+  outcome_pending_ = false;
+  last_trial_ = trial_;
+  last_campaign_ = campaign_;
+}
+
+bool TrialRunner::watch(const RobotState& state, double dt) {
+  // Bookkeeping for the record.
+  const ToolVector step = state.pose - last_pose_;
+  record_.path_covered += std::hypot(step[0], step[1], kRotationLength * step[3]);
+  last_pose_ = state.pose;
+  const double force = state.wrench.head<3>().norm();
+  record_.max_force = std::max(record_.max_force, force);
+  const double alpha = dt / (dt + 1.0 / (2 * std::numbers::pi * settings_.force_filter_hz));
+  filtered_force_ += alpha * (force - filtered_force_);
+
+  if (state.fri_state != fri::State::kCommand) {
+    finish(state.quality < fri::Quality::kOk ? fri::TrialOutcome::kLinkQuality : fri::TrialOutcome::kControllerFault,
+           false);
+    return true;
+  }
+  // Success: sunk past the depth along the insertion axis and stayed there.
+  deep_time_ = start_z_ - state.pose[2] >= settings_.success_depth ? deep_time_ + dt : 0;
+  if (deep_time_ >= settings_.success_hold) {
+    record_.time_to_success = trial_time_;
+    finish(fri::TrialOutcome::kSuccess, true);
+    return true;
+  }
+  if (filtered_force_ > settings_.force_limit) {
+    finish(fri::TrialOutcome::kForceLimit, true);
+    return true;
+  }
+  const double deviation = (last_command_.setpoint.head<2>() - state.pose.head<2>()).norm();
+  deviation_time_ = deviation > settings_.deviation_limit ? deviation_time_ + dt : 0;
+  if (deviation_time_ > settings_.deviation_time) {
+    finish(fri::TrialOutcome::kDeviation, true);
+    return true;
+  }
+  bad_link_time_ = state.quality < fri::Quality::kOk ? bad_link_time_ + dt : 0;
+  if (bad_link_time_ > settings_.link_grace) {
+    finish(fri::TrialOutcome::kLinkQuality, true);
+    return true;
+  }
+  if (trial_time_ > settings_.trial_timeout) {
+    finish(fri::TrialOutcome::kTimeout, true);
+    return true;
+  }
+  if (stop_requested_) {
+    finish(fri::TrialOutcome::kStopped, true);
+    return true;
+  }
+  return false;
+}
+
+ImpedanceCommand TrialRunner::running_command(double dt) {
+  plan_time_ += dt;
+  const ExecutablePlan::Sample sample = plan_->sample(plan_time_, cursor_);
+  return controller_.command(sample, plan_->pressing());
+}
+
+void TrialRunner::connection_lost() {
+  if (phase_ == Phase::kIdle) return;
+  if (outcome_pending_) {
+    if (outcome_ == fri::TrialOutcome::kNone || phase_ != Phase::kFinishing) outcome_ = fri::TrialOutcome::kLinkQuality;
+    record_.kind = TrialEvent::Kind::kOutcome;
+    record_.outcome = outcome_;
+    record_.duration = trial_time_;
+    io_.event(record_);
+    outcome_pending_ = false;
+  }
+  last_trial_ = trial_;
+  last_campaign_ = campaign_;
+  phase_ = Phase::kIdle;
+}
+
+void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
+  phase_time_ += dt;
+  ImpedanceCommand command = hold_command(state.commanded, controller_.settings());
+  fri::RemoteState remote = fri::RemoteState::kIdle;
+  const bool commanding = state.fri_state == fri::State::kCommand;
+  bool orphaned = false;  // a trial running that this runner did not start
+
+  switch (phase_) {
+    case Phase::kIdle:
+      filter_.reset(state.commanded);
+      if (!stop_requested_ && state.program == fri::ProgramState::kTrialReady &&
+          (state.trial != last_trial_ || state.campaign != last_campaign_)) {
+        begin_trial(state);
+      }
+      // An earlier run of the remote started it: hold still and end it.
+      orphaned = state.program == fri::ProgramState::kTrialRunning;
+      break;
+
+    case Phase::kAwaitingPlan:
+      filter_.reset(state.commanded);
+      if (ExecutablePlan* plan = io_.take_plan()) {
+        start_plan(plan);
+        phase_ = Phase::kReady;
+      } else if (io_.planner_gave_up(trial_) || stop_requested_ ||
+                 state.program != fri::ProgramState::kTrialReady) {
+        outcome_ = stop_requested_ ? fri::TrialOutcome::kStopped : fri::TrialOutcome::kPlannerUnavailable;
+        phase_ = Phase::kFinishing;
+      }
+      break;
+
+    case Phase::kReady:
+      remote = fri::RemoteState::kReady;
+      filter_.reset(state.commanded);
+      if (commanding) {
+        // The search frame is where the tool is now; the first command is what it holds.
+        controller_.set_origin(state.pose);
+        start_z_ = state.pose[2];
+        last_pose_ = state.pose;
+        trial_time_ = 0;
+        deep_time_ = deviation_time_ = bad_link_time_ = 0;
+        filtered_force_ = 0;
+        next_recording_ = 0;
+        phase_ = settings_.recording ? Phase::kRecording : Phase::kRunning;
+        phase_time_ = 0;
+      } else if (stop_requested_) {
+        outcome_ = fri::TrialOutcome::kStopped;
+        phase_ = Phase::kFinishing;
+      }
+      break;
+
+    case Phase::kRunning:
+    case Phase::kContinuing:
+      remote = fri::RemoteState::kRunning;
+      trial_time_ += dt;
+      if (watch(state, dt)) {
+        command = last_command_;
+        if (!commanding) command = hold_command(state.commanded, controller_.settings());
+        break;
+      }
+      if (phase_ == Phase::kContinuing) {
+        command = last_command_;  // hold, still pressing
+        if (ExecutablePlan* plan = io_.take_plan()) {
+          start_plan(plan);
+          phase_ = Phase::kRunning;
+        } else if (io_.planner_gave_up(trial_)) {
+          finish(fri::TrialOutcome::kPlanExhausted, true);
+        }
+        break;
+      }
+      command = running_command(dt);
+      if (plan_time_ > plan_->duration() + settings_.plan_end_settle) {
+        if (continuations_ < settings_.max_continuations) {
+          ++continuations_;
+          io_.request_plan({trial_, continuations_, controller_.to_search(filter_.last_setpoint())});
+          phase_ = Phase::kContinuing;
+        } else {
+          finish(fri::TrialOutcome::kPlanExhausted, true);
+        }
+      }
+      break;
+
+    case Phase::kRampDown: {
+      remote = fri::RemoteState::kRunning;
+      trial_time_ += dt;
+      if (!commanding) {
+        phase_ = Phase::kFinishing;
+        break;
+      }
+      // Fade the wrench out and let the setpoint settle on the tool.
+      const double left = std::max(0.0, 1.0 - phase_time_ / settings_.ramp_time);
+      command = last_command_;
+      command.wrench = last_command_.wrench * left;
+      command.setpoint = state.pose;
+      if (left == 0) phase_ = Phase::kFinishing;
+      break;
+    }
+
+    case Phase::kFinishing:
+      remote = fri::RemoteState::kDone;
+      if (commanding) {
+        command = last_command_;
+        command.setpoint = filter_.last_setpoint();  // where the ramp left it
+        command.wrench.setZero();
+      } else {
+        filter_.reset(state.commanded);
+        // The controller is back in monitor mode: the trial is over.
+        if (outcome_pending_) emit_outcome(state);
+        const bool same_trial_offered = state.program == fri::ProgramState::kTrialReady && state.trial == trial_;
+        if (state.program != fri::ProgramState::kTrialRunning && !same_trial_offered) phase_ = Phase::kIdle;
+      }
+      break;
+
+    case Phase::kRecording: {
+      remote = fri::RemoteState::kRunning;
+      trial_time_ += dt;
+      if (!commanding) {
+        io_.record({trial_, trial_time_, state.pose, state.wrench, true});
+        outcome_ = fri::TrialOutcome::kSuccess;
+        phase_ = Phase::kFinishing;
+        break;
+      }
+      // Gravity compensation: as little stiffness as the controller takes; the setpoint
+      // follows the tool so that nothing pulls it.
+      command.setpoint = state.pose;
+      command.stiffness = ToolVector::Constant(0.01);
+      command.wrench.setZero();
+      if (trial_time_ >= next_recording_) {
+        io_.record({trial_, trial_time_, state.pose, state.wrench, false});
+        next_recording_ += settings_.recording_period;
+      }
+      break;
+    }
+  }
+
+  if (!filter_.apply(command) && (phase_ == Phase::kRunning || phase_ == Phase::kContinuing)) {
+    finish(fri::TrialOutcome::kControllerFault, true);
+  }
+  if (phase_ == Phase::kRunning || phase_ == Phase::kContinuing) last_command_ = command;
+  fill_command(command, state.pose[3], out);
+  if (orphaned) {
+    set_krl(out, fri::RemoteState::kDone, state.trial, fri::TrialOutcome::kInterrupted);
+  } else {
+    set_krl(out, stop_requested_ && phase_ == Phase::kIdle ? fri::RemoteState::kStop : remote, trial_, outcome_);
+  }
+}
+
+}  // namespace seek::control

@@ -1,0 +1,149 @@
+#pragma once
+// One robot trial, cycle by cycle: the FRI remote's state machine of seek-agent.
+//
+//   idle         monitor mode, mirroring the commanded pose; on the program's kTrialReady(n):
+//                record the start, ask for a plan               -> awaiting plan
+//   awaiting     the robot holds; the plan arrives (or the planner gives up)    -> ready
+//   ready        remote kReady(n); mirroring until the controller enters command mode
+//   running      the plan, through SearchController and CommandFilter; monitors:
+//                success (sunk past the depth for the hold time), force (low-passed),
+//                deviation from the setpoint, link quality, timeout; at the plan's end a
+//                continuation plan from where it ended, or the end    -> ramp down
+//   continuing   holding (still pressing, still watching for success) until the next plan
+//   ramp down    the superposed wrench fades out and the setpoint settles on the tool
+//   finishing    remote kDone(n, outcome) until the controller is back in monitor mode
+//   recording    (recording mode) zero stiffness: the teacher moves the robot; samples out
+// The controller leaving command mode on its own ends the trial at once (controller fault or
+// link quality). Never a setpoint jump: every command passes the CommandFilter.
+//
+// Real-time safe: no allocation, no locks, no blocking; everything slow is behind TrialIo.
+
+#include <array>
+#include <cstdint>
+
+#include "robot_agent/control/search_controller.h"
+#include "robot_agent/control/trajectory.h"
+#include "robot_agent/fri/handshake.h"
+
+namespace seek::control {
+
+struct TrialSettings {
+  double success_depth = 0.005;    // m along the insertion axis (-z) below the start
+  double success_hold = 0.05;      // s
+  double force_limit = 80;         // N, on the force low-passed at force_filter_hz
+  double force_filter_hz = 30;
+  double deviation_limit = 0.025;  // m between setpoint and tool in the plane
+  double deviation_time = 0.1;     // s it may last
+  double link_grace = 0.02;        // s of link quality below OK tolerated
+  double trial_timeout = 600;      // s in command mode
+  double plan_end_settle = 0.5;    // s after a plan's last waypoint before it counts as run out
+  int max_continuations = 2;       // further plans from where one ran out
+  double ramp_time = 0.3;          // s
+  bool recording = false;          // recording mode: zero stiffness, samples out
+  double recording_period = 0.01;  // s between recorded samples
+};
+
+enum class Phase { kIdle, kAwaitingPlan, kReady, kRunning, kContinuing, kRampDown, kFinishing, kRecording };
+const char* to_string(Phase phase);
+
+struct PlanRequest {
+  int trial = 0;
+  int continuation = 0;
+  ToolVector start = ToolVector::Zero();  // search frame
+};
+
+struct TrialEvent {
+  enum class Kind { kBegin, kOutcome };
+  Kind kind = Kind::kBegin;
+  int trial = 0;
+  std::int32_t campaign = 0;
+  ToolVector start_pose = ToolVector::Zero();  // base frame
+  fri::TrialOutcome outcome = fri::TrialOutcome::kNone;
+  double time_to_success = 0;
+  double duration = 0;
+  double path_covered = 0;  // m (rotations as arcs of 1 cm)
+  double max_force = 0;     // N
+  int plans = 0;
+  std::array<char, 40> first_plan_id{};
+  std::array<char, 40> last_plan_id{};
+  std::uint64_t seed = 0;  // of the first plan
+};
+
+struct RecordingSample {
+  int trial = 0;
+  double time = 0;
+  ToolVector pose = ToolVector::Zero();
+  ToolVector wrench = ToolVector::Zero();  // environment on the tool, base axes
+  bool last = false;                       // the recording ends with this sample
+};
+
+// The shell's side of the loop. Every method is called from the real-time thread and must be
+// real-time safe (lock-free queues, atomics).
+class TrialIo {
+ public:
+  virtual ~TrialIo() = default;
+  virtual void request_plan(const PlanRequest& request) = 0;
+  virtual ExecutablePlan* take_plan() = 0;      // the next plan, or nullptr if none yet
+  virtual bool planner_gave_up(int trial) = 0;  // no plan will come for this trial
+  virtual void retire_plan(ExecutablePlan* plan) = 0;
+  virtual void event(const TrialEvent& event) = 0;
+  virtual void record(const RecordingSample& sample) = 0;
+};
+
+class TrialRunner {
+ public:
+  TrialRunner(const ControllerSettings& controller, const CommandLimits& limits, const TrialSettings& trial, TrialIo& io);
+  ~TrialRunner();
+
+  // One cycle: the answer to `state` into `out` (flags, setpoint, stiffness, damping, wrench,
+  // and the KRL handshake fields).
+  void cycle(const RobotState& state, double dt, fri::Command* out);
+
+  // The controller has gone silent (no measurement for a while): the trial, if any, ends now
+  // with kLinkQuality - there is no one left to hand it back to. Real-time safe.
+  void connection_lost();
+
+  // The agent stops: the current trial ends (kStopped) and no new one starts.
+  void request_stop() { stop_requested_ = true; }
+  Phase phase() const { return phase_; }
+  int trial() const { return trial_; }
+  bool stopped() const { return stop_requested_ && phase_ == Phase::kIdle; }
+
+ private:
+  void begin_trial(const RobotState& state);
+  void finish(fri::TrialOutcome outcome, bool ramp);
+  void start_plan(ExecutablePlan* plan);
+  bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
+  void emit_outcome(const RobotState& state);
+  ImpedanceCommand running_command(double dt);
+
+  SearchController controller_;
+  CommandFilter filter_;
+  TrialSettings settings_;
+  TrialIo& io_;
+  Phase phase_ = Phase::kIdle;
+  bool stop_requested_ = false;
+  int trial_ = 0;
+  int last_trial_ = 0;
+  std::int32_t campaign_ = 0;
+  std::int32_t last_campaign_ = 0;
+  ExecutablePlan* plan_ = nullptr;
+  Eigen::Index cursor_ = 0;
+  double plan_time_ = 0;       // s into the current plan
+  double trial_time_ = 0;      // s in command mode
+  double phase_time_ = 0;      // s in the current phase
+  int continuations_ = 0;
+  fri::TrialOutcome outcome_ = fri::TrialOutcome::kNone;
+  TrialEvent record_{};
+  bool outcome_pending_ = false;
+  ToolVector last_pose_ = ToolVector::Zero();
+  double start_z_ = 0;
+  double deep_time_ = 0;
+  double deviation_time_ = 0;
+  double bad_link_time_ = 0;
+  double filtered_force_ = 0;
+  ImpedanceCommand last_command_;
+  double next_recording_ = 0;
+};
+
+}  // namespace seek::control

@@ -1,0 +1,43 @@
+#include "robot_agent/control/types.h"
+
+#include <cmath>
+
+namespace seek::control {
+
+RobotState robot_state_of(const fri::Measurement& m) {
+  RobotState s;
+  s.time = m.interface.timestamp;
+  s.fri_state = m.interface.state;
+  s.quality = m.interface.quality;
+  s.pose = tool_pose_of(m.measured_cartesian_pose);
+  s.commanded = tool_pose_of(m.commanded_cartesian_pose);
+  // estExtTcpFT is in the tool frame: rotate forces and torques into base axes.
+  const auto& w = m.estimated_external_wrench;  // [Fx Fy Fz Tz Ty Tx]
+  const double c = std::cos(s.pose[3]), sn = std::sin(s.pose[3]);
+  s.wrench = {c * w[0] - sn * w[1], sn * w[0] + c * w[1], w[2], w[3]};
+  s.program = static_cast<fri::ProgramState>(m.krl.ints[fri::krl::kProgramState]);
+  s.trial = m.krl.ints[fri::krl::kTrial];
+  s.trials = m.krl.ints[fri::krl::kTrials];
+  s.campaign = m.krl.ints[fri::krl::kCampaign];
+  s.drives_on = m.robot.power != 0;
+  s.error = m.robot.error;
+  return s;
+}
+
+void fill_command(const ImpedanceCommand& command, double measured_rz, fri::Command* out) {
+  out->flags = fri::flags::kCartesianImpedance;
+  out->cartesian_pose = frame_of(command.setpoint);
+  out->cartesian_stiffness = {static_cast<float>(command.stiffness[0]), static_cast<float>(command.stiffness[1]),
+                              static_cast<float>(command.stiffness[2]), static_cast<float>(command.stiffness[3]),
+                              static_cast<float>(command.stiffness[3]), static_cast<float>(command.stiffness[3])};
+  out->cartesian_damping = {static_cast<float>(command.damping[0]), static_cast<float>(command.damping[1]),
+                            static_cast<float>(command.damping[2]), static_cast<float>(command.damping[3]),
+                            static_cast<float>(command.damping[3]), static_cast<float>(command.damping[3])};
+  // Base-axis force into the tool frame (rotated by -rz).
+  const double c = std::cos(measured_rz), s = std::sin(measured_rz);
+  const ToolVector& w = command.wrench;
+  out->additional_wrench = {static_cast<float>(c * w[0] + s * w[1]), static_cast<float>(-s * w[0] + c * w[1]),
+                            static_cast<float>(w[2]), static_cast<float>(w[3]), 0, 0};
+}
+
+}  // namespace seek::control

@@ -1,0 +1,49 @@
+#pragma once
+// The value types of seek's robot side, in the base frame of the robot. The tool moves in
+// x, y, z (m) and rotates about z (rad): rotations about x and y are held fixed, as in the paper.
+// Wrenches are [Fx Fy Fz Tz] (N, Nm) in base axes.
+
+#include <Eigen/Core>
+
+#include "robot_agent/fri/handshake.h"
+#include "robot_agent/fri/packets.h"
+
+namespace seek::control {
+
+using ToolVector = Eigen::Vector4d;  // x, y, z, rz  or  Fx, Fy, Fz, Tz
+
+// What one measurement says, in seek's terms.
+struct RobotState {
+  double time = 0;                     // controller clock, s
+  fri::State fri_state = fri::State::kOff;
+  fri::Quality quality = fri::Quality::kInvalid;
+  ToolVector pose = ToolVector::Zero();       // measured
+  ToolVector commanded = ToolVector::Zero();  // cmdCartPos: what the controller holds or tracks
+  ToolVector wrench = ToolVector::Zero();     // the environment's wrench on the tool, base axes
+  fri::ProgramState program = fri::ProgramState::kIdle;
+  int trial = 0;
+  int trials = 0;
+  std::int32_t campaign = 0;
+  bool drives_on = false;
+  std::uint16_t error = 0;
+};
+
+// One cycle's Cartesian impedance command (paper eqs. 9-10): the controller applies
+//   f = K (setpoint - x) + D(damping) + wrench.
+struct ImpedanceCommand {
+  ToolVector setpoint = ToolVector::Zero();
+  ToolVector stiffness = ToolVector::Zero();      // N/m x3, Nm/rad
+  ToolVector damping = ToolVector::Constant(0.7); // normalised
+  ToolVector wrench = ToolVector::Zero();         // superposed, base axes
+};
+
+// Decodes a measurement's fields. Real-time safe.
+RobotState robot_state_of(const fri::Measurement& measurement);
+// Encodes a command (setpoint, stiffness, damping, superposed wrench in the tool frame) into an
+// FRI command for Cartesian impedance. Real-time safe.
+void fill_command(const ImpedanceCommand& command, double measured_rz, fri::Command* out);
+
+using fri::frame_of;
+using fri::tool_pose_of;
+
+}  // namespace seek::control

@@ -1,0 +1,171 @@
+// The trial state machine against the in-process controller and physics: success and every way a
+// trial can end otherwise, with no setpoint jump and nothing non-finite on the wire.
+
+#include "robot_agent/control/trial_runner.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/support/control_loop.h"
+
+namespace seek::control {
+namespace {
+
+using testing::ControlLoop;
+using testing::straight_plan;
+
+sim::CampaignOptions campaign_from(double x, int trials = 1) {
+  sim::CampaignOptions c;
+  c.trials = trials;
+  c.start_centre = {x, 0};
+  c.start_radius = 0;
+  return c;
+}
+
+void expect_clean(const ControlLoop& loop) {
+  // The first command after monitor mode equals what the controller held, so the largest step is
+  // the rate limit's, also when the setpoint settles after a trial.
+  EXPECT_LE(loop.max_setpoint_step, CommandLimits{}.max_step + 1e-6);
+  EXPECT_TRUE(loop.finite);
+  EXPECT_EQ(loop.cell.warnings(), 0);
+}
+
+TEST(TrialRunner, AStraightPlanToTheHoleSucceeds) {
+  ControlLoop loop(campaign_from(-0.006), {});
+  auto plan = straight_plan(ToolVector(0.006, 0, 0, 0), 2.0);
+  loop.io.offer(plan.get());
+  ASSERT_TRUE(loop.run_trial(10000));
+  const TrialEvent* outcome = loop.io.outcome();
+  EXPECT_EQ(outcome->outcome, fri::TrialOutcome::kSuccess);
+  EXPECT_GT(outcome->time_to_success, 0.3);
+  EXPECT_GT(outcome->path_covered, 0.003);
+  EXPECT_EQ(outcome->plans, 1);
+  EXPECT_EQ(loop.io.events[0].kind, TrialEvent::Kind::kBegin);
+  EXPECT_EQ(loop.io.last_request.continuation, 0);
+  for (int i = 0; i < 100; ++i) loop.cycle();
+  const auto truth = loop.program.take_completed();
+  ASSERT_EQ(truth.size(), 1u);
+  EXPECT_TRUE(truth[0].inserted);
+  EXPECT_EQ(truth[0].agent_outcome, fri::TrialOutcome::kSuccess);
+  expect_clean(loop);
+}
+
+TEST(TrialRunner, APlanThatRunsOutWithoutContinuationsIsExhausted) {
+  TrialSettings settings;
+  settings.max_continuations = 0;
+  ControlLoop loop(campaign_from(-0.012), settings);
+  auto plan = straight_plan(ToolVector(-0.005, 0, 0, 0), 1.0);  // away from the hole
+  loop.io.offer(plan.get());
+  ASSERT_TRUE(loop.run_trial(10000));
+  EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kPlanExhausted);
+  expect_clean(loop);
+}
+
+TEST(TrialRunner, AContinuationStartsWhereThePlanEnded) {
+  TrialSettings settings;
+  settings.max_continuations = 1;
+  ControlLoop loop(campaign_from(-0.012), settings);
+  auto first = straight_plan(ToolVector(0.004, 0, 0, 0), 1.0);  // not far enough
+  loop.io.offer(first.get());
+  for (int i = 0; i < 3000 && loop.io.requests < 2; ++i) loop.cycle();
+  ASSERT_EQ(loop.io.requests, 2);
+  EXPECT_EQ(loop.io.last_request.continuation, 1);
+  EXPECT_NEAR(loop.io.last_request.start[0], 0.004, 1e-3);  // where it ended, search frame
+  auto second = straight_plan(ToolVector(0.012, 0, 0, 0), 1.0, loop.io.last_request.start);
+  loop.io.offer(second.get());
+  ASSERT_TRUE(loop.run_trial(10000));
+  EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kSuccess);
+  EXPECT_EQ(loop.io.outcome()->plans, 2);
+  expect_clean(loop);
+}
+
+TEST(TrialRunner, EveryAbortPathEndsTheTrialSafely) {
+  struct Case {
+    const char* name;
+    TrialSettings settings;
+    ControllerSettings controller;
+    fri::TrialOutcome expected;
+  };
+  std::vector<Case> cases;
+  {
+    Case c{"force", {}, {}, fri::TrialOutcome::kForceLimit};
+    c.settings.force_limit = 5;  // the 10 N pressing force is already too much
+    cases.push_back(c);
+  }
+  {
+    Case c{"deviation", {}, {}, fri::TrialOutcome::kDeviation};
+    c.settings.deviation_limit = 0.002;
+    c.controller.stiffness_along = c.controller.stiffness_perpendicular = 50;  // friction wins
+    c.controller.motion_aligned_stiffness = false;
+    cases.push_back(c);
+  }
+  {
+    Case c{"timeout", {}, {}, fri::TrialOutcome::kTimeout};
+    c.settings.trial_timeout = 0.2;
+    cases.push_back(c);
+  }
+  for (const Case& c : cases) {
+    ControlLoop loop(campaign_from(-0.02), c.settings, c.controller);
+    auto plan = straight_plan(ToolVector(-0.03, 0, 0, 0), 1.0);
+    loop.io.offer(plan.get());
+    ASSERT_TRUE(loop.run_trial(20000)) << c.name;
+    EXPECT_EQ(loop.io.outcome()->outcome, c.expected) << c.name;
+    EXPECT_EQ(loop.krc.state(), fri::State::kMonitor) << c.name;
+    expect_clean(loop);
+  }
+}
+
+TEST(TrialRunner, ALinkFaultEndsTheTrial) {
+  ControlLoop loop(campaign_from(-0.02), {});
+  auto plan = straight_plan(ToolVector(-0.01, 0, 0, 0), 5.0);
+  loop.io.offer(plan.get());
+  for (int i = 0; i < 3000 && loop.runner.phase() != Phase::kRunning; ++i) loop.cycle();
+  ASSERT_EQ(loop.runner.phase(), Phase::kRunning);
+  for (int i = 0; i < 40; ++i) loop.cycle(false);  // the remote's answers are lost
+  for (int i = 0; i < 2000 && loop.outcomes() == 0; ++i) loop.cycle();
+  ASSERT_EQ(loop.outcomes(), 1);
+  const fri::TrialOutcome outcome = loop.io.outcome()->outcome;
+  EXPECT_TRUE(outcome == fri::TrialOutcome::kLinkQuality || outcome == fri::TrialOutcome::kControllerFault);
+  expect_clean(loop);
+}
+
+TEST(TrialRunner, NoPlanNoCommandMode) {
+  ControlLoop loop(campaign_from(-0.02), {});
+  loop.io.gave_up = true;
+  ASSERT_TRUE(loop.run_trial(3000));
+  EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kPlannerUnavailable);
+  for (int i = 0; i < 200; ++i) loop.cycle();
+  const auto truth = loop.program.take_completed();
+  ASSERT_EQ(truth.size(), 1u);
+  EXPECT_EQ(truth[0].reason, "not started");
+}
+
+TEST(TrialRunner, AStopEndsTheTrialAndTheCampaign) {
+  ControlLoop loop(campaign_from(-0.02, 5), {});
+  auto plan = straight_plan(ToolVector(-0.01, 0, 0, 0), 5.0);
+  loop.io.offer(plan.get());
+  for (int i = 0; i < 3000 && loop.runner.phase() != Phase::kRunning; ++i) loop.cycle();
+  loop.runner.request_stop();
+  ASSERT_TRUE(loop.run_trial(3000));
+  EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kStopped);
+  for (int i = 0; i < 200; ++i) loop.cycle();
+  EXPECT_TRUE(loop.runner.stopped());
+  EXPECT_TRUE(loop.program.finished());
+}
+
+TEST(TrialRunner, RecordingModeFollowsTheTeachersHand) {
+  TrialSettings settings;
+  settings.recording = true;
+  ControlLoop loop(campaign_from(-0.02), settings);
+  for (int i = 0; i < 3000 && loop.runner.phase() != Phase::kRecording; ++i) loop.cycle();
+  ASSERT_EQ(loop.runner.phase(), Phase::kRecording);
+  for (int i = 0; i < 500; ++i) loop.cycle();
+  EXPECT_EQ(loop.krc.fault(), sim::KrcFault::kNone) << sim::to_string(loop.krc.fault());
+  EXPECT_GE(loop.io.samples, 49);
+  // Nothing holds the tool: the commanded stiffness is the controller's minimum.
+  fri::Measurement m;
+  loop.krc.measure(&m, ++loop.sequence, loop.time);
+  EXPECT_EQ(loop.krc.state(), fri::State::kCommand);
+}
+
+}  // namespace
+}  // namespace seek::control

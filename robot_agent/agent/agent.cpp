@@ -224,10 +224,11 @@ void Agent::event_loop() {
       idle = false;
       handle(event);
     }
+    // Traces are written with their trial's outcome; demonstrations end with their last sample.
     while (recording_.pop(sample)) {
       idle = false;
       recorded_.push_back(sample);
-      if (sample.last) write_recording(sample.trial, 0);
+      if (sample.last && settings_.trial.recording) write_recording(sample.trial, 0);
     }
     if (idle) {
       if (fri_done_ && events_.empty() && recording_.empty()) break;
@@ -300,20 +301,26 @@ void Agent::handle(const AgentEvent& event) {
                e.outcome == fri::TrialOutcome::kSuccess ? " in " + std::to_string(e.time_to_success).substr(0, 5) + " s" : "",
                e.duration, 1000 * e.path_covered, e.max_force, event.timing.p99_us);
   if (event.flight_record) write_flight_record(id);
+  if (settings_.trial.trace) write_trace(id, e.trial);
 }
 
-void Agent::write_flight_record(const std::string& id) {
-  std::string name = id;
+namespace {
+
+std::string file_name_of(const std::string& trial_id) {
+  std::string name = trial_id;
   for (char& ch : name) {
     if (ch == '/') ch = '_';
   }
-  const std::filesystem::path dir(settings_.config.flight_recorder());
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path file = dir / ("flight_" + name + ".csv");
+  return name;
+}
+
+// Flight records and traces share one CSV layout (seekctl plot trace reads both).
+void write_cycles(const std::filesystem::path& file, const std::vector<CycleRecord>& cycles) {
+  std::filesystem::create_directories(file.parent_path());
   std::ofstream out(file);
   out << "t,x,y,z,rz,setpoint_x,setpoint_y,setpoint_z,setpoint_rz,fx,fy,fz,tz,command_fx,command_fy,command_fz,"
          "command_tz,phase,fri_state,quality\n";
-  for (const CycleRecord& r : flight_snapshot_) {
+  for (const CycleRecord& r : cycles) {
     if (r.time == 0 && r.pose[0] == 0) continue;  // never written
     out << r.time;
     for (const float* block : {r.pose, r.setpoint, r.wrench, r.command_wrench}) {
@@ -322,8 +329,52 @@ void Agent::write_flight_record(const std::string& id) {
     out << ',' << control::to_string(static_cast<control::Phase>(r.phase)) << ',' << int(r.fri_state) << ','
         << int(r.quality) << '\n';
   }
+  if (!out.flush()) throw std::runtime_error("cannot write " + file.string());
+}
+
+}  // namespace
+
+void Agent::write_flight_record(const std::string& id) {
+  const std::filesystem::path file =
+      std::filesystem::path(settings_.config.flight_recorder()) / ("flight_" + file_name_of(id) + ".csv");
+  write_cycles(file, flight_snapshot_);
   snapshot_busy_ = false;
   spdlog::warn("trial {}: flight record of the last {} cycles in {}", id, flight_snapshot_.size(), file.string());
+}
+
+void Agent::write_trace(const std::string& id, int trial) {
+  // Every sample of the trial was queued before its outcome.
+  control::RecordingSample sample;
+  while (recording_.pop(sample)) recorded_.push_back(sample);
+  std::vector<CycleRecord> cycles;
+  std::vector<control::RecordingSample> later;  // a next trial's first samples, if any
+  for (const control::RecordingSample& s : recorded_) {
+    if (s.trial != trial) {
+      later.push_back(s);
+      continue;
+    }
+    CycleRecord r{};
+    r.time = s.time;
+    for (int i = 0; i < 4; ++i) {
+      r.pose[i] = static_cast<float>(s.pose[i]);
+      r.setpoint[i] = static_cast<float>(s.setpoint[i]);
+      r.wrench[i] = static_cast<float>(s.wrench[i]);
+      r.command_wrench[i] = static_cast<float>(s.command_wrench[i]);
+    }
+    r.phase = static_cast<std::uint8_t>(s.phase);
+    r.fri_state = static_cast<std::uint8_t>(fri::State::kCommand);
+    r.quality = static_cast<std::uint8_t>(s.quality);
+    cycles.push_back(r);
+  }
+  recorded_ = std::move(later);
+  if (cycles.empty()) return;  // never in command mode
+  const std::filesystem::path file =
+      std::filesystem::path(settings_.config.trace_folder()) / ("trace_" + file_name_of(id) + ".csv");
+  try {
+    write_cycles(file, cycles);
+  } catch (const std::exception& e) {
+    spdlog::error("trial {}: {}", id, e.what());
+  }
 }
 
 void Agent::write_recording(int trial, std::int32_t) {

@@ -78,6 +78,7 @@ class Agent {
   void event_loop();
   void handle(const AgentEvent& event);
   void write_flight_record(const std::string& trial_id);
+  void write_trace(const std::string& trial_id, int trial);
   void write_recording(int trial, std::int32_t campaign);
 
   AgentSettings settings_;

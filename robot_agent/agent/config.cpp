@@ -85,6 +85,10 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
   s.trial.ramp_time = or_default(t.ramp_time(), 0.3, 0.01, 10, "trial.ramp_time", "s");
   s.trial.recording = !c.record_demonstrations().empty();
   s.trial.recording_period = or_default(c.recording_period(), 0.01, 0.001, 1, "recording_period", "s");
+  s.trial.trace = !c.trace_folder().empty();
+  if (s.trial.trace && s.trial.recording) {
+    throw InputError("trace_folder", "traces trials that run plans; recording mode runs none (unset one of them)");
+  }
 
   if (!s.trial.recording) {
     if (c.skill().empty()) throw InputError("skill", "is needed to plan (or set record_demonstrations to record)");

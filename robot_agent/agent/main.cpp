@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
                "seek-agent"};
   std::string config_path, log_level = "info";
   seek::v1::AgentConfig overrides;
-  std::string robot_id, fri_listen, planner, skill, journal, flight_recorder, record, planner_type;
+  std::string robot_id, fri_listen, planner, skill, journal, flight_recorder, record, planner_type, trace, plan_folder;
   int samples = 0, max_trials = -1;
   long long seed = -1;
   bool no_feed_forward = false, realtime = false, constant_stiffness = false;
@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   app.add_flag("--constant-stiffness", constant_stiffness, "The same planar stiffness in every direction");
   app.add_option("--journal", journal, "Outcome journal file (default seek-agent.journal)");
   app.add_option("--flight-recorder", flight_recorder, "Folder for flight records of aborted trials");
+  app.add_option("--trace", trace, "Folder for a CSV trace of every trial (pose, setpoint, wrenches at 100 Hz)");
+  app.add_option("--keep-plans", plan_folder, "Folder to keep every plan run in, as <plan id>.json");
   app.add_option("--max-trials", max_trials, "Stop after this many trials (0: until the program stops)");
   app.add_option("--record", record, "Recording mode: zero stiffness, write demonstrations into this folder");
   app.add_flag("--realtime-priority", realtime, "SCHED_FIFO and locked memory for the FRI thread");
@@ -63,6 +65,8 @@ int main(int argc, char** argv) {
     if (!journal.empty()) config.set_journal(journal);
     if (!flight_recorder.empty()) config.set_flight_recorder(flight_recorder);
     if (!record.empty()) config.set_record_demonstrations(record);
+    if (!trace.empty()) config.set_trace_folder(trace);
+    if (!plan_folder.empty()) config.set_plan_folder(plan_folder);
     if (max_trials >= 0) config.set_max_trials(static_cast<std::uint32_t>(max_trials));
     if (seed >= 0) config.set_seed(static_cast<std::uint64_t>(seed));
     if (realtime) config.set_realtime_priority(true);
@@ -87,6 +91,7 @@ int main(int argc, char** argv) {
       options.options = settings.config.plan();
       options.seed = settings.config.seed();
       options.robot_id = settings.config.robot_id();
+      options.plan_folder = settings.config.plan_folder();
       plans = std::make_unique<seek::agent::PlanClient>(std::move(options));
     }
     agent = std::make_unique<seek::agent::Agent>(std::move(settings));

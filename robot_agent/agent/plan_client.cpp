@@ -5,9 +5,12 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "seek/v1/planner.grpc.pb.h"
 #include "services/planner/common/error.h"
+#include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/plan/planner.h"
 
@@ -128,6 +131,16 @@ v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
   return reply;
 }
 
+void PlanClient::keep(const v1::SearchPlan& plan) const {
+  const std::filesystem::path file = std::filesystem::path(options_.plan_folder) / (plan.id() + ".json");
+  std::error_code ec;
+  std::filesystem::create_directories(file.parent_path(), ec);
+  std::ofstream out(file);
+  out << convert::to_json(plan);
+  // A plan not kept costs the record nothing: say so and go on.
+  if (!out.flush()) spdlog::warn("cannot keep plan {} in {}", plan.id(), file.string());
+}
+
 void PlanClient::run() {
   using Clock = std::chrono::steady_clock;
   while (!stop_) {
@@ -144,9 +157,11 @@ void PlanClient::run() {
     for (int attempt = 1; !stop_; ++attempt) {
       try {
         ++calls_;
-        std::unique_ptr<control::ExecutablePlan> plan = executable(fetch(request));
+        const v1::SearchPlan message = fetch(request);
+        std::unique_ptr<control::ExecutablePlan> plan = executable(message);
         plan->continuation = request.continuation;
-        spdlog::info("trial {}: plan {} ({} s{})", request.trial, plan->plan_id.data(), plan->duration(),
+        if (!options_.plan_folder.empty()) keep(message);
+        spdlog::info("trial {}: plan {} ({:.1f} s{})", request.trial, plan->plan_id.data(), plan->duration(),
                      request.continuation ? ", continuation " + std::to_string(request.continuation) : "");
         if (!ready_.push(plan.get())) throw std::runtime_error("plan queue full");
         plan.release();

@@ -28,6 +28,7 @@ struct PlanClientOptions {
   v1::PlanOptions options;      // the seed and the start are set per request
   std::uint64_t seed = 0;
   std::string robot_id;
+  std::string plan_folder;      // keep every plan as <plan id>.json here; empty: don't
 };
 
 // What a plan was, for the trial's record (read by the event thread).
@@ -58,6 +59,7 @@ class PlanClient {
  private:
   void run();
   v1::SearchPlan fetch(const control::PlanRequest& request);
+  void keep(const v1::SearchPlan& plan) const;
 
   PlanClientOptions options_;
   std::array<int, 4> motion_column_{};  // skill motion coordinate -> tool column

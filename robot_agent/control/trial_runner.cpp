@@ -93,10 +93,12 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
   const ToolVector step = state.pose - last_pose_;
   record_.path_covered += std::hypot(step[0], step[1], kRotationLength * step[3]);
   last_pose_ = state.pose;
+  // The force as the limit sees it: low-passed, so that a contact's 1 ms impact spike counts
+  // for what it transmits, not for its peak.
   const double force = state.wrench.head<3>().norm();
-  record_.max_force = std::max(record_.max_force, force);
   const double alpha = dt / (dt + 1.0 / (2 * std::numbers::pi * settings_.force_filter_hz));
   filtered_force_ += alpha * (force - filtered_force_);
+  record_.max_force = std::max(record_.max_force, filtered_force_);
 
   if (state.fri_state != fri::State::kCommand) {
     finish(state.quality < fri::Quality::kOk ? fri::TrialOutcome::kLinkQuality : fri::TrialOutcome::kControllerFault,
@@ -295,6 +297,14 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
     finish(fri::TrialOutcome::kControllerFault, true);
   }
   if (phase_ == Phase::kRunning || phase_ == Phase::kContinuing) last_command_ = command;
+  if (settings_.trace && commanding && (phase_ == Phase::kRunning || phase_ == Phase::kContinuing ||
+                                        phase_ == Phase::kRampDown)) {
+    if (trial_time_ >= next_recording_) {
+      io_.record({trial_, trial_time_, state.pose, state.wrench, false, command.setpoint, command.wrench, phase_,
+                  state.quality});
+      next_recording_ += settings_.recording_period;
+    }
+  }
   fill_command(command, state.pose[3], out);
   if (orphaned) {
     set_krl(out, fri::RemoteState::kDone, state.trial, fri::TrialOutcome::kInterrupted);

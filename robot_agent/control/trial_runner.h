@@ -40,7 +40,8 @@ struct TrialSettings {
   int max_continuations = 2;       // further plans from where one ran out
   double ramp_time = 0.3;          // s
   bool recording = false;          // recording mode: zero stiffness, samples out
-  double recording_period = 0.01;  // s between recorded samples
+  double recording_period = 0.01;  // s between recorded (or traced) samples
+  bool trace = false;              // trace every trial: samples out, each before the trial's outcome
 };
 
 enum class Phase { kIdle, kAwaitingPlan, kReady, kRunning, kContinuing, kRampDown, kFinishing, kRecording };
@@ -62,7 +63,7 @@ struct TrialEvent {
   double time_to_success = 0;
   double duration = 0;
   double path_covered = 0;  // m (rotations as arcs of 1 cm)
-  double max_force = 0;     // N
+  double max_force = 0;     // N, peak of the low-passed force (what force_limit watches)
   int plans = 0;
   std::array<char, 40> first_plan_id{};
   std::array<char, 40> last_plan_id{};
@@ -75,6 +76,10 @@ struct RecordingSample {
   ToolVector pose = ToolVector::Zero();
   ToolVector wrench = ToolVector::Zero();  // environment on the tool, base axes
   bool last = false;                       // the recording ends with this sample
+  ToolVector setpoint = ToolVector::Zero();        // traces only: the impedance setpoint
+  ToolVector command_wrench = ToolVector::Zero();  // traces only: the superposed wrench
+  Phase phase = Phase::kRecording;                 // traces only
+  fri::Quality quality = fri::Quality::kPerfect;   // traces only
 };
 
 // The shell's side of the loop. Every method is called from the real-time thread and must be

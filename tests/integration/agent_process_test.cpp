@@ -8,7 +8,9 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <thread>
@@ -62,15 +64,7 @@ int free_udp_port() {
   return next++;
 }
 
-// The example skill fitted once per test binary.
-std::string skill_file() {
-  static std::string path = [] {
-    const std::string dir = testing::scratch_directory("AgentProcess.Skill");
-    const std::string demos = std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json";
-    return demos;
-  }();
-  return path;
-}
+std::string skill_file() { return std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json"; }
 
 struct Outcomes {
   std::map<std::string, int> count;  // trial id -> outcomes recorded
@@ -102,7 +96,8 @@ TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
   Process planner({testing::binary("seek-planner"), "--listen", "127.0.0.1:50091", "--metrics", "off"}, dir + "/planner.log");
   Process sim(sim_args(port, 3, 0.0, 0.004, 0.002, dir + "/sim"), dir + "/sim.log");
   Process agent({testing::binary("seek-agent"), "--fri-listen", "127.0.0.1:" + std::to_string(port), "--planner",
-                 "127.0.0.1:50091", "--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "200"},
+                 "127.0.0.1:50091", "--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "200",
+                 "--trace", dir + "/traces", "--keep-plans", dir + "/plans"},
                 dir + "/agent.log");
   EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
   EXPECT_EQ(sim.wait(), 0);
@@ -114,7 +109,12 @@ TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
     successes += r.success();
     EXPECT_EQ(o.count.at(r.trial_id()), 1);
     EXPECT_EQ(r.planner(), "tshix");
-    EXPECT_EQ(r.plan_ids_size() >= 1, true);
+    ASSERT_GE(r.plan_ids_size(), 1);
+    // Every plan run is kept, and every trial traced.
+    EXPECT_TRUE(std::filesystem::exists(dir + "/plans/" + r.plan_ids(0) + ".json")) << r.plan_ids(0);
+    std::string trace_name = r.trial_id();
+    std::replace(trace_name.begin(), trace_name.end(), '/', '_');
+    EXPECT_THAT(read_file(dir + "/traces/trace_" + trace_name + ".csv"), HasSubstr("setpoint_x"));
     EXPECT_GT(r.timing().cycles(), 100u);
     EXPECT_GT(r.timing().latency_p50_us(), 0);
   }

@@ -47,6 +47,7 @@ seek_add_fuzzer(demonstration_csv_fuzzer
     services/planner/learn/demonstration_csv.cpp
     services/planner/learn/demonstration.cpp
     services/planner/common/channel.cpp
+    services/planner/common/csv_table.cpp
     services/planner/common/error.cpp
   SEEDS ${SEEK_DEMO_SEEDS})
 

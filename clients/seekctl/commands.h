@@ -25,6 +25,7 @@ inline const CLI::Validator kPositive(
 void add_fit_command(CLI::App& app, Action& run);
 void add_plan_command(CLI::App& app, Action& run);
 void add_score_command(CLI::App& app, Action& run);
+void add_plot_command(CLI::App& app, Action& run);
 void add_health_command(CLI::App& app, Action& run);
 
 }  // namespace seek::cli

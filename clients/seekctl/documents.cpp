@@ -3,6 +3,7 @@
 #include "clients/seekctl/files.h"
 #include "services/planner/common/error.h"
 #include "services/planner/convert/json.h"
+#include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
 #include "services/planner/learn/demonstration_csv.h"
 
@@ -29,6 +30,16 @@ LoadedSkill load_skill(const std::string& path) {
     throw InputError(path + ": " + e.where(), e.detail());
   }
   return loaded;
+}
+
+plan::SearchPlan load_plan(const std::string& path) {
+  v1::SearchPlan message;
+  convert::from_json(read_text_file(path), path, &message);
+  try {
+    return convert::from_proto(message, "plan");
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.where(), e.detail());
+  }
 }
 
 void write_plan(const std::string& path, const v1::SearchPlan& message, const plan::SearchPlan& plan) {

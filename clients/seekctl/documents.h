@@ -18,6 +18,9 @@ struct LoadedSkill {
 // skill.json (the protobuf JSON mapping), validated; errors name the file and the field.
 LoadedSkill load_skill(const std::string& path);
 
+// plan.json (protobuf JSON of seek.v1.SearchPlan), validated; errors name the file and field.
+plan::SearchPlan load_plan(const std::string& path);
+
 // plan.json (protobuf JSON) or plan.csv (t, motion coordinates, wrench components), by the
 // file's extension; anything else is an InputError naming the option.
 void write_plan(const std::string& path, const v1::SearchPlan& message, const plan::SearchPlan& plan);

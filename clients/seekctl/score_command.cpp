@@ -50,14 +50,7 @@ plan::TimedTrajectory load_trajectory(const std::string& path, const learn::Skil
   if (is_csv(path)) {
     return plan::demonstration_trajectory(skill, learn::parse_demonstration_csv(read_text_file(path), path));
   }
-  v1::SearchPlan message;
-  convert::from_json(read_text_file(path), path, &message);
-  plan::SearchPlan plan;
-  try {
-    plan = convert::from_proto(message, "plan");
-  } catch (const InputError& e) {
-    throw InputError(path + ": " + e.where(), e.detail());
-  }
+  const plan::SearchPlan plan = load_plan(path);
   if (plan.motion != skill.motion) {
     throw InputError(path + ": plan.motion", "is " + join_channel_names(plan.motion) + "; the skill's is " +
                                                  join_channel_names(skill.motion));

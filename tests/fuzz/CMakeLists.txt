@@ -75,3 +75,12 @@ seek_add_fuzzer(skill_json_fuzzer
 seek_add_fuzzer(fri_decoder_fuzzer
   SOURCES tests/fuzz/fri_decoder_fuzzer.cpp robot_agent/fri/packets.cpp
   SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/fri/measurement.bin ${PROJECT_SOURCE_DIR}/tests/fixtures/fri/command.bin)
+
+# The trace reader of seekctl plot trace, seeded with a traced peg-in-hole trial.
+seek_add_fuzzer(trace_csv_fuzzer
+  SOURCES
+    tests/fuzz/trace_csv_fuzzer.cpp
+    clients/plot/trace.cpp
+    services/planner/common/csv_table.cpp
+    services/planner/common/error.cpp
+  SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/traces/peg_success_trace.csv)

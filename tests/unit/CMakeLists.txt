@@ -42,3 +42,7 @@ seek_add_test(control_tests
 seek_add_test(control_realtime_tests
   SOURCES control/realtime_allocation_test.cpp
   DEPS seek_control seek_sim)
+
+seek_add_test(plot_tests
+  SOURCES plot/figures_test.cpp
+  DEPS seek_plot)

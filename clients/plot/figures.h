@@ -1,0 +1,33 @@
+#pragma once
+// seek's figures, as SVG text: what a skill learned, what a plan will do, and what a trial felt.
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "services/planner/learn/skill.h"
+#include "services/planner/plan/search_plan.h"
+#include "clients/plot/trace.h"
+#include "services/planner/plan/score.h"
+
+namespace seek::plot {
+
+// The exploration distribution over the first two motion coordinates (and over x, z too in
+// 3-D), its components' 1- and 2-sigma ellipses and the demonstrations in their search
+// frames; next to it, the wrench the dynamics model predicts for moving in each direction at
+// the demonstrators' median speed. Throws InputError if the skill has fewer than two motion
+// coordinates.
+std::string skill_figure(const learn::Skill& skill, const std::vector<plan::TimedTrajectory>& demonstrations,
+                         const std::vector<std::string>& demonstration_names);
+
+// The plan's path (and TSHIX's sampled points if it kept them) over the skill's exploration
+// distribution when given one, with feed-forward force arrows; next to it the feed-forward
+// wrench over time.
+std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill);
+
+// Measured and superposed forces over time, depth over time, and the tool's path against its
+// setpoint.
+std::string trace_figure(const Trace& trace);
+
+}  // namespace seek::plot

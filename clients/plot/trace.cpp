@@ -1,0 +1,68 @@
+#include "clients/plot/trace.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "services/planner/common/csv_table.h"
+#include "services/planner/common/error.h"
+
+namespace seek::plot {
+namespace {
+
+std::string format(const char* pattern, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, pattern, value);
+  return buffer;
+}
+
+}  // namespace
+
+Trace parse_trace_csv(std::string_view text, const std::string& source) {
+  static const std::vector<std::string> kColumns = {
+      "t",        "x",         "y",         "z",         "rz",         "setpoint_x", "setpoint_y", "setpoint_z", "setpoint_rz",
+      "fx",       "fy",        "fz",        "tz",        "command_fx", "command_fy", "command_fz", "command_tz"};
+  static const std::vector<std::string> kIgnored = {"phase", "fri_state", "quality"};  // text and codes, not drawn
+  const CsvTable table(text, source, "seek-agent's trace columns t,x,y,z,rz,setpoint_x,...");
+  std::vector<int> file_column(kColumns.size(), -1);
+  for (std::size_t c = 0; c < table.header().size(); ++c) {
+    const std::string name(table.header()[c]);
+    const auto known = std::find(kColumns.begin(), kColumns.end(), name);
+    if (known != kColumns.end()) {
+      int& slot = file_column[static_cast<std::size_t>(known - kColumns.begin())];
+      if (slot >= 0) throw InputError(table.where(-1, c, "'" + name + "'"), "column appears twice");
+      slot = static_cast<int>(c);
+    } else if (std::find(kIgnored.begin(), kIgnored.end(), name) == kIgnored.end()) {
+      throw InputError(table.where(-1, c, "'" + name + "'"),
+                       "unknown column; a trace has t, x y z rz, setpoint_*, fx fy fz tz, command_* "
+                       "(and phase, fri_state, quality)");
+    }
+  }
+  for (std::size_t k = 0; k < kColumns.size(); ++k) {
+    if (file_column[k] < 0) throw InputError(source + ":1", "no column '" + kColumns[k] + "'; is this a seek-agent trace?");
+  }
+  const auto rows = static_cast<Eigen::Index>(table.rows());
+  if (rows < 2) throw InputError(source, "has " + std::to_string(rows) + " rows; a trace needs at least 2");
+  Trace trace;
+  trace.name = source;
+  trace.t.resize(rows);
+  for (Eigen::MatrixXd* m : {&trace.pose, &trace.setpoint, &trace.wrench, &trace.command}) m->resize(rows, 4);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const auto row = static_cast<std::size_t>(r);
+    trace.t[r] = table.number(row, static_cast<std::size_t>(file_column[0]));
+    if (r > 0 && !(trace.t[r] > trace.t[r - 1])) {
+      throw InputError(table.where(r, static_cast<std::size_t>(file_column[0])),
+                       "must be greater than the previous time (" + format("%g", trace.t[r]) + " after " +
+                           format("%g", trace.t[r - 1]) + ")");
+    }
+    Eigen::MatrixXd* blocks[] = {&trace.pose, &trace.setpoint, &trace.wrench, &trace.command};
+    for (int b = 0; b < 4; ++b) {
+      for (int i = 0; i < 4; ++i) {
+        (*blocks[b])(r, i) = table.number(row, static_cast<std::size_t>(file_column[static_cast<std::size_t>(1 + 4 * b + i)]));
+      }
+    }
+  }
+  return trace;
+}
+
+}  // namespace seek::plot

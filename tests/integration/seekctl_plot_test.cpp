@@ -1,0 +1,68 @@
+// seekctl plot as a user runs it: figures from the files seek writes, and clear errors.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "tests/support/process.h"
+
+namespace seek {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::binary;
+using testing::run_process;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+const std::string kSkill = std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json";
+const std::string kDemos = std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/";
+
+TEST(SeekctlPlot, DrawsASkillWithItsDemonstrationsAndAPlanOverIt) {
+  const std::string dir = testing::scratch_directory("SeekctlPlot.Draws");
+  const auto skill = run_process({binary("seekctl"), "plot", "skill", kSkill, "--demos", kDemos + "teacher_a_north.csv",
+                                  "-o", dir + "/skill.svg"});
+  ASSERT_EQ(skill.exit_code, 0) << skill.err;
+  EXPECT_THAT(skill.out, HasSubstr("skill figure: " + dir + "/skill.svg"));
+  EXPECT_THAT(read_file(dir + "/skill.svg"), HasSubstr("where the demonstrators searched"));
+
+  ASSERT_EQ(run_process({binary("seekctl"), "plan", kSkill, "--samples", "100", "--include-itinerary", "-q", "-o",
+                         dir + "/plan.json"}).exit_code, 0);
+  const auto plan = run_process({binary("seekctl"), "plot", "plan", dir + "/plan.json", "--skill", kSkill, "-o",
+                                 dir + "/plan.svg"});
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  EXPECT_THAT(read_file(dir + "/plan.svg"), HasSubstr("sampled points"));
+}
+
+TEST(SeekctlPlot, WrongInputsAreExitCodeTwoWithWhatToDo) {
+  const std::string dir = testing::scratch_directory("SeekctlPlot.Wrong");
+  ASSERT_EQ(run_process({binary("seekctl"), "plan", kSkill, "-q", "-o", dir + "/plan.csv"}).exit_code, 0);
+  const auto csv = run_process({binary("seekctl"), "plot", "plan", dir + "/plan.csv", "-o", dir + "/x.svg"});
+  EXPECT_EQ(csv.exit_code, 2);
+  EXPECT_THAT(csv.err, HasSubstr("plot plan reads plan.json"));
+
+  // A skill that is not the plan's.
+  ASSERT_EQ(run_process({binary("seekctl"), "fit", kDemos + "teacher_a_north.csv", "--wrench", "fx,fy", "-q", "-o",
+                         dir + "/other.json"}).exit_code, 0);
+  ASSERT_EQ(run_process({binary("seekctl"), "plan", kSkill, "-q", "-o", dir + "/plan.json"}).exit_code, 0);
+  const auto other = run_process({binary("seekctl"), "plot", "plan", dir + "/plan.json", "--skill",
+                                  dir + "/other.json", "-o", dir + "/x.svg"});
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_THAT(other.err, HasSubstr("--skill: "));
+  EXPECT_THAT(other.err, HasSubstr("the plan was made from"));
+
+  std::ofstream(dir + "/trace.csv") << "t,x\n0,1\n";
+  const auto trace = run_process({binary("seekctl"), "plot", "trace", dir + "/trace.csv", "-o", dir + "/x.svg"});
+  EXPECT_EQ(trace.exit_code, 2);
+  EXPECT_THAT(trace.err, HasSubstr("trace.csv:1: no column 'y'"));
+
+  const auto none = run_process({binary("seekctl"), "plot"});
+  EXPECT_EQ(none.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace seek

@@ -7,6 +7,7 @@ add_library(seek_proto STATIC
   seek/v1/planner.proto
   seek/v1/campaign.proto
   seek/v1/agent.proto
+  seek/v1/aggregator.proto
   grpc/health/v1/health.proto)
 target_link_libraries(seek_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 target_include_directories(seek_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

@@ -26,6 +26,7 @@ void add_fit_command(CLI::App& app, Action& run);
 void add_plan_command(CLI::App& app, Action& run);
 void add_score_command(CLI::App& app, Action& run);
 void add_plot_command(CLI::App& app, Action& run);
+void add_stats_command(CLI::App& app, Action& run);
 void add_health_command(CLI::App& app, Action& run);
 
 }  // namespace seek::cli

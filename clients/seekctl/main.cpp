@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   seek::cli::add_plan_command(app, run);
   seek::cli::add_score_command(app, run);
   seek::cli::add_plot_command(app, run);
+  seek::cli::add_stats_command(app, run);
   seek::cli::add_health_command(app, run);
 
   try {

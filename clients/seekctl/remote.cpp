@@ -8,10 +8,10 @@
 
 namespace seek::cli {
 
-void add_remote_options(CLI::App* command, RemoteOptions& options) {
+void add_remote_options(CLI::App* command, RemoteOptions& options, const std::string& server_help,
+                        const std::string& server_env) {
   const std::string group = "Remote";
-  command->add_option("--server", options.server, "Ask seek-planner at HOST:PORT instead of computing in-process")
-      ->envname("SEEK_SERVER")->group(group);
+  command->add_option("--server", options.server, server_help)->envname(server_env)->group(group);
   command->add_option("--timeout", options.timeout, "Deadline of each call to the server, s")
       ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
   command->add_option("--tls-ca", options.tls_ca, "Talk TLS, trusting this CA certificate (PEM)")->group(group);
@@ -49,13 +49,13 @@ void throw_status(const grpc::Status& status, const RemoteOptions& options, cons
     case grpc::StatusCode::RESOURCE_EXHAUSTED:
       throw LimitError("", message);
     case grpc::StatusCode::UNAVAILABLE:
-      throw RemoteError("cannot reach seek-planner at " + options.server + " (" + message +
-                        "); is it running? Start it with build/bin/seek-planner --listen " + options.server);
+      throw RemoteError("cannot reach " + options.service + " at " + options.server + " (" + message +
+                        "); is it running? Start it with build/bin/" + options.service + " --listen " + options.server);
     case grpc::StatusCode::DEADLINE_EXCEEDED:
       throw RemoteError(method + " did not finish within " + std::to_string(options.timeout) +
                         " s; raise --timeout or ask for less work");
     case grpc::StatusCode::UNAUTHENTICATED:
-      throw RemoteError("seek-planner refused the client's credentials (" + message + "); check --tls-*");
+      throw RemoteError(options.service + " refused the client's credentials (" + message + "); check --tls-*");
     default:
       throw RemoteError(method + " failed: " + message);
   }

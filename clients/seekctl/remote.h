@@ -1,5 +1,6 @@
 #pragma once
-// seekctl as a client of seek-planner: channels, deadlines, and status codes as exit codes.
+// seekctl as a client of seek's services (seek-planner, seek-aggregator): channels, deadlines,
+// and status codes as exit codes.
 
 #include <grpcpp/channel.h>
 #include <grpcpp/client_context.h>
@@ -12,7 +13,8 @@
 namespace seek::cli {
 
 struct RemoteOptions {
-  std::string server;   // host:port; empty: run in-process
+  std::string service = "seek-planner";  // for messages: what runs at `server`
+  std::string server;   // host:port; empty: run in-process (where the command can)
   double timeout = 60;  // s, the deadline of every call
   std::string tls_ca;   // PEM file: use TLS, trusting this CA
   std::string tls_cert; // PEM files: present a client certificate (mTLS)
@@ -27,7 +29,10 @@ class RemoteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-void add_remote_options(CLI::App* command, RemoteOptions& options);
+// --server (from the environment variable `server_env` too), --timeout and the TLS options.
+void add_remote_options(CLI::App* command, RemoteOptions& options, const std::string& server_help =
+                            "Ask seek-planner at HOST:PORT instead of computing in-process",
+                        const std::string& server_env = "SEEK_SERVER");
 std::shared_ptr<grpc::Channel> open_channel(const RemoteOptions& options);
 void set_deadline(grpc::ClientContext& context, const RemoteOptions& options);
 

@@ -111,10 +111,12 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
     *r->mutable_start_pose() = begin.start_pose();
     r->set_success(false);
     r->set_outcome("interrupted (agent restarted)");
-    r->set_skill_id(settings_.skill_id);
+    r->set_skill_id(begin.skill_id());
+    r->set_planner(begin.planner());
+    *r->mutable_options() = begin.options();
     r->set_started_at(begin.started_at());
     r->set_finished_at(unix_now());
-    r->set_agent_version(SEEK_VERSION);
+    r->set_agent_version(begin.agent_version());
     journal_->append(entry);
     spdlog::warn("trial {} was interrupted by a restart; recorded as such", begin.trial_id());
   }
@@ -256,6 +258,10 @@ void Agent::handle(const AgentEvent& event) {
     b->set_trial(static_cast<std::uint32_t>(e.trial));
     for (int i = 0; i < 4; ++i) b->add_start_pose(e.start_pose[i]);
     b->set_started_at(begin_time_[static_cast<size_t>(e.trial)]);
+    b->set_skill_id(settings_.skill_id);
+    b->set_planner(settings_.planner_name);
+    *b->mutable_options() = c.plan();
+    b->set_agent_version(SEEK_VERSION);
     journal_->append(entry);
     spdlog::info("trial {}: started at ({:.1f}, {:.1f}) mm", id, 1000 * e.start_pose[0], 1000 * e.start_pose[1]);
     return;

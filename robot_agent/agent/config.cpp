@@ -90,6 +90,7 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
     throw InputError("trace_folder", "traces trials that run plans; recording mode runs none (unset one of them)");
   }
 
+  s.planner_name = "demonstration";  // recording: the teacher is the planner
   if (!s.trial.recording) {
     if (c.skill().empty()) throw InputError("skill", "is needed to plan (or set record_demonstrations to record)");
     v1::Skill message;

@@ -46,3 +46,7 @@ seek_add_test(control_realtime_tests
 seek_add_test(plot_tests
   SOURCES plot/figures_test.cpp
   DEPS seek_plot)
+
+seek_add_test(statistics_tests
+  SOURCES aggregator/statistics_test.cpp
+  DEPS seek_statistics)

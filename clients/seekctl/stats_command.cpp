@@ -1,0 +1,198 @@
+// seekctl stats: success rates with 95 % Wilson intervals and time to success, from
+// seek-aggregator or from agents' local journals.
+
+#include <cstdio>
+#include <memory>
+
+#include "clients/seekctl/commands.h"
+#include "clients/seekctl/files.h"
+#include "clients/seekctl/remote.h"
+#include "clients/seekctl/tables.h"
+#include "robot_agent/agent/journal.h"
+#include "seek/v1/aggregator.grpc.pb.h"
+#include "services/aggregator/statistics.h"
+#include "services/planner/common/error.h"
+#include "services/planner/convert/json.h"
+
+namespace seek::cli {
+namespace {
+
+RemoteOptions aggregator_remote() {
+  RemoteOptions options;
+  options.service = "seek-aggregator";
+  return options;
+}
+
+struct StatsArguments {
+  RemoteOptions remote = aggregator_remote();
+  std::vector<std::string> journals;
+  std::vector<std::string> by;
+  v1::TrialFilter filter;
+  std::string format = "table";
+};
+
+std::string percent(double p) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof buffer, "%.1f%%", 100 * p);
+  return buffer;
+}
+
+std::string seconds(double s) {
+  char buffer[24];
+  std::snprintf(buffer, sizeof buffer, "%.1f", s);
+  return buffer;
+}
+
+std::string outcome_summary(const v1::StatsRow& row) {
+  // Failures first by count: what went wrong, at a glance.
+  std::vector<std::pair<std::string, std::uint32_t>> failures;
+  for (const auto& [outcome, n] : row.outcomes()) {
+    if (outcome != "success") failures.emplace_back(outcome, n);
+  }
+  std::sort(failures.begin(), failures.end(), [](const auto& a, const auto& b) {
+    return a.second != b.second ? a.second > b.second : a.first < b.first;
+  });
+  std::string text;
+  for (const auto& [outcome, n] : failures) text += (text.empty() ? "" : ", ") + outcome + " " + std::to_string(n);
+  return text.empty() ? "-" : text;
+}
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+// For people: a rate with its interval, time to success as median and p10-p90.
+Table text_table(const v1::StatsReply& reply) {
+  Table table;
+  std::vector<std::string> header(reply.group_by().begin(), reply.group_by().end());
+  for (const char* column : {"successes", "rate", "95% CI", "time to success", "p10-p90", "max force", "failures"}) {
+    header.emplace_back(column);
+  }
+  table.header(header);
+  for (const v1::StatsRow& row : reply.rows()) {
+    std::vector<std::string> cells(row.key().begin(), row.key().end());
+    const bool any = row.successes() > 0;
+    cells.push_back(std::to_string(row.successes()) + "/" + std::to_string(row.trials()));
+    cells.push_back(percent(row.success_rate()));
+    cells.push_back("[" + percent(row.rate_low()) + ", " + percent(row.rate_high()) + "]");
+    cells.push_back(any ? seconds(row.time_to_success_median()) + " s" : "-");
+    cells.push_back(any ? seconds(row.time_to_success_p10()) + "-" + seconds(row.time_to_success_p90()) + " s" : "-");
+    cells.push_back(seconds(row.max_force_median()) + " N");
+    cells.push_back(outcome_summary(row));
+    table.row(cells);
+  }
+  return table;
+}
+
+// For programs: plain numbers in SI units.
+Table csv_table(const v1::StatsReply& reply) {
+  Table table;
+  std::vector<std::string> header(reply.group_by().begin(), reply.group_by().end());
+  for (const char* column : {"trials", "successes", "success_rate", "rate_low", "rate_high", "time_to_success_p10",
+                             "time_to_success_median", "time_to_success_p90", "time_to_success_mean",
+                             "duration_mean", "max_force_median", "failures"}) {
+    header.emplace_back(column);
+  }
+  table.header(header);
+  for (const v1::StatsRow& row : reply.rows()) {
+    std::vector<std::string> cells(row.key().begin(), row.key().end());
+    for (double v : {double(row.trials()), double(row.successes()), row.success_rate(), row.rate_low(),
+                     row.rate_high(), row.time_to_success_p10(), row.time_to_success_median(),
+                     row.time_to_success_p90(), row.time_to_success_mean(), row.duration_mean(),
+                     row.max_force_median()}) {
+      cells.push_back(number(v));
+    }
+    cells.push_back(outcome_summary(row));
+    table.row(cells);
+  }
+  return table;
+}
+
+void print_stats(const v1::StatsReply& reply, const std::string& format) {
+  if (format == "json") {
+    std::printf("%s\n", convert::to_json(reply).c_str());
+  } else if (format == "csv") {
+    std::printf("%s", csv_table(reply).csv().c_str());
+  } else {
+    std::printf("%s%u trials\n", text_table(reply).text().c_str(), reply.trials());
+  }
+}
+
+v1::StatsReply local_stats(const StatsArguments& args, const v1::StatsRequest& request) {
+  std::vector<v1::TrialRecord> records;
+  for (const std::string& path : args.journals) {
+    std::vector<v1::JournalEntry> entries;
+    try {
+      entries = agent::read_journal(path);
+    } catch (const std::exception& e) {
+      throw InputError(path, e.what());
+    }
+    for (const v1::JournalEntry& e : entries) {
+      if (e.has_outcome()) records.push_back(e.outcome());
+    }
+  }
+  return aggregate::summarise(records, request);
+}
+
+v1::StatsReply remote_stats(const StatsArguments& args, const v1::StatsRequest& request) {
+  const auto stub = v1::Aggregator::NewStub(open_channel(args.remote));
+  grpc::ClientContext context;
+  set_deadline(context, args.remote);
+  v1::StatsReply reply;
+  const grpc::Status status = stub->GetStats(&context, request, &reply);
+  if (!status.ok()) throw_status(status, args.remote, "GetStats");
+  return reply;
+}
+
+void run_stats(const StatsArguments& args) {
+  if (args.journals.empty() == args.remote.server.empty()) {
+    throw InputError("--server", "give seek-aggregator's address (--server HOST:PORT) or agents' journals "
+                                 "(--journal FILE ...), one of the two");
+  }
+  v1::StatsRequest request;
+  *request.mutable_filter() = args.filter;
+  for (const std::string& key : args.by) request.add_group_by(key);
+  try {
+    aggregate::validate(request);
+  } catch (const InputError& e) {
+    throw InputError("--by", e.detail());
+  }
+  print_stats(args.journals.empty() ? remote_stats(args, request) : local_stats(args, request), args.format);
+}
+
+}  // namespace
+
+void add_stats_command(CLI::App& app, Action& run) {
+  auto args = std::make_shared<StatsArguments>();
+  CLI::App* stats = app.add_subcommand(
+      "stats", "Success rates (95 % Wilson intervals) and time to success, grouped, from seek-aggregator or journals.");
+  stats->add_option("--journal", args->journals, "Read these seek-agent journals instead of asking seek-aggregator")
+      ->check(CLI::ExistingFile);
+  std::string keys;
+  for (const std::string& k : aggregate::group_keys()) keys += (keys.empty() ? "" : ", ") + k;
+  stats->add_option("--by", args->by, "Group by these keys, comma separated: " + keys)->delimiter(',');
+  auto* f = &args->filter;
+  stats->add_option_function<std::string>("--skill", [f](const std::string& v) { f->set_skill_id(v); },
+                                          "Only this skill (an id prefix is enough)");
+  stats->add_option_function<std::string>("--planner", [f](const std::string& v) { f->set_planner(v); },
+                                          "Only this planner: tshix, ergodic, spiral, random_walk");
+  stats->add_option_function<std::string>("--robot", [f](const std::string& v) { f->set_robot_id(v); },
+                                          "Only this robot");
+  stats->add_option_function<std::uint32_t>("--samples", [f](std::uint32_t v) { f->set_samples(v); },
+                                            "Only TSHIX plans of this many samples");
+  stats->add_option_function<std::int64_t>("--campaign", [f](std::int64_t v) { f->set_campaign(v); },
+                                           "Only this campaign id");
+  stats->add_option_function<double>("--since", [f](double v) { f->set_since(v); },
+                                     "Only trials finished at or after this unix time (s)");
+  stats->add_option_function<double>("--until", [f](double v) { f->set_until(v); },
+                                     "Only trials finished before this unix time (s)");
+  stats->add_option("--format", args->format, "table, csv or json")
+      ->check(CLI::IsMember({"table", "csv", "json"}))
+      ->capture_default_str();
+  add_remote_options(stats, args->remote, "seek-aggregator at HOST:PORT", "SEEK_AGGREGATOR");
+  stats->callback([&run, args] { run = [args] { run_stats(*args); }; });
+}
+
+}  // namespace seek::cli

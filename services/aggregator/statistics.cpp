@@ -1,0 +1,154 @@
+#include "services/aggregator/statistics.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+
+#include "services/planner/common/error.h"
+#include "services/planner/plan/search_plan.h"
+
+namespace seek::aggregate {
+
+Interval wilson_interval(unsigned successes, unsigned trials, double z) {
+  if (trials == 0) return {0, 1};
+  const double n = trials, p = successes / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z / (1 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0;
+  const double h = q * static_cast<double>(sorted.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(h));
+  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  return sorted[below] + (h - static_cast<double>(below)) * (sorted[above] - sorted[below]);
+}
+
+const std::vector<std::string>& group_keys() {
+  static const std::vector<std::string> kKeys = {"skill", "planner", "samples", "feed_forward", "robot", "campaign",
+                                                 "outcome"};
+  return kKeys;
+}
+
+void validate(const v1::StatsRequest& request) {
+  const auto& keys = group_keys();
+  for (int i = 0; i < request.group_by_size(); ++i) {
+    const std::string& key = request.group_by(i);
+    const std::string where = "group_by[" + std::to_string(i) + "]";
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+      std::string expected;
+      for (const std::string& k : keys) expected += (expected.empty() ? "" : ", ") + k;
+      throw InputError(where, "unknown key '" + key + "'; expected one of " + expected);
+    }
+    for (int j = 0; j < i; ++j) {
+      if (request.group_by(j) == key) throw InputError(where, "'" + key + "' is already grouped by");
+    }
+  }
+}
+
+namespace {
+
+std::uint32_t tshix_samples(const v1::TrialRecord& r) {
+  if (r.planner() != "tshix") return 0;
+  return r.options().tshix().samples() ? r.options().tshix().samples()
+                                       : static_cast<std::uint32_t>(plan::TshixOptions{}.samples);
+}
+
+// Keys that hold numbers sort as numbers.
+bool key_less(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    if (a[i] == b[i]) continue;
+    long long x = 0, y = 0;
+    const auto ax = std::from_chars(a[i].data(), a[i].data() + a[i].size(), x);
+    const auto by = std::from_chars(b[i].data(), b[i].data() + b[i].size(), y);
+    const bool numbers = ax.ec == std::errc() && ax.ptr == a[i].data() + a[i].size() && by.ec == std::errc() &&
+                         by.ptr == b[i].data() + b[i].size();
+    return numbers ? x < y : a[i] < b[i];
+  }
+  return a.size() < b.size();
+}
+
+}  // namespace
+
+bool matches(const v1::TrialRecord& r, const v1::TrialFilter& f) {
+  if (!f.skill_id().empty() && r.skill_id().compare(0, f.skill_id().size(), f.skill_id()) != 0) return false;
+  if (!f.planner().empty() && r.planner() != f.planner()) return false;
+  if (!f.robot_id().empty() && r.robot_id() != f.robot_id()) return false;
+  if (f.samples() && tshix_samples(r) != f.samples()) return false;
+  if (f.since() > 0 && r.finished_at() < f.since()) return false;
+  if (f.until() > 0 && r.finished_at() >= f.until()) return false;
+  if (f.campaign() && r.campaign() != f.campaign()) return false;
+  return true;
+}
+
+std::string key_value(const v1::TrialRecord& r, const std::string& key) {
+  if (key == "skill") return r.skill_id();
+  if (key == "planner") return r.planner().empty() ? "-" : r.planner();
+  if (key == "samples") return r.planner() == "tshix" ? std::to_string(tshix_samples(r)) : "-";
+  if (key == "feed_forward") return r.options().without_feed_forward() ? "off" : "on";
+  if (key == "robot") return r.robot_id();
+  if (key == "campaign") return std::to_string(r.campaign());
+  if (key == "outcome") return r.outcome();
+  return "?";
+}
+
+v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records, const v1::StatsRequest& request) {
+  validate(request);
+  struct Group {
+    std::vector<const v1::TrialRecord*> records;
+  };
+  std::vector<std::pair<std::vector<std::string>, Group>> groups;
+  std::map<std::vector<std::string>, std::size_t> index;
+  v1::StatsReply reply;
+  *reply.mutable_group_by() = request.group_by();
+  for (const v1::TrialRecord& r : records) {
+    if (!matches(r, request.filter())) continue;
+    std::vector<std::string> key;
+    for (const std::string& k : request.group_by()) key.push_back(key_value(r, k));
+    const auto [it, inserted] = index.try_emplace(key, groups.size());
+    if (inserted) groups.push_back({key, {}});
+    groups[it->second].second.records.push_back(&r);
+  }
+  std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return key_less(a.first, b.first); });
+  std::uint32_t total = 0;
+  for (const auto& [key, group] : groups) {
+    v1::StatsRow* row = reply.add_rows();
+    for (const std::string& k : key) row->add_key(k);
+    std::vector<double> times, forces;
+    double duration = 0;
+    std::uint32_t successes = 0;
+    for (const v1::TrialRecord* r : group.records) {
+      if (r->success()) {
+        ++successes;
+        times.push_back(r->time_to_success());
+      }
+      forces.push_back(r->max_force());
+      duration += r->duration();
+      ++(*row->mutable_outcomes())[r->outcome().empty() ? "unknown" : r->outcome()];
+    }
+    const auto n = static_cast<std::uint32_t>(group.records.size());
+    total += n;
+    std::sort(times.begin(), times.end());
+    std::sort(forces.begin(), forces.end());
+    const Interval ci = wilson_interval(successes, n);
+    row->set_trials(n);
+    row->set_successes(successes);
+    row->set_success_rate(n ? static_cast<double>(successes) / n : 0);
+    row->set_rate_low(ci.low);
+    row->set_rate_high(ci.high);
+    row->set_time_to_success_p10(quantile(times, 0.1));
+    row->set_time_to_success_median(quantile(times, 0.5));
+    row->set_time_to_success_p90(quantile(times, 0.9));
+    double sum = 0;
+    for (double t : times) sum += t;
+    row->set_time_to_success_mean(times.empty() ? 0 : sum / static_cast<double>(times.size()));
+    row->set_duration_mean(n ? duration / n : 0);
+    row->set_max_force_median(quantile(forces, 0.5));
+  }
+  reply.set_trials(total);
+  return reply;
+}
+
+}  // namespace seek::aggregate

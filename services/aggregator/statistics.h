@@ -1,0 +1,37 @@
+#pragma once
+// Success statistics over trial outcomes: filtering, grouping, 95 % Wilson intervals and
+// time-to-success quantiles. Pure functions of the records, shared by seek-aggregator (over
+// its store) and seekctl stats (over local journals), so both report the same numbers.
+
+#include <string>
+#include <vector>
+
+#include "seek/v1/aggregator.pb.h"
+
+namespace seek::aggregate {
+
+struct Interval {
+  double low = 0, high = 0;
+};
+
+// The 95 % (z = 1.96) Wilson score interval of a binomial proportion; [0, 1] for no trials.
+Interval wilson_interval(unsigned successes, unsigned trials, double z = 1.959963984540054);
+
+// Type 7 quantile (linear between order statistics, numpy's default) of sorted values.
+double quantile(const std::vector<double>& sorted, double q);
+
+// The group keys StatsRequest.group_by accepts, in their documented order.
+const std::vector<std::string>& group_keys();
+
+// Throws InputError naming group_by[i] for an unknown or repeated key.
+void validate(const v1::StatsRequest& request);
+
+bool matches(const v1::TrialRecord& record, const v1::TrialFilter& filter);
+
+// A record's value of a group key ("tshix", "300", "on", ...).
+std::string key_value(const v1::TrialRecord& record, const std::string& key);
+
+// One row per group of the records that match the filter, sorted by key (numbers as numbers).
+v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records, const v1::StatsRequest& request);
+
+}  // namespace seek::aggregate

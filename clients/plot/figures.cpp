@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 
 #include "clients/plot/svg.h"
@@ -248,7 +249,7 @@ std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill)
 
 std::string trace_figure(const Trace& trace) {
   Figure figure(figure_width(3), kFigureHeight,
-                "trial " + trace.name + format(": %.1f s traced", trace.t[trace.t.size() - 1] - trace.t[0]));
+                "trial " + std::filesystem::path(trace.name).stem().string() + format(": %.1f s traced", trace.t[trace.t.size() - 1] - trace.t[0]));
   const Eigen::VectorXd t = trace.t.array() - trace.t[0];
   const Range time = Range::of(t);
   static const char* kForces[] = {"fx", "fy", "fz"};

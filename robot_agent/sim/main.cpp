@@ -263,7 +263,7 @@ int main(int argc, char** argv) {
       inserted += t.inserted ? 1 : 0;
       if (truth.is_open()) truth << truth_line(t, scene, scene_name, campaign.seed) << std::endl;
       if (!quiet) {
-        std::printf("trial %d%s: %s%s, agent: %s, %.1f s simulated, max force %.1f N (%d/%d inserted; %.1fx real time)\n",
+        std::printf("trial %d%s: %s%s, agent: %s, %.1f s simulated, peak contact force %.0f N (%d/%d inserted; %.1fx real time)\n",
                     t.trial, campaign.trials > 0 ? ("/" + std::to_string(campaign.trials)).c_str() : "", t.reason.c_str(),
                     t.inserted ? (" after " + std::to_string(t.time_to_insertion).substr(0, 5) + " s").c_str() : "",
                     seek::fri::to_string(t.agent_outcome), t.duration, t.max_force, inserted, trials_done,

@@ -32,3 +32,8 @@ add_dependencies(agent_process_tests seek-agent seek-sim seek-planner seekctl)
 seek_add_test(journal_tests
   SOURCES journal_test.cpp
   DEPS seek_test_support seek_agent)
+
+seek_add_test(demo_tests
+  SOURCES demo_test.cpp
+  DEPS seek_test_support)
+add_dependencies(demo_tests seek-agent seek-sim seek-planner seekctl)

@@ -1,0 +1,40 @@
+// The README's main job, small: clients/demo/seek-demo runs the whole loop on loopback (teach,
+// fit, campaign, figures, success table) and leaves everything it promises.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tests/support/process.h"
+
+namespace seek {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(Demo, RunsTheWholeLoopAndLeavesItsFiles) {
+  const std::string dir = testing::scratch_directory("Demo.WholeLoop") + "/out";
+  const std::string bin = std::filesystem::path(testing::binary("seekctl")).parent_path().string();
+  const testing::ProcessResult demo = testing::run_process(
+      {std::string(SEEK_SOURCE_DIR) + "/clients/demo/seek-demo", "--trials", "2", "--demos", "2", "--samples", "200",
+       "--output", dir, "--bin", bin});
+  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
+  EXPECT_THAT(demo.out, HasSubstr("trial 2/2:"));
+  EXPECT_THAT(demo.out, HasSubstr("planner  samples  feed_forward  successes"));
+  EXPECT_THAT(demo.out, HasSubstr("tshix    200"));
+  for (const char* file : {"skill.json", "outcomes.journal", "success.txt", "figures/skill.svg", "figures/plan.svg",
+                           "figures/forces.svg", "demos", "plans", "traces", "sim/truth.jsonl"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
+}
+
+TEST(Demo, BadFlagsSayWhatIsExpected) {
+  const testing::ProcessResult bad =
+      testing::run_process({std::string(SEEK_SOURCE_DIR) + "/clients/demo/seek-demo", "--scene", "table"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--scene must be peg or socket, not 'table'"));
+}
+
+}  // namespace
+}  // namespace seek

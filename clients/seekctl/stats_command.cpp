@@ -182,6 +182,8 @@ void add_stats_command(CLI::App& app, Action& run) {
                                           "Only this robot");
   stats->add_option_function<std::uint32_t>("--samples", [f](std::uint32_t v) { f->set_samples(v); },
                                             "Only TSHIX plans of this many samples");
+  stats->add_option_function<std::string>("--label", [f](const std::string& v) { f->set_label(v); },
+                                          "Only trials of this label (seek-agent --label)");
   stats->add_option_function<std::int64_t>("--campaign", [f](std::int64_t v) { f->set_campaign(v); },
                                            "Only this campaign id");
   stats->add_option_function<double>("--since", [f](double v) { f->set_since(v); },

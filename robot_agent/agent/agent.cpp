@@ -117,6 +117,7 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
     r->set_started_at(begin.started_at());
     r->set_finished_at(unix_now());
     r->set_agent_version(begin.agent_version());
+    r->set_label(begin.label());
     journal_->append(entry);
     spdlog::warn("trial {} was interrupted by a restart; recorded as such", begin.trial_id());
   }
@@ -262,6 +263,7 @@ void Agent::handle(const AgentEvent& event) {
     b->set_planner(settings_.planner_name);
     *b->mutable_options() = c.plan();
     b->set_agent_version(SEEK_VERSION);
+    b->set_label(c.label());
     journal_->append(entry);
     spdlog::info("trial {}: started at ({:.1f}, {:.1f}) mm", id, 1000 * e.start_pose[0], 1000 * e.start_pose[1]);
     return;
@@ -296,6 +298,7 @@ void Agent::handle(const AgentEvent& event) {
   r->set_started_at(begin_time_[static_cast<size_t>(e.trial)]);
   r->set_finished_at(unix_now());
   r->set_agent_version(SEEK_VERSION);
+  r->set_label(c.label());
   journal_->append(entry);
   ++trials_finished_;
   if (settings_.trial.recording) {

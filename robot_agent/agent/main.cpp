@@ -25,18 +25,22 @@ int main(int argc, char** argv) {
                "seek-agent"};
   std::string config_path, log_level = "info";
   seek::v1::AgentConfig overrides;
-  std::string robot_id, fri_listen, planner, skill, journal, flight_recorder, record, planner_type, trace, plan_folder;
-  int samples = 0, max_trials = -1;
+  std::string robot_id, fri_listen, planner, skill, journal, flight_recorder, record, planner_type, trace, plan_folder,
+      label;
+  int samples = 0, match_samples = 0, max_trials = -1;
   long long seed = -1;
   bool no_feed_forward = false, realtime = false, constant_stiffness = false;
   app.add_option("-c,--config", config_path, "Configuration file (JSON of seek.v1.AgentConfig, proto/seek/v1/agent.proto)");
   app.add_option("--robot-id", robot_id, "Names this robot in every record");
+  app.add_option("--label", label, "Free text on every record (an experiment's name); seekctl stats --by label");
   app.add_option("--fri-listen", fri_listen, "HOST:PORT of the FRI remote (default 127.0.0.1:49938)");
   app.add_option("--planner", planner, "seek-planner HOST:PORT (default: plan in-process)");
   app.add_option("--skill", skill, "Skill JSON to plan with");
   app.add_option("--planner-type", planner_type, "tshix, ergodic, spiral or random_walk (overrides the file's plan)")
       ->check(CLI::IsMember({"tshix", "ergodic", "spiral", "random_walk"}));
   app.add_option("--samples", samples, "TSHIX samples per plan");
+  app.add_option("--match-samples", match_samples,
+                 "Ergodic and random-walk plans as long as a TSHIX plan of this many samples (default 300)");
   app.add_option("--seed", seed, "Base of the per-trial seeds");
   app.add_flag("--no-feed-forward", no_feed_forward, "No superposed wrench (the paper's controller analysis)");
   app.add_flag("--constant-stiffness", constant_stiffness, "The same planar stiffness in every direction");
@@ -59,6 +63,7 @@ int main(int argc, char** argv) {
     seek::v1::AgentConfig config;
     if (!config_path.empty()) config = seek::agent::read_config(config_path);
     if (!robot_id.empty()) config.set_robot_id(robot_id);
+    if (!label.empty()) config.set_label(label);
     if (!fri_listen.empty()) config.set_fri_listen(fri_listen);
     if (!planner.empty()) config.set_planner(planner == "in-process" ? "" : planner);
     if (!skill.empty()) config.set_skill(skill);
@@ -76,7 +81,24 @@ int main(int argc, char** argv) {
     if (planner_type == "ergodic") config.mutable_plan()->mutable_ergodic();
     if (planner_type == "spiral") config.mutable_plan()->mutable_spiral();
     if (planner_type == "random_walk") config.mutable_plan()->mutable_random_walk();
-    if (samples > 0) config.mutable_plan()->mutable_tshix()->set_samples(static_cast<std::uint32_t>(samples));
+    if (samples > 0) {
+      if (config.plan().planner_case() != seek::v1::PlanOptions::kTshix &&
+          config.plan().planner_case() != seek::v1::PlanOptions::PLANNER_NOT_SET) {
+        throw seek::InputError("--samples", "applies to TSHIX plans; for ergodic and random-walk plans give "
+                                            "--match-samples (their length)");
+      }
+      config.mutable_plan()->mutable_tshix()->set_samples(static_cast<std::uint32_t>(samples));
+    }
+    if (match_samples > 0) {
+      auto* plan = config.mutable_plan();
+      if (!plan->has_ergodic() && !plan->has_random_walk()) {
+        throw seek::InputError("--match-samples", "applies to ergodic and random-walk plans; TSHIX plans take --samples");
+      }
+      if (plan->has_ergodic()) plan->mutable_ergodic()->set_match_samples(static_cast<std::uint32_t>(match_samples));
+      if (plan->has_random_walk()) {
+        plan->mutable_random_walk()->set_match_samples(static_cast<std::uint32_t>(match_samples));
+      }
+    }
 
     seek::learn::Skill loaded;
     seek::agent::AgentSettings settings = seek::agent::settle(config, &loaded);

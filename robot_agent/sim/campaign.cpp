@@ -22,7 +22,13 @@ void RobotProgram::offer_next_trial(KrcController& krc) {
                    options_.start_height, scene_.hole[2] + rz);
   if (options_.teach) {
     const bool socket = scene_.pins > 0;
-    start = teacher_start(scene_, trial_ - 1, std::max(options_.trials, 1), socket, random_, options_.start_height);
+    if (options_.teacher_starts.empty()) {
+      start = teacher_start(scene_, trial_ - 1, std::max(options_.trials, 1), socket, random_, options_.start_height);
+    } else {
+      const Eigen::Vector2d& o = options_.teacher_starts[static_cast<std::size_t>(trial_ - 1) % options_.teacher_starts.size()];
+      start = {scene_.hole[0] + c * o.x() - s * o.y(), scene_.hole[1] + s * o.x() + c * o.y(), options_.start_height,
+               scene_.hole[2] + rz};
+    }
     teacher_ = std::make_unique<Teacher>(scene_, start, socket, options_.teacher, options_.seed * 1000 + static_cast<std::uint64_t>(trial_));
   }
   krc.hold_at(start);

@@ -35,6 +35,8 @@ struct CampaignOptions {
   // the tool drops into the hole; the program then ends the trial.
   bool teach = false;
   TeacherOptions teacher;
+  // Where teacher k starts (target frame, cycling); empty: worst-case starts around the target.
+  std::vector<Eigen::Vector2d> teacher_starts;
 };
 
 struct TrialTruth {

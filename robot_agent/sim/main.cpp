@@ -138,7 +138,20 @@ int main(int argc, char** argv) {
   app.add_option("--teacher-speed", campaign.teacher.speed, "m/s")->capture_default_str()->group(teacher_group);
   app.add_option("--teacher-press", campaign.teacher.press_force, "N")->capture_default_str()->group(teacher_group);
   app.add_option("--teacher-tremor", campaign.teacher.tremor, "m")->capture_default_str()->group(teacher_group);
+  std::vector<double> teacher_starts;
+  app.add_option("--teacher-starts", teacher_starts,
+                 "With --teach: x1,y1[,x2,y2...] where the teachers start, relative to the target, m (one per trial, "
+                 "cycling; the angle as --start-rz); default: worst-case starts around the target")
+      ->delimiter(',')
+      ->group(teacher_group);
   CLI11_PARSE(app, argc, argv);
+  if (teacher_starts.size() % 2 != 0) {
+    std::fprintf(stderr, "seek-sim: error: --teacher-starts: %zu numbers; expected pairs x,y\n", teacher_starts.size());
+    return 2;
+  }
+  for (std::size_t i = 0; i + 1 < teacher_starts.size(); i += 2) {
+    campaign.teacher_starts.emplace_back(teacher_starts[i], teacher_starts[i + 1]);
+  }
 
   scene_parameters.kind = seek::sim::parse_scene_kind(scene_name);
   if (hole_xy.size() == 2) scene_parameters.hole_position = {hole_xy[0], hole_xy[1]};

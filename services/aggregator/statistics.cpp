@@ -27,8 +27,8 @@ double quantile(const std::vector<double>& sorted, double q) {
 }
 
 const std::vector<std::string>& group_keys() {
-  static const std::vector<std::string> kKeys = {"skill", "planner", "samples", "feed_forward", "robot", "campaign",
-                                                 "outcome"};
+  static const std::vector<std::string> kKeys = {"label", "skill",    "planner", "samples", "feed_forward",
+                                                 "robot", "campaign", "outcome"};
   return kKeys;
 }
 
@@ -80,10 +80,12 @@ bool matches(const v1::TrialRecord& r, const v1::TrialFilter& f) {
   if (f.since() > 0 && r.finished_at() < f.since()) return false;
   if (f.until() > 0 && r.finished_at() >= f.until()) return false;
   if (f.campaign() && r.campaign() != f.campaign()) return false;
+  if (!f.label().empty() && r.label() != f.label()) return false;
   return true;
 }
 
 std::string key_value(const v1::TrialRecord& r, const std::string& key) {
+  if (key == "label") return r.label().empty() ? "-" : r.label();
   if (key == "skill") return r.skill_id();
   if (key == "planner") return r.planner().empty() ? "-" : r.planner();
   if (key == "samples") return r.planner() == "tshix" ? std::to_string(tshix_samples(r)) : "-";

@@ -139,7 +139,7 @@ GeometricPath random_walk_path(const learn::Skill& skill, const RandomWalkOption
   const double step = options.step_length > 0 ? options.step_length : 0.1 * skill.timing.moving_speed_median;
   if (!(step > 0)) throw InputError("random_walk.step_length", "the skill has no speed statistics; give a step length");
   const double length = options.length > 0 ? options.length
-                                           : reference_tshix_length(skill, 300, start, seed, cancelled);
+                                           : reference_tshix_length(skill, options.match_samples, start, seed, cancelled);
   const auto steps = static_cast<Eigen::Index>(std::ceil(length / step));
   if (steps > 2000000) throw LimitError("random_walk.length", "would take more than 2000000 steps");
 

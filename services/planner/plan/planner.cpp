@@ -89,6 +89,8 @@ void validate_plan_request(const learn::Skill& skill, const PlanRequest& request
                           require(finite_non_negative(o.step_length), "random_walk.step_length", "must be >= 0 m");
                           require(finite_non_negative(o.length), "random_walk.length", "must be >= 0 m");
                           require(finite_non_negative(o.turn_std), "random_walk.turn_std", "must be >= 0 rad");
+                          require(o.match_samples >= 2 && o.match_samples <= kMaxTshixSamples,
+                                  "random_walk.match_samples", "must be in 2..20000");
                         }},
              request.planner);
 

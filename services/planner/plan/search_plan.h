@@ -40,8 +40,9 @@ struct SpiralOptions {
 // Correlated random walk confined to the skill's exploration region (Abu-Dakka et al. 2014).
 struct RandomWalkOptions {
   double step_length = 0;  // m (scaled); 0 = the demonstrators' speed times 0.1 s
-  double length = 0;       // m (scaled); 0 = the expected length of a 300-point TSHIX itinerary
+  double length = 0;       // m (scaled); 0 = the length of a TSHIX plan of match_samples points
   double turn_std = 0.6;   // rad: heading change per step
+  int match_samples = 300;
 };
 
 // Ergodic planning (paper Sec. III-B-2; ergodic.h has the maths).

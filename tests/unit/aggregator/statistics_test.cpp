@@ -116,7 +116,7 @@ TEST(Statistics, UnknownOrRepeatedKeysAreNamed) {
     validate(request);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("group_by[1]: unknown key 'colour'; expected one of skill, planner"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr("group_by[1]: unknown key 'colour'; expected one of label, skill, planner"));
   }
   request.set_group_by(1, "planner");
   EXPECT_THROW(validate(request), InputError);

@@ -1,0 +1,77 @@
+# Shared by seek-demo and seek-experiment (sourced): seek's processes on loopback, each
+# stopped when the script ends however it ends. Set seek_name, seek_bin and seek_logs first.
+
+seek_children=()
+seek_cleanup() {
+  for pid in "${seek_children[@]}"; do kill "$pid" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+trap seek_cleanup EXIT
+
+seek_fail() {
+  echo "$seek_name: $1" >&2
+  echo "$seek_name: the logs are in $seek_logs/" >&2
+  exit 1
+}
+
+seek_step() { printf '\n== %s\n' "$1"; }
+
+seek_require_binaries() {
+  for program in seek-planner seek-sim seek-agent seekctl; do
+    [[ -x "$seek_bin/$program" ]] || { echo "$seek_name: $seek_bin/$program is missing; build first (./run demo does)" >&2; exit 2; }
+  done
+}
+
+# A UDP port for FRI, at random above the well-known ones; a taken one fails loudly at bind.
+seek_fri_port() { echo $((20000 + RANDOM % 30000)); }
+
+# Starts seek-planner on a free port; sets seek_planner_address.
+seek_start_planner() {
+  "$seek_bin/seek-planner" --listen 127.0.0.1:0 --metrics off >"$seek_logs/planner.log" 2>&1 &
+  seek_children+=($!)
+  seek_planner_address=""
+  for _ in $(seq 100); do
+    seek_planner_address=$(sed -n 's/.*seek-planner listening on \([0-9.:]*\) .*/\1/p' "$seek_logs/planner.log")
+    [[ -n "$seek_planner_address" ]] && break
+    sleep 0.05
+  done
+  [[ -n "$seek_planner_address" ]] || seek_fail "seek-planner did not start"
+  "$seek_bin/seekctl" health --server "$seek_planner_address" >/dev/null || seek_fail "seek-planner is not serving"
+}
+
+# seek_teach NAME DEMO_FOLDER SIM_ARGS...: a teaching campaign over FRI (seek-sim --teach)
+# recorded by seek-agent --record into DEMO_FOLDER.
+seek_teach() {
+  local name="$1" folder="$2"
+  shift 2
+  local port
+  port=$(seek_fri_port)
+  "$seek_bin/seek-sim" --teach --remote "127.0.0.1:$port" "$@" >"$seek_logs/$name-sim.log" 2>&1 &
+  local sim=$!
+  seek_children+=($sim)
+  "$seek_bin/seek-agent" --record "$folder" --fri-listen "127.0.0.1:$port" --robot-id teacher \
+    --journal "$folder/teaching.journal" >"$seek_logs/$name-agent.log" 2>&1 || seek_fail "seek-agent (recording $name) failed"
+  wait "$sim" || seek_fail "seek-sim (teaching $name) failed"
+  ls "$folder"/*.csv >/dev/null 2>&1 || seek_fail "no demonstration was recorded for $name"
+}
+
+# seek_campaign NAME SIM_ARGS... -- AGENT_ARGS...: a campaign, seek-sim against seek-agent with
+# plans from seek-planner; the simulator's line per trial is the progress.
+seek_campaign() {
+  local name="$1"
+  shift
+  local sim_args=() agent_args=()
+  while [[ $# -gt 0 && "$1" != "--" ]]; do sim_args+=("$1"); shift; done
+  [[ $# -gt 0 ]] && shift
+  agent_args=("$@")
+  local port
+  port=$(seek_fri_port)
+  mkdir -p "$(dirname "$seek_logs/$name")"
+  "$seek_bin/seek-sim" --remote "127.0.0.1:$port" "${sim_args[@]}" 2>"$seek_logs/$name-sim.log" \
+    | grep --line-buffered '^trial' | sed -u "s|^|  $name: |" &
+  local sim=$!
+  seek_children+=($sim)
+  "$seek_bin/seek-agent" --fri-listen "127.0.0.1:$port" --planner "$seek_planner_address" "${agent_args[@]}" \
+    >"$seek_logs/$name-agent.log" 2>&1 || seek_fail "seek-agent ($name) failed"
+  wait "$sim" || true  # the pipeline's status is sed's: the trial lines were shown
+}

@@ -36,7 +36,6 @@ seek_add_library(seek_convert
 
 # The gRPC shell: seek-planner.
 seek_add_library(seek_planner_server
-  SOURCES server/call_metrics.cpp server/planner_service.cpp server/planner_server.cpp
-  DEPS seek_convert seek_plan spdlog::spdlog gRPC::grpc++ gRPC::grpc++_reflection prometheus-cpp::core
-       prometheus-cpp::pull)
+  SOURCES server/planner_service.cpp server/planner_server.cpp
+  DEPS seek_service_host seek_convert seek_plan)
 seek_add_executable(seek-planner SOURCES server/main.cpp DEPS seek_planner_server CLI11::CLI11)

@@ -1,79 +1,11 @@
 #include "services/planner/server/planner_server.h"
 
-#include <grpcpp/ext/proto_server_reflection_plugin.h>
-#include <grpcpp/health_check_service_interface.h>
-#include <grpcpp/resource_quota.h>
-#include <grpcpp/security/server_credentials.h>
-#include <grpcpp/server_builder.h>
-
-#include <stdexcept>
-
 namespace seek::server {
 
 PlannerServer::PlannerServer(const ServerOptions& options)
-    : metrics_(kPlannerServiceName), service_(&metrics_, options.limits) {
-  grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-
-  std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
-  if (!options.tls_certificate_pem.empty()) {
-    grpc::SslServerCredentialsOptions ssl(options.tls_client_ca_pem.empty()
-                                              ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
-                                              : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
-    ssl.pem_root_certs = options.tls_client_ca_pem;
-    ssl.pem_key_cert_pairs.push_back({options.tls_private_key_pem, options.tls_certificate_pem});
-    credentials = grpc::SslServerCredentials(ssl);
-  }
-
-  grpc::ServerBuilder builder;
-  // gRPC shares ports (SO_REUSEPORT) by default: two planners would split one port's calls.
-  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
-  builder.AddListeningPort(options.listen, credentials, &port_);
-  builder.RegisterService(&service_);
-  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
-  builder.SetMaxSendMessageSize(options.max_message_bytes);
-  if (options.threads > 0) {
-    grpc::ResourceQuota quota("seek-planner");
-    quota.SetMaxThreads(options.threads + 2);  // handlers plus gRPC's pollers
-    builder.SetResourceQuota(quota);
-  }
-  server_ = builder.BuildAndStart();
-  if (!server_ || port_ == 0) {
-    throw std::runtime_error("cannot listen on " + options.listen +
-                             " (in use, or not an address of this machine); choose another with --listen");
-  }
-  address_ = options.listen.substr(0, options.listen.rfind(':')) + ":" + std::to_string(port_);
-  server_->GetHealthCheckService()->SetServingStatus(kPlannerServiceName, true);
-  server_->GetHealthCheckService()->SetServingStatus("", true);
-
-  if (!options.metrics_listen.empty()) {
-    try {
-      exposer_ = std::make_unique<prometheus::Exposer>(options.metrics_listen);
-    } catch (const std::exception& e) {
-      server_->Shutdown();
-      throw std::runtime_error("cannot serve metrics on " + options.metrics_listen + " (" + e.what() +
-                               "); choose another with --metrics or turn them off with --metrics off");
-    }
-    exposer_->RegisterCollectable(metrics_.registry());
-    const std::vector<int> ports = exposer_->GetListeningPorts();
-    metrics_address_ = options.metrics_listen.substr(0, options.metrics_listen.rfind(':')) + ":" +
-                       std::to_string(ports.empty() ? 0 : ports.front());
-  }
-}
-
-PlannerServer::~PlannerServer() {
-  if (server_) {
-    server_->Shutdown(std::chrono::system_clock::now());
-    server_->Wait();
-  }
-}
-
-void PlannerServer::shutdown(std::chrono::milliseconds grace) {
-  server_->GetHealthCheckService()->SetServingStatus(kPlannerServiceName, false);
-  server_->GetHealthCheckService()->SetServingStatus("", false);
-  server_->Shutdown(std::chrono::system_clock::now() + grace);
-}
-
-void PlannerServer::wait() { server_->Wait(); }
+    : metrics_(kPlannerServiceName),
+      service_(&metrics_, options.limits),
+      host_(std::make_unique<host::GrpcHost>(options, std::vector<grpc::Service*>{&service_}, kPlannerServiceName,
+                                             metrics_.registry(), "seek-planner")) {}
 
 }  // namespace seek::server

@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "services/host/call.h"
 #include "services/planner/common/error.h"
 #include "services/planner/convert/fit_convert.h"
 #include "services/planner/convert/plan_convert.h"
@@ -15,51 +16,8 @@
 namespace seek::server {
 namespace {
 
-// What one call's log line says besides its method, status and duration.
-struct CallRecord {
-  explicit CallRecord(const char* name, std::size_t bytes = 0) : method(name), request_bytes(bytes) {}
-  const char* method;
-  std::size_t request_bytes;
-  std::size_t reply_bytes = 0;
-  std::string skill_id;
-  std::string plan_id;
-};
-
-bool past_deadline(const grpc::ServerContext* context) {
-  return std::chrono::system_clock::now() >= context->deadline();
-}
-
 plan::CancellationCheck cancellation_of(grpc::ServerContext* context) {
-  return [context] { return context->IsCancelled() || past_deadline(context); };
-}
-
-// Runs one call: maps seek's exceptions to status codes one to one, logs a line, counts it.
-template <class Body>
-grpc::Status handle(CallMetrics* metrics, grpc::ServerContext* context, CallRecord record, Body&& body) {
-  const auto start = std::chrono::steady_clock::now();
-  grpc::Status status = grpc::Status::OK;
-  try {
-    body(record);
-  } catch (const LimitError& e) {
-    status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
-  } catch (const InputError& e) {
-    status = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, e.what());
-  } catch (const CancelledError&) {
-    status = past_deadline(context)
-                 ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
-                                "the deadline passed while planning; no partial result is returned")
-                 : grpc::Status(grpc::StatusCode::CANCELLED, "the call was cancelled");
-  } catch (const std::exception& e) {
-    status = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error (a bug in seek): ") + e.what());
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  metrics->record(record.method, status.error_code(), seconds);
-  if (!status.ok()) record.reply_bytes = 0;
-  spdlog::info("method={} status={} ms={:.3f} request_bytes={} reply_bytes={} skill={} plan={}{}{}", record.method,
-               status_code_name(status.error_code()), seconds * 1000, record.request_bytes, record.reply_bytes,
-               record.skill_id.empty() ? "-" : record.skill_id, record.plan_id.empty() ? "-" : record.plan_id,
-               status.ok() ? "" : " error=", status.error_message());
-  return status;
+  return [context] { return context->IsCancelled() || host::past_deadline(context); };
 }
 
 // The fit core names its options as the request's fields; demonstrations keep their own paths.
@@ -81,7 +39,7 @@ v1::Skill fit(const std::vector<learn::Demonstration>& demonstrations, const v1:
 
 grpc::Status PlannerService::FitSkill(grpc::ServerContext* context, const v1::FitSkillRequest* request,
                                       v1::Skill* reply) {
-  return handle(metrics_, context, CallRecord("FitSkill", request->ByteSizeLong()), [&](CallRecord& record) {
+  return host::handle_call(metrics_, context, host::CallRecord("FitSkill", request->ByteSizeLong()), [&](host::CallRecord& record) {
     if (static_cast<std::size_t>(request->demonstrations_size()) > limits_.max_demonstrations) {
       throw LimitError("demonstrations", std::to_string(request->demonstrations_size()) + " are above the limit of " +
                                              std::to_string(limits_.max_demonstrations));
@@ -91,14 +49,14 @@ grpc::Status PlannerService::FitSkill(grpc::ServerContext* context, const v1::Fi
       demonstrations.push_back(convert::from_proto(request->demonstrations(i), "demonstrations[" + std::to_string(i) + "]"));
     }
     *reply = fit(demonstrations, request->options());
-    record.skill_id = reply->id();
+    record.details += " skill=" + reply->id();
     record.reply_bytes = reply->ByteSizeLong();
   });
 }
 
 grpc::Status PlannerService::UploadDemonstrations(grpc::ServerContext* context,
                                                   grpc::ServerReader<v1::DemonstrationChunk>* reader, v1::Skill* reply) {
-  return handle(metrics_, context, CallRecord("UploadDemonstrations"), [&](CallRecord& record) {
+  return host::handle_call(metrics_, context, host::CallRecord("UploadDemonstrations"), [&](host::CallRecord& record) {
     v1::DemonstrationChunk chunk;
     std::vector<v1::Demonstration> assembled;
     v1::FitOptions options;
@@ -143,17 +101,17 @@ grpc::Status PlannerService::UploadDemonstrations(grpc::ServerContext* context,
       demonstrations.push_back(convert::from_proto(assembled[i], "demonstrations[" + std::to_string(i) + "]"));
     }
     *reply = fit(demonstrations, options);
-    record.skill_id = reply->id();
+    record.details += " skill=" + reply->id();
     record.reply_bytes = reply->ByteSizeLong();
   });
 }
 
 grpc::Status PlannerService::PlanSearch(grpc::ServerContext* context, const v1::PlanRequest* request,
                                         v1::SearchPlan* reply) {
-  return handle(metrics_, context, CallRecord("PlanSearch", request->ByteSizeLong()), [&](CallRecord& record) {
+  return host::handle_call(metrics_, context, host::CallRecord("PlanSearch", request->ByteSizeLong()), [&](host::CallRecord& record) {
     if (!request->has_skill()) throw InputError("skill", "is missing: send the skill that `fit` returned");
     const learn::Skill skill = convert::from_proto(request->skill(), "skill");
-    record.skill_id = skill.id;
+    record.details += " skill=" + skill.id;
     const plan::PlanRequest plan_request = convert::from_proto(request->options(), "options");
     plan::SearchPlan plan;
     try {
@@ -162,17 +120,17 @@ grpc::Status PlannerService::PlanSearch(grpc::ServerContext* context, const v1::
       convert::rethrow_with_path_prefix(e, "options");
     }
     *reply = convert::to_proto(plan);
-    record.plan_id = reply->id();
+    record.details += " plan=" + reply->id();
     record.reply_bytes = reply->ByteSizeLong();
   });
 }
 
 grpc::Status PlannerService::ScorePlan(grpc::ServerContext* context, const v1::ScoreRequest* request,
                                        v1::ScoreReply* reply) {
-  return handle(metrics_, context, CallRecord("ScorePlan", request->ByteSizeLong()), [&](CallRecord& record) {
+  return host::handle_call(metrics_, context, host::CallRecord("ScorePlan", request->ByteSizeLong()), [&](host::CallRecord& record) {
     if (!request->has_skill()) throw InputError("skill", "is missing");
     const learn::Skill skill = convert::from_proto(request->skill(), "skill");
-    record.skill_id = skill.id;
+    record.details += " skill=" + skill.id;
     plan::TimedTrajectory trajectory;
     switch (request->trajectory_case()) {
       case v1::ScoreRequest::kPlan: {
@@ -181,7 +139,7 @@ grpc::Status PlannerService::ScorePlan(grpc::ServerContext* context, const v1::S
           throw InputError("plan.motion", "is " + join_channel_names(plan.motion) + "; the skill's is " +
                                               join_channel_names(skill.motion));
         }
-        record.plan_id = plan.id;
+        record.details += " plan=" + plan.id;
         trajectory = {plan.t, plan.pose};
         break;
       }

@@ -13,7 +13,7 @@
 #include <memory>
 #include <string>
 
-namespace seek::server {
+namespace seek::host {
 
 class CallMetrics {
  public:
@@ -32,4 +32,4 @@ class CallMetrics {
 // "OK", "INVALID_ARGUMENT", ...: the canonical names of gRPC status codes.
 const char* status_code_name(grpc::StatusCode code);
 
-}  // namespace seek::server
+}  // namespace seek::host

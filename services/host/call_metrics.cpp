@@ -1,6 +1,6 @@
-#include "services/planner/server/call_metrics.h"
+#include "services/host/call_metrics.h"
 
-namespace seek::server {
+namespace seek::host {
 
 CallMetrics::CallMetrics(std::string service)
     : service_(std::move(service)),
@@ -45,4 +45,4 @@ const char* status_code_name(grpc::StatusCode code) {
   }
 }
 
-}  // namespace seek::server
+}  // namespace seek::host

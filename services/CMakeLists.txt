@@ -1,3 +1,4 @@
+add_subdirectory(base)
 add_subdirectory(host)
 add_subdirectory(telemetry)
 add_subdirectory(planner)

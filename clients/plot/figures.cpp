@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "clients/plot/svg.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::plot {
 namespace {

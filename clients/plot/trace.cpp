@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "services/planner/common/csv_table.h"
-#include "services/planner/common/error.h"
+#include "services/base/csv_table.h"
+#include "services/base/error.h"
 
 namespace seek::plot {
 namespace {

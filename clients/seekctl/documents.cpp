@@ -1,7 +1,7 @@
 #include "clients/seekctl/documents.h"
 
 #include "clients/seekctl/files.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"

@@ -8,7 +8,7 @@
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/tables.h"
 #include "seek/v1/aggregator.grpc.pb.h"
-#include "services/planner/common/wall_clock.h"
+#include "services/base/wall_clock.h"
 #include "services/planner/convert/json.h"
 
 namespace seek::cli {

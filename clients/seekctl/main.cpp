@@ -6,7 +6,7 @@
 
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/remote.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{

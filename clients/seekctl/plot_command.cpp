@@ -7,7 +7,7 @@
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/documents.h"
 #include "clients/seekctl/files.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/learn/demonstration_csv.h"
 
 namespace seek::cli {

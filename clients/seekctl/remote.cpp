@@ -4,7 +4,7 @@
 #include <grpcpp/security/credentials.h>
 
 #include "clients/seekctl/files.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::cli {
 

@@ -9,7 +9,7 @@
 #include "clients/seekctl/remote.h"
 #include "seek/v1/planner.grpc.pb.h"
 #include "services/planner/convert/skill_convert.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/learn/demonstration_csv.h"

@@ -13,7 +13,7 @@
 #include "robot_agent/agent/journal.h"
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "services/aggregator/statistics.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/convert/json.h"
 
 namespace seek::cli {

@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "services/planner/learn/demonstration_csv.h"
-#include "services/planner/common/wall_clock.h"
+#include "services/base/wall_clock.h"
 
 namespace seek::agent {
 namespace {

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "robot_agent/fri/udp.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"

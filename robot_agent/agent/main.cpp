@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "robot_agent/agent/config.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/convert/skill_convert.h"
 #include "services/telemetry/fleet_flags.h"
 

@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "seek/v1/planner.grpc.pb.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/plan/planner.h"

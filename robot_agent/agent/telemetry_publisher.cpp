@@ -6,8 +6,8 @@
 
 #include "robot_agent/agent/journal.h"
 #include "robot_agent/control/trial_runner.h"
-#include "services/planner/common/error.h"
-#include "services/planner/common/wall_clock.h"
+#include "services/base/error.h"
+#include "services/base/wall_clock.h"
 
 namespace seek::agent {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::control {
 

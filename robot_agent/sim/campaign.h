@@ -11,7 +11,7 @@
 #include "robot_agent/fri/handshake.h"
 #include "robot_agent/sim/demonstrator.h"
 #include "robot_agent/sim/krc.h"
-#include "services/planner/common/random.h"
+#include "services/base/random.h"
 
 namespace seek::sim {
 

@@ -11,7 +11,7 @@
 #include <cstdint>
 
 #include "robot_agent/sim/cell.h"
-#include "services/planner/common/random.h"
+#include "services/base/random.h"
 #include "services/planner/learn/demonstration.h"
 
 namespace seek::sim {

@@ -6,9 +6,9 @@
 
 #include <chrono>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/telemetry/outcome.h"
-#include "services/planner/common/wall_clock.h"
+#include "services/base/wall_clock.h"
 
 namespace seek::aggregate {
 namespace {

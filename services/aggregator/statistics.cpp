@@ -5,7 +5,7 @@
 #include <cmath>
 #include <map>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/plan/search_plan.h"
 
 namespace seek::aggregate {

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "services/host/call_metrics.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::host {
 

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::host {
 namespace {

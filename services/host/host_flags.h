@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "services/host/grpc_host.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::host {
 

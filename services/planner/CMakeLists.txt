@@ -1,9 +1,5 @@
-# The planner's pure core (common/, learn/, plan/: no I/O, no threads), its conversion layer to
+# The planner's pure core (learn/, plan/: no I/O, no threads), its conversion layer to
 # seek.v1 messages (convert/), and the gRPC server around them (server/).
-seek_add_library(seek_common
-  SOURCES common/error.cpp common/channel.cpp common/content_hash.cpp common/random.cpp common/csv_table.cpp
-  PRIVATE_DEPS OpenSSL::Crypto)
-
 seek_add_library(seek_learn
   SOURCES
     learn/demonstration.cpp

@@ -1,6 +1,6 @@
 #include "services/telemetry/dds.h"
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 #include <fstream>
 #include <map>

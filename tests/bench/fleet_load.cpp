@@ -29,7 +29,7 @@
 #include "robot_agent/agent/telemetry_publisher.h"
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "services/telemetry/fleet_flags.h"
-#include "services/planner/common/wall_clock.h"
+#include "services/base/wall_clock.h"
 
 namespace {
 

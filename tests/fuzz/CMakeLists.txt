@@ -46,9 +46,9 @@ seek_add_fuzzer(demonstration_csv_fuzzer
     tests/fuzz/demonstration_csv_fuzzer.cpp
     services/planner/learn/demonstration_csv.cpp
     services/planner/learn/demonstration.cpp
-    services/planner/common/channel.cpp
-    services/planner/common/csv_table.cpp
-    services/planner/common/error.cpp
+    services/base/channel.cpp
+    services/base/csv_table.cpp
+    services/base/error.cpp
   SEEDS ${SEEK_DEMO_SEEDS})
 
 # The skill JSON reader with the conversion layer's validation; seeded with a fitted skill.
@@ -62,9 +62,9 @@ seek_add_fuzzer(skill_json_fuzzer
     services/planner/learn/skill.cpp
     services/planner/learn/gaussian.cpp
     services/planner/learn/demonstration.cpp
-    services/planner/common/channel.cpp
-    services/planner/common/error.cpp
-    services/planner/common/content_hash.cpp
+    services/base/channel.cpp
+    services/base/error.cpp
+    services/base/content_hash.cpp
   GENERATED ${SEEK_PROTO_OUT}/skill.pb.cc ${SEEK_PROTO_OUT}/demonstration.pb.cc
   LIBRARIES -lprotobuf -lcrypto
   DEPENDS seek_proto
@@ -81,8 +81,8 @@ seek_add_fuzzer(trace_csv_fuzzer
   SOURCES
     tests/fuzz/trace_csv_fuzzer.cpp
     clients/plot/trace.cpp
-    services/planner/common/csv_table.cpp
-    services/planner/common/error.cpp
+    services/base/csv_table.cpp
+    services/base/error.cpp
   SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/traces/peg_success_trace.csv)
 
 # The agent journal reader and the outcome <-> DDS sample conversion, seeded with a demo journal.
@@ -91,7 +91,7 @@ seek_add_fuzzer(journal_fuzzer
     tests/fuzz/journal_fuzzer.cpp
     robot_agent/agent/journal.cpp
     services/telemetry/outcome.cpp
-    services/planner/common/error.cpp
+    services/base/error.cpp
   GENERATED ${SEEK_PROTO_OUT}/agent.pb.cc ${SEEK_PROTO_OUT}/plan.pb.cc
   LIBRARIES -lprotobuf
   DEPENDS seek_proto seek_telemetry_idl_generate

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/learn/demonstration_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -16,7 +16,7 @@
 #include <string>
 
 #include "robot_agent/agent/journal.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/telemetry/outcome.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

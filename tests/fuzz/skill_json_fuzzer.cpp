@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/skill_convert.h"
 

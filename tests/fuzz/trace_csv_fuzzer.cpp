@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "clients/plot/trace.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

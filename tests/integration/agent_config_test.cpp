@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "robot_agent/agent/config.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::agent {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::convert {
 

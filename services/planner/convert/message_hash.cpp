@@ -3,7 +3,7 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 
-#include "services/planner/common/content_hash.h"
+#include "services/base/content_hash.h"
 
 namespace seek::convert {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/convert/message_hash.h"
 
 namespace seek::convert {

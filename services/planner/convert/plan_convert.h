@@ -4,7 +4,7 @@
 #include <string>
 
 #include "seek/v1/plan.pb.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/plan/search_plan.h"
 
 namespace seek::convert {

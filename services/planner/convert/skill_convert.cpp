@@ -3,8 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "services/planner/common/content_hash.h"
-#include "services/planner/common/error.h"
+#include "services/base/content_hash.h"
+#include "services/base/error.h"
 #include "services/planner/convert/message_hash.h"
 
 namespace seek::convert {

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "services/planner/common/error.h"
-#include "services/planner/common/number_format.h"
+#include "services/base/error.h"
+#include "services/base/number_format.h"
 
 namespace seek::learn {
 std::optional<Eigen::Index> Demonstration::column(Channel channel) const {

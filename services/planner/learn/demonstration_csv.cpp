@@ -4,9 +4,9 @@
 #include <cmath>
 #include <vector>
 
-#include "services/planner/common/csv_table.h"
-#include "services/planner/common/error.h"
-#include "services/planner/common/number_format.h"
+#include "services/base/csv_table.h"
+#include "services/base/error.h"
+#include "services/base/number_format.h"
 
 namespace seek::learn {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "services/planner/common/content_hash.h"
-#include "services/planner/common/error.h"
+#include "services/base/content_hash.h"
+#include "services/base/error.h"
 #include "services/planner/learn/mixture_fit.h"
 #include "services/planner/learn/search_frame.h"
 

@@ -5,8 +5,8 @@
 #include <limits>
 #include <numbers>
 
-#include "services/planner/common/error.h"
-#include "services/planner/common/random.h"
+#include "services/base/error.h"
+#include "services/base/random.h"
 
 namespace seek::learn {
 namespace {

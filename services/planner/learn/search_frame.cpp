@@ -5,7 +5,7 @@
 #include <numbers>
 #include <vector>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::learn {
 

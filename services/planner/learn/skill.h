@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "services/planner/common/channel.h"
+#include "services/base/channel.h"
 #include "services/planner/learn/gaussian.h"
 
 namespace seek::learn {

@@ -3,7 +3,7 @@
 
 #include <functional>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::plan {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <nlopt.hpp>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/plan/paths.h"
 #include "services/planner/plan/time_parameterisation.h"
 

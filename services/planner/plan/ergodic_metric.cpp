@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::plan {
 

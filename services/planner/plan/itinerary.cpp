@@ -5,8 +5,8 @@
 #include <deque>
 #include <limits>
 
-#include "services/planner/common/error.h"
-#include "services/planner/common/random.h"
+#include "services/base/error.h"
+#include "services/base/random.h"
 #include "services/planner/plan/nearest_neighbours.h"
 
 namespace seek::plan {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/plan/itinerary.h"
 #include "services/planner/plan/sampling.h"
 #include "services/planner/plan/savitzky_golay.h"

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "services/planner/common/random.h"
+#include "services/base/random.h"
 #include "services/planner/learn/skill.h"
 #include "services/planner/plan/cancellation.h"
 #include "services/planner/plan/search_plan.h"

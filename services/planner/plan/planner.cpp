@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "services/planner/common/error.h"
-#include "services/planner/common/number_format.h"
+#include "services/base/error.h"
+#include "services/base/number_format.h"
 #include "services/planner/plan/ergodic.h"
 #include "services/planner/plan/ergodic_metric.h"
 #include "services/planner/plan/feed_forward.h"

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "services/planner/common/random.h"
+#include "services/base/random.h"
 #include "services/planner/learn/gaussian.h"
 #include "services/planner/plan/search_plan.h"
 

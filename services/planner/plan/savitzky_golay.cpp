@@ -2,7 +2,7 @@
 
 #include <Eigen/QR>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::plan {
 namespace {

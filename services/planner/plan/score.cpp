@@ -1,6 +1,6 @@
 #include "services/planner/plan/score.h"
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/learn/search_frame.h"
 #include "services/planner/plan/ergodic_metric.h"
 #include "services/planner/plan/time_parameterisation.h"

@@ -7,7 +7,7 @@
 #include <variant>
 #include <vector>
 
-#include "services/planner/common/channel.h"
+#include "services/base/channel.h"
 
 namespace seek::plan {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "services/planner/common/error.h"
-#include "services/planner/common/number_format.h"
+#include "services/base/error.h"
+#include "services/base/number_format.h"
 
 namespace seek::plan {
 namespace {

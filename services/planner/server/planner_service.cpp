@@ -5,7 +5,7 @@
 #include <chrono>
 
 #include "services/host/call.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/convert/fit_convert.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"

@@ -1,9 +1,9 @@
-#include "services/planner/common/channel.h"
+#include "services/base/channel.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek {
 namespace {

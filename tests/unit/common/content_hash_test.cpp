@@ -1,4 +1,4 @@
-#include "services/planner/common/content_hash.h"
+#include "services/base/content_hash.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "services/planner/common/random.h"
+#include "services/base/random.h"
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "services/planner/common/error.h"
-#include "services/planner/common/random.h"
+#include "services/base/error.h"
+#include "services/base/random.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/learn/fit_skill.h"
 

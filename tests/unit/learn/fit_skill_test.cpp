@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "services/planner/common/error.h"
-#include "services/planner/common/random.h"
+#include "services/base/error.h"
+#include "services/base/random.h"
 #include "services/planner/learn/demonstration_csv.h"
 
 namespace seek::learn {

@@ -6,8 +6,8 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "services/planner/common/error.h"
-#include "services/planner/common/random.h"
+#include "services/base/error.h"
+#include "services/base/random.h"
 #include "tests/support/matrix_fixture.h"
 
 namespace seek::learn {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "services/planner/common/random.h"
+#include "services/base/random.h"
 #include "services/planner/plan/sampling.h"
 
 namespace seek::plan {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/plan/planner.h"
 #include "tests/support/skills.h"
 

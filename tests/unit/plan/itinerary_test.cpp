@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "services/planner/common/random.h"
+#include "services/base/random.h"
 
 namespace seek::plan {
 namespace {

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/learn/gaussian.h"
 #include "services/planner/plan/paths.h"
 #include "tests/support/skills.h"

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "tests/support/matrix_fixture.h"
 
 namespace seek::plan {

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek::plan {
 namespace {

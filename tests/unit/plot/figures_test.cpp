@@ -6,7 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/planner/learn/fit_skill.h"
 #include "services/planner/plan/planner.h"
 

@@ -17,7 +17,7 @@
 
 #include "robot_agent/agent/journal.h"
 #include "robot_agent/agent/telemetry_publisher.h"
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 #include "services/telemetry/dds.h"
 #include "services/telemetry/outcome.h"
 #include "tests/support/dds_config.h"

@@ -1,4 +1,4 @@
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek {
 

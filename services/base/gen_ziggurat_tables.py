@@ -3,7 +3,7 @@
 Doornik's layout). The tables are frozen as hex-float literals so that every machine uses the
 same bits, whatever its libm; only this script calls exp/log/sqrt to make them.
 
-Run: /usr/bin/python3 services/planner/common/gen_ziggurat_tables.py > services/planner/common/ziggurat_tables.inc
+Run: /usr/bin/python3 services/base/gen_ziggurat_tables.py > services/base/ziggurat_tables.inc
 """
 import math
 

@@ -1,9 +1,9 @@
-#include "services/planner/common/csv_table.h"
+#include "services/base/csv_table.h"
 
 #include <charconv>
 #include <cmath>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek {
 namespace {

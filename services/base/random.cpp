@@ -1,10 +1,10 @@
-#include "services/planner/common/random.h"
+#include "services/base/random.h"
 
 #include <cmath>
 
 namespace seek {
 namespace {
-#include "services/planner/common/ziggurat_tables.inc"
+#include "services/base/ziggurat_tables.inc"
 }  // namespace
 
 std::uint64_t Random::below(std::uint64_t n) {

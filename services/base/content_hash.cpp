@@ -1,11 +1,11 @@
-#include "services/planner/common/content_hash.h"
+#include "services/base/content_hash.h"
 
 #include <openssl/evp.h>
 
 #include <bit>
 #include <cstring>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek {
 

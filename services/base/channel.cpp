@@ -1,8 +1,8 @@
-#include "services/planner/common/channel.h"
+#include "services/base/channel.h"
 
 #include <algorithm>
 
-#include "services/planner/common/error.h"
+#include "services/base/error.h"
 
 namespace seek {
 namespace {

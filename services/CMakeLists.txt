@@ -1,4 +1,5 @@
 add_subdirectory(base)
+add_subdirectory(demonstration)
 add_subdirectory(host)
 add_subdirectory(telemetry)
 add_subdirectory(planner)

@@ -5,7 +5,7 @@
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 
 namespace seek::cli {
 

@@ -11,7 +11,7 @@
 #include "clients/seekctl/skill_summary.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/skill_convert.h"
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/learn/fit_skill.h"
 
 namespace seek::cli {

@@ -8,7 +8,7 @@
 #include "clients/seekctl/documents.h"
 #include "clients/seekctl/files.h"
 #include "services/base/error.h"
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 
 namespace seek::cli {
 namespace {

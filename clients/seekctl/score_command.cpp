@@ -12,7 +12,7 @@
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/plan/score.h"
 
 namespace seek::cli {

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 #include "services/base/wall_clock.h"
 
 namespace seek::agent {

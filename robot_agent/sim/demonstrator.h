@@ -12,7 +12,7 @@
 
 #include "robot_agent/sim/cell.h"
 #include "services/base/random.h"
-#include "services/planner/learn/demonstration.h"
+#include "services/demonstration/demonstration.h"
 
 namespace seek::sim {
 

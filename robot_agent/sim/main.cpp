@@ -21,7 +21,7 @@
 #include "robot_agent/sim/campaign.h"
 #include "robot_agent/sim/demonstrator.h"
 #include "seek/v1/campaign.pb.h"
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 
 namespace {
 

@@ -2,14 +2,12 @@
 # seek.v1 messages (convert/), and the gRPC server around them (server/).
 seek_add_library(seek_learn
   SOURCES
-    learn/demonstration.cpp
-    learn/demonstration_csv.cpp
     learn/search_frame.cpp
     learn/gaussian.cpp
     learn/mixture_fit.cpp
     learn/skill.cpp
     learn/fit_skill.cpp
-  DEPS seek_common Eigen3::Eigen)
+  DEPS seek_demonstration seek_common Eigen3::Eigen)
 
 seek_add_library(seek_plan
   SOURCES

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/learn/fit_skill.h"
 #include "services/planner/plan/ergodic.h"
 #include "services/planner/plan/paths.h"

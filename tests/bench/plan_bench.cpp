@@ -11,7 +11,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/learn/fit_skill.h"
 #include "services/planner/plan/itinerary.h"
 #include "services/planner/plan/planner.h"

@@ -44,8 +44,8 @@ file(GLOB SEEK_DEMO_SEEDS ${PROJECT_SOURCE_DIR}/clients/data/demos/peg2d/*.csv)
 seek_add_fuzzer(demonstration_csv_fuzzer
   SOURCES
     tests/fuzz/demonstration_csv_fuzzer.cpp
-    services/planner/learn/demonstration_csv.cpp
-    services/planner/learn/demonstration.cpp
+    services/demonstration/demonstration_csv.cpp
+    services/demonstration/demonstration.cpp
     services/base/channel.cpp
     services/base/csv_table.cpp
     services/base/error.cpp
@@ -61,7 +61,7 @@ seek_add_fuzzer(skill_json_fuzzer
     services/planner/convert/skill_convert.cpp
     services/planner/learn/skill.cpp
     services/planner/learn/gaussian.cpp
-    services/planner/learn/demonstration.cpp
+    services/demonstration/demonstration.cpp
     services/base/channel.cpp
     services/base/error.cpp
     services/base/content_hash.cpp

@@ -15,7 +15,7 @@
 #include "seek/v1/planner.grpc.pb.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/plan/planner.h"
 #include "services/planner/server/planner_server.h"
 #include "tests/support/process.h"

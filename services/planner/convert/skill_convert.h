@@ -7,7 +7,7 @@
 
 #include "seek/v1/demonstration.pb.h"
 #include "seek/v1/skill.pb.h"
-#include "services/planner/learn/demonstration.h"
+#include "services/demonstration/demonstration.h"
 #include "services/planner/learn/skill.h"
 
 namespace seek::convert {

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "services/planner/learn/demonstration.h"
+#include "services/demonstration/demonstration.h"
 #include "services/planner/learn/skill.h"
 
 namespace seek::learn {

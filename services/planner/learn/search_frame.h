@@ -2,7 +2,7 @@
 // Preparing demonstrations for learning: continuous rotations, the search frame, a uniform
 // sample period.
 
-#include "services/planner/learn/demonstration.h"
+#include "services/demonstration/demonstration.h"
 
 namespace seek::learn {
 

@@ -10,7 +10,7 @@
 
 #include "services/base/error.h"
 #include "services/base/random.h"
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 
 namespace seek::learn {
 namespace {

@@ -1,4 +1,4 @@
-#include "services/planner/learn/demonstration_csv.h"
+#include "services/demonstration/demonstration_csv.h"
 
 #include <charconv>
 #include <cmath>

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "services/planner/learn/demonstration.h"
+#include "services/demonstration/demonstration.h"
 
 namespace seek::learn {
 

@@ -1,4 +1,4 @@
-#include "services/planner/learn/demonstration.h"
+#include "services/demonstration/demonstration.h"
 
 #include <cmath>
 

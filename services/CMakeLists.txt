@@ -1,6 +1,6 @@
 add_subdirectory(base)
 add_subdirectory(demonstration)
-add_subdirectory(host)
+add_subdirectory(rpc)
 add_subdirectory(telemetry)
 add_subdirectory(planner)
 add_subdirectory(aggregator)

@@ -3,7 +3,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "services/aggregator/statistics.h"
-#include "services/host/call.h"
+#include "services/rpc/call.h"
 
 namespace seek::aggregate {
 namespace {

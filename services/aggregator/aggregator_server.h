@@ -9,8 +9,8 @@
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "services/aggregator/fleet_listener.h"
 #include "services/aggregator/trial_store.h"
-#include "services/host/call_metrics.h"
-#include "services/host/grpc_host.h"
+#include "services/rpc/call_metrics.h"
+#include "services/rpc/grpc_host.h"
 
 namespace seek::aggregate {
 

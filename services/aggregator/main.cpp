@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "services/aggregator/aggregator_server.h"
-#include "services/host/host_flags.h"
+#include "services/rpc/host_flags.h"
 #include "services/telemetry/fleet_flags.h"
 
 int main(int argc, char** argv) {

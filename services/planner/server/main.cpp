@@ -4,7 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "services/host/host_flags.h"
+#include "services/rpc/host_flags.h"
 #include "services/planner/server/planner_server.h"
 
 int main(int argc, char** argv) {

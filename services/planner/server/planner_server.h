@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "services/host/call_metrics.h"
-#include "services/host/grpc_host.h"
+#include "services/rpc/call_metrics.h"
+#include "services/rpc/grpc_host.h"
 #include "services/planner/server/planner_service.h"
 
 namespace seek::server {

@@ -4,7 +4,7 @@
 
 #include <chrono>
 
-#include "services/host/call.h"
+#include "services/rpc/call.h"
 #include "services/base/error.h"
 #include "services/planner/convert/fit_convert.h"
 #include "services/planner/convert/plan_convert.h"

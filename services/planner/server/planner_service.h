@@ -5,7 +5,7 @@
 #include <cstddef>
 
 #include "seek/v1/planner.grpc.pb.h"
-#include "services/host/call_metrics.h"
+#include "services/rpc/call_metrics.h"
 
 namespace seek::server {
 

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "services/host/call_metrics.h"
+#include "services/rpc/call_metrics.h"
 #include "services/base/error.h"
 
 namespace seek::host {

@@ -1,4 +1,4 @@
-#include "services/host/grpc_host.h"
+#include "services/rpc/grpc_host.h"
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>

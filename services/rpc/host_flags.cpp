@@ -1,4 +1,4 @@
-#include "services/host/host_flags.h"
+#include "services/rpc/host_flags.h"
 
 #include <spdlog/spdlog.h>
 

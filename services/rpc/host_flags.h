@@ -15,7 +15,7 @@
 #include <string>
 #include <thread>
 
-#include "services/host/grpc_host.h"
+#include "services/rpc/grpc_host.h"
 #include "services/base/error.h"
 
 namespace seek::host {

@@ -1,4 +1,4 @@
-#include "services/host/call_metrics.h"
+#include "services/rpc/call_metrics.h"
 
 namespace seek::host {
 

@@ -1,5 +1,4 @@
-# The robot side: FRI wire format (fri/), control laws (control/), seek-agent and seek-sim.
+# The robot side: FRI wire format (fri/), control laws (control/) and seek-agent.
 add_subdirectory(fri)
 add_subdirectory(control)
 add_subdirectory(agent)
-add_subdirectory(sim)

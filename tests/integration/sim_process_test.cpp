@@ -9,7 +9,7 @@
 #include <fstream>
 #include <thread>
 
-#include "robot_agent/sim/krc.h"
+#include "services/sim/krc.h"
 #include "tests/support/fri_test_remote.h"
 #include "tests/support/background_process.h"
 #include "tests/support/process.h"

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "robot_agent/control/trial_runner.h"
-#include "robot_agent/sim/campaign.h"
+#include "services/sim/campaign.h"
 
 namespace seek::testing {
 

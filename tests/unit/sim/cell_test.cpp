@@ -1,10 +1,10 @@
 // The simulated cell's physics, on real MuJoCo. Every test also fails on any MuJoCo warning.
 
-#include "robot_agent/sim/cell.h"
+#include "services/sim/cell.h"
 
 #include <gtest/gtest.h>
 
-#include "robot_agent/sim/demonstrator.h"
+#include "services/sim/demonstrator.h"
 #include "services/planner/learn/fit_skill.h"
 
 namespace seek::sim {

@@ -1,10 +1,10 @@
 // The controller role, in-process: the handshake, command mode and every way out of it.
 
-#include "robot_agent/sim/krc.h"
+#include "services/sim/krc.h"
 
 #include <gtest/gtest.h>
 
-#include "robot_agent/sim/campaign.h"
+#include "services/sim/campaign.h"
 
 namespace seek::sim {
 namespace {

@@ -1,4 +1,4 @@
-#include "robot_agent/sim/campaign.h"
+#include "services/sim/campaign.h"
 
 #include <cmath>
 #include <numbers>

@@ -20,7 +20,7 @@
 
 #include "robot_agent/fri/link_statistics.h"
 #include "robot_agent/fri/packets.h"
-#include "robot_agent/sim/cell.h"
+#include "services/sim/cell.h"
 
 namespace seek::sim {
 

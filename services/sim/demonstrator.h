@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "robot_agent/sim/cell.h"
+#include "services/sim/cell.h"
 #include "services/base/random.h"
 #include "services/demonstration/demonstration.h"
 

@@ -1,4 +1,4 @@
-#include "robot_agent/sim/scene.h"
+#include "services/sim/scene.h"
 
 #include <cmath>
 #include <numbers>

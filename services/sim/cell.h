@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "robot_agent/sim/scene.h"
+#include "services/sim/scene.h"
 
 struct mjModel_;
 struct mjData_;

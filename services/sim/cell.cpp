@@ -1,4 +1,4 @@
-#include "robot_agent/sim/cell.h"
+#include "services/sim/cell.h"
 
 #include <mujoco/mujoco.h>
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "robot_agent/fri/handshake.h"
-#include "robot_agent/sim/demonstrator.h"
-#include "robot_agent/sim/krc.h"
+#include "services/sim/demonstrator.h"
+#include "services/sim/krc.h"
 #include "services/base/random.h"
 
 namespace seek::sim {

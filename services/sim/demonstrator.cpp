@@ -1,4 +1,4 @@
-#include "robot_agent/sim/demonstrator.h"
+#include "services/sim/demonstrator.h"
 
 #include <cmath>
 #include <numbers>

@@ -1,4 +1,4 @@
-#include "robot_agent/sim/krc.h"
+#include "services/sim/krc.h"
 
 #include <cmath>
 #include <numbers>

@@ -18,8 +18,8 @@
 #include <thread>
 
 #include "robot_agent/fri/udp.h"
-#include "robot_agent/sim/campaign.h"
-#include "robot_agent/sim/demonstrator.h"
+#include "services/sim/campaign.h"
+#include "services/sim/demonstrator.h"
 #include "seek/v1/campaign.pb.h"
 #include "services/demonstration/demonstration_csv.h"
 

@@ -1,6 +1,6 @@
 #include "clients/seekctl/documents.h"
 
-#include "clients/seekctl/files.h"
+#include "services/base/files.h"
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"

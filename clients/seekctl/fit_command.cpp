@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "clients/seekctl/commands.h"
-#include "clients/seekctl/files.h"
+#include "services/base/files.h"
 #include "clients/seekctl/remote.h"
 #include "seek/v1/planner.grpc.pb.h"
 #include "services/planner/convert/fit_convert.h"

@@ -6,7 +6,7 @@
 #include "clients/plot/figures.h"
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/documents.h"
-#include "clients/seekctl/files.h"
+#include "services/base/files.h"
 #include "services/base/error.h"
 #include "services/demonstration/demonstration_csv.h"
 

@@ -3,7 +3,7 @@
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
 
-#include "clients/seekctl/files.h"
+#include "services/base/files.h"
 #include "services/base/error.h"
 
 namespace seek::cli {

@@ -5,7 +5,7 @@
 
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/documents.h"
-#include "clients/seekctl/files.h"
+#include "services/base/files.h"
 #include "clients/seekctl/remote.h"
 #include "seek/v1/planner.grpc.pb.h"
 #include "services/planner/convert/skill_convert.h"

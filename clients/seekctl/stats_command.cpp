@@ -7,7 +7,7 @@
 #include "clients/plot/figures.h"
 #include "clients/seekctl/aggregator_options.h"
 #include "clients/seekctl/commands.h"
-#include "clients/seekctl/files.h"
+#include "services/base/files.h"
 #include "clients/seekctl/remote.h"
 #include "clients/seekctl/tables.h"
 #include "robot_agent/agent/journal.h"

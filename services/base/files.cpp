@@ -1,4 +1,4 @@
-#include "clients/seekctl/files.h"
+#include "services/base/files.h"
 
 #include <cerrno>
 #include <cstring>

@@ -29,9 +29,15 @@ seek_add_test(agent_process_tests
   DEPS seek_test_support seek_agent)
 add_dependencies(agent_process_tests seek-agent seek-sim seek-planner seekctl)
 
-seek_add_test(journal_tests
-  SOURCES journal_test.cpp agent_config_test.cpp
-  DEPS seek_test_support seek_agent)
+# The agent's trial runner against the simulated cell, in-process.
+seek_add_test(control_loop_tests
+  SOURCES control_loop_test.cpp
+  DEPS seek_control seek_sim)
+
+# Its own binary: it replaces the global operator new to count allocations.
+seek_add_test(realtime_allocation_tests
+  SOURCES realtime_allocation_test.cpp
+  DEPS seek_control seek_sim seek_agent)
 
 seek_add_test(demo_tests
   SOURCES demo_test.cpp

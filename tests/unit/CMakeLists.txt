@@ -1,10 +1,10 @@
 seek_add_test(common_tests
-  SOURCES common/channel_test.cpp common/content_hash_test.cpp common/random_test.cpp
+  SOURCES base/channel_test.cpp base/content_hash_test.cpp base/random_test.cpp
   DEPS seek_common)
 
 seek_add_test(learn_tests
   SOURCES
-    learn/demonstration_csv_test.cpp
+    demonstration/demonstration_csv_test.cpp
     learn/search_frame_test.cpp
     learn/gaussian_test.cpp
     learn/mixture_fit_test.cpp
@@ -34,14 +34,14 @@ seek_add_test(sim_tests
   SOURCES sim/cell_test.cpp sim/krc_test.cpp
   DEPS seek_sim)
 
+# The control laws alone: no simulator (the loop against the cell is an integration test).
 seek_add_test(control_tests
-  SOURCES control/trajectory_test.cpp control/search_controller_test.cpp control/trial_runner_test.cpp
-  DEPS seek_control seek_sim)
+  SOURCES control/trajectory_test.cpp control/search_controller_test.cpp
+  DEPS seek_control)
 
-# Its own binary: it replaces the global operator new to count allocations.
-seek_add_test(control_realtime_tests
-  SOURCES control/realtime_allocation_test.cpp
-  DEPS seek_control seek_sim seek_agent)
+seek_add_test(agent_tests
+  SOURCES agent/config_test.cpp agent/journal_test.cpp
+  DEPS seek_test_support seek_agent)
 
 seek_add_test(plot_tests
   SOURCES plot/figures_test.cpp

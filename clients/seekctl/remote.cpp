@@ -1,9 +1,6 @@
 #include "clients/seekctl/remote.h"
 
-#include <grpcpp/create_channel.h>
-#include <grpcpp/security/credentials.h>
-
-#include "services/base/files.h"
+#include "services/rpc/client_channel.h"
 #include "services/base/error.h"
 
 namespace seek::cli {
@@ -20,25 +17,11 @@ void add_remote_options(CLI::App* command, RemoteOptions& options, const std::st
 }
 
 std::shared_ptr<grpc::Channel> open_channel(const RemoteOptions& options) {
-  grpc::ChannelArguments arguments;
-  arguments.SetMaxReceiveMessageSize(256 << 20);
-  arguments.SetMaxSendMessageSize(256 << 20);
-  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
-  if (!options.tls_ca.empty()) {
-    grpc::SslCredentialsOptions ssl;
-    ssl.pem_root_certs = read_text_file(options.tls_ca);
-    if (!options.tls_cert.empty()) {
-      ssl.pem_cert_chain = read_text_file(options.tls_cert);
-      ssl.pem_private_key = read_text_file(options.tls_key);
-    }
-    credentials = grpc::SslCredentials(ssl);
-  }
-  return grpc::CreateCustomChannel(options.server, credentials, arguments);
+  return rpc::open_client_channel(options.server, {options.tls_ca, options.tls_cert, options.tls_key});
 }
 
 void set_deadline(grpc::ClientContext& context, const RemoteOptions& options) {
-  context.set_deadline(std::chrono::system_clock::now() +
-                       std::chrono::microseconds(static_cast<long>(options.timeout * 1e6)));
+  rpc::set_deadline(context, options.timeout);
 }
 
 void throw_status(const grpc::Status& status, const RemoteOptions& options, const std::string& method) {

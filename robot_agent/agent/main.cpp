@@ -9,6 +9,8 @@
 
 #include "robot_agent/agent/config.h"
 #include "services/base/error.h"
+#include "services/base/planner_names.h"
+#include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
 #include "services/telemetry/fleet_flags.h"
 
@@ -36,9 +38,13 @@ int main(int argc, char** argv) {
   app.add_option("--label", label, "Free text on every record (an experiment's name); seekctl stats --by label");
   app.add_option("--fri-listen", fri_listen, "HOST:PORT of the FRI remote (default 127.0.0.1:49938)");
   app.add_option("--planner", planner, "seek-planner HOST:PORT (default: plan in-process)");
+  std::string planner_tls_ca, planner_tls_cert, planner_tls_key;
+  app.add_option("--planner-tls-ca", planner_tls_ca, "Talk TLS to seek-planner, trusting this CA certificate (PEM)");
+  app.add_option("--planner-tls-cert", planner_tls_cert, "Client certificate (PEM) for mTLS to seek-planner");
+  app.add_option("--planner-tls-key", planner_tls_key, "Client private key (PEM) for mTLS to seek-planner");
   app.add_option("--skill", skill, "Skill JSON to plan with");
-  app.add_option("--planner-type", planner_type, "tshix, ergodic, spiral or random_walk (overrides the file's plan)")
-      ->check(CLI::IsMember({"tshix", "ergodic", "spiral", "random_walk"}));
+  app.add_option("--planner-type", planner_type, "One of " + seek::planner_name_list() + " (overrides the file's plan)")
+      ->check(CLI::IsMember(seek::planner_names()));
   app.add_option("--samples", samples, "TSHIX samples per plan");
   app.add_option("--match-samples", match_samples,
                  "Ergodic and random-walk plans as long as a TSHIX plan of this many samples (default 300)");
@@ -77,6 +83,9 @@ int main(int argc, char** argv) {
     if (!label.empty()) config.set_label(label);
     if (!fri_listen.empty()) config.set_fri_listen(fri_listen);
     if (!planner.empty()) config.set_planner(planner == "in-process" ? "" : planner);
+    if (!planner_tls_ca.empty()) config.mutable_planner_tls()->set_ca(planner_tls_ca);
+    if (!planner_tls_cert.empty()) config.mutable_planner_tls()->set_cert(planner_tls_cert);
+    if (!planner_tls_key.empty()) config.mutable_planner_tls()->set_key(planner_tls_key);
     if (!skill.empty()) config.set_skill(skill);
     if (!journal.empty()) config.set_journal(journal);
     if (!flight_recorder.empty()) config.set_flight_recorder(flight_recorder);
@@ -95,10 +104,7 @@ int main(int argc, char** argv) {
     if (realtime) config.set_realtime_priority(true);
     if (constant_stiffness) config.mutable_controller()->set_motion_aligned_stiffness(false);
     if (no_feed_forward) config.mutable_plan()->set_without_feed_forward(true);
-    if (planner_type == "tshix") config.mutable_plan()->mutable_tshix();
-    if (planner_type == "ergodic") config.mutable_plan()->mutable_ergodic();
-    if (planner_type == "spiral") config.mutable_plan()->mutable_spiral();
-    if (planner_type == "random_walk") config.mutable_plan()->mutable_random_walk();
+    if (const auto kind = seek::planner_kind(planner_type)) seek::convert::select_planner(*kind, config.mutable_plan());
     if (samples > 0) {
       if (config.plan().planner_case() != seek::v1::PlanOptions::kTshix &&
           config.plan().planner_case() != seek::v1::PlanOptions::PLANNER_NOT_SET) {
@@ -125,6 +131,8 @@ int main(int argc, char** argv) {
       seek::agent::PlanClientOptions options;
       options.address = settings.config.planner();
       options.timeout = settings.config.planner_timeout();
+      options.tls = {settings.config.planner_tls().ca(), settings.config.planner_tls().cert(),
+                     settings.config.planner_tls().key()};
       options.patience = settings.config.planner_patience();
       options.skill_message = seek::convert::to_proto(loaded);
       options.skill = loaded;

@@ -1,6 +1,5 @@
 #include "robot_agent/agent/plan_client.h"
 
-#include <grpcpp/create_channel.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -8,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "seek/v1/planner.grpc.pb.h"
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
@@ -54,6 +52,9 @@ PlanClient::PlanClient(PlanClientOptions options) : options_(std::move(options))
                                "; this robot superposes fx, fy, fz and tz");
     }
     pressing_ = pressing_ || wrench[i] == Channel::kFz;
+  }
+  if (!options_.address.empty()) {
+    planner_ = v1::Planner::NewStub(rpc::open_client_channel(options_.address, options_.tls));
   }
   thread_ = std::thread([this] { run(); });
 }
@@ -107,19 +108,16 @@ v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
   if (request.continuation > 0) {
     for (size_t j = 0; j < options_.skill.motion.size(); ++j) options.add_start(request.start[motion_column_[j]]);
   }
-  if (options_.address.empty()) {
+  if (!planner_) {
     return convert::to_proto(plan::make_plan(options_.skill, convert::from_proto(options, "options")));
   }
-  static thread_local std::unique_ptr<v1::Planner::Stub> stub;
-  if (!stub) stub = v1::Planner::NewStub(grpc::CreateChannel(options_.address, grpc::InsecureChannelCredentials()));
   v1::PlanRequest message;
   *message.mutable_skill() = options_.skill_message;
   *message.mutable_options() = options;
   grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() +
-                       std::chrono::microseconds(static_cast<long>(options_.timeout * 1e6)));
+  rpc::set_deadline(context, options_.timeout);
   v1::SearchPlan reply;
-  const grpc::Status status = stub->PlanSearch(&context, message, &reply);
+  const grpc::Status status = planner_->PlanSearch(&context, message, &reply);
   if (!status.ok()) {
     // Bad requests will not get better by trying again.
     if (status.error_code() == grpc::StatusCode::INVALID_ARGUMENT ||

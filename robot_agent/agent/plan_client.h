@@ -14,13 +14,16 @@
 #include "robot_agent/agent/spsc_queue.h"
 #include "robot_agent/control/trial_runner.h"
 #include "seek/v1/plan.pb.h"
+#include "seek/v1/planner.grpc.pb.h"
 #include "seek/v1/skill.pb.h"
 #include "services/planner/learn/skill.h"
+#include "services/rpc/client_channel.h"
 
 namespace seek::agent {
 
 struct PlanClientOptions {
   std::string address;          // seek-planner HOST:PORT; empty: in-process
+  rpc::ClientTls tls;           // plaintext unless tls.ca is set
   double timeout = 10;          // s per call
   double patience = 60;         // s of retries for one plan
   v1::Skill skill_message;
@@ -39,7 +42,8 @@ struct PlanIdentity {
 
 class PlanClient {
  public:
-  // Throws std::runtime_error if the skill's coordinates are not x, y, z, rz (and fx, fy, fz, tz).
+  // Throws std::runtime_error if the skill's coordinates are not x, y, z, rz (and fx, fy, fz, tz),
+  // InputError if the TLS files cannot be read.
   explicit PlanClient(PlanClientOptions options);
   ~PlanClient();
 
@@ -68,6 +72,7 @@ class PlanClient {
   SpscQueue<control::PlanRequest, 16> requests_;
   SpscQueue<control::ExecutablePlan*, 16> ready_;
   SpscQueue<control::ExecutablePlan*, 64> retired_;
+  std::unique_ptr<v1::Planner::Stub> planner_;  // null: plan in-process
   std::atomic<int> gave_up_trial_{-1};
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> calls_{0}, failures_{0};

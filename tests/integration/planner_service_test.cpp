@@ -18,7 +18,9 @@
 #include "services/demonstration/demonstration_csv.h"
 #include "services/planner/plan/planner.h"
 #include "services/planner/server/planner_server.h"
+#include "tests/support/eventually.h"
 #include "tests/support/process.h"
+#include "tests/support/tls_certificates.h"
 
 namespace seek {
 namespace {
@@ -31,7 +33,7 @@ v1::FitSkillRequest example_fit_request() {
   v1::FitSkillRequest request;
   for (const char* name : {"teacher_a_north.csv", "teacher_b_west.csv", "teacher_c_south_irregular.csv"}) {
     const std::string path = std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/" + name;
-    *request.add_demonstrations() = convert::to_proto(learn::parse_demonstration_csv(read_file(path), name));
+    *request.add_demonstrations() = convert::to_proto(parse_demonstration_csv(read_file(path), name));
   }
   request.mutable_options()->add_motion("x");
   request.mutable_options()->add_motion("y");
@@ -299,11 +301,13 @@ TEST_F(PlannerServiceTest, HealthGoesNotServingOnShutdownWhileInFlightCallsFinis
   v1::PlanRequest slow;
   *slow.mutable_skill() = skill;
   slow.mutable_options()->mutable_ergodic()->set_iterations(1500);
+  const double started = server_->metrics().started("PlanSearch");
   auto in_flight = std::async(std::launch::async, [&] {
     v1::SearchPlan reply;
     return call_plan(slow, &reply).error_code();
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(testing::eventually([&] { return server_->metrics().started("PlanSearch") > started; },
+                                  std::chrono::seconds(10), "the slow call in flight"));
   std::thread stopper([&] { server_->shutdown(std::chrono::seconds(20)); });
   ASSERT_TRUE(watch->Read(&response));
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
@@ -339,23 +343,9 @@ TEST_F(PlannerServiceTest, ManyClientsAtOnceGetTheSameAnswersAsOneAtATime) {
 
 // ---- TLS, with certificates made for this test ----
 
-void make_certificates(const std::string& dir) {
-  const std::string script =
-      "set -e; cd '" + dir + "';"
-      "openssl req -x509 -newkey rsa:2048 -nodes -keyout ca.key -out ca.pem -days 1 -subj /CN=seek-test-ca 2>/dev/null;"
-      "for who in server client; do "
-      "  openssl req -newkey rsa:2048 -nodes -keyout $who.key -out $who.csr -subj /CN=$who 2>/dev/null;"
-      "  printf 'subjectAltName=IP:127.0.0.1,DNS:localhost' > $who.ext;"
-      "  openssl x509 -req -in $who.csr -CA ca.pem -CAkey ca.key -CAcreateserial -out $who.pem -days 1 "
-      "    -extfile $who.ext 2>/dev/null;"
-      "done";
-  const testing::ProcessResult result = testing::run_process({"/bin/sh", "-c", script});
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-}
-
 TEST(PlannerServiceTls, RoundTripsOverTlsAndRequiresClientCertificatesForMtls) {
   const std::string dir = testing::scratch_directory("PlannerServiceTls");
-  make_certificates(dir);
+  ASSERT_EQ(testing::make_tls_certificates(dir), "");
   server::ServerOptions options;
   options.listen = "127.0.0.1:0";
   options.tls_certificate_pem = read_file(dir + "/server.pem");

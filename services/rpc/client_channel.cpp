@@ -1,0 +1,43 @@
+#include "services/rpc/client_channel.h"
+
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+
+#include <chrono>
+
+#include "services/base/error.h"
+#include "services/base/files.h"
+
+namespace seek::rpc {
+
+std::shared_ptr<grpc::Channel> open_client_channel(const std::string& address, const ClientTls& tls) {
+  if (tls.cert.empty() != tls.key.empty()) {
+    throw InputError(tls.cert.empty() ? "tls-cert" : "tls-key",
+                     "a client certificate and its key go together (mTLS): give both, or neither");
+  }
+  if (!tls.cert.empty() && tls.ca.empty()) {
+    throw InputError("tls-ca", "mTLS needs the CA that signed the server's certificate as well");
+  }
+  grpc::ChannelArguments arguments;
+  // Plans of 10^5 waypoints and statistics of 10^5 records exceed gRPC's 4 MiB default.
+  arguments.SetMaxReceiveMessageSize(256 << 20);
+  arguments.SetMaxSendMessageSize(256 << 20);
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  if (tls.enabled()) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = read_text_file(tls.ca);
+    if (!tls.cert.empty()) {
+      ssl.pem_cert_chain = read_text_file(tls.cert);
+      ssl.pem_private_key = read_text_file(tls.key);
+    }
+    credentials = grpc::SslCredentials(ssl);
+  }
+  return grpc::CreateCustomChannel(address, credentials, arguments);
+}
+
+void set_deadline(grpc::ClientContext& context, double seconds) {
+  context.set_deadline(std::chrono::system_clock::now() +
+                       std::chrono::microseconds(static_cast<long>(seconds * 1e6)));
+}
+
+}  // namespace seek::rpc

@@ -247,7 +247,7 @@ std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill)
   return figure.svg();
 }
 
-std::string trace_figure(const Trace& trace) {
+std::string trace_figure(const agent::Trace& trace) {
   Figure figure(figure_width(3), kFigureHeight,
                 "trial " + std::filesystem::path(trace.name).stem().string() + format(": %.1f s traced", trace.t[trace.t.size() - 1] - trace.t[0]));
   const Eigen::VectorXd t = trace.t.array() - trace.t[0];

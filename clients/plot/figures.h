@@ -8,7 +8,7 @@
 
 #include "services/planner/learn/skill.h"
 #include "services/planner/plan/search_plan.h"
-#include "clients/plot/trace.h"
+#include "robot_agent/agent/trace_csv.h"
 #include "services/planner/plan/score.h"
 
 namespace seek::plot {
@@ -28,7 +28,7 @@ std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill)
 
 // Measured and superposed forces over time, depth over time, and the tool's path against its
 // setpoint.
-std::string trace_figure(const Trace& trace);
+std::string trace_figure(const agent::Trace& trace);
 
 // One group of trials as seekctl stats counts them.
 struct SuccessGroup {

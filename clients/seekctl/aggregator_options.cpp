@@ -1,4 +1,5 @@
 #include "clients/seekctl/aggregator_options.h"
+#include "services/base/planner_names.h"
 
 namespace seek::cli {
 
@@ -17,7 +18,7 @@ void add_trial_filter_options(CLI::App* command, v1::TrialFilter& filter) {
   command->add_option_function<std::string>("--skill", [f](const std::string& v) { f->set_skill_id(v); },
                                           "Only this skill (an id prefix is enough)");
   command->add_option_function<std::string>("--planner", [f](const std::string& v) { f->set_planner(v); },
-                                          "Only this planner: tshix, ergodic, spiral, random_walk");
+                                          "Only this planner: " + planner_name_list());
   command->add_option_function<std::string>("--robot", [f](const std::string& v) { f->set_robot_id(v); },
                                           "Only this robot");
   command->add_option_function<std::uint32_t>("--samples", [f](std::uint32_t v) { f->set_samples(v); },

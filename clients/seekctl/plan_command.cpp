@@ -10,6 +10,7 @@
 #include "clients/seekctl/remote.h"
 #include "seek/v1/planner.grpc.pb.h"
 #include "services/base/error.h"
+#include "services/base/planner_names.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/plan/planner.h"
 
@@ -18,7 +19,7 @@ namespace {
 
 struct PlanArguments {
   std::string skill;
-  std::string planner = "tshix";
+  std::string planner{planner_name(PlannerKind::kTshix)};
   int samples = 300;
   std::uint64_t seed = 0;
   std::string sampling = "paper";
@@ -73,7 +74,8 @@ const std::map<std::string, std::string> kOptionOfField = {
 
 plan::PlanRequest request_from(const PlanArguments& args) {
   plan::PlanRequest request;
-  if (args.planner == "tshix") {
+  const PlannerKind kind = *planner_kind(args.planner);  // checked by --planner
+  if (kind == PlannerKind::kTshix) {
     plan::TshixOptions o;
     o.samples = args.samples;
     o.sampling = args.sampling == "coverage" ? plan::SamplingTarget::kCoverageMatched
@@ -87,7 +89,7 @@ plan::PlanRequest request_from(const PlanArguments& args) {
     o.resample_by_arc_length = args.arc_length;
     o.solver_kicks = args.kicks;
     request.planner = o;
-  } else if (args.planner == "ergodic") {
+  } else if (kind == PlannerKind::kErgodic) {
     plan::ErgodicOptions o;
     o.algorithm = args.algorithm == "smc"      ? plan::ErgodicAlgorithm::kSmc
                   : args.algorithm == "direct" ? plan::ErgodicAlgorithm::kDirect
@@ -101,7 +103,7 @@ plan::PlanRequest request_from(const PlanArguments& args) {
     o.steps = args.steps;
     o.iterations = args.iterations;
     request.planner = o;
-  } else if (args.planner == "spiral") {
+  } else if (kind == PlannerKind::kSpiral) {
     request.planner = plan::SpiralOptions{args.pitch, args.max_radius};
   } else {
     plan::RandomWalkOptions o;
@@ -122,7 +124,7 @@ void print_summary(const v1::SearchPlan& message, double seconds) {
   std::printf("plan %s (%s) for skill %s\n", message.id().c_str(), message.planner().c_str(),
               message.skill_id().c_str());
   std::printf("  waypoints %u over %.2f s; path %.1f mm", s.waypoint_count(), s.duration(), s.path_length() * 1000);
-  if (message.planner() == "tshix") std::printf(" (itinerary through the samples %.1f mm)", s.itinerary_length() * 1000);
+  if (message.planner() == planner_name(PlannerKind::kTshix)) std::printf(" (itinerary through the samples %.1f mm)", s.itinerary_length() * 1000);
   std::printf("\n  ergodic metric %.4g against the exploration distribution\n", s.ergodic_metric());
   std::printf("  planned in %.2f ms\n", seconds * 1000);
 }
@@ -179,7 +181,7 @@ void add_plan_command(CLI::App& app, Action& run) {
   plan->add_option("skill", args->skill, "Skill JSON written by `seekctl fit`")->required();
   plan->add_option("--planner", args->planner,
                    "tshix or ergodic (the paper's two), spiral or random_walk (baselines)")
-      ->check(CLI::IsMember({"tshix", "ergodic", "spiral", "random_walk"}))
+      ->check(CLI::IsMember(planner_names()))
       ->capture_default_str();
   plan->add_option("--seed", args->seed, "Random seed: the same skill, options and seed give the same plan")
       ->capture_default_str();

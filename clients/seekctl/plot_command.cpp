@@ -29,7 +29,7 @@ void plot_skill(const PlotArguments& args) {
   const LoadedSkill loaded = load_skill(args.input);
   std::vector<plan::TimedTrajectory> demos;
   for (const std::string& path : args.demonstrations) {
-    demos.push_back(plan::demonstration_trajectory(loaded.skill, learn::parse_demonstration_csv(read_text_file(path), path)));
+    demos.push_back(plan::demonstration_trajectory(loaded.skill, parse_demonstration_csv(read_text_file(path), path)));
   }
   write_figure(args.output, plot::skill_figure(loaded.skill, demos, args.demonstrations), "skill figure");
 }
@@ -52,7 +52,7 @@ void plot_plan(const PlotArguments& args) {
 }
 
 void plot_trace(const PlotArguments& args) {
-  write_figure(args.output, plot::trace_figure(plot::parse_trace_csv(read_text_file(args.input), args.input)),
+  write_figure(args.output, plot::trace_figure(agent::parse_trace_csv(read_text_file(args.input), args.input)),
                "trace figure");
 }
 

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "robot_agent/agent/plan_client.h"
 #include "robot_agent/fri/udp.h"
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
@@ -58,8 +59,21 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
     throw InputError("fri_listen", e.what());
   }
   if (c.journal().empty()) c.set_journal("seek-agent.journal");
-  c.set_planner_timeout(or_default(c.planner_timeout(), 10, 0.01, 3600, "planner_timeout", "s"));
-  c.set_planner_patience(or_default(c.planner_patience(), 60, 0.0, 86400, "planner_patience", "s"));
+  const PlanClientOptions client_defaults;
+  c.set_planner_timeout(or_default(c.planner_timeout(), client_defaults.timeout, 0.01, 3600, "planner_timeout", "s"));
+  c.set_planner_patience(
+      or_default(c.planner_patience(), client_defaults.patience, 0.0, 86400, "planner_patience", "s"));
+  const v1::ClientTlsConfig& tls = c.planner_tls();
+  if (tls.cert().empty() != tls.key().empty()) {
+    throw InputError(tls.cert().empty() ? "planner_tls.cert" : "planner_tls.key",
+                     "a client certificate and its key go together (mTLS): set both, or neither");
+  }
+  if (!tls.cert().empty() && tls.ca().empty()) {
+    throw InputError("planner_tls.ca", "mTLS needs the CA that signed seek-planner's certificate as well");
+  }
+  if (!tls.ca().empty() && c.planner().empty()) {
+    throw InputError("planner_tls", "secures the link to seek-planner; set planner (HOST:PORT) as well");
+  }
   if (c.flight_recorder_cycles() == 0) c.set_flight_recorder_cycles(5000);
   if (c.flight_recorder_cycles() > 600000) throw InputError("flight_recorder_cycles", "must be at most 600000");
 
@@ -80,28 +94,39 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
   telemetry->set_republish_period(
       or_default(telemetry->republish_period(), 5, 0.1, 3600, "telemetry.republish_period", "s"));
 
+  // Defaults are the settings structs' own; the ranges are what the command sanitiser accepts.
   const v1::ControllerConfig& k = c.controller();
+  const control::ControllerSettings& kd = s.controller;
+  const control::CommandLimits limits;
+  const auto stiffness = [&](double value, double fallback, const std::string& field) {
+    return or_default(value, fallback, limits.min_stiffness, limits.max_stiffness, field, "N/m");
+  };
   s.controller.motion_aligned_stiffness = !k.has_motion_aligned_stiffness() || k.motion_aligned_stiffness();
-  s.controller.stiffness_along = or_default(k.stiffness_along(), 1500, 0.01, 5000, "controller.stiffness_along", "N/m");
+  s.controller.stiffness_along = stiffness(k.stiffness_along(), kd.stiffness_along, "controller.stiffness_along");
   s.controller.stiffness_perpendicular =
-      or_default(k.stiffness_perpendicular(), 300, 0.01, 5000, "controller.stiffness_perpendicular", "N/m");
-  s.controller.stiffness_z = or_default(k.stiffness_z(), 100, 0.01, 5000, "controller.stiffness_z", "N/m");
-  s.controller.stiffness_rz = or_default(k.stiffness_rz(), 20, 0.01, 300, "controller.stiffness_rz", "Nm/rad");
-  s.controller.damping = or_default(k.damping(), 0.7, 0.1, 1.0, "controller.damping", "(normalised)");
-  s.controller.pressing_force = or_default(k.pressing_force(), 10, 0.0, 60, "controller.pressing_force", "N");
+      stiffness(k.stiffness_perpendicular(), kd.stiffness_perpendicular, "controller.stiffness_perpendicular");
+  s.controller.stiffness_z = stiffness(k.stiffness_z(), kd.stiffness_z, "controller.stiffness_z");
+  s.controller.stiffness_rz = or_default(k.stiffness_rz(), kd.stiffness_rz, limits.min_stiffness_rz,
+                                         limits.max_stiffness_rz, "controller.stiffness_rz", "Nm/rad");
+  s.controller.damping = or_default(k.damping(), kd.damping, limits.min_damping, limits.max_damping,
+                                    "controller.damping", "(normalised)");
+  s.controller.pressing_force = or_default(k.pressing_force(), kd.pressing_force, 0.0, 60, "controller.pressing_force", "N");
   s.controller.feed_forward = !c.plan().without_feed_forward();
 
   const v1::TrialConfig& t = c.trial();
-  s.trial.success_depth = or_default(t.success_depth(), 0.005, 0.0001, 0.1, "trial.success_depth", "m");
-  s.trial.success_hold = or_default(t.success_hold(), 0.05, 0.001, 5, "trial.success_hold", "s");
-  s.trial.force_limit = or_default(t.force_limit(), 80, 1, 150, "trial.force_limit", "N");
-  s.trial.deviation_limit = or_default(t.deviation_limit(), 0.025, 0.0005, 0.5, "trial.deviation_limit", "m");
-  s.trial.trial_timeout = or_default(t.trial_timeout(), 600, 0.1, 86400, "trial.trial_timeout", "s");
-  s.trial.max_continuations = t.has_max_continuations() ? static_cast<int>(t.max_continuations()) : 2;
+  const control::TrialSettings& td = s.trial;
+  s.trial.success_depth = or_default(t.success_depth(), td.success_depth, 0.0001, 0.1, "trial.success_depth", "m");
+  s.trial.success_hold = or_default(t.success_hold(), td.success_hold, 0.001, 5, "trial.success_hold", "s");
+  s.trial.force_limit = or_default(t.force_limit(), td.force_limit, 1, 150, "trial.force_limit", "N");
+  s.trial.deviation_limit =
+      or_default(t.deviation_limit(), td.deviation_limit, 0.0005, 0.5, "trial.deviation_limit", "m");
+  s.trial.trial_timeout = or_default(t.trial_timeout(), td.trial_timeout, 0.1, 86400, "trial.trial_timeout", "s");
+  if (t.has_max_continuations()) s.trial.max_continuations = static_cast<int>(t.max_continuations());
   if (s.trial.max_continuations > 100) throw InputError("trial.max_continuations", "must be at most 100");
-  s.trial.ramp_time = or_default(t.ramp_time(), 0.3, 0.01, 10, "trial.ramp_time", "s");
+  s.trial.ramp_time = or_default(t.ramp_time(), td.ramp_time, 0.01, 10, "trial.ramp_time", "s");
   s.trial.recording = !c.record_demonstrations().empty();
-  s.trial.recording_period = or_default(c.recording_period(), 0.01, 0.001, 1, "recording_period", "s");
+  s.trial.recording_period =
+      or_default(c.recording_period(), td.recording_period, 0.001, 1, "recording_period", "s");
   s.trial.trace = !c.trace_folder().empty();
   if (s.trial.trace && s.trial.recording) {
     throw InputError("trace_folder", "traces trials that run plans; recording mode runs none (unset one of them)");
@@ -124,13 +149,10 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
       plan::validate_plan_request(*skill, request);
       // Defaults written out, so every record says what ran (samples 300, not "unset").
       *c.mutable_plan() = convert::to_proto(request);
+      s.planner_name = plan::planner_name(request.planner);
     } catch (const InputError& e) {
       convert::rethrow_with_path_prefix(e, "plan");
     }
-    s.planner_name = c.plan().planner_case() == v1::PlanOptions::kErgodic      ? "ergodic"
-                     : c.plan().planner_case() == v1::PlanOptions::kSpiral     ? "spiral"
-                     : c.plan().planner_case() == v1::PlanOptions::kRandomWalk ? "random_walk"
-                                                                               : "tshix";
   }
   s.config = std::move(c);
   return s;

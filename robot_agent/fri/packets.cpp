@@ -2,28 +2,37 @@
 
 #include <bit>
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 namespace seek::fri {
 namespace {
 
-// Little-endian field writer over a fixed buffer; positions follow the FRI 1.x layout.
+// Little-endian fields over a fixed buffer. Writer and Reader have the same interface, one
+// `field()` per wire type, so the layouts below are walked by both: the field order of each
+// packet is written once.
 class Writer {
  public:
   explicit Writer(std::span<std::uint8_t> bytes) : bytes_(bytes) {}
-  void u16(std::uint16_t v) {
+  void field(std::uint16_t v) {
     bytes_[at_++] = static_cast<std::uint8_t>(v);
     bytes_[at_++] = static_cast<std::uint8_t>(v >> 8);
   }
-  void u32(std::uint32_t v) {
+  void field(std::uint32_t v) {
     for (int i = 0; i < 4; ++i) bytes_[at_++] = static_cast<std::uint8_t>(v >> (8 * i));
   }
-  void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
-  void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
-  template <size_t N>
-  void f32(const std::array<float, N>& values) {
-    for (float v : values) f32(v);
+  void field(std::int32_t v) { field(static_cast<std::uint32_t>(v)); }
+  void field(float v) { field(std::bit_cast<std::uint32_t>(v)); }
+  template <class Enum>
+    requires std::is_enum_v<Enum>
+  void field(Enum v) {  // every FRI enum is 16 bits on the wire
+    field(static_cast<std::uint16_t>(v));
   }
-  std::size_t at() const { return at_; }
+  template <class T, size_t N>
+  void field(const std::array<T, N>& values) {
+    for (const T& v : values) field(v);
+  }
+  void fill16() { field(std::uint16_t{0}); }
 
  private:
   std::span<std::uint8_t> bytes_;
@@ -33,22 +42,39 @@ class Writer {
 class Reader {
  public:
   explicit Reader(std::span<const std::uint8_t> bytes) : bytes_(bytes) {}
-  std::uint16_t u16() {
-    const auto v = static_cast<std::uint16_t>(bytes_[at_] | (bytes_[at_ + 1] << 8));
+  void field(std::uint16_t& v) {
+    v = static_cast<std::uint16_t>(bytes_[at_] | (bytes_[at_ + 1] << 8));
     at_ += 2;
-    return v;
   }
-  std::uint32_t u32() {
-    std::uint32_t v = 0;
+  void field(std::uint32_t& v) {
+    v = 0;
     for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(bytes_[at_ + static_cast<size_t>(i)]) << (8 * i);
     at_ += 4;
-    return v;
   }
-  std::int32_t i32() { return static_cast<std::int32_t>(u32()); }
-  float f32() { return std::bit_cast<float>(u32()); }
-  template <size_t N>
-  void f32(std::array<float, N>& values) {
-    for (float& v : values) v = f32();
+  void field(std::int32_t& v) {
+    std::uint32_t u = 0;
+    field(u);
+    v = static_cast<std::int32_t>(u);
+  }
+  void field(float& v) {
+    std::uint32_t u = 0;
+    field(u);
+    v = std::bit_cast<float>(u);
+  }
+  template <class Enum>
+    requires std::is_enum_v<Enum>
+  void field(Enum& v) {  // sign-extended for the signed enums (kInvalid = -1)
+    std::uint16_t u = 0;
+    field(u);
+    v = static_cast<Enum>(static_cast<std::underlying_type_t<Enum>>(u));
+  }
+  template <class T, size_t N>
+  void field(std::array<T, N>& values) {
+    for (T& v : values) field(v);
+  }
+  void fill16() {
+    std::uint16_t ignored = 0;
+    field(ignored);
   }
 
  private:
@@ -56,32 +82,79 @@ class Reader {
   std::size_t at_ = 0;
 };
 
-void write_header(Writer& w, const Header& h, std::uint16_t size, std::uint16_t id) {
-  w.u16(h.send_sequence);
-  w.u16(h.reflected_sequence);
-  w.u16(size);
-  w.u16(id);
+// The FRI 1.x layouts, in wire order (robot_agent/fri/README.md). `P` is the packet, const for encoding;
+// `Fields` is a Writer or a Reader.
+template <class P, class Fields>
+void header_fields(P& h, Fields& f) {
+  f.field(h.send_sequence);
+  f.field(h.reflected_sequence);
+  f.field(h.packet_size);
+  f.field(h.datagram_id);
 }
 
-void read_header(Reader& r, Header& h) {
-  h.send_sequence = r.u16();
-  h.reflected_sequence = r.u16();
-  h.packet_size = r.u16();
-  h.datagram_id = r.u16();
+// The size and id are the format's, whatever the caller's header says.
+void write_envelope(Writer& w, const Header& header, std::size_t size, std::uint16_t id) {
+  Header h = header;
+  h.packet_size = static_cast<std::uint16_t>(size);
+  h.datagram_id = id;
+  header_fields(std::as_const(h), w);
 }
 
-void write_krl(Writer& w, const KrlData& k) {
-  w.f32(k.reals);
-  for (std::int32_t v : k.ints) w.i32(v);
-  w.u16(k.bools);
-  w.u16(0);  // fill
+template <class P, class Fields>
+void krl_fields(P& k, Fields& f) {
+  f.field(k.reals);
+  f.field(k.ints);
+  f.field(k.bools);
+  f.fill16();
 }
 
-void read_krl(Reader& r, KrlData& k) {
-  r.f32(k.reals);
-  for (std::int32_t& v : k.ints) v = r.i32();
-  k.bools = r.u16();
-  r.u16();
+// Everything after the header.
+template <class P, class Fields>
+void measurement_fields(P& m, Fields& f) {
+  krl_fields(m.krl, f);
+  auto& s = m.interface;
+  f.field(s.timestamp);
+  f.field(s.state);
+  f.field(s.quality);
+  f.field(s.desired_measurement_period);
+  f.field(s.desired_command_period);
+  f.field(s.safety_limits);
+  f.field(s.answer_rate);
+  f.field(s.latency);
+  f.field(s.jitter);
+  f.field(s.miss_rate);
+  f.field(s.miss_counter);
+  f.field(m.robot.power);
+  f.field(m.robot.control);
+  f.field(m.robot.error);
+  f.field(m.robot.warning);
+  f.field(m.robot.temperature);
+  f.field(m.measured_joint_position);
+  f.field(m.measured_cartesian_pose);
+  f.field(m.commanded_joint_position);
+  f.field(m.commanded_joint_offset);
+  f.field(m.commanded_cartesian_pose);
+  f.field(m.commanded_cartesian_offset);
+  f.field(m.measured_joint_torque);
+  f.field(m.estimated_external_joint_torque);
+  f.field(m.estimated_external_wrench);
+  f.field(m.jacobian);
+  f.field(m.mass_matrix);
+  f.field(m.gravity);
+}
+
+template <class P, class Fields>
+void command_fields(P& c, Fields& f) {
+  krl_fields(c.krl, f);
+  f.field(c.flags);
+  f.field(c.joint_position);
+  f.field(c.cartesian_pose);
+  f.field(c.additional_joint_torque);
+  f.field(c.additional_wrench);
+  f.field(c.joint_stiffness);
+  f.field(c.joint_damping);
+  f.field(c.cartesian_stiffness);
+  f.field(c.cartesian_damping);
 }
 
 template <size_t N>
@@ -96,7 +169,7 @@ DecodeError check_envelope(std::span<const std::uint8_t> bytes, std::size_t size
   if (bytes.size() != size) return DecodeError::kWrongSize;
   Reader r(bytes);
   Header h;
-  read_header(r, h);
+  header_fields(h, r);
   if (h.datagram_id != id) return DecodeError::kWrongDatagramId;
   if (h.packet_size != size) return DecodeError::kWrongPacketSize;
   return DecodeError::kNone;
@@ -117,52 +190,14 @@ const char* decode_error_text(DecodeError error) {
 
 void encode(const Measurement& m, std::span<std::uint8_t, kMeasurementSize> bytes) {
   Writer w(bytes);
-  write_header(w, m.header, kMeasurementSize, kMeasurementDatagramId);
-  write_krl(w, m.krl);
-  const InterfaceState& s = m.interface;
-  w.f32(s.timestamp);
-  w.u16(static_cast<std::uint16_t>(s.state));
-  w.u16(static_cast<std::uint16_t>(s.quality));
-  w.f32(s.desired_measurement_period);
-  w.f32(s.desired_command_period);
-  w.f32(s.safety_limits);
-  w.f32(s.answer_rate);
-  w.f32(s.latency);
-  w.f32(s.jitter);
-  w.f32(s.miss_rate);
-  w.u32(s.miss_counter);
-  w.u16(m.robot.power);
-  w.u16(static_cast<std::uint16_t>(m.robot.control));
-  w.u16(m.robot.error);
-  w.u16(m.robot.warning);
-  w.f32(m.robot.temperature);
-  w.f32(m.measured_joint_position);
-  w.f32(m.measured_cartesian_pose);
-  w.f32(m.commanded_joint_position);
-  w.f32(m.commanded_joint_offset);
-  w.f32(m.commanded_cartesian_pose);
-  w.f32(m.commanded_cartesian_offset);
-  w.f32(m.measured_joint_torque);
-  w.f32(m.estimated_external_joint_torque);
-  w.f32(m.estimated_external_wrench);
-  w.f32(m.jacobian);
-  w.f32(m.mass_matrix);
-  w.f32(m.gravity);
+  write_envelope(w, m.header, kMeasurementSize, kMeasurementDatagramId);
+  measurement_fields(m, w);
 }
 
 void encode(const Command& c, std::span<std::uint8_t, kCommandSize> bytes) {
   Writer w(bytes);
-  write_header(w, c.header, kCommandSize, kCommandDatagramId);
-  write_krl(w, c.krl);
-  w.u32(c.flags);
-  w.f32(c.joint_position);
-  w.f32(c.cartesian_pose);
-  w.f32(c.additional_joint_torque);
-  w.f32(c.additional_wrench);
-  w.f32(c.joint_stiffness);
-  w.f32(c.joint_damping);
-  w.f32(c.cartesian_stiffness);
-  w.f32(c.cartesian_damping);
+  write_envelope(w, c.header, kCommandSize, kCommandDatagramId);
+  command_fields(c, w);
 }
 
 DecodeError decode(std::span<const std::uint8_t> bytes, Measurement* m) {
@@ -170,37 +205,9 @@ DecodeError decode(std::span<const std::uint8_t> bytes, Measurement* m) {
     return e;
   }
   Reader r(bytes);
-  read_header(r, m->header);
-  read_krl(r, m->krl);
-  InterfaceState& s = m->interface;
-  s.timestamp = r.f32();
-  s.state = static_cast<State>(static_cast<std::int16_t>(r.u16()));
-  s.quality = static_cast<Quality>(static_cast<std::int16_t>(r.u16()));
-  s.desired_measurement_period = r.f32();
-  s.desired_command_period = r.f32();
-  s.safety_limits = r.f32();
-  s.answer_rate = r.f32();
-  s.latency = r.f32();
-  s.jitter = r.f32();
-  s.miss_rate = r.f32();
-  s.miss_counter = r.u32();
-  m->robot.power = r.u16();
-  m->robot.control = static_cast<ControlStrategy>(r.u16());
-  m->robot.error = r.u16();
-  m->robot.warning = r.u16();
-  r.f32(m->robot.temperature);
-  r.f32(m->measured_joint_position);
-  r.f32(m->measured_cartesian_pose);
-  r.f32(m->commanded_joint_position);
-  r.f32(m->commanded_joint_offset);
-  r.f32(m->commanded_cartesian_pose);
-  r.f32(m->commanded_cartesian_offset);
-  r.f32(m->measured_joint_torque);
-  r.f32(m->estimated_external_joint_torque);
-  r.f32(m->estimated_external_wrench);
-  r.f32(m->jacobian);
-  r.f32(m->mass_matrix);
-  r.f32(m->gravity);
+  header_fields(m->header, r);
+  measurement_fields(*m, r);
+  const InterfaceState& s = m->interface;
   // What a remote acts on must be finite.
   if (!std::isfinite(s.timestamp) || !finite(m->krl.reals) || !finite(m->measured_cartesian_pose) ||
       !finite(m->commanded_cartesian_pose) || !finite(m->commanded_cartesian_offset) ||
@@ -216,17 +223,8 @@ DecodeError decode(std::span<const std::uint8_t> bytes, Command* c) {
     return e;
   }
   Reader r(bytes);
-  read_header(r, c->header);
-  read_krl(r, c->krl);
-  c->flags = r.u32();
-  r.f32(c->joint_position);
-  r.f32(c->cartesian_pose);
-  r.f32(c->additional_joint_torque);
-  r.f32(c->additional_wrench);
-  r.f32(c->joint_stiffness);
-  r.f32(c->joint_damping);
-  r.f32(c->cartesian_stiffness);
-  r.f32(c->cartesian_damping);
+  header_fields(c->header, r);
+  command_fields(*c, r);
   // Every setpoint the controller could act on must be finite, whatever the flags say.
   if (!finite(c->krl.reals) || !finite(c->joint_position) || !finite(c->cartesian_pose) ||
       !finite(c->additional_joint_torque) || !finite(c->additional_wrench) || !finite(c->joint_stiffness) ||

@@ -6,7 +6,7 @@
 #include <map>
 
 #include "services/base/error.h"
-#include "services/planner/plan/search_plan.h"
+#include "services/base/planner_names.h"
 
 namespace seek::aggregate {
 
@@ -48,13 +48,13 @@ void validate(const v1::StatsRequest& request) {
   }
 }
 
-namespace {
-
 std::uint32_t tshix_samples(const v1::TrialRecord& r) {
-  if (r.planner() != "tshix") return 0;
+  if (r.planner() != planner_name(PlannerKind::kTshix)) return 0;
   return r.options().tshix().samples() ? r.options().tshix().samples()
-                                       : static_cast<std::uint32_t>(plan::TshixOptions{}.samples);
+                                       : static_cast<std::uint32_t>(kDefaultTshixSamples);
 }
+
+namespace {
 
 // Keys that hold numbers sort as numbers.
 bool key_less(const std::vector<std::string>& a, const std::vector<std::string>& b) {
@@ -88,7 +88,7 @@ std::string key_value(const v1::TrialRecord& r, const std::string& key) {
   if (key == "label") return r.label().empty() ? "-" : r.label();
   if (key == "skill") return r.skill_id();
   if (key == "planner") return r.planner().empty() ? "-" : r.planner();
-  if (key == "samples") return r.planner() == "tshix" ? std::to_string(tshix_samples(r)) : "-";
+  if (key == "samples") return r.planner() == planner_name(PlannerKind::kTshix) ? std::to_string(tshix_samples(r)) : "-";
   if (key == "feed_forward") return r.options().without_feed_forward() ? "off" : "on";
   if (key == "robot") return r.robot_id();
   if (key == "campaign") return std::to_string(r.campaign());

@@ -3,6 +3,7 @@
 // time-to-success quantiles. Pure functions of the records, shared by seek-aggregator (over
 // its store) and seekctl stats (over local journals), so both report the same numbers.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ const std::vector<std::string>& group_keys();
 void validate(const v1::StatsRequest& request);
 
 bool matches(const v1::TrialRecord& record, const v1::TrialFilter& filter);
+// TSHIX samples of a record: its options', or the planner's default where they are unset; 0 for
+// other planners. The trial store's `samples` column and the statistics both use it.
+std::uint32_t tshix_samples(const v1::TrialRecord& record);
 
 // A record's value of a group key ("tshix", "300", "on", ...).
 std::string key_value(const v1::TrialRecord& record, const std::string& key);

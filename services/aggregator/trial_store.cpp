@@ -1,5 +1,7 @@
 #include "services/aggregator/trial_store.h"
 
+#include "services/aggregator/statistics.h"
+
 #include <stdexcept>
 
 namespace seek::aggregate {
@@ -56,7 +58,6 @@ class Statement {
   sqlite3_stmt* statement_ = nullptr;
 };
 
-std::uint32_t samples_of(const v1::TrialRecord& r) { return r.options().tshix().samples(); }
 
 }  // namespace
 
@@ -114,7 +115,7 @@ int TrialStore::insert(const std::vector<v1::TrialRecord>& records, double recei
       insert.bind(3, static_cast<std::int64_t>(r.campaign()));
       insert.bind(4, r.skill_id());
       insert.bind(5, r.planner());
-      insert.bind(6, static_cast<std::int64_t>(samples_of(r)));
+      insert.bind(6, static_cast<std::int64_t>(tshix_samples(r)));
       insert.bind(7, r.label());
       insert.bind(8, static_cast<std::int64_t>(r.success()));
       insert.bind(9, r.finished_at());

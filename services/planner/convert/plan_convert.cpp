@@ -263,4 +263,13 @@ plan::SearchPlan from_proto(const v1::SearchPlan& message, const std::string& pa
   return plan;
 }
 
+void select_planner(PlannerKind kind, v1::PlanOptions* options) {
+  switch (kind) {
+    case PlannerKind::kTshix: options->mutable_tshix(); return;
+    case PlannerKind::kErgodic: options->mutable_ergodic(); return;
+    case PlannerKind::kSpiral: options->mutable_spiral(); return;
+    case PlannerKind::kRandomWalk: options->mutable_random_walk(); return;
+  }
+}
+
 }  // namespace seek::convert

@@ -23,6 +23,10 @@ plan::SearchPlan from_proto(const v1::SearchPlan& message, const std::string& pa
 
 std::string plan_content_id(const v1::SearchPlan& message);
 
+// Chooses `kind` as the oneof `planner` of `options`, with that planner's defaults; a planner
+// already chosen of the same kind keeps its settings.
+void select_planner(PlannerKind kind, v1::PlanOptions* options);
+
 // Throws `error` again (same type: InputError or LimitError) with its field path prefixed
 // ("tshix.samples" -> "options.tshix.samples"), so that it names the field of the message.
 [[noreturn]] void rethrow_with_path_prefix(const InputError& error, const std::string& prefix);

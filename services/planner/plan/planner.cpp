@@ -68,11 +68,8 @@ double default_speed(const learn::Skill& skill) { return skill.timing.moving_spe
 }  // namespace
 
 std::string_view planner_name(const PlannerOptions& options) {
-  return std::visit(Overloaded{[](const TshixOptions&) { return "tshix"; },
-                               [](const ErgodicOptions&) { return "ergodic"; },
-                               [](const SpiralOptions&) { return "spiral"; },
-                               [](const RandomWalkOptions&) { return "random_walk"; }},
-                    options);
+  // The variant's alternatives are in PlannerKind's order (static_assert in search_plan.h).
+  return seek::planner_name(static_cast<PlannerKind>(options.index()));
 }
 
 void validate_plan_request(const learn::Skill& skill, const PlanRequest& request) {

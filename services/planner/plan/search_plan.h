@@ -4,10 +4,12 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
 #include "services/base/channel.h"
+#include "services/base/planner_names.h"
 
 namespace seek::plan {
 
@@ -22,7 +24,7 @@ enum class SmoothingEdge { kInterp, kMirror, kNearest, kConstant };
 
 // TSHIX (paper Sec. III-B-1): sample points, shortest open itinerary from the start, smooth.
 struct TshixOptions {
-  int samples = 300;
+  int samples = kDefaultTshixSamples;
   SamplingTarget sampling = SamplingTarget::kDistribution;
   int smoothing_window = 5;  // itinerary points, odd; 1 = no smoothing
   int smoothing_order = 2;
@@ -42,7 +44,7 @@ struct RandomWalkOptions {
   double step_length = 0;  // m (scaled); 0 = the demonstrators' speed times 0.1 s
   double length = 0;       // m (scaled); 0 = the length of a TSHIX plan of match_samples points
   double turn_std = 0.6;   // rad: heading change per step
-  int match_samples = 300;
+  int match_samples = kDefaultTshixSamples;
 };
 
 // Ergodic planning (paper Sec. III-B-2; ergodic.h has the maths).
@@ -77,6 +79,11 @@ struct TimingOptions {
 };
 
 using PlannerOptions = std::variant<TshixOptions, ErgodicOptions, SpiralOptions, RandomWalkOptions>;
+static_assert(std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kTshix), PlannerOptions>, TshixOptions> &&
+              std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kErgodic), PlannerOptions>, ErgodicOptions> &&
+              std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kSpiral), PlannerOptions>, SpiralOptions> &&
+              std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kRandomWalk), PlannerOptions>, RandomWalkOptions>,
+              "PlannerOptions holds its alternatives in PlannerKind's order");
 
 std::string_view planner_name(const PlannerOptions& options);
 

@@ -1,12 +1,14 @@
-// seek's SVG figures: traces parse with errors that point at the field, and figures are
-// deterministic, finite and complete.
+// seek's SVG figures are deterministic, finite and complete.
 
 #include "clients/plot/figures.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "services/base/error.h"
+#include "robot_agent/agent/trace_csv.h"
 #include "services/planner/learn/fit_skill.h"
 #include "services/planner/plan/planner.h"
 
@@ -16,57 +18,28 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const char* kHeader =
-    "t,x,y,z,rz,setpoint_x,setpoint_y,setpoint_z,setpoint_rz,fx,fy,fz,tz,command_fx,command_fy,command_fz,command_tz,"
-    "phase,fri_state,quality\n";
-
+// A trace of `rows` samples, written as seek-agent writes one.
 std::string trace_text(int rows) {
-  std::string text = kHeader;
+  std::ostringstream out;
+  agent::write_trace_header(out);
   for (int i = 0; i < rows; ++i) {
-    const std::string t = std::to_string(0.01 * i), x = std::to_string(0.001 * i);
-    text += t + "," + x + ",0,-" + x + ",0," + x + ",0,0,0,1,2,9,0,0.5,0.5,-10,0,running,2,3\n";
+    agent::TraceRow row;
+    row.t = 0.01 * i;
+    row.pose = {0.001 * i, 0, -0.001 * i, 0};
+    row.setpoint = {0.001 * i, 0, 0, 0};
+    row.wrench = {1, 2, 9, 0};
+    row.command = {0.5, 0.5, -10, 0};
+    row.phase = "running";
+    agent::write_trace_row(out, row);
   }
-  return text;
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    parse_trace_csv(text, "trace.csv");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
-TEST(TraceCsv, ReadsEveryBlock) {
-  const Trace trace = parse_trace_csv(trace_text(5), "trace.csv");
-  ASSERT_EQ(trace.t.size(), 5);
-  EXPECT_DOUBLE_EQ(trace.pose(4, 0), 0.004);
-  EXPECT_DOUBLE_EQ(trace.pose(4, 2), -0.004);
-  EXPECT_DOUBLE_EQ(trace.setpoint(3, 0), 0.003);
-  EXPECT_DOUBLE_EQ(trace.wrench(0, 2), 9);
-  EXPECT_DOUBLE_EQ(trace.command(0, 2), -10);
-}
-
-TEST(TraceCsv, BadInputNamesTheFieldAndWhatWasExpected) {
-  std::string text = trace_text(4);
-  EXPECT_THAT(error_of("t,x\n0,1\n"), HasSubstr("trace.csv:1: no column 'y'"));
-  EXPECT_THAT(error_of("t,x,bogus\n0,1,2\n"), HasSubstr("trace.csv:1: column 3 ('bogus'): unknown column"));
-  EXPECT_THAT(error_of(std::string(kHeader) + "0,1\n"), HasSubstr("trace.csv:2: has 2 values; the header has 20"));
-  std::string bad = text;
-  bad.replace(bad.find("0.010000,"), 9, "0.000000,");  // the second row goes back in time
-  EXPECT_THAT(error_of(bad), HasSubstr("trace.csv:3: column 1 (t): must be greater than the previous time"));
-  bad = text;
-  bad.replace(bad.find(",9,"), 3, ",nan,");
-  EXPECT_THAT(error_of(bad), HasSubstr("trace.csv:2: column 12 (fz): 'nan' is not a finite number"));
-  EXPECT_THAT(error_of(kHeader), HasSubstr("has 0 rows; a trace needs at least 2"));
+  return out.str();
 }
 
 // A two-coordinate skill fitted from two spirals, with a dynamics model.
 learn::Skill spiral_skill(int motion) {
-  std::vector<learn::Demonstration> demos;
+  std::vector<Demonstration> demos;
   for (int d = 0; d < 2; ++d) {
-    learn::Demonstration demo;
+    Demonstration demo;
     demo.name = "spiral" + std::to_string(d);
     demo.channels = {Channel::kX, Channel::kY, Channel::kZ};
     demo.channels.resize(static_cast<std::size_t>(motion));
@@ -103,7 +76,7 @@ TEST(Figures, AreDeterministicFiniteAndWellFormed) {
   const plan::SearchPlan search = plan::make_plan(skill, request);
   const std::string a = skill_figure(skill, {}, {});
   const std::string p = plan_figure(search, &skill);
-  const std::string t = trace_figure(parse_trace_csv(trace_text(50), "trace.csv"));
+  const std::string t = trace_figure(agent::parse_trace_csv(trace_text(50), "trace.csv"));
   for (const std::string* svg : {&a, &p, &t}) {
     EXPECT_THAT(*svg, HasSubstr("<svg xmlns=\"http://www.w3.org/2000/svg\""));
     EXPECT_THAT(*svg, HasSubstr("</svg>\n"));

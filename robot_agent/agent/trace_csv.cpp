@@ -1,4 +1,4 @@
-#include "clients/plot/trace.h"
+#include "robot_agent/agent/trace_csv.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -7,7 +7,7 @@
 #include "services/base/csv_table.h"
 #include "services/base/error.h"
 
-namespace seek::plot {
+namespace seek::agent {
 namespace {
 
 std::string format(const char* pattern, double value) {
@@ -18,11 +18,27 @@ std::string format(const char* pattern, double value) {
 
 }  // namespace
 
+void write_trace_header(std::ostream& out) {
+  for (const std::string_view name : kTraceNumberColumns) out << name << ',';
+  for (std::size_t i = 0; i < kTraceLabelColumns.size(); ++i) out << kTraceLabelColumns[i] << (i + 1 < kTraceLabelColumns.size() ? ',' : '\n');
+}
+
+void write_trace_row(std::ostream& out, const TraceRow& row) {
+  char buffer[32];
+  const auto number = [&](double value) {
+    std::snprintf(buffer, sizeof buffer, "%.9g,", value);
+    out << buffer;
+  };
+  number(row.t);
+  for (const std::array<double, 4>* block : {&row.pose, &row.setpoint, &row.wrench, &row.command}) {
+    for (const double value : *block) number(value);
+  }
+  out << row.phase << ',' << row.fri_state << ',' << row.quality << '\n';
+}
+
 Trace parse_trace_csv(std::string_view text, const std::string& source) {
-  static const std::vector<std::string> kColumns = {
-      "t",        "x",         "y",         "z",         "rz",         "setpoint_x", "setpoint_y", "setpoint_z", "setpoint_rz",
-      "fx",       "fy",        "fz",        "tz",        "command_fx", "command_fy", "command_fz", "command_tz"};
-  static const std::vector<std::string> kIgnored = {"phase", "fri_state", "quality"};  // text and codes, not drawn
+  const auto& kColumns = kTraceNumberColumns;
+  const auto& kIgnored = kTraceLabelColumns;
   const CsvTable table(text, source, "seek-agent's trace columns t,x,y,z,rz,setpoint_x,...");
   std::vector<int> file_column(kColumns.size(), -1);
   for (std::size_t c = 0; c < table.header().size(); ++c) {
@@ -39,7 +55,9 @@ Trace parse_trace_csv(std::string_view text, const std::string& source) {
     }
   }
   for (std::size_t k = 0; k < kColumns.size(); ++k) {
-    if (file_column[k] < 0) throw InputError(source + ":1", "no column '" + kColumns[k] + "'; is this a seek-agent trace?");
+    if (file_column[k] < 0) {
+      throw InputError(source + ":1", "no column '" + std::string(kColumns[k]) + "'; is this a seek-agent trace?");
+    }
   }
   const auto rows = static_cast<Eigen::Index>(table.rows());
   if (rows < 2) throw InputError(source, "has " + std::to_string(rows) + " rows; a trace needs at least 2");
@@ -65,4 +83,4 @@ Trace parse_trace_csv(std::string_view text, const std::string& source) {
   return trace;
 }
 
-}  // namespace seek::plot
+}  // namespace seek::agent

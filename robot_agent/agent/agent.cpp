@@ -1,6 +1,10 @@
 #include "robot_agent/agent/agent.h"
 
+#include "robot_agent/agent/trace_csv.h"
+
 #include <google/protobuf/util/json_util.h>
+
+#include <optional>
 #include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
@@ -93,8 +97,11 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
   const auto [host, port] = fri::split_address(c.fri_listen());
   socket_ = std::make_unique<fri::FriRemoteSocket>(host, port);
   journal_ = std::make_unique<Journal>(c.journal());
-  // Trials an earlier run began and never finished: they were interrupted.
+  // Trials an earlier run began and never finished: they were interrupted. The newest one may
+  // still be on the controller (running, or offered again): the runner ends it there too.
+  std::optional<v1::TrialBegin> interrupted;
   for (const v1::TrialBegin& begin : journal_->unfinished()) {
+    interrupted = begin;
     v1::JournalEntry entry;
     v1::TrialRecord* r = entry.mutable_outcome();
     r->set_trial_id(begin.trial_id());
@@ -135,6 +142,8 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
   recorded_.reserve(100000);
   io_ = std::make_unique<Io>(*this);
   runner_ = std::make_unique<control::TrialRunner>(settings_.controller, settings_.limits, settings_.trial, *io_);
+  if (interrupted) runner_->set_interrupted_trial(static_cast<std::int32_t>(interrupted->campaign()),
+                                                  static_cast<int>(interrupted->trial()));
 }
 
 void Agent::set_plan_client(std::unique_ptr<PlanClient> plans) { plans_ = std::move(plans); }
@@ -146,8 +155,11 @@ Agent::~Agent() {
 }
 
 int Agent::run() {
-  spdlog::info("seek-agent {}: FRI remote on {}, {}; journal {}", settings_.config.robot_id(),
-               settings_.config.fri_listen(),
+  // The bound port, not the configured one: with port 0 the system chose it, and tests and
+  // scripts read it from this line.
+  const std::string fri_host = fri::split_address(settings_.config.fri_listen()).first;
+  spdlog::info("seek-agent {}: FRI remote on {}:{}, {}; journal {}", settings_.config.robot_id(), fri_host,
+               socket_->port(),
                settings_.trial.recording ? "recording demonstrations into " + settings_.config.record_demonstrations()
                                          : "planner " + (settings_.config.planner().empty() ? std::string("in-process")
                                                                                              : settings_.config.planner()),
@@ -367,16 +379,21 @@ std::string file_name_of(const std::string& trial_id) {
 void write_cycles(const std::filesystem::path& file, const std::vector<CycleRecord>& cycles) {
   std::filesystem::create_directories(file.parent_path());
   std::ofstream out(file);
-  out << "t,x,y,z,rz,setpoint_x,setpoint_y,setpoint_z,setpoint_rz,fx,fy,fz,tz,command_fx,command_fy,command_fz,"
-         "command_tz,phase,fri_state,quality\n";
+  write_trace_header(out);
   for (const CycleRecord& r : cycles) {
     if (r.time == 0 && r.pose[0] == 0) continue;  // never written
-    out << r.time;
-    for (const float* block : {r.pose, r.setpoint, r.wrench, r.command_wrench}) {
-      for (int i = 0; i < 4; ++i) out << ',' << block[i];
+    TraceRow row;
+    row.t = r.time;
+    for (int i = 0; i < 4; ++i) {
+      row.pose[i] = r.pose[i];
+      row.setpoint[i] = r.setpoint[i];
+      row.wrench[i] = r.wrench[i];
+      row.command[i] = r.command_wrench[i];
     }
-    out << ',' << control::to_string(static_cast<control::Phase>(r.phase)) << ',' << int(r.fri_state) << ','
-        << int(r.quality) << '\n';
+    row.phase = control::to_string(static_cast<control::Phase>(r.phase));
+    row.fri_state = r.fri_state;
+    row.quality = r.quality;
+    write_trace_row(out, row);
   }
   if (!out.flush()) throw std::runtime_error("cannot write " + file.string());
 }
@@ -427,7 +444,7 @@ void Agent::write_trace(const std::string& id, int trial) {
 }
 
 void Agent::write_recording(int trial, std::int32_t) {
-  learn::Demonstration demo;
+  Demonstration demo;
   demo.channels = {Channel::kX, Channel::kY, Channel::kZ, Channel::kRz, Channel::kFx, Channel::kFy, Channel::kFz, Channel::kTz};
   demo.t.resize(static_cast<Eigen::Index>(recorded_.size()));
   demo.values.resize(static_cast<Eigen::Index>(recorded_.size()), 8);
@@ -441,11 +458,11 @@ void Agent::write_recording(int trial, std::int32_t) {
   std::filesystem::create_directories(dir);
   char name[64];
   std::snprintf(name, sizeof name, "%s_demo_%03d.csv", settings_.config.robot_id().c_str(), trial);
-  if (demo.samples() < learn::kMinDemonstrationSamples) {
+  if (demo.samples() < kMinDemonstrationSamples) {
     spdlog::warn("trial {}: only {} samples recorded; not written", trial, demo.samples());
     return;
   }
-  std::ofstream(dir / name) << learn::format_demonstration_csv(demo);
+  std::ofstream(dir / name) << format_demonstration_csv(demo);
   spdlog::info("trial {}: demonstration of {:.1f} s written to {}", trial, demo.t[demo.samples() - 1],
                (dir / name).string());
 }

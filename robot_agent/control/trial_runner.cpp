@@ -169,12 +169,14 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
   switch (phase_) {
     case Phase::kIdle:
       filter_.reset(state.commanded);
-      if (!stop_requested_ && state.program == fri::ProgramState::kTrialReady &&
+      // An earlier run of the remote started it: hold still and end it.
+      orphaned = state.program == fri::ProgramState::kTrialRunning ||
+                 (state.program == fri::ProgramState::kTrialReady && state.trial == interrupted_trial_ &&
+                  state.campaign == interrupted_campaign_);
+      if (!orphaned && !stop_requested_ && state.program == fri::ProgramState::kTrialReady &&
           (state.trial != last_trial_ || state.campaign != last_campaign_)) {
         begin_trial(state);
       }
-      // An earlier run of the remote started it: hold still and end it.
-      orphaned = state.program == fri::ProgramState::kTrialRunning;
       break;
 
     case Phase::kAwaitingPlan:

@@ -110,6 +110,13 @@ class TrialRunner {
 
   // The agent stops: the current trial ends (kStopped) and no new one starts.
   void request_stop() { stop_requested_ = true; }
+  // Setup, before the first cycle: a trial an earlier run of the remote began and the journal
+  // closed as interrupted. If the program still offers it, it is ended (kDone, kInterrupted)
+  // rather than run again under an id that already has its outcome.
+  void set_interrupted_trial(std::int32_t campaign, int trial) {
+    interrupted_campaign_ = campaign;
+    interrupted_trial_ = trial;
+  }
   Phase phase() const { return phase_; }
   int trial() const { return trial_; }
   bool stopped() const { return stop_requested_ && phase_ == Phase::kIdle; }
@@ -132,6 +139,8 @@ class TrialRunner {
   int last_trial_ = 0;
   std::int32_t campaign_ = 0;
   std::int32_t last_campaign_ = 0;
+  int interrupted_trial_ = 0;  // 0: none
+  std::int32_t interrupted_campaign_ = 0;
   ExecutablePlan* plan_ = nullptr;
   Eigen::Index cursor_ = 0;
   double plan_time_ = 0;       // s into the current plan

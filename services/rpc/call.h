@@ -16,7 +16,7 @@
 #include "services/rpc/call_metrics.h"
 #include "services/base/error.h"
 
-namespace seek::host {
+namespace seek::rpc {
 
 // A dependency of the service (its store) cannot serve now; the client may retry.
 class UnavailableError : public std::runtime_error {
@@ -40,6 +40,7 @@ inline bool past_deadline(const grpc::ServerContext* context) {
 template <class Body>
 grpc::Status handle_call(CallMetrics* metrics, grpc::ServerContext* context, CallRecord record, Body&& body) {
   const auto start = std::chrono::steady_clock::now();
+  metrics->record_start(record.method);
   grpc::Status status = grpc::Status::OK;
   try {
     body(record);
@@ -66,4 +67,4 @@ grpc::Status handle_call(CallMetrics* metrics, grpc::ServerContext* context, Cal
   return status;
 }
 
-}  // namespace seek::host
+}  // namespace seek::rpc

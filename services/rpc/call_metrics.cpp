@@ -1,10 +1,14 @@
 #include "services/rpc/call_metrics.h"
 
-namespace seek::host {
+namespace seek::rpc {
 
 CallMetrics::CallMetrics(std::string service)
     : service_(std::move(service)),
       registry_(std::make_shared<prometheus::Registry>()),
+      started_(prometheus::BuildCounter()
+                   .Name("grpc_server_started_total")
+                   .Help("RPCs started on the server, by method")
+                   .Register(*registry_)),
       handled_(prometheus::BuildCounter()
                    .Name("grpc_server_handled_total")
                    .Help("RPCs completed on the server, by method and status code")
@@ -13,6 +17,14 @@ CallMetrics::CallMetrics(std::string service)
                             .Name("grpc_server_handling_seconds")
                             .Help("Time from receiving an RPC to sending its status, in seconds")
                             .Register(*registry_)) {}
+
+void CallMetrics::record_start(const std::string& method) {
+  started_.Add({{"grpc_service", service_}, {"grpc_method", method}}).Increment();
+}
+
+double CallMetrics::started(const std::string& method) const {
+  return started_.Add({{"grpc_service", service_}, {"grpc_method", method}}).Value();
+}
 
 void CallMetrics::record(const std::string& method, grpc::StatusCode code, double seconds) {
   handled_.Add({{"grpc_service", service_}, {"grpc_method", method}, {"grpc_code", status_code_name(code)}})
@@ -45,4 +57,4 @@ const char* status_code_name(grpc::StatusCode code) {
   }
 }
 
-}  // namespace seek::host
+}  // namespace seek::rpc

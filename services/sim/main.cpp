@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
       seek::sim::DemonstrationResult r = seek::sim::demonstrate(*cell, start, socket, campaign.teacher, campaign.seed * 1000 + static_cast<std::uint64_t>(i));
       char name[64];
       std::snprintf(name, sizeof name, "demo_%02d.csv", i + 1);
-      std::ofstream(output + "/" + name) << seek::learn::format_demonstration_csv(r.demonstration);
+      std::ofstream(output + "/" + name) << format_demonstration_csv(r.demonstration);
       ++written;
       if (!quiet) {
         std::printf("demonstration %d/%d: %s after %.1f s (%ld samples) -> %s/%s\n", i + 1, demonstrations,
@@ -247,7 +247,8 @@ int main(int argc, char** argv) {
   Lateness lateness;
   int inserted = 0, trials_done = 0, warnings_reported = 0;
   long overruns = 0;  // realtime: periods the simulator itself fell behind by more than a period
-  double linger = 0;
+  double linger = 0;  // s simulated since the program finished
+  auto finished_at = start;
   auto last_progress = start;
   while (!stop_requested) {
     if (realtime) {
@@ -303,9 +304,15 @@ int main(int argc, char** argv) {
                   static_cast<int>(krc.quality()), seek::fri::to_string(program.state()), program.trial());
       std::fflush(stdout);
     }
-    // After the campaign, keep streaming a moment so the remote sees the program stopped.
-    if (program.finished()) linger += period;
-    if (linger > 0.5 || (duration > 0 && cell->time() >= duration)) break;
+    // After the campaign, keep streaming a moment (0.5 s simulated) so the remote sees the
+    // program stopped; at most 2 s of wall time, though: a remote that has gone makes every
+    // lockstep measurement wait a whole answer timeout.
+    if (program.finished()) {
+      if (linger == 0) finished_at = Clock::now();
+      linger += period;
+      if (linger > 0.5 || Clock::now() - finished_at > std::chrono::seconds(2)) break;
+    }
+    if (duration > 0 && cell->time() >= duration) break;
   }
   const double wall = seconds_since(start);
   if (!quiet) {

@@ -14,6 +14,7 @@
 
 #include "robot_agent/agent/journal.h"
 #include "tests/support/background_process.h"
+#include "tests/support/eventually.h"
 #include "tests/support/process.h"
 
 namespace seek {
@@ -23,10 +24,14 @@ using ::testing::HasSubstr;
 using testing::read_file;
 
 using Process = testing::BackgroundProcess;
+using testing::AgentProcess;
+using testing::eventually;
+using namespace std::chrono_literals;
 
-int free_udp_port() {
-  static int next = 45000 + (getpid() % 1000) * 10;
-  return next++;
+// A seek-planner on a port of the system's choosing.
+std::unique_ptr<testing::ServiceProcess> start_planner(const std::string& log, const std::string& listen = "127.0.0.1:0") {
+  return std::make_unique<testing::ServiceProcess>(
+      std::vector<std::string>{testing::binary("seek-planner"), "--listen", listen, "--metrics", "off"}, log);
 }
 
 std::string skill_file() { return std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json"; }
@@ -55,15 +60,15 @@ std::vector<std::string> sim_args(int port, int trials, double cx, double cy, do
           std::to_string(radius), "-o", out};
 }
 
+std::size_t outcome_count(const std::string& journal) { return read_outcomes(journal).records.size(); }
+
 TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
   const std::string dir = testing::scratch_directory("AgentProcess.Trials");
-  const int port = free_udp_port();
-  Process planner({testing::binary("seek-planner"), "--listen", "127.0.0.1:50091", "--metrics", "off"}, dir + "/planner.log");
-  Process sim(sim_args(port, 3, 0.0, 0.004, 0.002, dir + "/sim"), dir + "/sim.log");
-  Process agent({testing::binary("seek-agent"), "--fri-listen", "127.0.0.1:" + std::to_string(port), "--planner",
-                 "127.0.0.1:50091", "--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "200",
-                 "--trace", dir + "/traces", "--keep-plans", dir + "/plans"},
-                dir + "/agent.log");
+  const auto planner = start_planner(dir + "/planner.log");
+  AgentProcess agent({"--planner", planner->address(), "--skill", skill_file(), "--journal", dir + "/journal.jsonl",
+                      "--samples", "200", "--trace", dir + "/traces", "--keep-plans", dir + "/plans"},
+                     dir + "/agent.log");
+  Process sim(sim_args(agent.fri_port(), 3, 0.0, 0.004, 0.002, dir + "/sim"), dir + "/sim.log");
   EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
   EXPECT_EQ(sim.wait(), 0);
   const Outcomes o = read_outcomes(dir + "/journal.jsonl");
@@ -89,11 +94,8 @@ TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
 
 TEST(AgentProcess, AStartFarOutsideTheDistributionFails) {
   const std::string dir = testing::scratch_directory("AgentProcess.Far");
-  const int port = free_udp_port();
-  Process sim(sim_args(port, 1, 0.06, 0.0, 0.0, dir + "/sim"), dir + "/sim.log");
-  Process agent({testing::binary("seek-agent"), "--fri-listen", "127.0.0.1:" + std::to_string(port), "--skill",
-                 skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "100"},
-                dir + "/agent.log");
+  AgentProcess agent({"--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "100"}, dir + "/agent.log");
+  Process sim(sim_args(agent.fri_port(), 1, 0.06, 0.0, 0.0, dir + "/sim"), dir + "/sim.log");
   EXPECT_EQ(agent.wait(), 0);
   sim.wait();
   const Outcomes o = read_outcomes(dir + "/journal.jsonl");
@@ -104,20 +106,16 @@ TEST(AgentProcess, AStartFarOutsideTheDistributionFails) {
 
 TEST(AgentProcess, ASilentSimulatorEndsTheTrial) {
   const std::string dir = testing::scratch_directory("AgentProcess.Silent");
-  const int port = free_udp_port();
-  Process sim(sim_args(port, 3, 0.03, 0.0, 0.0, dir + "/sim"), dir + "/sim.log");
-  Process agent({testing::binary("seek-agent"), "--fri-listen", "127.0.0.1:" + std::to_string(port), "--skill",
-                 skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "300", "--max-trials", "1"},
-                dir + "/agent.log");
-  // Wait for the trial to run, then the controller vanishes.
-  for (int i = 0; i < 100 && read_file(dir + "/agent.log").find("plan ") == std::string::npos; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  AgentProcess agent({"--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "300", "--max-trials", "1"},
+                     dir + "/agent.log");
+  Process sim(sim_args(agent.fri_port(), 3, 0.03, 0.0, 0.0, dir + "/sim"), dir + "/sim.log");
+  // The controller vanishes once the trial runs its plan.
+  ASSERT_TRUE(eventually([&] { return agent.find_in_log("started at") && agent.find_in_log(": plan "); }, 20s,
+                         "the trial started and its plan"))
+      << read_file(dir + "/agent.log");
   sim.kill_now();
-  for (int i = 0; i < 60 && read_outcomes(dir + "/journal.jsonl").records.empty(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  ASSERT_TRUE(eventually([&] { return outcome_count(dir + "/journal.jsonl") > 0; }, 10s, "the trial's outcome journalled"))
+      << read_file(dir + "/agent.log");
   const Outcomes o = read_outcomes(dir + "/journal.jsonl");
   ASSERT_EQ(o.records.size(), 1u) << read_file(dir + "/agent.log");
   EXPECT_EQ(o.records[0].outcome(), "link quality");
@@ -126,26 +124,30 @@ TEST(AgentProcess, ASilentSimulatorEndsTheTrial) {
 
 TEST(AgentProcess, TheJournalSurvivesAKillWithoutDuplicates) {
   const std::string dir = testing::scratch_directory("AgentProcess.Kill");
-  const int port = free_udp_port();
-  Process sim(sim_args(port, 3, 0.03, 0.0, 0.0, dir + "/sim"), dir + "/sim.log");
-  const std::vector<std::string> agent_args = {testing::binary("seek-agent"), "--fri-listen",
-                                               "127.0.0.1:" + std::to_string(port), "--skill", skill_file(),
-                                               "--journal", dir + "/journal.jsonl", "--samples", "300"};
+  std::vector<std::string> agent_args = {"--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "300"};
+  std::unique_ptr<Process> sim;
+  int port = 0;
   {
-    Process agent(agent_args, dir + "/agent1.log");
+    AgentProcess agent(agent_args, dir + "/agent1.log");
+    port = agent.fri_port();
+    // While nobody answers, the lockstep simulator waits a second per measurement, so the link
+    // stays good for as long as the agent takes to restart (the KRC grades the last 100).
+    std::vector<std::string> args = sim_args(port, 3, 0.03, 0.0, 0.0, dir + "/sim");
+    args.insert(args.end(), {"--answer-timeout", "1"});
+    sim = std::make_unique<Process>(args, dir + "/sim.log");
     // Kill it in the middle of the second trial.
-    for (int i = 0; i < 400 && read_outcomes(dir + "/journal.jsonl").begins < 2; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ASSERT_TRUE(eventually([&] { return agent.find_in_log("/2: started at").has_value(); }, 60s,
+                           "the second trial under way"))
+        << read_file(dir + "/agent1.log");
     agent.kill_now();
   }
   const Outcomes before = read_outcomes(dir + "/journal.jsonl");
   EXPECT_EQ(before.begins, 2);
   EXPECT_EQ(before.records.size(), 1u);
-  Process agent(agent_args, dir + "/agent2.log");
+  agent_args.insert(agent_args.end(), {"--fri-listen", "127.0.0.1:" + std::to_string(port)});
+  AgentProcess agent(agent_args, dir + "/agent2.log");
   EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent2.log");
-  EXPECT_EQ(sim.wait(), 0);
+  EXPECT_EQ(sim->wait(), 0);
   const Outcomes after = read_outcomes(dir + "/journal.jsonl");
   ASSERT_EQ(after.records.size(), 3u) << read_file(dir + "/agent2.log");
   for (const auto& [id, n] : after.count) EXPECT_EQ(n, 1) << id;
@@ -157,14 +159,16 @@ TEST(AgentProcess, TheJournalSurvivesAKillWithoutDuplicates) {
 
 TEST(AgentProcess, AMissingPlannerMakesTheTrialWaitThenItRuns) {
   const std::string dir = testing::scratch_directory("AgentProcess.Backoff");
-  const int port = free_udp_port();
-  Process sim(sim_args(port, 1, 0.0, 0.004, 0.0, dir + "/sim"), dir + "/sim.log");
-  Process agent({testing::binary("seek-agent"), "--fri-listen", "127.0.0.1:" + std::to_string(port), "--planner",
-                 "127.0.0.1:50092", "--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "200"},
-                dir + "/agent.log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  EXPECT_THAT(read_file(dir + "/agent.log"), HasSubstr("planner unavailable"));
-  Process planner({testing::binary("seek-planner"), "--listen", "127.0.0.1:50092", "--metrics", "off"}, dir + "/planner.log");
+  // A port the system chose, then left free: the planner comes up there later.
+  std::string planner_address = start_planner(dir + "/planner0.log")->address();
+  AgentProcess agent({"--planner", planner_address, "--skill", skill_file(), "--journal", dir + "/journal.jsonl",
+                      "--samples", "200"},
+                     dir + "/agent.log");
+  Process sim(sim_args(agent.fri_port(), 1, 0.0, 0.004, 0.0, dir + "/sim"), dir + "/sim.log");
+  ASSERT_TRUE(eventually([&] { return agent.find_in_log("planner unavailable").has_value(); }, 20s,
+                         "the agent to find the planner unavailable"))
+      << read_file(dir + "/agent.log");
+  const auto planner = start_planner(dir + "/planner.log", planner_address);
   EXPECT_EQ(agent.wait(), 0);
   sim.wait();
   const Outcomes o = read_outcomes(dir + "/journal.jsonl");
@@ -174,13 +178,10 @@ TEST(AgentProcess, AMissingPlannerMakesTheTrialWaitThenItRuns) {
 
 TEST(AgentProcess, RecordingModeRecordsTheTeacherOverFri) {
   const std::string dir = testing::scratch_directory("AgentProcess.Record");
-  const int port = free_udp_port();
-  Process sim({testing::binary("seek-sim"), "--remote", "127.0.0.1:" + std::to_string(port), "--trials", "2", "--teach",
-               "-o", dir + "/sim"},
+  AgentProcess agent({"--record", dir + "/demos", "--journal", dir + "/journal.jsonl"}, dir + "/agent.log");
+  Process sim({testing::binary("seek-sim"), "--remote", "127.0.0.1:" + std::to_string(agent.fri_port()), "--trials", "2",
+               "--teach", "-o", dir + "/sim"},
               dir + "/sim.log");
-  Process agent({testing::binary("seek-agent"), "--fri-listen", "127.0.0.1:" + std::to_string(port), "--record",
-                 dir + "/demos", "--journal", dir + "/journal.jsonl"},
-                dir + "/agent.log");
   EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
   sim.wait();
   const auto fit = testing::run_process({testing::binary("seekctl"), "fit", dir + "/demos/robot-1_demo_001.csv",

@@ -16,6 +16,7 @@
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "tests/support/background_process.h"
 #include "tests/support/dds_config.h"
+#include "tests/support/eventually.h"
 #include "tests/support/process.h"
 
 namespace seek {
@@ -24,6 +25,8 @@ namespace {
 using namespace std::chrono_literals;
 using testing::BackgroundProcess;
 using testing::ServiceProcess;
+using testing::AgentProcess;
+using testing::eventually;
 
 std::vector<std::string> aggregator_args(const std::string& db, const std::string& config) {
   return {testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--metrics", "off", "--db", db,
@@ -78,14 +81,11 @@ Journalled journalled(const std::vector<std::string>& journals) {
   return j;
 }
 
-// Polls until the aggregator holds `want` trials or 20 s pass; returns what it holds.
+// What the aggregator holds once it holds `want` trials; fails the test after 20 s.
 std::multiset<std::string> await_stored(const std::string& address, std::size_t want) {
   std::multiset<std::string> ids;
-  for (int i = 0; i < 400; ++i) {
-    ids = stored_ids(address);
-    if (ids.size() >= want) break;
-    std::this_thread::sleep_for(50ms);
-  }
+  EXPECT_TRUE(eventually([&] { return (ids = stored_ids(address)).size() >= want; }, 20s,
+                         std::to_string(want) + " trials stored"));
   return ids;
 }
 
@@ -108,7 +108,8 @@ TEST(FleetProcess, ManyAgentProcessesAndALateAggregatorCountEveryOutcomeOnce) {
     journals.push_back(folder + "/" + prefix + "0.journal");
   }
   // The aggregator joins after the outcomes were published: transient-local delivers them.
-  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(eventually([&] { return journalled(journals).outcomes.size() >= static_cast<std::size_t>(3 * kAgents); },
+                         30s, "every simulated agent's outcomes journalled"));
   ServiceProcess aggregator(aggregator_args(dir + "/trials.db", config), dir + "/aggregator.log");
   ASSERT_FALSE(aggregator.address().empty()) << aggregator.log();
   for (int i = 0; i < kAgents; ++i) {
@@ -133,24 +134,31 @@ TEST(FleetProcess, KillingTheAggregatorAndAnAgentLosesAndDuplicatesNothing) {
   const std::string dir = testing::scratch_directory("FleetProcess.Kills");
   const std::string config = testing::dds_test_config();
   const std::string db = dir + "/trials.db", journal = dir + "/agent.journal";
-  const int port = 46000 + getpid() % 1000 * 7;
-  BackgroundProcess sim(sim_args(port, 4, dir + "/sim"), dir + "/sim.log");
-  const std::vector<std::string> agent_args = {
-      testing::binary("seek-agent"), "--fri-listen", "127.0.0.1:" + std::to_string(port), "--skill",
-      std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json", "--journal", journal, "--samples",
-      "300", "--fleet", "fleet-test", "--dds-config", config, "--robot-id", "killed"};
+  std::vector<std::string> agent_args = {
+      "--skill", std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json", "--journal", journal,
+      "--samples", "300", "--fleet", "fleet-test", "--dds-config", config, "--robot-id", "killed"};
+  std::unique_ptr<BackgroundProcess> sim;
   {
     auto first_aggregator = std::make_unique<ServiceProcess>(aggregator_args(db, config), dir + "/aggregator1.log");
     ASSERT_FALSE(first_aggregator->address().empty()) << first_aggregator->log();
-    BackgroundProcess agent(agent_args, dir + "/agent1.log");
-    // kill -9 the aggregator once it has stored an outcome...
-    for (int i = 0; i < 600 && stats_trials(first_aggregator->address()) < 1; ++i) std::this_thread::sleep_for(50ms);
+    AgentProcess agent(agent_args, dir + "/agent1.log");
+    agent_args.insert(agent_args.end(), {"--fri-listen", "127.0.0.1:" + std::to_string(agent.fri_port())});
+    // A second per unanswered measurement: the link holds while the agent restarts.
+    std::vector<std::string> args = sim_args(agent.fri_port(), 4, dir + "/sim");
+    args.insert(args.end(), {"--answer-timeout", "1"});
+    sim = std::make_unique<BackgroundProcess>(args, dir + "/sim.log");
+    // kill -9 the agent in the middle of its second trial, once the aggregator has stored (and
+    // acknowledged) the first outcome...
+    ASSERT_TRUE(eventually(
+        [&] {
+          return agent.find_in_log("/2: started at").has_value() && !testing::read_file(journal + ".acked").empty();
+        },
+        60s, "the second trial under way and the first outcome acknowledged"))
+        << agent.log();
+    agent.kill_now();
+    // ...and then the aggregator.
     ASSERT_EQ(stats_trials(first_aggregator->address()), 1u) << first_aggregator->log();
     first_aggregator->kill_now();
-    // ...and the agent in the middle of its second trial, while no aggregator listens.
-    for (int i = 0; i < 600 && journalled({journal}).begins < 2; ++i) std::this_thread::sleep_for(25ms);
-    std::this_thread::sleep_for(200ms);
-    agent.kill_now();
   }
   const Journalled before = journalled({journal});
   ASSERT_EQ(before.begins, 2);
@@ -158,9 +166,9 @@ TEST(FleetProcess, KillingTheAggregatorAndAnAgentLosesAndDuplicatesNothing) {
 
   ServiceProcess aggregator(aggregator_args(db, config), dir + "/aggregator2.log");
   ASSERT_FALSE(aggregator.address().empty()) << aggregator.log();
-  BackgroundProcess agent(agent_args, dir + "/agent2.log");
+  AgentProcess agent(agent_args, dir + "/agent2.log");
   EXPECT_EQ(agent.wait(), 0) << agent.log();
-  EXPECT_EQ(sim.wait(), 0) << sim.log();
+  EXPECT_EQ(sim->wait(), 0) << sim->log();
   const Journalled after = journalled({journal});
   ASSERT_EQ(after.outcomes.size(), 4u);  // trial 2 recorded as interrupted
   const auto stored = await_stored(aggregator.address(), after.outcomes.size());

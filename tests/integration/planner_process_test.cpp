@@ -14,6 +14,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "tests/support/background_process.h"
+#include "tests/support/eventually.h"
 #include "tests/support/process.h"
 
 
@@ -90,7 +91,14 @@ TEST(PlannerProcess, SigtermLetsACallInFlightFinish) {
                                          "--planner", "ergodic", "--iterations", "1500", "-q", "-o", dir + "/plan.json"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // SIGTERM once the call is in flight, as the planner's metrics say.
+  const std::regex started("grpc_server_started_total\\{[^}]*PlanSearch[^}]*\\} [1-9]");
+  ASSERT_TRUE(testing::eventually(
+      [&] {
+        const auto metrics = testing::run_process({"/usr/bin/curl", "-s", "http://" + planner.metrics() + "/metrics"});
+        return std::regex_search(metrics.out, started);
+      },
+      std::chrono::seconds(20), "PlanSearch in flight"));
   EXPECT_EQ(planner.terminate(), 0);
   client.join();
   EXPECT_THAT(planner.log(), HasSubstr("NOT_SERVING"));

@@ -7,11 +7,14 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <optional>
 #include <regex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "tests/support/eventually.h"
 #include "tests/support/process.h"
 
 extern char** environ;
@@ -44,17 +47,23 @@ class BackgroundProcess {
   pid_t pid() const { return pid_; }
 
   std::string log() const { return read_file(log_); }
-  // The first group of `pattern` once it appears in the log; empty after `timeout`.
-  std::string await_log(const std::string& pattern, std::chrono::milliseconds timeout = std::chrono::seconds(5)) const {
+  // The first group of `pattern` (or the whole match) if the log holds it now.
+  std::optional<std::string> find_in_log(const std::string& pattern) const {
     const std::regex re(pattern);
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    do {
-      std::smatch match;
-      const std::string text = log();
-      if (std::regex_search(text, match, re)) return match.size() > 1 ? match[1].str() : match[0].str();
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    } while (std::chrono::steady_clock::now() < end);
-    return "";
+    std::smatch match;
+    const std::string text = log();
+    if (!std::regex_search(text, match, re)) return std::nullopt;
+    return match.size() > 1 ? match[1].str() : match[0].str();
+  }
+  // The first group of `pattern` once it appears in the log. Throws, with the log, when it has
+  // not appeared within `timeout` (the test fails there, saying what it waited for).
+  std::string await_log(const std::string& pattern, std::chrono::milliseconds timeout = std::chrono::seconds(10)) const {
+    std::optional<std::string> found;
+    if (eventually([&] { return (found = find_in_log(pattern)).has_value(); }, timeout, pattern, std::chrono::milliseconds(20))) {
+      return *found;
+    }
+    throw std::runtime_error("timed out after " + std::to_string(timeout.count()) + " ms waiting for /" + pattern +
+                             "/ in " + log_ + ":\n" + log());
   }
 
  private:
@@ -73,13 +82,34 @@ class ServiceProcess : public BackgroundProcess {
  public:
   ServiceProcess(const std::vector<std::string>& args, const std::string& log) : BackgroundProcess(args, log) {
     address_ = await_log("listening on (127\\.0\\.0\\.1:[0-9]+)");
-    metrics_ = await_log("metrics on http://(127\\.0\\.0\\.1:[0-9]+)/metrics", std::chrono::milliseconds(0));
+    metrics_ = find_in_log("metrics on http://(127\\.0\\.0\\.1:[0-9]+)/metrics").value_or("");
   }
   const std::string& address() const { return address_; }
   const std::string& metrics() const { return metrics_; }
 
  private:
   std::string address_, metrics_;
+};
+
+// seek-agent, on an FRI port of the system's choosing unless `args` name one (--fri-listen):
+// fri_port() is the port it bound, as its log announces it. `args` exclude the program.
+class AgentProcess : public BackgroundProcess {
+ public:
+  AgentProcess(std::vector<std::string> args, const std::string& log)
+      : BackgroundProcess(with_program(std::move(args)), log) {
+    fri_port_ = std::stoi(await_log("FRI remote on 127\\.0\\.0\\.1:([0-9]+)"));
+  }
+  int fri_port() const { return fri_port_; }
+
+ private:
+  static std::vector<std::string> with_program(std::vector<std::string> args) {
+    bool has_port = false;
+    for (const std::string& a : args) has_port = has_port || a == "--fri-listen";
+    if (!has_port) args.insert(args.end(), {"--fri-listen", "127.0.0.1:0"});
+    args.insert(args.begin(), binary("seek-agent"));
+    return args;
+  }
+  int fri_port_ = 0;
 };
 
 }  // namespace seek::testing

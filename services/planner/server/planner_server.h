@@ -12,7 +12,7 @@
 
 namespace seek::server {
 
-struct ServerOptions : host::HostOptions {
+struct ServerOptions : rpc::HostOptions {
   ServiceLimits limits;
 };
 
@@ -29,11 +29,12 @@ class PlannerServer {
   const std::string& metrics_address() const { return host_->metrics_address(); }
   void shutdown(std::chrono::milliseconds grace) { host_->shutdown(grace); }
   void wait() { host_->wait(); }
+  const rpc::CallMetrics& metrics() const { return metrics_; }
 
  private:
-  host::CallMetrics metrics_;
+  rpc::CallMetrics metrics_;
   PlannerService service_;
-  std::unique_ptr<host::GrpcHost> host_;
+  std::unique_ptr<rpc::GrpcHost> host_;
 };
 
 }  // namespace seek::server

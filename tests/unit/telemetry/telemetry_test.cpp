@@ -21,6 +21,7 @@
 #include "services/telemetry/dds.h"
 #include "services/telemetry/outcome.h"
 #include "tests/support/dds_config.h"
+#include "tests/support/eventually.h"
 #include "tests/support/process.h"
 
 namespace seek::telemetry {
@@ -49,8 +50,8 @@ int take_until(Reader<T>& reader, int want, Visit&& visit, std::chrono::millisec
 }
 
 template <class E>
-void await_match(const E& entity) {
-  for (int i = 0; i < 500 && entity.matched() == 0; ++i) std::this_thread::sleep_for(5ms);
+::testing::AssertionResult await_match(const E& entity) {
+  return testing::eventually([&] { return entity.matched() > 0; }, 5s, "a matching reader or writer", 5ms);
 }
 
 v1::TrialRecord full_record(int trial) {
@@ -92,7 +93,7 @@ TEST(Telemetry, AnOutcomeSurvivesTheRoundTripFieldForField) {
   Participant agent(fleet(config)), aggregator(fleet(config));
   Writer<seek_telemetry_TrialOutcome> writer(agent);
   Reader<seek_telemetry_TrialOutcome> reader(aggregator);
-  await_match(writer);
+  ASSERT_TRUE(await_match(writer));
   const v1::TrialRecord sent = full_record(1);
   OutcomeSample sample(sent, 123.0);
   writer.write(sample.sample());
@@ -134,9 +135,9 @@ TEST(Telemetry, StateAckAndStatusSurviveTheRoundTrip) {
   Reader<seek_telemetry_RobotState> state_reader(b);
   Reader<seek_telemetry_OutcomeAck> ack_reader(b);
   Reader<seek_telemetry_AgentStatus> status_reader(b);
-  await_match(state_writer);
-  await_match(ack_writer);
-  await_match(status_writer);
+  ASSERT_TRUE(await_match(state_writer));
+  ASSERT_TRUE(await_match(ack_writer));
+  ASSERT_TRUE(await_match(status_writer));
 
   char robot[] = "robot-7", command[] = "command", perfect[] = "perfect", running[] = "running",
        trial[] = "robot-7/42/3", version[] = "0.1.0", fleet_name[] = "test", aggregator[] = "agg-1";
@@ -157,9 +158,8 @@ TEST(Telemetry, StateAckAndStatusSurviveTheRoundTrip) {
   state.missed = 2;
   // Best effort can lose the first sample before discovery settles: repeat until one arrives.
   bool state_seen = false;
-  for (int i = 0; i < 200 && !state_seen; ++i) {
+  const auto write_and_take = [&] {
     state_writer.write(state);
-    std::this_thread::sleep_for(5ms);
     state_reader.take([&](const seek_telemetry_RobotState& s) {
       state_seen = true;
       EXPECT_STREQ(s.robot_id, "robot-7");
@@ -177,8 +177,9 @@ TEST(Telemetry, StateAckAndStatusSurviveTheRoundTrip) {
       EXPECT_EQ(s.cycles, 1000u);
       EXPECT_EQ(s.missed, 2u);
     });
-  }
-  EXPECT_TRUE(state_seen);
+    return state_seen;
+  };
+  EXPECT_TRUE(testing::eventually(write_and_take, 5s, "a state sample", 5ms));
 
   seek_telemetry_OutcomeAck ack{};
   ack.trial_id = trial;
@@ -222,7 +223,6 @@ TEST(Telemetry, ALateJoiningReaderGetsEveryEarlierOutcomeFromALiveWriter) {
     samples.push_back(std::make_unique<OutcomeSample>(full_record(i)));
     writer.write(samples.back()->sample());
   }
-  std::this_thread::sleep_for(100ms);
   Participant aggregator(fleet(config));
   Reader<seek_telemetry_TrialOutcome> reader(aggregator);
   std::set<std::string> ids;
@@ -235,7 +235,7 @@ TEST(Telemetry, StateKeepsOnlyTheNewestSamplePerRobot) {
   Participant a(fleet(config)), b(fleet(config));
   Writer<seek_telemetry_RobotState> writer(a);
   Reader<seek_telemetry_RobotState> reader(b);
-  await_match(writer);
+  ASSERT_TRUE(await_match(writer));
   char robot[] = "robot-7", empty[] = "";
   seek_telemetry_RobotState state{};
   state.robot_id = robot;
@@ -244,11 +244,20 @@ TEST(Telemetry, StateKeepsOnlyTheNewestSamplePerRobot) {
     state.time = i;
     writer.write(state);
   }
-  std::this_thread::sleep_for(200ms);
+  // Whenever the reader looks, it holds one sample: the newest so far; at the end, the last.
   std::vector<double> times;
-  reader.take([&](const seek_telemetry_RobotState& s) { times.push_back(s.time); });
-  ASSERT_EQ(times.size(), 1u);
-  EXPECT_EQ(times[0], 50);
+  ASSERT_TRUE(testing::eventually(
+      [&] {
+        int taken = 0;
+        reader.take([&](const seek_telemetry_RobotState& s) {
+          times.push_back(s.time);
+          ++taken;
+        });
+        EXPECT_LE(taken, 1);
+        return !times.empty() && times.back() == 50;
+      },
+      5s, "the newest state"));
+  for (std::size_t i = 1; i < times.size(); ++i) EXPECT_GT(times[i], times[i - 1]);
 }
 
 TEST(Telemetry, FleetsInOneDomainDoNotSeeEachOther) {
@@ -258,7 +267,7 @@ TEST(Telemetry, FleetsInOneDomainDoNotSeeEachOther) {
   Reader<seek_telemetry_TrialOutcome> other_fleet(lab_b);
   Reader<seek_telemetry_TrialOutcome> same_fleet(also_a);
   OutcomeSample sample(full_record(1));
-  await_match(writer);
+  ASSERT_TRUE(await_match(writer));
   writer.write(sample.sample());
   EXPECT_EQ(take_until(same_fleet, 1, [](const seek_telemetry_TrialOutcome&) {}), 1);
   EXPECT_EQ(take_until(other_fleet, 1, [](const seek_telemetry_TrialOutcome&) {}, 300ms), 0);
@@ -347,12 +356,12 @@ TEST(TelemetryPublisher, RepublishesUntilAcknowledgedAndRemembersAcknowledgement
     agent::TelemetryPublisher publisher(settings);
     std::map<std::string, int> seen;
     // Unacknowledged, each outcome comes again and again.
-    const auto end = std::chrono::steady_clock::now() + 5s;
-    while (std::chrono::steady_clock::now() < end &&
-           !(seen.size() == 3 && std::all_of(seen.begin(), seen.end(), [](auto& kv) { return kv.second >= 2; }))) {
-      outcomes.take([&](const seek_telemetry_TrialOutcome& s) { ++seen[s.trial_id]; });
-      std::this_thread::sleep_for(10ms);
-    }
+    ASSERT_TRUE(testing::eventually(
+        [&] {
+          outcomes.take([&](const seek_telemetry_TrialOutcome& s) { ++seen[s.trial_id]; });
+          return seen.size() == 3 && std::all_of(seen.begin(), seen.end(), [](auto& kv) { return kv.second >= 2; });
+        },
+        5s, "each of three outcomes published twice"));
     ASSERT_EQ(seen.size(), 3u);
     for (const auto& [id, n] : seen) EXPECT_GE(n, 2) << id;
     EXPECT_EQ(publisher.unacknowledged(), 3u);
@@ -362,8 +371,7 @@ TEST(TelemetryPublisher, RepublishesUntilAcknowledgedAndRemembersAcknowledgement
     ack.trial_id = id;
     ack.aggregator_id = name;
     acks.write(ack);
-    for (int i = 0; i < 500 && publisher.unacknowledged() != 2; ++i) std::this_thread::sleep_for(10ms);
-    EXPECT_EQ(publisher.unacknowledged(), 2u);
+    EXPECT_TRUE(testing::eventually([&] { return publisher.unacknowledged() == 2; }, 5s, "the acknowledgement applied"));
   }
   {
     std::lock_guard lock(mutex);

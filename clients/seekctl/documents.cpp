@@ -51,13 +51,13 @@ void write_plan(const std::string& path, const v1::SearchPlan& message, const pl
     throw InputError("--output", "'" + path + "' must end in .csv or .json");
   }
   // The plan CSV is a demonstration CSV: t, the pose channels, the wrench channels.
-  learn::Demonstration table;
+  Demonstration table;
   table.channels = plan.motion;
   table.channels.insert(table.channels.end(), plan.wrench.begin(), plan.wrench.end());
   table.t = plan.t;
   table.values.resize(plan.pose.rows(), plan.pose.cols() + plan.feed_forward.cols());
   table.values << plan.pose, plan.feed_forward;
-  write_text_file(path, learn::format_demonstration_csv(table));
+  write_text_file(path, format_demonstration_csv(table));
 }
 
 }  // namespace seek::cli

@@ -37,10 +37,10 @@ struct FitArguments {
 constexpr std::size_t kUnaryRequestBytes = 3 << 20;
 constexpr int kSamplesPerChunk = 20000;
 
-v1::Skill fit_remotely(const std::vector<learn::Demonstration>& demonstrations, const learn::FitOptions& options,
+v1::Skill fit_remotely(const std::vector<Demonstration>& demonstrations, const learn::FitOptions& options,
                        const RemoteOptions& remote) {
   v1::FitSkillRequest request;
-  for (const learn::Demonstration& demo : demonstrations) *request.add_demonstrations() = convert::to_proto(demo);
+  for (const Demonstration& demo : demonstrations) *request.add_demonstrations() = convert::to_proto(demo);
   *request.mutable_options() = convert::to_proto(options);
   if (request.ByteSizeLong() <= kUnaryRequestBytes) {
     return call<v1::Planner>(remote, &v1::Planner::Stub::FitSkill, request, "FitSkill");
@@ -87,9 +87,9 @@ void run_fit(const FitArguments& args) {
   options.settings.em_restarts = args.restarts;
   options.settings.seed = args.seed;
 
-  std::vector<learn::Demonstration> demonstrations;
+  std::vector<Demonstration> demonstrations;
   for (const std::string& path : args.demonstrations) {
-    demonstrations.push_back(learn::parse_demonstration_csv(read_text_file(path), path));
+    demonstrations.push_back(parse_demonstration_csv(read_text_file(path), path));
   }
   v1::Skill message;
   learn::Skill skill;

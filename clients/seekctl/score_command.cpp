@@ -31,7 +31,7 @@ plan::TrajectoryScore score_remotely(const LoadedSkill& loaded, const std::strin
   *request.mutable_skill() = loaded.message;
   request.set_coefficients(static_cast<std::uint32_t>(coefficients));
   if (is_csv(path)) {
-    *request.mutable_demonstration() = convert::to_proto(learn::parse_demonstration_csv(read_text_file(path), path));
+    *request.mutable_demonstration() = convert::to_proto(parse_demonstration_csv(read_text_file(path), path));
   } else {
     convert::from_json(read_text_file(path), path, request.mutable_plan());
   }
@@ -43,7 +43,7 @@ plan::TrajectoryScore score_remotely(const LoadedSkill& loaded, const std::strin
 // demonstration, which is first put in its search frame).
 plan::TimedTrajectory load_trajectory(const std::string& path, const learn::Skill& skill) {
   if (is_csv(path)) {
-    return plan::demonstration_trajectory(skill, learn::parse_demonstration_csv(read_text_file(path), path));
+    return plan::demonstration_trajectory(skill, parse_demonstration_csv(read_text_file(path), path));
   }
   const plan::SearchPlan plan = load_plan(path);
   if (plan.motion != skill.motion) {

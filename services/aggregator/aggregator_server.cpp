@@ -14,7 +14,7 @@ auto from_store(F&& read) {
   try {
     return read();
   } catch (const std::runtime_error& e) {
-    throw host::UnavailableError(std::string("the trial store cannot be read now (") + e.what() + "); retry");
+    throw rpc::UnavailableError(std::string("the trial store cannot be read now (") + e.what() + "); retry");
   }
 }
 
@@ -22,8 +22,8 @@ auto from_store(F&& read) {
 
 grpc::Status AggregatorService::GetStats(grpc::ServerContext* context, const v1::StatsRequest* request,
                                          v1::StatsReply* reply) {
-  return host::handle_call(&metrics_, context, host::CallRecord("GetStats", request->ByteSizeLong()),
-                           [&](host::CallRecord& record) {
+  return rpc::handle_call(&metrics_, context, rpc::CallRecord("GetStats", request->ByteSizeLong()),
+                           [&](rpc::CallRecord& record) {
                              validate(*request);
                              const auto records = from_store([&] { return store_.select(request->filter()); });
                              *reply = summarise(records, *request);
@@ -34,8 +34,8 @@ grpc::Status AggregatorService::GetStats(grpc::ServerContext* context, const v1:
 
 grpc::Status AggregatorService::ListTrials(grpc::ServerContext* context, const v1::ListTrialsRequest* request,
                                            v1::ListTrialsReply* reply) {
-  return host::handle_call(&metrics_, context, host::CallRecord("ListTrials", request->ByteSizeLong()),
-                           [&](host::CallRecord& record) {
+  return rpc::handle_call(&metrics_, context, rpc::CallRecord("ListTrials", request->ByteSizeLong()),
+                           [&](rpc::CallRecord& record) {
                              if (request->limit() > kMaxListLimit) {
                                throw LimitError("limit", fmt::format("{} is over the maximum of {}; page with "
                                                                      "filter.until instead",
@@ -51,8 +51,8 @@ grpc::Status AggregatorService::ListTrials(grpc::ServerContext* context, const v
 
 grpc::Status AggregatorService::ListRobots(grpc::ServerContext* context, const v1::ListRobotsRequest* request,
                                            v1::ListRobotsReply* reply) {
-  return host::handle_call(&metrics_, context, host::CallRecord("ListRobots", request->ByteSizeLong()),
-                           [&](host::CallRecord& record) {
+  return rpc::handle_call(&metrics_, context, rpc::CallRecord("ListRobots", request->ByteSizeLong()),
+                           [&](rpc::CallRecord& record) {
                              for (auto& r : listener_.robots()) *reply->add_robots() = std::move(r);
                              record.reply_bytes = reply->ByteSizeLong();
                            });
@@ -63,7 +63,7 @@ AggregatorServer::AggregatorServer(const AggregatorOptions& options)
       store_(std::make_unique<TrialStore>(options.database)),
       listener_(std::make_unique<FleetListener>(options.listener, *store_, *metrics_.registry())),
       service_(std::make_unique<AggregatorService>(*store_, *listener_, metrics_)),
-      host_(std::make_unique<host::GrpcHost>(options, std::vector<grpc::Service*>{service_.get()},
+      host_(std::make_unique<rpc::GrpcHost>(options, std::vector<grpc::Service*>{service_.get()},
                                              kAggregatorServiceName, metrics_.registry(), "seek-aggregator")) {}
 
 AggregatorServer::~AggregatorServer() {

@@ -19,7 +19,7 @@ inline constexpr std::uint32_t kDefaultListLimit = 20, kMaxListLimit = 1000;
 
 class AggregatorService final : public v1::Aggregator::Service {
  public:
-  AggregatorService(const TrialStore& store, const FleetListener& listener, host::CallMetrics& metrics)
+  AggregatorService(const TrialStore& store, const FleetListener& listener, rpc::CallMetrics& metrics)
       : store_(store), listener_(listener), metrics_(metrics) {}
   grpc::Status GetStats(grpc::ServerContext* context, const v1::StatsRequest* request, v1::StatsReply* reply) override;
   grpc::Status ListTrials(grpc::ServerContext* context, const v1::ListTrialsRequest* request,
@@ -30,10 +30,10 @@ class AggregatorService final : public v1::Aggregator::Service {
  private:
   const TrialStore& store_;
   const FleetListener& listener_;
-  host::CallMetrics& metrics_;
+  rpc::CallMetrics& metrics_;
 };
 
-struct AggregatorOptions : host::HostOptions {
+struct AggregatorOptions : rpc::HostOptions {
   std::string database = "seek-aggregator.db";
   ListenerSettings listener;
 };
@@ -53,11 +53,11 @@ class AggregatorServer {
   void wait() { host_->wait(); }
 
  private:
-  host::CallMetrics metrics_;
+  rpc::CallMetrics metrics_;
   std::unique_ptr<TrialStore> store_;
   std::unique_ptr<FleetListener> listener_;
   std::unique_ptr<AggregatorService> service_;
-  std::unique_ptr<host::GrpcHost> host_;
+  std::unique_ptr<rpc::GrpcHost> host_;
 };
 
 }  // namespace seek::aggregate

@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
                "seek.v1.Aggregator (GetStats, ListTrials, ListRobots) with health checking and reflection.",
                "seek-aggregator"};
   seek::aggregate::AggregatorOptions options;
-  seek::host::HostFlags flags;
-  seek::host::add_host_flags(app, options, flags, "SEEK_AGGREGATOR", "127.0.0.1:50052", "127.0.0.1:9465");
+  seek::rpc::HostFlags flags;
+  seek::rpc::add_host_flags(app, options, flags, "SEEK_AGGREGATOR", "127.0.0.1:50052", "127.0.0.1:9465");
   app.add_option("--db", options.database, "SQLite file of the trial store (created if missing)")
       ->envname("SEEK_AGGREGATOR_DB")
       ->capture_default_str();
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   using seek::aggregate::AggregatorServer;
-  return seek::host::serve<AggregatorServer>(
+  return seek::rpc::serve<AggregatorServer>(
       "seek-aggregator", options, flags, [&] { return std::make_unique<AggregatorServer>(options); },
       [&](AggregatorServer& server) {
         spdlog::info("seek-aggregator listening on {}; fleet '{}' in DDS domain {}; {} trial(s) in {}; metrics {}",

@@ -8,7 +8,7 @@
 
 #include "services/base/error.h"
 
-namespace seek::cli {
+namespace seek {
 
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -38,4 +38,4 @@ void write_text_file(const std::string& path, const std::string& text) {
   if (error) throw InputError(path, "cannot write: " + error.message());
 }
 
-}  // namespace seek::cli
+}  // namespace seek

@@ -5,7 +5,7 @@
 #include "services/base/error.h"
 #include "services/base/number_format.h"
 
-namespace seek::learn {
+namespace seek {
 std::optional<Eigen::Index> Demonstration::column(Channel channel) const {
   for (size_t i = 0; i < channels.size(); ++i) {
     if (channels[i] == channel) return static_cast<Eigen::Index>(i);
@@ -70,4 +70,4 @@ void require_channels(const Demonstration& demo, const std::vector<Channel>& cha
   }
 }
 
-}  // namespace seek::learn
+}  // namespace seek

@@ -9,7 +9,7 @@
 
 #include "services/base/channel.h"
 
-namespace seek::learn {
+namespace seek {
 
 // The fewest samples a demonstration may have: enough for a speed estimate and a dynamics
 // sample per step, and short of that it is almost certainly a truncated file.
@@ -42,4 +42,4 @@ void validate_demonstration(const Demonstration& demo, const std::string& whole,
 void require_channels(const Demonstration& demo, const std::vector<Channel>& channels,
                       const std::string& requested_by);
 
-}  // namespace seek::learn
+}  // namespace seek

@@ -8,7 +8,7 @@
 #include "services/base/error.h"
 #include "services/base/number_format.h"
 
-namespace seek::learn {
+namespace seek {
 
 Demonstration parse_demonstration_csv(std::string_view text, const std::string& source) {
   const CsvTable table(text, source, "column names such as t,x,y,fx,fy");
@@ -87,4 +87,4 @@ std::string format_demonstration_csv(const Demonstration& demo) {
   return out;
 }
 
-}  // namespace seek::learn
+}  // namespace seek

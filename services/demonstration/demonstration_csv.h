@@ -9,7 +9,7 @@
 
 #include "services/demonstration/demonstration.h"
 
-namespace seek::learn {
+namespace seek {
 
 // Parses `text`; `source` names it in errors. Throws InputError whose `where` is
 // "source:line: column N (name)" at the first problem: missing or duplicate `t`, an unknown or
@@ -20,4 +20,4 @@ Demonstration parse_demonstration_csv(std::string_view text, const std::string& 
 // Writes a demonstration in the same format (17 significant digits: reads back bit for bit).
 std::string format_demonstration_csv(const Demonstration& demo);
 
-}  // namespace seek::learn
+}  // namespace seek

@@ -8,7 +8,7 @@
 
 #include <stdexcept>
 
-namespace seek::host {
+namespace seek::rpc {
 
 GrpcHost::GrpcHost(const HostOptions& options, const std::vector<grpc::Service*>& services,
                    const std::string& health_name, std::shared_ptr<prometheus::Registry> metrics,
@@ -81,4 +81,4 @@ void GrpcHost::shutdown(std::chrono::milliseconds grace) {
 
 void GrpcHost::wait() { server_->Wait(); }
 
-}  // namespace seek::host
+}  // namespace seek::rpc

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace seek::host {
+namespace seek::rpc {
 
 struct HostOptions {
   std::string listen = "127.0.0.1:50051";  // port 0: any free port (see port())
@@ -51,4 +51,4 @@ class GrpcHost {
   std::string metrics_address_;
 };
 
-}  // namespace seek::host
+}  // namespace seek::rpc

@@ -8,7 +8,7 @@
 
 #include "services/base/error.h"
 
-namespace seek::host {
+namespace seek::rpc {
 namespace {
 
 std::string read_pem(const std::string& path, const std::string& flag) {
@@ -72,4 +72,4 @@ void wait_for_termination(const sigset_t& signals, double grace_seconds, const s
   stop();
 }
 
-}  // namespace seek::host
+}  // namespace seek::rpc

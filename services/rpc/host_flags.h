@@ -18,7 +18,7 @@
 #include "services/rpc/grpc_host.h"
 #include "services/base/error.h"
 
-namespace seek::host {
+namespace seek::rpc {
 
 struct HostFlags {
   std::string tls_cert, tls_key, tls_client_ca;  // PEM files
@@ -74,4 +74,4 @@ int serve(const char* program, HostOptions& options, const HostFlags& flags,
   return 0;
 }
 
-}  // namespace seek::host
+}  // namespace seek::rpc

@@ -86,7 +86,7 @@ DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, b
     }
   }
 
-  learn::Demonstration& demo = result.demonstration;
+  Demonstration& demo = result.demonstration;
   demo.channels = rotate ? std::vector<Channel>{Channel::kX, Channel::kY, Channel::kZ, Channel::kRz, Channel::kFx,
                                                 Channel::kFy, Channel::kFz, Channel::kTz}
                          : std::vector<Channel>{Channel::kX, Channel::kY, Channel::kZ, Channel::kFx, Channel::kFy,

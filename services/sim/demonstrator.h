@@ -55,7 +55,7 @@ class Teacher {
 };
 
 struct DemonstrationResult {
-  learn::Demonstration demonstration;
+  Demonstration demonstration;
   bool inserted = false;
   double time = 0;
 };

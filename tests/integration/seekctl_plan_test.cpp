@@ -41,7 +41,7 @@ TEST(SeekctlPlan, WritesCsvAndJsonPlansThatAgree) {
   EXPECT_TRUE(json.out.empty());
 
   // The CSV reads back as a demonstration: t, x, y, fx, fy.
-  const learn::Demonstration table = learn::parse_demonstration_csv(read_file(dir + "/plan.csv"), "plan.csv");
+  const Demonstration table = parse_demonstration_csv(read_file(dir + "/plan.csv"), "plan.csv");
   EXPECT_EQ(join_channel_names(table.channels), "x,y,fx,fy");
   v1::SearchPlan message;
   convert::from_json(read_file(dir + "/plan.json"), "plan.json", &message);

@@ -121,7 +121,7 @@ std::vector<Channel> channels_with_units(const RepeatedPtrField<std::string>& na
 
 // ---- demonstrations ----
 
-v1::Demonstration to_proto(const learn::Demonstration& demo) {
+v1::Demonstration to_proto(const Demonstration& demo) {
   v1::Demonstration out;
   out.set_name(demo.name);
   for (Channel c : demo.channels) out.add_channels(std::string(channel_name(c)));
@@ -133,8 +133,8 @@ v1::Demonstration to_proto(const learn::Demonstration& demo) {
   return out;
 }
 
-learn::Demonstration from_proto(const v1::Demonstration& message, const std::string& path) {
-  learn::Demonstration demo;
+Demonstration from_proto(const v1::Demonstration& message, const std::string& path) {
+  Demonstration demo;
   demo.name = message.name().empty() ? path : message.name();
   demo.channels_origin = path + ".channels";
   // Duplicates and kinds are checked here; a demonstration holds pose and wrench channels.
@@ -160,7 +160,7 @@ learn::Demonstration from_proto(const v1::Demonstration& message, const std::str
     demo.t[i] = sample.t();
     for (int c = 0; c < channels; ++c) demo.values(i, c) = sample.values(c);
   }
-  learn::validate_demonstration(demo, path, [&](Eigen::Index sample, int column) {
+  validate_demonstration(demo, path, [&](Eigen::Index sample, int column) {
     const std::string at = indexed(path, "samples", static_cast<int>(sample));
     return column < 0 ? at + ".t" : at + ".values[" + std::to_string(column) + "]";
   });

@@ -12,9 +12,9 @@
 
 namespace seek::convert {
 
-v1::Demonstration to_proto(const learn::Demonstration& demo);
+v1::Demonstration to_proto(const Demonstration& demo);
 // `path` names the message, e.g. "demonstrations[1]".
-learn::Demonstration from_proto(const v1::Demonstration& message, const std::string& path);
+Demonstration from_proto(const v1::Demonstration& message, const std::string& path);
 
 // Fills in the id (the content hash of the message with its id empty).
 v1::Skill to_proto(const learn::Skill& skill);

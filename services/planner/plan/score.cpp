@@ -24,9 +24,9 @@ TrajectoryScore score_trajectory(const learn::Skill& skill, const Eigen::VectorX
   return score;
 }
 
-TimedTrajectory demonstration_trajectory(const learn::Skill& skill, const learn::Demonstration& demo) {
-  learn::require_channels(demo, skill.motion, "as a motion coordinate of the skill");
-  const learn::Demonstration frame = learn::to_search_frame(learn::unwrap_rotations(demo));
+TimedTrajectory demonstration_trajectory(const learn::Skill& skill, const Demonstration& demo) {
+  require_channels(demo, skill.motion, "as a motion coordinate of the skill");
+  const Demonstration frame = learn::to_search_frame(learn::unwrap_rotations(demo));
   TimedTrajectory out{frame.t.array() - frame.t[0],
                       Eigen::MatrixXd(frame.samples(), static_cast<Eigen::Index>(skill.motion.size()))};
   for (size_t j = 0; j < skill.motion.size(); ++j) {

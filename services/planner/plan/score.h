@@ -26,6 +26,6 @@ struct TimedTrajectory {
 
 // A demonstration (or recording) as a trajectory of the skill: its search frame, the skill's
 // motion columns, time from 0. Throws InputError naming the demonstration if a column is missing.
-TimedTrajectory demonstration_trajectory(const learn::Skill& skill, const learn::Demonstration& demo);
+TimedTrajectory demonstration_trajectory(const learn::Skill& skill, const Demonstration& demo);
 
 }  // namespace seek::plan

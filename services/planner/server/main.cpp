@@ -12,15 +12,15 @@ int main(int argc, char** argv) {
                "Health checking (grpc.health.v1) and server reflection are on; metrics are Prometheus text.",
                "seek-planner"};
   seek::server::ServerOptions options;
-  seek::host::HostFlags flags;
-  seek::host::add_host_flags(app, options, flags, "SEEK_PLANNER", "127.0.0.1:50051", "127.0.0.1:9464");
+  seek::rpc::HostFlags flags;
+  seek::rpc::add_host_flags(app, options, flags, "SEEK_PLANNER", "127.0.0.1:50051", "127.0.0.1:9464");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   using seek::server::PlannerServer;
-  return seek::host::serve<PlannerServer>(
+  return seek::rpc::serve<PlannerServer>(
       "seek-planner", options, flags, [&] { return std::make_unique<PlannerServer>(options); },
       [&](PlannerServer& server) {
         spdlog::info("seek-planner listening on {} ({}{}); health and reflection on; metrics {}", server.address(),

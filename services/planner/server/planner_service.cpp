@@ -17,7 +17,7 @@ namespace seek::server {
 namespace {
 
 plan::CancellationCheck cancellation_of(grpc::ServerContext* context) {
-  return [context] { return context->IsCancelled() || host::past_deadline(context); };
+  return [context] { return context->IsCancelled() || rpc::past_deadline(context); };
 }
 
 // The fit core names its options as the request's fields; demonstrations keep their own paths.
@@ -26,7 +26,7 @@ plan::CancellationCheck cancellation_of(grpc::ServerContext* context) {
   convert::rethrow_with_path_prefix(e, "options");
 }
 
-v1::Skill fit(const std::vector<learn::Demonstration>& demonstrations, const v1::FitOptions& options) {
+v1::Skill fit(const std::vector<Demonstration>& demonstrations, const v1::FitOptions& options) {
   const learn::FitOptions fit_options = convert::from_proto(options, "options");
   try {
     return convert::to_proto(learn::fit_skill(demonstrations, fit_options));
@@ -39,12 +39,12 @@ v1::Skill fit(const std::vector<learn::Demonstration>& demonstrations, const v1:
 
 grpc::Status PlannerService::FitSkill(grpc::ServerContext* context, const v1::FitSkillRequest* request,
                                       v1::Skill* reply) {
-  return host::handle_call(metrics_, context, host::CallRecord("FitSkill", request->ByteSizeLong()), [&](host::CallRecord& record) {
+  return rpc::handle_call(metrics_, context, rpc::CallRecord("FitSkill", request->ByteSizeLong()), [&](rpc::CallRecord& record) {
     if (static_cast<std::size_t>(request->demonstrations_size()) > limits_.max_demonstrations) {
       throw LimitError("demonstrations", std::to_string(request->demonstrations_size()) + " are above the limit of " +
                                              std::to_string(limits_.max_demonstrations));
     }
-    std::vector<learn::Demonstration> demonstrations;
+    std::vector<Demonstration> demonstrations;
     for (int i = 0; i < request->demonstrations_size(); ++i) {
       demonstrations.push_back(convert::from_proto(request->demonstrations(i), "demonstrations[" + std::to_string(i) + "]"));
     }
@@ -56,7 +56,7 @@ grpc::Status PlannerService::FitSkill(grpc::ServerContext* context, const v1::Fi
 
 grpc::Status PlannerService::UploadDemonstrations(grpc::ServerContext* context,
                                                   grpc::ServerReader<v1::DemonstrationChunk>* reader, v1::Skill* reply) {
-  return host::handle_call(metrics_, context, host::CallRecord("UploadDemonstrations"), [&](host::CallRecord& record) {
+  return rpc::handle_call(metrics_, context, rpc::CallRecord("UploadDemonstrations"), [&](rpc::CallRecord& record) {
     v1::DemonstrationChunk chunk;
     std::vector<v1::Demonstration> assembled;
     v1::FitOptions options;
@@ -96,7 +96,7 @@ grpc::Status PlannerService::UploadDemonstrations(grpc::ServerContext* context,
       }
       if (context->IsCancelled()) throw CancelledError("upload cancelled");
     }
-    std::vector<learn::Demonstration> demonstrations;
+    std::vector<Demonstration> demonstrations;
     for (std::size_t i = 0; i < assembled.size(); ++i) {
       demonstrations.push_back(convert::from_proto(assembled[i], "demonstrations[" + std::to_string(i) + "]"));
     }
@@ -108,7 +108,7 @@ grpc::Status PlannerService::UploadDemonstrations(grpc::ServerContext* context,
 
 grpc::Status PlannerService::PlanSearch(grpc::ServerContext* context, const v1::PlanRequest* request,
                                         v1::SearchPlan* reply) {
-  return host::handle_call(metrics_, context, host::CallRecord("PlanSearch", request->ByteSizeLong()), [&](host::CallRecord& record) {
+  return rpc::handle_call(metrics_, context, rpc::CallRecord("PlanSearch", request->ByteSizeLong()), [&](rpc::CallRecord& record) {
     if (!request->has_skill()) throw InputError("skill", "is missing: send the skill that `fit` returned");
     const learn::Skill skill = convert::from_proto(request->skill(), "skill");
     record.details += " skill=" + skill.id;
@@ -127,7 +127,7 @@ grpc::Status PlannerService::PlanSearch(grpc::ServerContext* context, const v1::
 
 grpc::Status PlannerService::ScorePlan(grpc::ServerContext* context, const v1::ScoreRequest* request,
                                        v1::ScoreReply* reply) {
-  return host::handle_call(metrics_, context, host::CallRecord("ScorePlan", request->ByteSizeLong()), [&](host::CallRecord& record) {
+  return rpc::handle_call(metrics_, context, rpc::CallRecord("ScorePlan", request->ByteSizeLong()), [&](rpc::CallRecord& record) {
     if (!request->has_skill()) throw InputError("skill", "is missing");
     const learn::Skill skill = convert::from_proto(request->skill(), "skill");
     record.details += " skill=" + skill.id;

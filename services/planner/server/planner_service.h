@@ -18,7 +18,7 @@ struct ServiceLimits {
 
 class PlannerService final : public v1::Planner::Service {
  public:
-  PlannerService(host::CallMetrics* metrics, ServiceLimits limits) : metrics_(metrics), limits_(limits) {}
+  PlannerService(rpc::CallMetrics* metrics, ServiceLimits limits) : metrics_(metrics), limits_(limits) {}
 
   grpc::Status FitSkill(grpc::ServerContext* context, const v1::FitSkillRequest* request, v1::Skill* reply) override;
   grpc::Status UploadDemonstrations(grpc::ServerContext* context, grpc::ServerReader<v1::DemonstrationChunk>* reader,
@@ -27,7 +27,7 @@ class PlannerService final : public v1::Planner::Service {
   grpc::Status ScorePlan(grpc::ServerContext* context, const v1::ScoreRequest* request, v1::ScoreReply* reply) override;
 
  private:
-  host::CallMetrics* metrics_;
+  rpc::CallMetrics* metrics_;
   ServiceLimits limits_;
 };
 

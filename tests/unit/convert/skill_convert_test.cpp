@@ -13,9 +13,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-learn::Demonstration random_walk_demo(std::uint64_t seed, int samples = 400) {
+Demonstration random_walk_demo(std::uint64_t seed, int samples = 400) {
   Random random(seed);
-  learn::Demonstration demo;
+  Demonstration demo;
   demo.name = "walk" + std::to_string(seed);
   demo.channels = {Channel::kX, Channel::kY, Channel::kFx, Channel::kFy};
   demo.t = Eigen::VectorXd::LinSpaced(samples, 0, 0.01 * (samples - 1));
@@ -123,9 +123,9 @@ TEST(SkillConvert, ValidationNamesTheField) {
 }
 
 TEST(DemonstrationConvert, RoundTripsAndNamesBadSamplesByPath) {
-  const learn::Demonstration demo = random_walk_demo(3, 50);
+  const Demonstration demo = random_walk_demo(3, 50);
   v1::Demonstration message = to_proto(demo);
-  const learn::Demonstration back = from_proto(message, "demonstrations[1]");
+  const Demonstration back = from_proto(message, "demonstrations[1]");
   EXPECT_EQ(back.t, demo.t);
   EXPECT_EQ(back.values, demo.values);
 

@@ -111,7 +111,7 @@ TEST_F(CellTest, TheDemonstratorsRecordingsFitASkill) {
   SimulationCell& cell = make();
   TeacherOptions teacher;
   teacher.max_time = 60;
-  std::vector<learn::Demonstration> demos;
+  std::vector<Demonstration> demos;
   for (int i = 0; i < 2; ++i) {
     DemonstrationResult r = demonstrate(cell, ToolVector(0.02 * (i ? -1 : 1), 0.008, 0.0005, 0), false, teacher, 5 + i);
     EXPECT_TRUE(r.inserted);

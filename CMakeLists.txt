@@ -15,9 +15,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SEEK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(SEEK_BUILD_TESTS "Build the test suite" ON)
 option(SEEK_BUILD_BENCHMARKS "Build the benchmarks" ON)
-option(SEEK_BUILD_FUZZERS "Build libFuzzer targets with clang (needs clang++)" ON)
+option(SEEK_BUILD_FUZZERS "Build the libFuzzer targets (the fuzz preset: clang)" OFF)
 
 # ---- dependencies: all Debian 12 packages (deploy/install-deps.sh) ----
+include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
@@ -40,7 +41,7 @@ endif()
 
 # Project-wide compile settings for seek's own targets (not for generated code).
 #  -ffp-contract=off: no fused multiply-add contraction, so plans are the same bytes on every
-#  machine and architecture (the determinism contract in DESIGN.md).
+#  machine and architecture (the determinism contract in ARCHITECTURE.md).
 add_library(seek_build_flags INTERFACE)
 target_compile_options(seek_build_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
@@ -51,19 +52,50 @@ target_compile_options(seek_build_flags INTERFACE
   $<$<BOOL:${SEEK_WARNINGS_AS_ERRORS}>:-Werror>)
 target_compile_definitions(seek_build_flags INTERFACE SEEK_VERSION="${PROJECT_VERSION}")
 
-# seek_add_library(name SOURCES... [DEPS...]): a library of seek's own code with the house flags.
-function(seek_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE seek_build_flags ${ARG_PRIVATE_DEPS})
+# The layers are enforced by the build, as Bazel's `hdrs` do: a library names its HEADERS, and
+# only those are visible, at their repository paths ("services/base/error.h"), to the targets
+# that link it. Each library's headers are linked one by one into build/include/<target>/, which
+# is its only include directory, so including a header of a layer a target does not link fails
+# to compile. Nothing exports the repository root.
+function(seek_stage_headers target visibility)
+  set(staged ${PROJECT_BINARY_DIR}/include/${target})
+  file(REMOVE_RECURSE ${staged})
+  file(MAKE_DIRECTORY ${staged})
+  foreach(header ${ARGN})
+    file(RELATIVE_PATH path ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${header})
+    get_filename_component(folder ${staged}/${path} DIRECTORY)
+    file(MAKE_DIRECTORY ${folder})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${header} ${staged}/${path} SYMBOLIC)
+  endforeach()
+  target_include_directories(${target} ${visibility} $<BUILD_INTERFACE:${staged}>)
 endfunction()
 
+# seek_add_library(name HEADERS... [SOURCES...] [DEPS...] [PRIVATE_DEPS...]): a library of
+# seek's own code with the house flags. DEPS are what its headers need (PUBLIC), PRIVATE_DEPS
+# what only its sources need. Without SOURCES it is header-only (INTERFACE).
+function(seek_add_library name)
+  cmake_parse_arguments(ARG "" "" "HEADERS;SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  if(ARG_SOURCES)
+    add_library(${name} STATIC ${ARG_SOURCES} ${ARG_HEADERS})
+    seek_stage_headers(${name} PUBLIC ${ARG_HEADERS})
+    target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE seek_build_flags ${ARG_PRIVATE_DEPS})
+  else()
+    add_library(${name} INTERFACE ${ARG_HEADERS})
+    seek_stage_headers(${name} INTERFACE ${ARG_HEADERS})
+    target_link_libraries(${name} INTERFACE ${ARG_DEPS})
+  endif()
+endfunction()
+
+# seek_add_executable(name SOURCES... [HEADERS...] [DEPS...]): its own headers are visible to it
+# alone. Installed into bin/ unless NO_INSTALL (tests, benchmarks, load generators).
 function(seek_add_executable name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  cmake_parse_arguments(ARG "NO_INSTALL" "" "SOURCES;HEADERS;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES} ${ARG_HEADERS})
+  seek_stage_headers(${name} PRIVATE ${ARG_HEADERS})
   target_link_libraries(${name} PRIVATE seek_build_flags ${ARG_DEPS})
+  if(NOT ARG_NO_INSTALL)
+    install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
 endfunction()
 
 add_subdirectory(proto)
@@ -71,7 +103,17 @@ add_subdirectory(services)
 add_subdirectory(robot_agent)
 add_subdirectory(clients)
 
-if(SEEK_BUILD_TESTS)
+# What a deployment needs beside the programs: Cyclone configurations, the agent's example
+# configuration and the KRL program for a real controller.
+install(DIRECTORY deploy/cyclonedds deploy/krc DESTINATION ${CMAKE_INSTALL_DATADIR}/seek)
+install(FILES deploy/agent.example.json DESTINATION ${CMAKE_INSTALL_DATADIR}/seek)
+
+if(SEEK_BUILD_TESTS OR SEEK_BUILD_FUZZERS)
   enable_testing()
+endif()
+if(SEEK_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(SEEK_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,5 +1,5 @@
 # Generated protobuf and gRPC code for seek.v1. protobuf_generate is called from here so that
-# seek/v1/x.proto generates seek/v1/x.pb.h under this binary directory (see BUILD.md).
+# seek/v1/x.proto generates seek/v1/x.pb.h under this binary directory: CMake 3.25 always passes -I of the calling directory.
 add_library(seek_proto STATIC
   seek/v1/demonstration.proto
   seek/v1/skill.proto

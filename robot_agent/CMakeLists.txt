@@ -1,4 +1,4 @@
-# The robot side: FRI wire format (fri/), control laws (control/) and seek-agent.
+# The robot side: the FRI wire format (fri/), the control laws (control/) and seek-agent.
 add_subdirectory(fri)
 add_subdirectory(control)
 add_subdirectory(agent)

@@ -1,9 +1,13 @@
 # seek-aggregator: the fleet's outcomes over DDS into SQLite, and statistics over gRPC.
 # statistics.{h,cpp} is pure (records in, rows out) and shared with seekctl stats.
 seek_add_library(seek_statistics
+  HEADERS statistics.h
   SOURCES statistics.cpp
-  DEPS seek_proto seek_common Eigen3::Eigen)
+  DEPS seek_proto
+  PRIVATE_DEPS seek_base Eigen3::Eigen)
 seek_add_library(seek_aggregator
+  HEADERS aggregator_server.h fleet_listener.h trial_store.h
   SOURCES trial_store.cpp fleet_listener.cpp aggregator_server.cpp
-  DEPS seek_statistics seek_telemetry seek_service_host seek_proto SQLite::SQLite3 spdlog::spdlog)
-seek_add_executable(seek-aggregator SOURCES main.cpp DEPS seek_aggregator CLI11::CLI11)
+  DEPS seek_statistics seek_telemetry seek_rpc seek_proto SQLite::SQLite3 prometheus-cpp::core
+  PRIVATE_DEPS seek_base spdlog::spdlog)
+seek_add_executable(seek-aggregator SOURCES main.cpp DEPS seek_aggregator seek_rpc seek_telemetry seek_base CLI11::CLI11)

@@ -1,6 +1,8 @@
-# What every seek gRPC service runs in: the listener with health, reflection, TLS and metrics,
-# the call wrapper (status codes, log line, metrics) and the shared command line.
-seek_add_library(seek_service_host
-  SOURCES call_metrics.cpp grpc_host.cpp host_flags.cpp
-  DEPS seek_common spdlog::spdlog CLI11::CLI11 gRPC::grpc++ gRPC::grpc++_reflection prometheus-cpp::core
-       prometheus-cpp::pull)
+# The RPC shell: what every seek gRPC service runs in (listener with health, reflection, TLS
+# and metrics; the call wrapper; the shared command line), and the client channel with TLS and
+# mTLS that seekctl and seek-agent open.
+seek_add_library(seek_rpc
+  HEADERS call.h call_metrics.h client_channel.h grpc_host.h host_flags.h
+  SOURCES call_metrics.cpp client_channel.cpp grpc_host.cpp host_flags.cpp
+  DEPS seek_base gRPC::grpc++ prometheus-cpp::core spdlog::spdlog CLI11::CLI11
+  PRIVATE_DEPS gRPC::grpc++_reflection prometheus-cpp::pull)

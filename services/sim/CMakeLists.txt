@@ -1,5 +1,9 @@
-# seek-sim: the MuJoCo cell that plays the KRC over FRI, and the scripted blind demonstrator.
+# seek-sim: the KRC's end of the FRI link, a peer of seek-agent. A MuJoCo cell that plays the
+# controller, its scenes and campaigns, and the scripted blind teacher. It knows the FRI wire
+# format and the demonstration model, never the agent or its controller.
 seek_add_library(seek_sim
+  HEADERS campaign.h cell.h demonstrator.h krc.h scene.h
   SOURCES scene.cpp cell.cpp krc.cpp campaign.cpp demonstrator.cpp
-  DEPS seek_fri seek_learn mujoco::mujoco Eigen3::Eigen)
-seek_add_executable(seek-sim SOURCES main.cpp DEPS seek_sim seek_proto CLI11::CLI11)
+  DEPS seek_fri seek_demonstration seek_base Eigen3::Eigen
+  PRIVATE_DEPS mujoco::mujoco)
+seek_add_executable(seek-sim SOURCES main.cpp DEPS seek_sim seek_fri seek_demonstration seek_base seek_proto CLI11::CLI11)

@@ -7,39 +7,22 @@
 #include <fstream>
 #include <sstream>
 
-#include "services/demonstration/demonstration_csv.h"
-#include "services/planner/learn/fit_skill.h"
 #include "services/planner/plan/ergodic.h"
 #include "services/planner/plan/paths.h"
 #include "services/planner/plan/planner.h"
+#include "tests/support/example_skill.h"
 #include "tests/support/skills.h"
 
 namespace seek::bench {
 namespace {
 
-const learn::Skill& planar() {
-  static const learn::Skill skill = [] {
-    std::vector<learn::Demonstration> demos;
-    for (const char* name : {"teacher_a_north.csv", "teacher_b_west.csv", "teacher_c_south_irregular.csv"}) {
-      std::ifstream in(std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/" + name);
-      std::stringstream text;
-      text << in.rdbuf();
-      demos.push_back(learn::parse_demonstration_csv(text.str(), name));
-    }
-    learn::FitOptions options;
-    options.motion = {Channel::kX, Channel::kY};
-    options.wrench = {Channel::kFx, Channel::kFy};
-    return learn::fit_skill(demos, options);
-  }();
-  return skill;
-}
 
 const learn::Skill& socket() {
   static const learn::Skill skill = testing::socket_skill();
   return skill;
 }
 
-const learn::Skill& skill_for(int dimension) { return dimension == 2 ? planar() : socket(); }
+const learn::Skill& skill_for(int dimension) { return dimension == 2 ? testing::example_skill() : socket(); }
 
 // The problem for a path as long as the TSHIX plan of `samples` points (seed 1).
 plan::ErgodicProblem problem(int dimension, int samples) {

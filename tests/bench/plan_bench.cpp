@@ -11,33 +11,15 @@
 #include <numbers>
 #include <sstream>
 
-#include "services/demonstration/demonstration_csv.h"
-#include "services/planner/learn/fit_skill.h"
 #include "services/planner/plan/itinerary.h"
 #include "services/planner/plan/planner.h"
 #include "tests/bench/bench_data.h"
+#include "tests/support/example_skill.h"
 #include "tests/support/skills.h"
 
 namespace seek::bench {
 namespace {
 
-// The skill fitted from the bundled example demonstrations (x, y; fx, fy).
-const learn::Skill& example_skill() {
-  static const learn::Skill skill = [] {
-    std::vector<learn::Demonstration> demos;
-    for (const char* name : {"teacher_a_north.csv", "teacher_b_west.csv", "teacher_c_south_irregular.csv"}) {
-      std::ifstream in(std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/" + name);
-      std::stringstream text;
-      text << in.rdbuf();
-      demos.push_back(learn::parse_demonstration_csv(text.str(), name));
-    }
-    learn::FitOptions options;
-    options.motion = {Channel::kX, Channel::kY};
-    options.wrench = {Channel::kFx, Channel::kFy};
-    return learn::fit_skill(demos, options);
-  }();
-  return skill;
-}
 
 plan::PlanRequest tshix(int samples, std::uint64_t seed) {
   plan::PlanRequest request;
@@ -56,7 +38,7 @@ void BM_PlanTshix2D(benchmark::State& state) {
   std::uint64_t seed = 0;
   plan::SearchPlan plan;
   for (auto _ : state) {
-    plan = plan::make_plan(example_skill(), tshix(samples, ++seed));
+    plan = plan::make_plan(testing::example_skill(), tshix(samples, ++seed));
     benchmark::DoNotOptimize(plan);
   }
   state.counters["waypoints"] = static_cast<double>(plan.t.size());
@@ -98,7 +80,7 @@ void BM_TshixCoverage(benchmark::State& state) {
     // The mean over 10 seeds: one plan's metric varies with its samples.
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       request.seed = seed;
-      const plan::SearchPlan plan = plan::make_plan(example_skill(), request);
+      const plan::SearchPlan plan = plan::make_plan(testing::example_skill(), request);
       metric += plan.statistics.ergodic_metric;
       length += plan.statistics.path_length;
       ++plans;

@@ -1,53 +1,50 @@
-add_library(seek_test_support STATIC ${PROJECT_SOURCE_DIR}/tests/support/process.cpp)
-target_include_directories(seek_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(seek_test_support PRIVATE SEEK_BINARY_DIR="${PROJECT_BINARY_DIR}")
-target_link_libraries(seek_test_support PRIVATE seek_build_flags)
+# Several libraries in-process (label integration), or seek's binaries as processes (label process).
 
-seek_add_test(seekctl_tests
-  SOURCES seekctl_fit_test.cpp seekctl_plan_test.cpp seekctl_plot_test.cpp seekctl_stats_test.cpp
-  DEPS seek_test_support seek_convert)
-add_dependencies(seekctl_tests seekctl)
+# The agent's trial runner against the simulated cell, in-process.
+seek_add_test(control_loop_tests LABEL integration
+  SOURCES control_loop_test.cpp
+  DEPS seek_test_control_loop seek_control)
 
-seek_add_test(planner_service_tests
+# Its own binary: it replaces the global allocation functions to count allocations.
+seek_add_test(realtime_allocation_tests LABEL integration
+  SOURCES realtime_allocation_test.cpp
+  DEPS seek_test_control_loop seek_agent seek_fri)
+
+seek_add_test(planner_service_tests LABEL integration
   SOURCES planner_service_test.cpp
-  DEPS seek_test_support seek_planner_server)
+  DEPS seek_planner_server seek_convert seek_plan seek_demonstration seek_rpc seek_base seek_proto seek_test_process)
+
+seek_add_test(seekctl_tests LABEL process
+  SOURCES seekctl_fit_test.cpp seekctl_plan_test.cpp seekctl_plot_test.cpp seekctl_stats_test.cpp
+  DEPS seek_test_process seek_convert seek_demonstration seek_base)
+add_dependencies(seekctl_tests seekctl)
 
 # Talks to the seek-planner process only: it links the reflection client messages, which
 # the server library also holds.
-seek_add_test(planner_process_tests
+seek_add_test(planner_process_tests LABEL process
   SOURCES planner_process_test.cpp
-  DEPS seek_test_support seek_proto seek_reflection_client_proto)
+  DEPS seek_test_process seek_proto seek_reflection_client_proto)
 add_dependencies(planner_process_tests seek-planner seekctl)
 
-seek_add_test(sim_process_tests
+seek_add_test(sim_process_tests LABEL process
   SOURCES sim_process_test.cpp
-  DEPS seek_test_support seek_sim)
+  DEPS seek_test_process seek_test_fri_remote seek_sim seek_fri)
 add_dependencies(sim_process_tests seek-sim)
 
-seek_add_test(agent_process_tests
+seek_add_test(agent_process_tests LABEL process
   SOURCES agent_process_test.cpp
-  DEPS seek_test_support seek_agent)
+  DEPS seek_test_process seek_agent seek_journal seek_proto)
 add_dependencies(agent_process_tests seek-agent seek-sim seek-planner seekctl)
 
-# The agent's trial runner against the simulated cell, in-process.
-seek_add_test(control_loop_tests
-  SOURCES control_loop_test.cpp
-  DEPS seek_control seek_sim)
-
-# Its own binary: it replaces the global operator new to count allocations.
-seek_add_test(realtime_allocation_tests
-  SOURCES realtime_allocation_test.cpp
-  DEPS seek_control seek_sim seek_agent)
-
-seek_add_test(demo_tests
+seek_add_test(demo_tests LABEL process
   SOURCES demo_test.cpp
-  DEPS seek_test_support)
+  DEPS seek_test_process)
 add_dependencies(demo_tests seek-agent seek-sim seek-planner seek-aggregator seekctl)
 
 # fleet_load (tests/bench) plays the many agents.
 if(SEEK_BUILD_BENCHMARKS)
-seek_add_test(fleet_process_tests
-  SOURCES fleet_process_test.cpp
-  DEPS seek_test_support seek_journal seek_proto gRPC::grpc++)
-add_dependencies(fleet_process_tests seek-aggregator seek-agent seek-sim fleet_load)
+  seek_add_test(fleet_process_tests LABEL process
+    SOURCES fleet_process_test.cpp
+    DEPS seek_test_process seek_test_files seek_journal seek_proto gRPC::grpc++)
+  add_dependencies(fleet_process_tests seek-aggregator seek-agent seek-sim fleet_load)
 endif()

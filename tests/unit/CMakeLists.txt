@@ -1,21 +1,26 @@
-seek_add_test(common_tests
-  SOURCES base/channel_test.cpp base/content_hash_test.cpp base/random_test.cpp
-  DEPS seek_common)
+# One test executable per library, its folder named as the library's: the fast tier (ctest -L unit).
+seek_add_test(base_tests LABEL unit
+  SOURCES base/channel_test.cpp base/content_hash_test.cpp base/random_test.cpp base/planner_names_test.cpp
+          base/files_test.cpp
+  DEPS seek_base)
 
-seek_add_test(learn_tests
+seek_add_test(demonstration_tests LABEL unit
+  SOURCES demonstration/demonstration_csv_test.cpp
+  DEPS seek_demonstration seek_base)
+
+seek_add_test(learn_tests LABEL unit
   SOURCES
-    demonstration/demonstration_csv_test.cpp
     learn/search_frame_test.cpp
     learn/gaussian_test.cpp
     learn/mixture_fit_test.cpp
     learn/fit_skill_test.cpp
-  DEPS seek_learn)
+  DEPS seek_learn seek_demonstration seek_base seek_test_files seek_test_example_skill)
 
-seek_add_test(convert_tests
-  SOURCES convert/skill_convert_test.cpp
-  DEPS seek_convert)
+seek_add_test(convert_tests LABEL unit
+  SOURCES convert/skill_convert_test.cpp convert/plan_convert_test.cpp
+  DEPS seek_convert seek_plan seek_learn seek_base seek_proto)
 
-seek_add_test(plan_tests
+seek_add_test(plan_tests LABEL unit
   SOURCES
     plan/sampling_test.cpp
     plan/itinerary_test.cpp
@@ -24,38 +29,42 @@ seek_add_test(plan_tests
     plan/ergodic_metric_test.cpp
     plan/planner_test.cpp
     plan/ergodic_test.cpp
-  DEPS seek_plan)
+  DEPS seek_plan seek_learn seek_base seek_test_files seek_test_skills)
 
-seek_add_test(fri_tests
+seek_add_test(rpc_tests LABEL unit
+  SOURCES rpc/client_channel_test.cpp
+  DEPS seek_rpc seek_base seek_proto seek_test_process)
+
+seek_add_test(fri_tests LABEL unit
   SOURCES fri/packets_test.cpp fri/link_statistics_test.cpp fri/udp_test.cpp
   DEPS seek_fri)
 
-seek_add_test(sim_tests
+seek_add_test(sim_tests LABEL unit
   SOURCES sim/cell_test.cpp sim/krc_test.cpp
-  DEPS seek_sim)
+  DEPS seek_sim seek_fri seek_learn)
 
 # The control laws alone: no simulator (the loop against the cell is an integration test).
-seek_add_test(control_tests
-  SOURCES control/trajectory_test.cpp control/search_controller_test.cpp
-  DEPS seek_control)
+seek_add_test(control_tests LABEL unit
+  SOURCES control/trajectory_test.cpp control/search_controller_test.cpp control/trial_runner_test.cpp
+  DEPS seek_control seek_fri)
 
-seek_add_test(agent_tests
-  SOURCES agent/config_test.cpp agent/journal_test.cpp
-  DEPS seek_test_support seek_agent)
+seek_add_test(agent_tests LABEL unit
+  SOURCES agent/config_test.cpp agent/journal_test.cpp agent/trace_csv_test.cpp
+  DEPS seek_agent seek_journal seek_trace seek_base seek_proto seek_test_process)
 
-seek_add_test(plot_tests
+seek_add_test(plot_tests LABEL unit
   SOURCES plot/figures_test.cpp
-  DEPS seek_plot)
+  DEPS seek_plot seek_trace seek_plan seek_learn seek_base)
 
-seek_add_test(statistics_tests
+seek_add_test(statistics_tests LABEL unit
   SOURCES aggregator/statistics_test.cpp
-  DEPS seek_statistics)
+  DEPS seek_statistics seek_base seek_proto)
 
 # Real Cyclone DDS on loopback, each test with its own discovery tag.
-seek_add_test(telemetry_tests
+seek_add_test(telemetry_tests LABEL unit
   SOURCES telemetry/telemetry_test.cpp
-  DEPS seek_agent seek_telemetry seek_test_support)
+  DEPS seek_agent seek_telemetry seek_base seek_test_process seek_test_files)
 
-seek_add_test(trial_store_tests
+seek_add_test(trial_store_tests LABEL unit
   SOURCES aggregator/trial_store_test.cpp
-  DEPS seek_aggregator seek_test_support)
+  DEPS seek_aggregator seek_statistics seek_base seek_test_process)

@@ -54,12 +54,16 @@ struct Gaussian2 {
 
 // The mixture's marginal over two coordinates, in drawing units. Degenerate (never moved)
 // coordinates get a sliver of variance so that the picture stays finite.
-std::vector<Gaussian2> marginal(const learn::GaussianMixture& mixture, const Axis& a, const Axis& b) {
+std::vector<Gaussian2> marginal(const learn::GaussianMixture& mixture, const Axis& a,
+                                const Axis& b) {
   std::vector<Gaussian2> out;
   for (const learn::GaussianComponent& c : mixture.components) {
-    Gaussian2 g{c.weight, {c.mean[a.column] * a.factor, c.mean[b.column] * b.factor}, Eigen::Matrix2d::Zero()};
+    Gaussian2 g{c.weight,
+                {c.mean[a.column] * a.factor, c.mean[b.column] * b.factor},
+                Eigen::Matrix2d::Zero()};
     g.covariance << c.covariance(a.column, a.column) * a.factor * a.factor,
-        c.covariance(a.column, b.column) * a.factor * b.factor, c.covariance(b.column, a.column) * a.factor * b.factor,
+        c.covariance(a.column, b.column) * a.factor * b.factor,
+        c.covariance(b.column, a.column) * a.factor * b.factor,
         c.covariance(b.column, b.column) * b.factor * b.factor;
     const double floor = 1e-4 * std::max(g.covariance.trace(), 1e-6);
     g.covariance.diagonal().array() += floor;
@@ -91,12 +95,15 @@ double density_at(const std::vector<Gaussian2>& gs, double x, double y) {
 void draw_exploration(Panel& panel, const std::vector<Gaussian2>& gs) {
   panel.heat_map([&](double x, double y) { return density_at(gs, x, y); });
   for (std::size_t k = 0; k < gs.size(); ++k) {
-    panel.ellipse(gs[k].mean, gs[k].covariance, 1, {"#08306b", 1.0, 0.9, false}, k == 0 ? "1 and 2 sigma" : "");
+    panel.ellipse(gs[k].mean, gs[k].covariance, 1, {"#08306b", 1.0, 0.9, false},
+                  k == 0 ? "1 and 2 sigma" : "");
     panel.ellipse(gs[k].mean, gs[k].covariance, 2, {"#08306b", 1.0, 0.9, true});
   }
 }
 
-Eigen::VectorXd column(const Eigen::MatrixXd& m, const Axis& axis) { return m.col(axis.column) * axis.factor; }
+Eigen::VectorXd column(const Eigen::MatrixXd& m, const Axis& axis) {
+  return m.col(axis.column) * axis.factor;
+}
 
 Eigen::VectorXd point(double value) { return Eigen::VectorXd::Constant(1, value); }
 
@@ -118,18 +125,21 @@ std::string wrench_label(Channel c) {
 void draw_dynamics(Figure& figure, int index, const learn::Skill& skill) {
   const double speed = skill.timing.moving_speed_median;
   if (skill.dynamics.empty() || skill.wrench.empty()) {
-    Panel& panel = figure.add_panel(panel_left(index), kTop, kPanelWidth, kPanelHeight, {0, 360}, {-1, 1},
-                                    "how hard they pushed while moving", "direction of motion (deg)", "feed-forward");
+    Panel& panel = figure.add_panel(panel_left(index), kTop, kPanelWidth, kPanelHeight, {0, 360},
+                                    {-1, 1}, "how hard they pushed while moving",
+                                    "direction of motion (deg)", "feed-forward");
     panel.note("no dynamics model: the skill was fitted without wrench channels");
     return;
   }
-  const learn::GaussianMixtureRegression regression(skill.dynamics.joint, static_cast<Eigen::Index>(skill.motion.size()));
+  const learn::GaussianMixtureRegression regression(skill.dynamics.joint,
+                                                    static_cast<Eigen::Index>(skill.motion.size()));
   constexpr int kDirections = 73;
   Eigen::VectorXd angle(kDirections);
   Eigen::MatrixXd wrench(kDirections, static_cast<Eigen::Index>(skill.wrench.size()));
   for (int i = 0; i < kDirections; ++i) {
     angle[i] = 360.0 * i / (kDirections - 1);
-    Eigen::VectorXd velocity = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(skill.motion.size()));
+    Eigen::VectorXd velocity =
+        Eigen::VectorXd::Zero(static_cast<Eigen::Index>(skill.motion.size()));
     velocity[0] = speed * std::cos(angle[i] * std::numbers::pi / 180);
     velocity[1] = speed * std::sin(angle[i] * std::numbers::pi / 180);
     // A scaled speed is m/s; a rotation coordinate's rate is that over the length scale.
@@ -137,28 +147,32 @@ void draw_dynamics(Figure& figure, int index, const learn::Skill& skill) {
     wrench.row(i) = regression.mean(velocity).transpose();
   }
   Range y = Range::of(wrench.reshaped()).include({0, 0}).padded(0.08);
-  Panel& panel = figure.add_panel(panel_left(index), kTop, kPanelWidth, kPanelHeight, {0, 360}, y,
-                                  "how hard they pushed while moving", "direction of motion in " +
-                                      std::string(channel_name(skill.motion[0])) + "-" +
-                                      std::string(channel_name(skill.motion[1])) + " (deg)",
-                                  "predicted feed-forward wrench");
+  Panel& panel =
+      figure.add_panel(panel_left(index), kTop, kPanelWidth, kPanelHeight, {0, 360}, y,
+                       "how hard they pushed while moving",
+                       "direction of motion in " + std::string(channel_name(skill.motion[0])) +
+                           "-" + std::string(channel_name(skill.motion[1])) + " (deg)",
+                       "predicted feed-forward wrench");
   for (Eigen::Index c = 0; c < wrench.cols(); ++c) {
-    panel.line(angle, wrench.col(c), {palette(static_cast<int>(c))}, wrench_label(skill.wrench[static_cast<std::size_t>(c)]));
+    panel.line(angle, wrench.col(c), {palette(static_cast<int>(c))},
+               wrench_label(skill.wrench[static_cast<std::size_t>(c)]));
   }
   panel.note(format("at the demonstrators' median speed, %.1f mm/s", 1000 * speed));
 }
 
 }  // namespace
 
-std::string skill_figure(const learn::Skill& skill, const std::vector<plan::TimedTrajectory>& demonstrations,
+std::string skill_figure(const learn::Skill& skill,
+                         const std::vector<plan::TimedTrajectory>& demonstrations,
                          const std::vector<std::string>& demonstration_names) {
   require_two_motion_coordinates(skill.motion, "skill");
   const auto views = motion_views(skill.motion);
   const int components = static_cast<int>(skill.exploration.mixture.components.size());
   Figure figure(figure_width(static_cast<int>(views.size()) + 1), kFigureHeight,
-                "skill " + short_id(skill.id) + ": " + std::to_string(components) + " exploration component" +
-                    (components == 1 ? "" : "s") + " from " + std::to_string(skill.demonstrations.size()) +
-                    " demonstration" + (skill.demonstrations.size() == 1 ? "" : "s"));
+                "skill " + short_id(skill.id) + ": " + std::to_string(components) +
+                    " exploration component" + (components == 1 ? "" : "s") + " from " +
+                    std::to_string(skill.demonstrations.size()) + " demonstration" +
+                    (skill.demonstrations.size() == 1 ? "" : "s"));
   for (std::size_t v = 0; v < views.size(); ++v) {
     const auto& [a, b] = views[v];
     const std::vector<Gaussian2> gs = marginal(skill.exploration.mixture, a, b);
@@ -167,12 +181,15 @@ std::string skill_figure(const learn::Skill& skill, const std::vector<plan::Time
       x = x.include(Range::of(column(d.pose, a)));
       y = y.include(Range::of(column(d.pose, b)));
     }
-    Panel& panel = figure.add_panel(panel_left(static_cast<int>(v)), kTop, kPanelWidth, kPanelHeight, x.padded(0.04),
-                                    y.padded(0.04), "where the demonstrators searched", a.label, b.label, true);
+    Panel& panel = figure.add_panel(panel_left(static_cast<int>(v)), kTop, kPanelWidth,
+                                    kPanelHeight, x.padded(0.04), y.padded(0.04),
+                                    "where the demonstrators searched", a.label, b.label, true);
     draw_exploration(panel, gs);
     for (std::size_t d = 0; d < demonstrations.size(); ++d) {
-      const std::string label = d == 0 ? (demonstrations.size() == 1 ? demonstration_names[0] : "demonstrations") : "";
-      panel.line(column(demonstrations[d].pose, a), column(demonstrations[d].pose, b), {palette(1), 0.8, 0.7}, label);
+      const std::string label =
+          d == 0 ? (demonstrations.size() == 1 ? demonstration_names[0] : "demonstrations") : "";
+      panel.line(column(demonstrations[d].pose, a), column(demonstrations[d].pose, b),
+                 {palette(1), 0.8, 0.7}, label);
     }
     panel.markers(point(0), point(0), {"#000000"}, 3.5, "search-frame origin (start)");
     if (v == 0) panel.note("density of the exploration distribution, marginal");
@@ -183,11 +200,13 @@ std::string skill_figure(const learn::Skill& skill, const std::vector<plan::Time
 
 std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill) {
   require_two_motion_coordinates(plan.motion, "plan");
-  if (skill && skill->motion != plan.motion) skill = nullptr;  // not the plan's: nothing to draw under it
+  if (skill && skill->motion != plan.motion)
+    skill = nullptr;  // not the plan's: nothing to draw under it
   const auto views = motion_views(plan.motion);
   const std::string planner(plan::planner_name(plan.request.planner));
   Figure figure(figure_width(static_cast<int>(views.size()) + 1), kFigureHeight,
-                "plan " + short_id(plan.id) + " (" + planner + ", seed " + std::to_string(plan.request.seed) +
+                "plan " + short_id(plan.id) + " (" + planner + ", seed " +
+                    std::to_string(plan.request.seed) +
                     "): " + format("%.0f mm", 1000 * plan.statistics.path_length) +
                     format(" in %.1f s", plan.statistics.duration) +
                     format(", ergodic metric %.2e", plan.statistics.ergodic_metric));
@@ -201,12 +220,13 @@ std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill)
       x = x.include(gaussian_extent(gs, 0));
       y = y.include(gaussian_extent(gs, 1));
     }
-    Panel& panel = figure.add_panel(panel_left(static_cast<int>(v)), kTop, kPanelWidth, kPanelHeight, x.padded(0.04),
-                                    y.padded(0.04), "the search path", a.label, b.label, true);
+    Panel& panel =
+        figure.add_panel(panel_left(static_cast<int>(v)), kTop, kPanelWidth, kPanelHeight,
+                         x.padded(0.04), y.padded(0.04), "the search path", a.label, b.label, true);
     if (skill) draw_exploration(panel, gs);
     if (plan.itinerary_points.rows() > 0) {
-      panel.markers(column(plan.itinerary_points, a), column(plan.itinerary_points, b), {kGrey, 1, 0.9}, 1.6,
-                    "sampled points");
+      panel.markers(column(plan.itinerary_points, a), column(plan.itinerary_points, b),
+                    {kGrey, 1, 0.9}, 1.6, "sampled points");
     }
     panel.line(column(plan.pose, a), column(plan.pose, b), {palette(1), 1.2}, "path");
     // Feed-forward force arrows on a few waypoints, as long as 8 % of the panel for the largest.
@@ -230,45 +250,52 @@ std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill)
         panel.note(format("arrows: largest %.1f N", largest));
       }
     }
-    panel.markers(point(plan.pose(0, a.column) * a.factor), point(plan.pose(0, b.column) * b.factor), {"#000000"}, 4,
-                  "start");
-    panel.markers(point(plan.pose(n - 1, a.column) * a.factor), point(plan.pose(n - 1, b.column) * b.factor),
-                  {palette(3)}, 4, "end");
+    panel.markers(point(plan.pose(0, a.column) * a.factor),
+                  point(plan.pose(0, b.column) * b.factor), {"#000000"}, 4, "start");
+    panel.markers(point(plan.pose(n - 1, a.column) * a.factor),
+                  point(plan.pose(n - 1, b.column) * b.factor), {palette(3)}, 4, "end");
     if (!skill && v == 0) panel.note("(give --skill to draw the exploration distribution)");
   }
-  Range y = plan.feed_forward.size() ? Range::of(plan.feed_forward.reshaped()).include({0, 0}).padded(0.08) : Range{-1, 1};
-  Panel& panel = figure.add_panel(panel_left(static_cast<int>(views.size())), kTop, kPanelWidth, kPanelHeight,
-                                  Range::of(plan.t), y, "the superposed wrench", "t (s)", "feed-forward wrench");
+  Range y = plan.feed_forward.size()
+                ? Range::of(plan.feed_forward.reshaped()).include({0, 0}).padded(0.08)
+                : Range{-1, 1};
+  Panel& panel = figure.add_panel(panel_left(static_cast<int>(views.size())), kTop, kPanelWidth,
+                                  kPanelHeight, Range::of(plan.t), y, "the superposed wrench",
+                                  "t (s)", "feed-forward wrench");
   for (Eigen::Index c = 0; c < plan.feed_forward.cols(); ++c) {
     panel.line(plan.t, plan.feed_forward.col(c), {palette(static_cast<int>(c)), 1.0},
                wrench_label(plan.wrench[static_cast<std::size_t>(c)]));
   }
-  if (plan.feed_forward.cols() == 0 || !plan.request.feed_forward) panel.note("no feed-forward wrench in this plan");
+  if (plan.feed_forward.cols() == 0 || !plan.request.feed_forward)
+    panel.note("no feed-forward wrench in this plan");
   return figure.svg();
 }
 
 std::string trace_figure(const agent::Trace& trace) {
   Figure figure(figure_width(3), kFigureHeight,
-                "trial " + std::filesystem::path(trace.name).stem().string() + format(": %.1f s traced", trace.t[trace.t.size() - 1] - trace.t[0]));
+                "trial " + std::filesystem::path(trace.name).stem().string() +
+                    format(": %.1f s traced", trace.t[trace.t.size() - 1] - trace.t[0]));
   const Eigen::VectorXd t = trace.t.array() - trace.t[0];
   const Range time = Range::of(t);
   static const char* kForces[] = {"fx", "fy", "fz"};
-  Range f = Range::of(trace.wrench.leftCols(3).reshaped()).include(Range::of(trace.command.leftCols(3).reshaped()));
-  Panel& forces = figure.add_panel(panel_left(0), kTop, kPanelWidth, kPanelHeight, time, f.padded(0.05),
-                                   "what the tool felt", "t (s)", "force (N)");
+  Range f = Range::of(trace.wrench.leftCols(3).reshaped())
+                .include(Range::of(trace.command.leftCols(3).reshaped()));
+  Panel& forces = figure.add_panel(panel_left(0), kTop, kPanelWidth, kPanelHeight, time,
+                                   f.padded(0.05), "what the tool felt", "t (s)", "force (N)");
   for (int i = 0; i < 3; ++i) {
     forces.line(t, trace.wrench.col(i), {palette(i), 1.0}, std::string("measured ") + kForces[i]);
   }
   for (int i = 0; i < 3; ++i) {
-    forces.line(t, trace.command.col(i), {palette(i), 1.0, 0.8, true}, i == 0 ? "superposed (dashed)" : "");
+    forces.line(t, trace.command.col(i), {palette(i), 1.0, 0.8, true},
+                i == 0 ? "superposed (dashed)" : "");
   }
   forces.note("environment on the tool; superposed: the plan's feed-forward");
 
   const Eigen::VectorXd depth = (trace.pose.col(2).array() - trace.pose(0, 2)) * 1000;
   const Eigen::VectorXd setpoint_depth = (trace.setpoint.col(2).array() - trace.pose(0, 2)) * 1000;
   Panel& z = figure.add_panel(panel_left(1), kTop, kPanelWidth, kPanelHeight, time,
-                              Range::of(depth).include(Range::of(setpoint_depth)).padded(0.08), "how deep it went",
-                              "t (s)", "z from the start (mm)");
+                              Range::of(depth).include(Range::of(setpoint_depth)).padded(0.08),
+                              "how deep it went", "t (s)", "z from the start (mm)");
   z.line(t, depth, {palette(0), 1.2}, "tool");
   z.line(t, setpoint_depth, {palette(1), 1.0, 0.8, true}, "setpoint");
 
@@ -276,8 +303,8 @@ std::string trace_figure(const agent::Trace& trace) {
   const Eigen::VectorXd sx = trace.setpoint.col(0) * 1000, sy = trace.setpoint.col(1) * 1000;
   Panel& path = figure.add_panel(panel_left(2), kTop, kPanelWidth, kPanelHeight,
                                  Range::of(x).include(Range::of(sx)).padded(0.05),
-                                 Range::of(y).include(Range::of(sy)).padded(0.05), "where it went", "x (mm, base)",
-                                 "y (mm, base)", true);
+                                 Range::of(y).include(Range::of(sy)).padded(0.05), "where it went",
+                                 "x (mm, base)", "y (mm, base)", true);
   path.line(sx, sy, {palette(1), 1.0, 0.8, true}, "setpoint");
   path.line(x, y, {palette(0), 1.2}, "tool");
   path.markers(point(x[0]), point(y[0]), {"#000000"}, 4, "start");
@@ -291,16 +318,18 @@ std::string success_figure(const std::vector<SuccessGroup>& groups, const std::s
   const Range slots{0.4, std::max(1.0, n) + 0.6};
   // Headroom above the data for the legend (a row per group, top right).
   const double headroom = 1 / std::max(0.3, 1 - (n + 0.5) * 18 / kPanelHeight);
-  Panel& rates = figure.add_panel(panel_left(0), kTop, kPanelWidth, kPanelHeight, slots, {0, 100 * headroom},
-                                  "success rate, 95 % Wilson interval", "group", "success (%)");
+  Panel& rates =
+      figure.add_panel(panel_left(0), kTop, kPanelWidth, kPanelHeight, slots, {0, 100 * headroom},
+                       "success rate, 95 % Wilson interval", "group", "success (%)");
   Eigen::VectorXd ends(2), full(2);
   ends << slots.lo, slots.hi;
   full << 100, 100;
   rates.line(ends, full, {kGrey, 1.0, 1.0, true});
   double longest = 1;
   for (const SuccessGroup& g : groups) longest = std::max(longest, g.time_to_success_p90);
-  Panel& times = figure.add_panel(panel_left(1), kTop, kPanelWidth, kPanelHeight, slots, {0, longest * headroom},
-                                  "time to success: median, p10-p90", "group", "time to success (s)");
+  Panel& times = figure.add_panel(panel_left(1), kTop, kPanelWidth, kPanelHeight, slots,
+                                  {0, longest * headroom}, "time to success: median, p10-p90",
+                                  "group", "time to success (s)");
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const SuccessGroup& g = groups[i];
     const double x = static_cast<double>(i + 1);

@@ -6,10 +6,10 @@
 #include <string_view>
 #include <vector>
 
-#include "services/planner/learn/skill.h"
-#include "services/planner/plan/search_plan.h"
 #include "robot_agent/agent/trace_csv.h"
+#include "services/planner/learn/skill.h"
 #include "services/planner/plan/score.h"
+#include "services/planner/plan/search_plan.h"
 
 namespace seek::plot {
 
@@ -18,7 +18,8 @@ namespace seek::plot {
 // frames; next to it, the wrench the dynamics model predicts for moving in each direction at
 // the demonstrators' median speed. Throws InputError if the skill has fewer than two motion
 // coordinates.
-std::string skill_figure(const learn::Skill& skill, const std::vector<plan::TimedTrajectory>& demonstrations,
+std::string skill_figure(const learn::Skill& skill,
+                         const std::vector<plan::TimedTrajectory>& demonstrations,
                          const std::vector<std::string>& demonstration_names);
 
 // The plan's path (and TSHIX's sampled points if it kept them) over the skill's exploration

@@ -21,7 +21,7 @@ struct Range {
 
 struct Style {
   std::string colour = "#1f77b4";
-  double width = 1.5;    // px
+  double width = 1.5;  // px
   double opacity = 1;
   bool dashed = false;
 };
@@ -32,15 +32,16 @@ inline const std::string kGrey = "#9e9e9e";
 
 class Panel {
  public:
-  void line(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Style& style, const std::string& label = {});
-  void markers(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Style& style, double radius,
-               const std::string& label = {});
+  void line(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Style& style,
+            const std::string& label = {});
+  void markers(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Style& style,
+               double radius, const std::string& label = {});
   // The ellipse where the Mahalanobis distance of a 2-D Gaussian is `sigmas`.
-  void ellipse(const Eigen::Vector2d& centre, const Eigen::Matrix2d& covariance, double sigmas, const Style& style,
-               const std::string& label = {});
+  void ellipse(const Eigen::Vector2d& centre, const Eigen::Matrix2d& covariance, double sigmas,
+               const Style& style, const std::string& label = {});
   // Arrows from (x, y) to (x + dx, y + dy), in data units.
-  void arrows(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& dx, const Eigen::VectorXd& dy,
-              const Style& style, const std::string& label = {});
+  void arrows(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& dx,
+              const Eigen::VectorXd& dy, const Style& style, const std::string& label = {});
   // `value` at the centres of cells x cells over the panel's ranges, shaded white to blue
   // from 0 to the maximum.
   void heat_map(const std::function<double(double x, double y)>& value, int cells = 90);
@@ -59,7 +60,7 @@ class Panel {
   double left_, top_, width_, height_;
   Range x_, y_;
   std::string title_, x_label_, y_label_;
-  std::string body_;     // clipped to the axes
+  std::string body_;  // clipped to the axes
   std::string legend_;
   int legend_count_ = 0;
   std::vector<std::string> notes_;
@@ -70,8 +71,9 @@ class Figure {
   Figure(double width, double height, std::string title);
   // A panel whose axes occupy the given pixel box; equal_aspect widens a range so that one
   // unit is as long on both axes.
-  Panel& add_panel(double left, double top, double width, double height, Range x, Range y, const std::string& title,
-                   const std::string& x_label, const std::string& y_label, bool equal_aspect = false);
+  Panel& add_panel(double left, double top, double width, double height, Range x, Range y,
+                   const std::string& title, const std::string& x_label, const std::string& y_label,
+                   bool equal_aspect = false);
   std::string svg() const;
 
  private:

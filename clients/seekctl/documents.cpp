@@ -1,11 +1,11 @@
 #include "clients/seekctl/documents.h"
 
-#include "services/base/files.h"
 #include "services/base/error.h"
+#include "services/base/files.h"
+#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
-#include "services/demonstration/demonstration_csv.h"
 
 namespace seek::cli {
 
@@ -42,7 +42,8 @@ plan::SearchPlan load_plan(const std::string& path) {
   }
 }
 
-void write_plan(const std::string& path, const v1::SearchPlan& message, const plan::SearchPlan& plan) {
+void write_plan(const std::string& path, const v1::SearchPlan& message,
+                const plan::SearchPlan& plan) {
   if (is_json(path)) {
     write_text_file(path, convert::to_json(message));
     return;

@@ -23,7 +23,8 @@ plan::SearchPlan load_plan(const std::string& path);
 
 // plan.json (protobuf JSON) or plan.csv (t, motion coordinates, wrench components), by the
 // file's extension; anything else is an InputError naming the option.
-void write_plan(const std::string& path, const v1::SearchPlan& message, const plan::SearchPlan& plan);
+void write_plan(const std::string& path, const v1::SearchPlan& message,
+                const plan::SearchPlan& plan);
 
 // Whether a path names a CSV file.
 bool is_csv(const std::string& path);

@@ -4,14 +4,14 @@
 #include <memory>
 
 #include "clients/seekctl/commands.h"
-#include "services/base/files.h"
 #include "clients/seekctl/remote.h"
-#include "seek/v1/planner.grpc.pb.h"
-#include "services/planner/convert/fit_convert.h"
 #include "clients/seekctl/skill_summary.h"
+#include "seek/v1/planner.grpc.pb.h"
+#include "services/base/files.h"
+#include "services/demonstration/demonstration_csv.h"
+#include "services/planner/convert/fit_convert.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/skill_convert.h"
-#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/learn/fit_skill.h"
 
 namespace seek::cli {
@@ -37,10 +37,11 @@ struct FitArguments {
 constexpr std::size_t kUnaryRequestBytes = 3 << 20;
 constexpr int kSamplesPerChunk = 20000;
 
-v1::Skill fit_remotely(const std::vector<Demonstration>& demonstrations, const learn::FitOptions& options,
-                       const RemoteOptions& remote) {
+v1::Skill fit_remotely(const std::vector<Demonstration>& demonstrations,
+                       const learn::FitOptions& options, const RemoteOptions& remote) {
   v1::FitSkillRequest request;
-  for (const Demonstration& demo : demonstrations) *request.add_demonstrations() = convert::to_proto(demo);
+  for (const Demonstration& demo : demonstrations)
+    *request.add_demonstrations() = convert::to_proto(demo);
   *request.mutable_options() = convert::to_proto(options);
   if (request.ByteSizeLong() <= kUnaryRequestBytes) {
     return call<v1::Planner>(remote, &v1::Planner::Stub::FitSkill, request, "FitSkill");
@@ -103,7 +104,8 @@ void run_fit(const FitArguments& args) {
   }
   if (!args.output.empty()) write_text_file(args.output, convert::to_json(message));
   if (!args.quiet) std::fputs(format_skill_summary(skill).c_str(), stdout);
-  if (!args.quiet && !args.output.empty()) std::fprintf(stdout, "\nwrote %s\n", args.output.c_str());
+  if (!args.quiet && !args.output.empty())
+    std::fprintf(stdout, "\nwrote %s\n", args.output.c_str());
 }
 
 }  // namespace

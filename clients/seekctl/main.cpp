@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", SEEK_VERSION);
   app.footer("Exit codes: 0 ok, 2 bad input, 1 internal or connection error.");
   app.failure_message([](const CLI::App*, const CLI::Error& error) {
-    return "seekctl: error: " + std::string(error.what()) + "\nRun with --help for more information.\n";
+    return "seekctl: error: " + std::string(error.what()) +
+           "\nRun with --help for more information.\n";
   });
 
   seek::cli::Action run;

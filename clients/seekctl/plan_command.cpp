@@ -54,15 +54,23 @@ struct PlanArguments {
 
 // The request fields of the planner core, as seekctl's options.
 const std::map<std::string, std::string> kOptionOfField = {
-    {"tshix.samples", "--samples"},          {"tshix.smoothing_window", "--window"},
-    {"tshix.solver_kicks", "--kicks"},       {"timing.speed", "--speed"},
-    {"timing.duration", "--duration"},       {"timing.period", "--period"},
+    {"tshix.samples", "--samples"},
+    {"tshix.smoothing_window", "--window"},
+    {"tshix.solver_kicks", "--kicks"},
+    {"timing.speed", "--speed"},
+    {"timing.duration", "--duration"},
+    {"timing.period", "--period"},
     {"timing.max_acceleration", "--max-acceleration"},
-    {"start", "--start"},                    {"spiral.pitch", "--pitch"},
-    {"spiral.max_radius", "--max-radius"},   {"random_walk.step_length", "--step-length"},
-    {"random_walk.length", "--length"},      {"ergodic.coefficients", "--coefficients"},
-    {"ergodic.length", "--ergodic-length"},  {"ergodic.match_samples", "--match-samples"},
-    {"ergodic.steps", "--steps"},            {"ergodic.iterations", "--iterations"},
+    {"start", "--start"},
+    {"spiral.pitch", "--pitch"},
+    {"spiral.max_radius", "--max-radius"},
+    {"random_walk.step_length", "--step-length"},
+    {"random_walk.length", "--length"},
+    {"ergodic.coefficients", "--coefficients"},
+    {"ergodic.length", "--ergodic-length"},
+    {"ergodic.match_samples", "--match-samples"},
+    {"ergodic.steps", "--steps"},
+    {"ergodic.iterations", "--iterations"},
     {"ergodic", "--planner ergodic"}};
 
 [[noreturn]] void rethrow_as_option(const InputError& e) {
@@ -82,8 +90,8 @@ plan::PlanRequest request_from(const PlanArguments& args) {
                                              : plan::SamplingTarget::kDistribution;
     o.smoothing_window = args.window;
     o.smoothing_order = args.order;
-    o.smoothing_edge = args.edge == "mirror"    ? plan::SmoothingEdge::kMirror
-                       : args.edge == "nearest" ? plan::SmoothingEdge::kNearest
+    o.smoothing_edge = args.edge == "mirror"     ? plan::SmoothingEdge::kMirror
+                       : args.edge == "nearest"  ? plan::SmoothingEdge::kNearest
                        : args.edge == "constant" ? plan::SmoothingEdge::kConstant
                                                  : plan::SmoothingEdge::kInterp;
     o.resample_by_arc_length = args.arc_length;
@@ -96,7 +104,8 @@ plan::PlanRequest request_from(const PlanArguments& args) {
                                                : plan::ErgodicAlgorithm::kPto;
     o.initialisation = args.initialisation == "tshix" ? plan::ErgodicInitialisation::kTshix
                                                       : plan::ErgodicInitialisation::kSmc;
-    o.integrator = args.integrator == "double" ? plan::Integrator::kDouble : plan::Integrator::kSingle;
+    o.integrator =
+        args.integrator == "double" ? plan::Integrator::kDouble : plan::Integrator::kSingle;
     o.coefficients = args.coefficients;
     o.length = args.ergodic_length;
     o.match_samples = args.match_samples;
@@ -115,7 +124,8 @@ plan::PlanRequest request_from(const PlanArguments& args) {
   request.feed_forward = !args.no_feed_forward;
   request.include_itinerary = args.include_itinerary;
   request.seed = args.seed;
-  request.start = Eigen::Map<const Eigen::VectorXd>(args.start.data(), static_cast<Eigen::Index>(args.start.size()));
+  request.start = Eigen::Map<const Eigen::VectorXd>(args.start.data(),
+                                                    static_cast<Eigen::Index>(args.start.size()));
   return request;
 }
 
@@ -123,13 +133,16 @@ void print_summary(const v1::SearchPlan& message, double seconds) {
   const v1::PlanStatistics& s = message.statistics();
   std::printf("plan %s (%s) for skill %s\n", message.id().c_str(), message.planner().c_str(),
               message.skill_id().c_str());
-  std::printf("  waypoints %u over %.2f s; path %.1f mm", s.waypoint_count(), s.duration(), s.path_length() * 1000);
-  if (message.planner() == planner_name(PlannerKind::kTshix)) std::printf(" (itinerary through the samples %.1f mm)", s.itinerary_length() * 1000);
+  std::printf("  waypoints %u over %.2f s; path %.1f mm", s.waypoint_count(), s.duration(),
+              s.path_length() * 1000);
+  if (message.planner() == planner_name(PlannerKind::kTshix))
+    std::printf(" (itinerary through the samples %.1f mm)", s.itinerary_length() * 1000);
   std::printf("\n  ergodic metric %.4g against the exploration distribution\n", s.ergodic_metric());
   std::printf("  planned in %.2f ms\n", seconds * 1000);
 }
 
-v1::SearchPlan plan_remotely(const LoadedSkill& loaded, const plan::PlanRequest& request, const RemoteOptions& remote) {
+v1::SearchPlan plan_remotely(const LoadedSkill& loaded, const plan::PlanRequest& request,
+                             const RemoteOptions& remote) {
   v1::PlanRequest message;
   *message.mutable_skill() = loaded.message;
   *message.mutable_options() = convert::to_proto(request);
@@ -151,8 +164,9 @@ void run_plan(const PlanArguments& args) {
       const size_t colon = detail.find(": ");
       const std::string field = colon == std::string::npos ? "" : detail.substr(0, colon);
       if (field.rfind("options.", 0) == 0) {
-        rethrow_as_option(dynamic_cast<const LimitError*>(&e) ? LimitError(field.substr(8), detail.substr(colon + 2))
-                                                              : InputError(field.substr(8), detail.substr(colon + 2)));
+        rethrow_as_option(dynamic_cast<const LimitError*>(&e)
+                              ? LimitError(field.substr(8), detail.substr(colon + 2))
+                              : InputError(field.substr(8), detail.substr(colon + 2)));
       }
       throw;
     }
@@ -165,7 +179,8 @@ void run_plan(const PlanArguments& args) {
     }
     message = convert::to_proto(plan);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   if (!args.output.empty()) write_plan(args.output, message, plan);
   if (!args.quiet) {
     print_summary(message, seconds);
@@ -177,76 +192,124 @@ void run_plan(const PlanArguments& args) {
 
 void add_plan_command(CLI::App& app, Action& run) {
   auto args = std::make_shared<PlanArguments>();
-  CLI::App* plan = app.add_subcommand("plan", "Plan a search from a skill: TSHIX, or a spiral or random-walk baseline.");
+  CLI::App* plan = app.add_subcommand(
+      "plan", "Plan a search from a skill: TSHIX, or a spiral or random-walk baseline.");
   plan->add_option("skill", args->skill, "Skill JSON written by `seekctl fit`")->required();
   plan->add_option("--planner", args->planner,
                    "tshix or ergodic (the paper's two), spiral or random_walk (baselines)")
       ->check(CLI::IsMember(planner_names()))
       ->capture_default_str();
-  plan->add_option("--seed", args->seed, "Random seed: the same skill, options and seed give the same plan")
+  plan->add_option("--seed", args->seed,
+                   "Random seed: the same skill, options and seed give the same plan")
       ->capture_default_str();
 
   const std::string tshix = "TSHIX";
-  plan->add_option("--samples", args->samples, "Points sampled from the exploration distribution (2..20000)")
-      ->capture_default_str()->group(tshix);
-  plan->add_option("--sampling", args->sampling,
-                   "paper: sample rho, as the paper; coverage: sample rho^2 so that the tour's time matches rho")
-      ->check(CLI::IsMember({"paper", "coverage"}))->capture_default_str()->group(tshix);
-  plan->add_option("--window", args->window, "Savitzky-Golay window in itinerary points, odd; 1 = no smoothing")
-      ->capture_default_str()->group(tshix);
-  plan->add_option("--order", args->order, "Savitzky-Golay polynomial order, below the window")
-      ->capture_default_str()->group(tshix);
-  plan->add_option("--edge", args->edge, "Savitzky-Golay edge mode (as scipy): interp, mirror, nearest, constant")
-      ->check(CLI::IsMember({"interp", "mirror", "nearest", "constant"}))->capture_default_str()->group(tshix);
-  plan->add_flag("--arc-length", args->arc_length, "Resample the itinerary uniformly by arc length before smoothing")
+  plan->add_option("--samples", args->samples,
+                   "Points sampled from the exploration distribution (2..20000)")
+      ->capture_default_str()
       ->group(tshix);
-  plan->add_option("--kicks", args->kicks, "Itinerary solver budget (iterated local search kicks); 0 = one per sample")
-      ->capture_default_str()->group(tshix);
+  plan->add_option("--sampling", args->sampling,
+                   "paper: sample rho, as the paper; coverage: sample rho^2 so that the tour's "
+                   "time matches rho")
+      ->check(CLI::IsMember({"paper", "coverage"}))
+      ->capture_default_str()
+      ->group(tshix);
+  plan->add_option("--window", args->window,
+                   "Savitzky-Golay window in itinerary points, odd; 1 = no smoothing")
+      ->capture_default_str()
+      ->group(tshix);
+  plan->add_option("--order", args->order, "Savitzky-Golay polynomial order, below the window")
+      ->capture_default_str()
+      ->group(tshix);
+  plan->add_option("--edge", args->edge,
+                   "Savitzky-Golay edge mode (as scipy): interp, mirror, nearest, constant")
+      ->check(CLI::IsMember({"interp", "mirror", "nearest", "constant"}))
+      ->capture_default_str()
+      ->group(tshix);
+  plan->add_flag("--arc-length", args->arc_length,
+                 "Resample the itinerary uniformly by arc length before smoothing")
+      ->group(tshix);
+  plan->add_option("--kicks", args->kicks,
+                   "Itinerary solver budget (iterated local search kicks); 0 = one per sample")
+      ->capture_default_str()
+      ->group(tshix);
   plan->add_flag("--include-itinerary", args->include_itinerary,
                  "Keep the sampled points and visit order in plan.json (for plots)")
       ->group(tshix);
 
   const std::string ergodic = "Ergodic";
   plan->add_option("--algorithm", args->algorithm,
-                   "smc (feedback law), pto (Miller & Murphey's optimiser) or direct (L-BFGS on the waypoints)")
-      ->check(CLI::IsMember({"smc", "pto", "direct"}))->capture_default_str()->group(ergodic);
-  plan->add_option("--initialisation", args->initialisation, "Where pto and direct start: smc or tshix")
-      ->check(CLI::IsMember({"smc", "tshix"}))->capture_default_str()->group(ergodic);
+                   "smc (feedback law), pto (Miller & Murphey's optimiser) or direct (L-BFGS on "
+                   "the waypoints)")
+      ->check(CLI::IsMember({"smc", "pto", "direct"}))
+      ->capture_default_str()
+      ->group(ergodic);
+  plan->add_option("--initialisation", args->initialisation,
+                   "Where pto and direct start: smc or tshix")
+      ->check(CLI::IsMember({"smc", "tshix"}))
+      ->capture_default_str()
+      ->group(ergodic);
   plan->add_option("--integrator", args->integrator, "pto's dynamics: single or double integrator")
-      ->check(CLI::IsMember({"single", "double"}))->capture_default_str()->group(ergodic);
-  plan->add_option("--coefficients", args->coefficients, "Fourier coefficients per dimension; 0 = 10 in 2-D, 8 in 3-D")
-      ->capture_default_str()->group(ergodic);
+      ->check(CLI::IsMember({"single", "double"}))
+      ->capture_default_str()
+      ->group(ergodic);
+  plan->add_option("--coefficients", args->coefficients,
+                   "Fourier coefficients per dimension; 0 = 10 in 2-D, 8 in 3-D")
+      ->capture_default_str()
+      ->group(ergodic);
   plan->add_option("--ergodic-length", args->ergodic_length,
                    "m along the path; 0 = the length of a TSHIX plan of --match-samples points")
-      ->capture_default_str()->group(ergodic);
-  plan->add_option("--match-samples", args->match_samples, "TSHIX sample count whose length the plan matches")
-      ->capture_default_str()->group(ergodic);
+      ->capture_default_str()
+      ->group(ergodic);
+  plan->add_option("--match-samples", args->match_samples,
+                   "TSHIX sample count whose length the plan matches")
+      ->capture_default_str()
+      ->group(ergodic);
   plan->add_option("--steps", args->steps, "Path discretisation; 0 = from the basis resolution")
-      ->capture_default_str()->group(ergodic);
+      ->capture_default_str()
+      ->group(ergodic);
   plan->add_option("--iterations", args->iterations, "Budget: pto iterations or direct evaluations")
-      ->capture_default_str()->group(ergodic);
+      ->capture_default_str()
+      ->group(ergodic);
 
   const std::string baselines = "Baselines";
-  plan->add_option("--pitch", args->pitch, "spiral: m per turn; 0 = from the skill")->group(baselines);
-  plan->add_option("--max-radius", args->max_radius, "spiral: m; 0 = from the skill")->group(baselines);
-  plan->add_option("--step-length", args->step_length, "random_walk: m per step; 0 = from the skill")->group(baselines);
-  plan->add_option("--length", args->length, "random_walk: m in all; 0 = a 300-point TSHIX plan's")->group(baselines);
+  plan->add_option("--pitch", args->pitch, "spiral: m per turn; 0 = from the skill")
+      ->group(baselines);
+  plan->add_option("--max-radius", args->max_radius, "spiral: m; 0 = from the skill")
+      ->group(baselines);
+  plan->add_option("--step-length", args->step_length,
+                   "random_walk: m per step; 0 = from the skill")
+      ->group(baselines);
+  plan->add_option("--length", args->length, "random_walk: m in all; 0 = a 300-point TSHIX plan's")
+      ->group(baselines);
 
   const std::string timing = "Timing";
-  auto* speed = plan->add_option("--speed", args->speed, "m/s along the path; default the demonstrators' speed")
-                    ->check(kPositive)->group(timing);
+  auto* speed = plan->add_option("--speed", args->speed,
+                                 "m/s along the path; default the demonstrators' speed")
+                    ->check(kPositive)
+                    ->group(timing);
   plan->add_option("--duration", args->duration, "s for the whole plan, instead of a speed")
-      ->check(kPositive)->excludes(speed)->group(timing);
-  plan->add_option("--period", args->period, "s between waypoints; default the demonstrations' sample period")
-      ->check(kPositive)->group(timing);
-  plan->add_option("--max-acceleration", args->max_acceleration, "m/s^2 at the start and the end")
-      ->check(kPositive)->capture_default_str()->group(timing);
-  plan->add_flag("--no-feed-forward", args->no_feed_forward, "Zero wrench at every waypoint (no dynamics model)")
+      ->check(kPositive)
+      ->excludes(speed)
       ->group(timing);
-  plan->add_option("--start", args->start, "Search-frame start, one value per motion coordinate (continuations)")
-      ->delimiter(',')->group(timing);
+  plan->add_option("--period", args->period,
+                   "s between waypoints; default the demonstrations' sample period")
+      ->check(kPositive)
+      ->group(timing);
+  plan->add_option("--max-acceleration", args->max_acceleration, "m/s^2 at the start and the end")
+      ->check(kPositive)
+      ->capture_default_str()
+      ->group(timing);
+  plan->add_flag("--no-feed-forward", args->no_feed_forward,
+                 "Zero wrench at every waypoint (no dynamics model)")
+      ->group(timing);
+  plan->add_option("--start", args->start,
+                   "Search-frame start, one value per motion coordinate (continuations)")
+      ->delimiter(',')
+      ->group(timing);
 
-  plan->add_option("-o,--output", args->output, "Write the plan: .csv (t, pose, wrench) or .json (everything)");
+  plan->add_option("-o,--output", args->output,
+                   "Write the plan: .csv (t, pose, wrench) or .json (everything)");
   plan->add_flag("-q,--quiet", args->quiet, "Do not print the summary");
   add_remote_options(plan, args->remote);
   plan->callback([&run, args] { run = [args] { run_plan(*args); }; });

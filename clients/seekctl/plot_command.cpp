@@ -6,8 +6,8 @@
 #include "clients/plot/figures.h"
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/documents.h"
-#include "services/base/files.h"
 #include "services/base/error.h"
+#include "services/base/files.h"
 #include "services/demonstration/demonstration_csv.h"
 
 namespace seek::cli {
@@ -29,63 +29,80 @@ void plot_skill(const PlotArguments& args) {
   const LoadedSkill loaded = load_skill(args.input);
   std::vector<plan::TimedTrajectory> demos;
   for (const std::string& path : args.demonstrations) {
-    demos.push_back(plan::demonstration_trajectory(loaded.skill, parse_demonstration_csv(read_text_file(path), path)));
+    demos.push_back(plan::demonstration_trajectory(
+        loaded.skill, parse_demonstration_csv(read_text_file(path), path)));
   }
-  write_figure(args.output, plot::skill_figure(loaded.skill, demos, args.demonstrations), "skill figure");
+  write_figure(args.output, plot::skill_figure(loaded.skill, demos, args.demonstrations),
+               "skill figure");
 }
 
 void plot_plan(const PlotArguments& args) {
   if (is_csv(args.input)) {
-    throw InputError(args.input, "plot plan reads plan.json (seek.v1.SearchPlan, with its statistics); write one with "
-                                 "seekctl plan ... -o plan.json");
+    throw InputError(
+        args.input,
+        "plot plan reads plan.json (seek.v1.SearchPlan, with its statistics); write one with "
+        "seekctl plan ... -o plan.json");
   }
   const plan::SearchPlan plan = load_plan(args.input);
   std::unique_ptr<LoadedSkill> skill;
   if (!args.skill.empty()) {
     skill = std::make_unique<LoadedSkill>(load_skill(args.skill));
     if (skill->skill.id != plan.skill_id) {
-      throw InputError("--skill", args.skill + " is skill " + skill->skill.id + "; the plan was made from " +
-                                      plan.skill_id + " (give that skill, or none)");
+      throw InputError("--skill", args.skill + " is skill " + skill->skill.id +
+                                      "; the plan was made from " + plan.skill_id +
+                                      " (give that skill, or none)");
     }
   }
-  write_figure(args.output, plot::plan_figure(plan, skill ? &skill->skill : nullptr), "plan figure");
+  write_figure(args.output, plot::plan_figure(plan, skill ? &skill->skill : nullptr),
+               "plan figure");
 }
 
 void plot_trace(const PlotArguments& args) {
-  write_figure(args.output, plot::trace_figure(agent::parse_trace_csv(read_text_file(args.input), args.input)),
+  write_figure(args.output,
+               plot::trace_figure(agent::parse_trace_csv(read_text_file(args.input), args.input)),
                "trace figure");
 }
 
 }  // namespace
 
 void add_plot_command(CLI::App& app, Action& run) {
-  CLI::App* plot = app.add_subcommand("plot", "SVG figures: what a skill learned, what a plan does, what a trial felt.");
+  CLI::App* plot = app.add_subcommand(
+      "plot", "SVG figures: what a skill learned, what a plan does, what a trial felt.");
   plot->require_subcommand(1);
 
   auto skill_args = std::make_shared<PlotArguments>();
-  CLI::App* skill = plot->add_subcommand(
-      "skill", "The exploration distribution with the demonstrations over it, and the predicted wrench per direction.");
+  CLI::App* skill = plot->add_subcommand("skill",
+                                         "The exploration distribution with the demonstrations "
+                                         "over it, and the predicted wrench per direction.");
   skill->add_option("skill", skill_args->input, "Skill JSON")->required()->check(CLI::ExistingFile);
-  skill->add_option("--demos", skill_args->demonstrations, "Demonstration CSVs to draw (in their search frames)")
+  skill
+      ->add_option("--demos", skill_args->demonstrations,
+                   "Demonstration CSVs to draw (in their search frames)")
       ->check(CLI::ExistingFile);
   skill->add_option("-o,--output", skill_args->output, "SVG file to write")->required();
   skill->callback([&run, skill_args] { run = [skill_args] { plot_skill(*skill_args); }; });
 
   auto plan_args = std::make_shared<PlotArguments>();
-  CLI::App* plan = plot->add_subcommand(
-      "plan", "The search path (and sampled points) over the skill, with feed-forward arrows and wrench over time.");
-  plan->add_option("plan", plan_args->input, "plan.json (from seekctl plan -o plan.json, or seek-agent --keep-plans)")
+  CLI::App* plan = plot->add_subcommand("plan",
+                                        "The search path (and sampled points) over the skill, with "
+                                        "feed-forward arrows and wrench over time.");
+  plan->add_option("plan", plan_args->input,
+                   "plan.json (from seekctl plan -o plan.json, or seek-agent --keep-plans)")
       ->required()
       ->check(CLI::ExistingFile);
-  plan->add_option("--skill", plan_args->skill, "The plan's skill JSON, to draw its exploration distribution")
+  plan->add_option("--skill", plan_args->skill,
+                   "The plan's skill JSON, to draw its exploration distribution")
       ->check(CLI::ExistingFile);
   plan->add_option("-o,--output", plan_args->output, "SVG file to write")->required();
   plan->callback([&run, plan_args] { run = [plan_args] { plot_plan(*plan_args); }; });
 
   auto trace_args = std::make_shared<PlotArguments>();
   CLI::App* trace = plot->add_subcommand(
-      "trace", "Forces, depth and path of one trial, from seek-agent --trace (or a flight record).");
-  trace->add_option("trace", trace_args->input, "trace_*.csv or flight_*.csv")->required()->check(CLI::ExistingFile);
+      "trace",
+      "Forces, depth and path of one trial, from seek-agent --trace (or a flight record).");
+  trace->add_option("trace", trace_args->input, "trace_*.csv or flight_*.csv")
+      ->required()
+      ->check(CLI::ExistingFile);
   trace->add_option("-o,--output", trace_args->output, "SVG file to write")->required();
   trace->callback([&run, trace_args] { run = [trace_args] { plot_trace(*trace_args); }; });
 }

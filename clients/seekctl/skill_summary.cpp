@@ -31,7 +31,8 @@ std::string coordinate_list(const std::vector<Channel>& channels) {
   std::string out;
   for (size_t i = 0; i < channels.size(); ++i) {
     if (i) out += ", ";
-    out += std::string(channel_name(channels[i])) + " [" + std::string(channel_unit(channels[i])) + "]";
+    out += std::string(channel_name(channels[i])) + " [" + std::string(channel_unit(channels[i])) +
+           "]";
   }
   return out.empty() ? "(none)" : out;
 }
@@ -41,8 +42,10 @@ void append_component(std::string& out, const learn::GaussianComponent& c,
   const auto d = static_cast<Eigen::Index>(motion.size());
   append(out, "    %-12s", "mean");
   for (Eigen::Index i = 0; i < d; ++i) {
-    append(out, "  %s %9.3f %-3s", std::string(channel_name(motion[static_cast<size_t>(i)])).c_str(),
-           display(motion[static_cast<size_t>(i)], c.mean[i]), display_unit(motion[static_cast<size_t>(i)]));
+    append(out, "  %s %9.3f %-3s",
+           std::string(channel_name(motion[static_cast<size_t>(i)])).c_str(),
+           display(motion[static_cast<size_t>(i)], c.mean[i]),
+           display_unit(motion[static_cast<size_t>(i)]));
   }
   append(out, "\n    %-12s", "std");
   for (Eigen::Index i = 0; i < d; ++i) {
@@ -85,7 +88,8 @@ std::string format_skill_summary(const learn::Skill& skill) {
   append(out, "\nexploration distribution (search frame): %zu Gaussian component(s)",
          mixture.components.size());
   if (skill.exploration.selected_by_bic) {
-    append(out, ", K chosen by BIC over %.0f effective samples:", skill.exploration.effective_samples);
+    append(out,
+           ", K chosen by BIC over %.0f effective samples:", skill.exploration.effective_samples);
     for (size_t k = 0; k < skill.exploration.bic.size(); ++k) {
       append(out, " K=%zu %.1f", k + 1, skill.exploration.bic[k]);
     }
@@ -123,7 +127,8 @@ std::string format_skill_summary(const learn::Skill& skill) {
              display(c, velocity[i]), display_unit(c));
       for (size_t w = 0; w < skill.wrench.size(); ++w) {
         append(out, "  %s %+7.2f %s", std::string(channel_name(skill.wrench[w])).c_str(),
-               wrench[static_cast<Eigen::Index>(w)], std::string(channel_unit(skill.wrench[w])).c_str());
+               wrench[static_cast<Eigen::Index>(w)],
+               std::string(channel_unit(skill.wrench[w])).c_str());
       }
       out += "\n";
     }

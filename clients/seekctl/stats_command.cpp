@@ -7,13 +7,13 @@
 #include "clients/plot/figures.h"
 #include "clients/seekctl/aggregator_options.h"
 #include "clients/seekctl/commands.h"
-#include "services/base/files.h"
 #include "clients/seekctl/remote.h"
 #include "clients/seekctl/tables.h"
 #include "robot_agent/agent/journal.h"
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "services/aggregator/statistics.h"
 #include "services/base/error.h"
+#include "services/base/files.h"
 #include "services/planner/convert/json.h"
 
 namespace seek::cli {
@@ -50,7 +50,8 @@ std::string outcome_summary(const v1::StatsRow& row) {
     return a.second != b.second ? a.second > b.second : a.first < b.first;
   });
   std::string text;
-  for (const auto& [outcome, n] : failures) text += (text.empty() ? "" : ", ") + outcome + " " + std::to_string(n);
+  for (const auto& [outcome, n] : failures)
+    text += (text.empty() ? "" : ", ") + outcome + " " + std::to_string(n);
   return text.empty() ? "-" : text;
 }
 
@@ -64,7 +65,8 @@ std::string number(double value) {
 Table text_table(const v1::StatsReply& reply) {
   Table table;
   std::vector<std::string> header(reply.group_by().begin(), reply.group_by().end());
-  for (const char* column : {"successes", "rate", "95% CI", "time to success", "p10-p90", "max force", "failures"}) {
+  for (const char* column :
+       {"successes", "rate", "95% CI", "time to success", "p10-p90", "max force", "failures"}) {
     header.emplace_back(column);
   }
   table.header(header);
@@ -75,7 +77,9 @@ Table text_table(const v1::StatsReply& reply) {
     cells.push_back(percent(row.success_rate()));
     cells.push_back("[" + percent(row.rate_low()) + ", " + percent(row.rate_high()) + "]");
     cells.push_back(any ? seconds(row.time_to_success_median()) + " s" : "-");
-    cells.push_back(any ? seconds(row.time_to_success_p10()) + "-" + seconds(row.time_to_success_p90()) + " s" : "-");
+    cells.push_back(any ? seconds(row.time_to_success_p10()) + "-" +
+                              seconds(row.time_to_success_p90()) + " s"
+                        : "-");
     cells.push_back(seconds(row.max_force_median()) + " N");
     cells.push_back(outcome_summary(row));
     table.row(cells);
@@ -87,18 +91,19 @@ Table text_table(const v1::StatsReply& reply) {
 Table csv_table(const v1::StatsReply& reply) {
   Table table;
   std::vector<std::string> header(reply.group_by().begin(), reply.group_by().end());
-  for (const char* column : {"trials", "successes", "success_rate", "rate_low", "rate_high", "time_to_success_p10",
-                             "time_to_success_median", "time_to_success_p90", "time_to_success_mean",
-                             "duration_mean", "max_force_median", "failures"}) {
+  for (const char* column :
+       {"trials", "successes", "success_rate", "rate_low", "rate_high", "time_to_success_p10",
+        "time_to_success_median", "time_to_success_p90", "time_to_success_mean", "duration_mean",
+        "max_force_median", "failures"}) {
     header.emplace_back(column);
   }
   table.header(header);
   for (const v1::StatsRow& row : reply.rows()) {
     std::vector<std::string> cells(row.key().begin(), row.key().end());
-    for (double v : {double(row.trials()), double(row.successes()), row.success_rate(), row.rate_low(),
-                     row.rate_high(), row.time_to_success_p10(), row.time_to_success_median(),
-                     row.time_to_success_p90(), row.time_to_success_mean(), row.duration_mean(),
-                     row.max_force_median()}) {
+    for (double v : {double(row.trials()), double(row.successes()), row.success_rate(),
+                     row.rate_low(), row.rate_high(), row.time_to_success_p10(),
+                     row.time_to_success_median(), row.time_to_success_p90(),
+                     row.time_to_success_mean(), row.duration_mean(), row.max_force_median()}) {
       cells.push_back(number(v));
     }
     cells.push_back(outcome_summary(row));
@@ -139,8 +144,9 @@ v1::StatsReply remote_stats(const StatsArguments& args, const v1::StatsRequest& 
 
 void run_stats(const StatsArguments& args) {
   if (args.journals.empty() == args.remote.server.empty()) {
-    throw InputError("--server", "give seek-aggregator's address (--server HOST:PORT) or agents' journals "
-                                 "(--journal FILE ...), one of the two");
+    throw InputError("--server",
+                     "give seek-aggregator's address (--server HOST:PORT) or agents' journals "
+                     "(--journal FILE ...), one of the two");
   }
   v1::StatsRequest request;
   *request.mutable_filter() = args.filter;
@@ -150,7 +156,8 @@ void run_stats(const StatsArguments& args) {
   } catch (const InputError& e) {
     throw InputError("--by", e.detail());
   }
-  const v1::StatsReply reply = args.journals.empty() ? remote_stats(args, request) : local_stats(args, request);
+  const v1::StatsReply reply =
+      args.journals.empty() ? remote_stats(args, request) : local_stats(args, request);
   print_stats(reply, args.format);
   if (!args.svg.empty()) {
     std::vector<plot::SuccessGroup> groups;
@@ -168,10 +175,13 @@ void run_stats(const StatsArguments& args) {
       g.time_to_success_p90 = row.time_to_success_p90();
     }
     std::string title = "success by ";
-    for (const std::string& k : reply.group_by()) title += k + (k == reply.group_by().rbegin()[0] ? "" : ", ");
-    write_text_file(args.svg, plot::success_figure(groups, reply.group_by().empty() ? "success" : title));
+    for (const std::string& k : reply.group_by())
+      title += k + (k == reply.group_by().rbegin()[0] ? "" : ", ");
+    write_text_file(args.svg,
+                    plot::success_figure(groups, reply.group_by().empty() ? "success" : title));
     // Beside a table for people; to stderr when stdout is CSV or JSON for a program.
-    std::fprintf(args.format == "table" ? stdout : stderr, "success figure: %s\n", args.svg.c_str());
+    std::fprintf(args.format == "table" ? stdout : stderr, "success figure: %s\n",
+                 args.svg.c_str());
   }
 }
 
@@ -179,18 +189,23 @@ void run_stats(const StatsArguments& args) {
 
 void add_stats_command(CLI::App& app, Action& run) {
   auto args = std::make_shared<StatsArguments>();
-  CLI::App* stats = app.add_subcommand(
-      "stats", "Success rates (95 % Wilson intervals) and time to success, grouped, from seek-aggregator or journals.");
-  stats->add_option("--journal", args->journals, "Read these seek-agent journals instead of asking seek-aggregator")
+  CLI::App* stats = app.add_subcommand("stats",
+                                       "Success rates (95 % Wilson intervals) and time to success, "
+                                       "grouped, from seek-aggregator or journals.");
+  stats
+      ->add_option("--journal", args->journals,
+                   "Read these seek-agent journals instead of asking seek-aggregator")
       ->check(CLI::ExistingFile);
   std::string keys;
   for (const std::string& k : aggregate::group_keys()) keys += (keys.empty() ? "" : ", ") + k;
-  stats->add_option("--by", args->by, "Group by these keys, comma separated: " + keys)->delimiter(',');
+  stats->add_option("--by", args->by, "Group by these keys, comma separated: " + keys)
+      ->delimiter(',');
   add_trial_filter_options(stats, args->filter);
   stats->add_option("--format", args->format, "table, csv or json")
       ->check(CLI::IsMember({"table", "csv", "json"}))
       ->capture_default_str();
-  stats->add_option("--svg", args->svg, "Also draw the rates and times to success as an SVG figure here");
+  stats->add_option("--svg", args->svg,
+                    "Also draw the rates and times to success as an SVG figure here");
   add_aggregator_options(stats, args->remote);
   stats->callback([&run, args] { run = [args] { run_stats(*args); }; });
 }

@@ -1,10 +1,6 @@
 #include "robot_agent/agent/agent.h"
 
-#include "robot_agent/agent/trace_csv.h"
-
 #include <google/protobuf/util/json_util.h>
-
-#include <optional>
 #include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
@@ -13,9 +9,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
-#include "services/demonstration/demonstration_csv.h"
+#include "robot_agent/agent/trace_csv.h"
 #include "services/base/wall_clock.h"
+#include "services/demonstration/demonstration_csv.h"
 
 namespace seek::agent {
 namespace {
@@ -64,8 +62,12 @@ class Agent::Io : public control::TrialIo {
   void request_plan(const control::PlanRequest& r) override {
     if (agent_.plans_) agent_.plans_->request(r);
   }
-  control::ExecutablePlan* take_plan() override { return agent_.plans_ ? agent_.plans_->take() : nullptr; }
-  bool planner_gave_up(int trial) override { return !agent_.plans_ || agent_.plans_->gave_up(trial); }
+  control::ExecutablePlan* take_plan() override {
+    return agent_.plans_ ? agent_.plans_->take() : nullptr;
+  }
+  bool planner_gave_up(int trial) override {
+    return !agent_.plans_ || agent_.plans_->gave_up(trial);
+  }
   void retire_plan(control::ExecutablePlan* plan) override {
     if (agent_.plans_) agent_.plans_->retire(plan);
   }
@@ -133,7 +135,8 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
     telemetry_ = std::make_unique<TelemetryPublisher>(t);
   }
   if (journal_->torn_bytes_dropped() > 0) {
-    spdlog::warn("journal {}: dropped {} bytes of a torn last line", c.journal(), journal_->torn_bytes_dropped());
+    spdlog::warn("journal {}: dropped {} bytes of a torn last line", c.journal(),
+                 journal_->torn_bytes_dropped());
   }
   if (c.flight_recorder_cycles() > 0 && !c.flight_recorder().empty()) {
     flight_.resize(c.flight_recorder_cycles());
@@ -141,9 +144,11 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
   }
   recorded_.reserve(100000);
   io_ = std::make_unique<Io>(*this);
-  runner_ = std::make_unique<control::TrialRunner>(settings_.controller, settings_.limits, settings_.trial, *io_);
-  if (interrupted) runner_->set_interrupted_trial(static_cast<std::int32_t>(interrupted->campaign()),
-                                                  static_cast<int>(interrupted->trial()));
+  runner_ = std::make_unique<control::TrialRunner>(settings_.controller, settings_.limits,
+                                                   settings_.trial, *io_);
+  if (interrupted)
+    runner_->set_interrupted_trial(static_cast<std::int32_t>(interrupted->campaign()),
+                                   static_cast<int>(interrupted->trial()));
 }
 
 void Agent::set_plan_client(std::unique_ptr<PlanClient> plans) { plans_ = std::move(plans); }
@@ -158,11 +163,12 @@ int Agent::run() {
   // The bound port, not the configured one: with port 0 the system chose it, and tests and
   // scripts read it from this line.
   const std::string fri_host = fri::split_address(settings_.config.fri_listen()).first;
-  spdlog::info("seek-agent {}: FRI remote on {}:{}, {}; journal {}", settings_.config.robot_id(), fri_host,
-               socket_->port(),
-               settings_.trial.recording ? "recording demonstrations into " + settings_.config.record_demonstrations()
-                                         : "planner " + (settings_.config.planner().empty() ? std::string("in-process")
-                                                                                             : settings_.config.planner()),
+  spdlog::info("seek-agent {}: FRI remote on {}:{}, {}; journal {}", settings_.config.robot_id(),
+               fri_host, socket_->port(),
+               settings_.trial.recording
+                   ? "recording demonstrations into " + settings_.config.record_demonstrations()
+                   : "planner " + (settings_.config.planner().empty() ? std::string("in-process")
+                                                                      : settings_.config.planner()),
                settings_.config.journal());
   std::thread events([this] { event_loop(); });
   std::thread fri([this] { fri_loop(); });
@@ -176,7 +182,8 @@ void Agent::fri_loop() {
   if (settings_.config.realtime_priority()) {
     sched_param priority{};
     priority.sched_priority = 80;
-    if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0 ||
+        mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
       events_.push(AgentEvent{});  // (logged by the event thread as a plain wake-up)
     }
   }
@@ -196,19 +203,25 @@ void Agent::fri_loop() {
     }
     silent = 0;
     const auto received = Clock::now();
-    if (!first) latency_.missed += static_cast<std::uint16_t>(measurement.header.send_sequence - last_received - 1);
+    if (!first)
+      latency_.missed +=
+          static_cast<std::uint16_t>(measurement.header.send_sequence - last_received - 1);
     first = false;
     last_received = measurement.header.send_sequence;
     const control::RobotState state = control::robot_state_of(measurement);
-    if (stop_requested_ || (max_trials > 0 && static_cast<std::uint32_t>(trials_finished_.load()) >= max_trials)) {
+    if (stop_requested_ ||
+        (max_trials > 0 && static_cast<std::uint32_t>(trials_finished_.load()) >= max_trials)) {
       runner_->request_stop();
     }
-    const double dt = measurement.interface.desired_command_period > 0 ? measurement.interface.desired_command_period : 0.001;
+    const double dt = measurement.interface.desired_command_period > 0
+                          ? measurement.interface.desired_command_period
+                          : 0.001;
     runner_->cycle(state, dt, &command);
     command.header.send_sequence = ++sequence;
     command.header.reflected_sequence = measurement.header.send_sequence;
     socket_->send(command);
-    const double latency_us = std::chrono::duration<double, std::micro>(Clock::now() - received).count();
+    const double latency_us =
+        std::chrono::duration<double, std::micro>(Clock::now() - received).count();
     latency_.add(latency_us);
     // Only what is switched on: a copy for telemetry, a line of the flight record.
     const bool record = !flight_.empty() && !snapshot_busy_.load(std::memory_order_relaxed);
@@ -220,14 +233,16 @@ void Agent::fri_loop() {
 
     // Done when asked to stop, or when the robot program has ended its campaign.
     if (runner_->stopped()) break;
-    const bool program_over = state.program == fri::ProgramState::kStopped && runner_->phase() == control::Phase::kIdle;
+    const bool program_over =
+        state.program == fri::ProgramState::kStopped && runner_->phase() == control::Phase::kIdle;
     stopped_time = program_over ? stopped_time + dt : 0;
     if (stopped_time > 0.2) break;
   }
   fri_done_ = true;
 }
 
-void Agent::hand_off_state(const control::RobotState& state, const control::ToolVector& setpoint, double latency_us) {
+void Agent::hand_off_state(const control::RobotState& state, const control::ToolVector& setpoint,
+                           double latency_us) {
   window_max_us_ = std::max(window_max_us_, latency_us);
   if (++window_cycles_ == 100) {
     snapshot_.latency_max_us = window_max_us_;
@@ -296,7 +311,8 @@ void Agent::handle(const AgentEvent& event) {
     return;
   }
   const std::string id = trial_id(c.robot_id(), e.campaign, e.trial);
-  if (begin_time_.size() <= static_cast<size_t>(e.trial)) begin_time_.resize(static_cast<size_t>(e.trial) + 1, 0);
+  if (begin_time_.size() <= static_cast<size_t>(e.trial))
+    begin_time_.resize(static_cast<size_t>(e.trial) + 1, 0);
   v1::JournalEntry entry;
   if (e.kind == control::TrialEvent::Kind::kBegin) {
     begin_time_[static_cast<size_t>(e.trial)] = unix_seconds();
@@ -313,7 +329,8 @@ void Agent::handle(const AgentEvent& event) {
     b->set_agent_version(SEEK_VERSION);
     b->set_label(c.label());
     journal_->append(entry);
-    spdlog::info("trial {}: started at ({:.1f}, {:.1f}) mm", id, 1000 * e.start_pose[0], 1000 * e.start_pose[1]);
+    spdlog::info("trial {}: started at ({:.1f}, {:.1f}) mm", id, 1000 * e.start_pose[0],
+                 1000 * e.start_pose[1]);
     return;
   }
   v1::TrialRecord* r = entry.mutable_outcome();
@@ -357,10 +374,14 @@ void Agent::handle(const AgentEvent& event) {
     spdlog::info("trial {}: demonstration recorded ({:.1f} s)", id, e.duration);
     return;
   }
-  spdlog::info("trial {}: {}{} after {:.1f} s, {:.0f} mm covered, max force {:.1f} N, answer latency p99 {:.0f} us", id,
-               fri::to_string(e.outcome),
-               e.outcome == fri::TrialOutcome::kSuccess ? " in " + std::to_string(e.time_to_success).substr(0, 5) + " s" : "",
-               e.duration, 1000 * e.path_covered, e.max_force, event.timing.p99_us);
+  spdlog::info(
+      "trial {}: {}{} after {:.1f} s, {:.0f} mm covered, max force {:.1f} N, answer latency p99 "
+      "{:.0f} us",
+      id, fri::to_string(e.outcome),
+      e.outcome == fri::TrialOutcome::kSuccess
+          ? " in " + std::to_string(e.time_to_success).substr(0, 5) + " s"
+          : "",
+      e.duration, 1000 * e.path_covered, e.max_force, event.timing.p99_us);
   if (event.flight_record) write_flight_record(id);
   if (settings_.trial.trace) write_trace(id, e.trial);
 }
@@ -401,11 +422,12 @@ void write_cycles(const std::filesystem::path& file, const std::vector<CycleReco
 }  // namespace
 
 void Agent::write_flight_record(const std::string& id) {
-  const std::filesystem::path file =
-      std::filesystem::path(settings_.config.flight_recorder()) / ("flight_" + file_name_of(id) + ".csv");
+  const std::filesystem::path file = std::filesystem::path(settings_.config.flight_recorder()) /
+                                     ("flight_" + file_name_of(id) + ".csv");
   write_cycles(file, flight_snapshot_);
   snapshot_busy_ = false;
-  spdlog::warn("trial {}: flight record of the last {} cycles in {}", id, flight_snapshot_.size(), file.string());
+  spdlog::warn("trial {}: flight record of the last {} cycles in {}", id, flight_snapshot_.size(),
+               file.string());
 }
 
 void Agent::write_trace(const std::string& id, int trial) {
@@ -434,8 +456,8 @@ void Agent::write_trace(const std::string& id, int trial) {
   }
   recorded_ = std::move(later);
   if (cycles.empty()) return;  // never in command mode
-  const std::filesystem::path file =
-      std::filesystem::path(settings_.config.trace_folder()) / ("trace_" + file_name_of(id) + ".csv");
+  const std::filesystem::path file = std::filesystem::path(settings_.config.trace_folder()) /
+                                     ("trace_" + file_name_of(id) + ".csv");
   try {
     write_cycles(file, cycles);
   } catch (const std::exception& e) {
@@ -445,7 +467,8 @@ void Agent::write_trace(const std::string& id, int trial) {
 
 void Agent::write_recording(int trial, std::int32_t) {
   Demonstration demo;
-  demo.channels = {Channel::kX, Channel::kY, Channel::kZ, Channel::kRz, Channel::kFx, Channel::kFy, Channel::kFz, Channel::kTz};
+  demo.channels = {Channel::kX,  Channel::kY,  Channel::kZ,  Channel::kRz,
+                   Channel::kFx, Channel::kFy, Channel::kFz, Channel::kTz};
   demo.t.resize(static_cast<Eigen::Index>(recorded_.size()));
   demo.values.resize(static_cast<Eigen::Index>(recorded_.size()), 8);
   for (size_t i = 0; i < recorded_.size(); ++i) {
@@ -463,8 +486,8 @@ void Agent::write_recording(int trial, std::int32_t) {
     return;
   }
   std::ofstream(dir / name) << format_demonstration_csv(demo);
-  spdlog::info("trial {}: demonstration of {:.1f} s written to {}", trial, demo.t[demo.samples() - 1],
-               (dir / name).string());
+  spdlog::info("trial {}: demonstration of {:.1f} s written to {}", trial,
+               demo.t[demo.samples() - 1], (dir / name).string());
 }
 
 }  // namespace seek::agent

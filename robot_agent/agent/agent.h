@@ -79,8 +79,10 @@ class Agent {
   class Io;
   void fri_loop();
   // FRI thread, per cycle: no allocation, no lock.
-  void hand_off_state(const control::RobotState& state, const control::ToolVector& setpoint, double latency_us);
-  void record_cycle(const control::RobotState& state, const control::ToolVector& setpoint, const fri::Command& command);
+  void hand_off_state(const control::RobotState& state, const control::ToolVector& setpoint,
+                      double latency_us);
+  void record_cycle(const control::RobotState& state, const control::ToolVector& setpoint,
+                    const fri::Command& command);
   void event_loop();
   void handle(const AgentEvent& event);
   void write_flight_record(const std::string& trial_id);
@@ -96,16 +98,16 @@ class Agent {
   std::unique_ptr<TelemetryPublisher> telemetry_;
   SpscQueue<AgentEvent, 64> events_;
   SpscQueue<control::RecordingSample, 8192> recording_;
-  std::vector<CycleRecord> flight_;          // ring, preallocated
-  std::vector<CycleRecord> flight_snapshot_; // copy for the writer
+  std::vector<CycleRecord> flight_;           // ring, preallocated
+  std::vector<CycleRecord> flight_snapshot_;  // copy for the writer
   std::size_t flight_next_ = 0;
   std::atomic<bool> snapshot_busy_{false};
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> fri_done_{false};
   std::atomic<int> trials_finished_{0};
   LatencyHistogram latency_;
-  StateSnapshot snapshot_;       // FRI thread: the state handed to telemetry
-  double window_max_us_ = 0;     // worst answer latency of the current 100 cycles
+  StateSnapshot snapshot_;    // FRI thread: the state handed to telemetry
+  double window_max_us_ = 0;  // worst answer latency of the current 100 cycles
   int window_cycles_ = 0;
   std::vector<control::RecordingSample> recorded_;
   std::vector<double> begin_time_;  // per trial: unix time of its begin (event thread only)

@@ -23,16 +23,19 @@ std::string read_file(const std::string& path, const std::string& what) {
   return text.str();
 }
 
-double in_range(double value, double low, double high, const std::string& field, const std::string& unit) {
+double in_range(double value, double low, double high, const std::string& field,
+                const std::string& unit) {
   if (!std::isfinite(value) || value < low || value > high) {
-    throw InputError(field, "must be in " + std::to_string(low).substr(0, 6) + ".." + std::to_string(high).substr(0, 8) +
-                                " " + unit + ", got " + std::to_string(value));
+    throw InputError(field, "must be in " + std::to_string(low).substr(0, 6) + ".." +
+                                std::to_string(high).substr(0, 8) + " " + unit + ", got " +
+                                std::to_string(value));
   }
   return value;
 }
 
 // A zero field takes its default; anything set must be in range.
-double or_default(double value, double fallback, double low, double high, const std::string& field, const std::string& unit) {
+double or_default(double value, double fallback, double low, double high, const std::string& field,
+                  const std::string& unit) {
   return value == 0 ? fallback : in_range(value, low, high, field, unit);
 }
 
@@ -49,10 +52,12 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
   if (c.robot_id().empty()) c.set_robot_id("robot-1");
   for (char ch : c.robot_id()) {
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.') {
-      throw InputError("robot_id", "'" + c.robot_id() + "' may hold letters, digits, '-', '_' and '.' only");
+      throw InputError("robot_id",
+                       "'" + c.robot_id() + "' may hold letters, digits, '-', '_' and '.' only");
     }
   }
-  if (c.fri_listen().empty()) c.set_fri_listen("127.0.0.1:" + std::to_string(fri::kDefaultRemotePort));
+  if (c.fri_listen().empty())
+    c.set_fri_listen("127.0.0.1:" + std::to_string(fri::kDefaultRemotePort));
   try {
     fri::split_address(c.fri_listen());
   } catch (const std::exception& e) {
@@ -60,37 +65,45 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
   }
   if (c.journal().empty()) c.set_journal("seek-agent.journal");
   const PlanClientOptions client_defaults;
-  c.set_planner_timeout(or_default(c.planner_timeout(), client_defaults.timeout, 0.01, 3600, "planner_timeout", "s"));
-  c.set_planner_patience(
-      or_default(c.planner_patience(), client_defaults.patience, 0.0, 86400, "planner_patience", "s"));
+  c.set_planner_timeout(
+      or_default(c.planner_timeout(), client_defaults.timeout, 0.01, 3600, "planner_timeout", "s"));
+  c.set_planner_patience(or_default(c.planner_patience(), client_defaults.patience, 0.0, 86400,
+                                    "planner_patience", "s"));
   const v1::ClientTlsConfig& tls = c.planner_tls();
   if (tls.cert().empty() != tls.key().empty()) {
     throw InputError(tls.cert().empty() ? "planner_tls.cert" : "planner_tls.key",
                      "a client certificate and its key go together (mTLS): set both, or neither");
   }
   if (!tls.cert().empty() && tls.ca().empty()) {
-    throw InputError("planner_tls.ca", "mTLS needs the CA that signed seek-planner's certificate as well");
+    throw InputError("planner_tls.ca",
+                     "mTLS needs the CA that signed seek-planner's certificate as well");
   }
   if (!tls.ca().empty() && c.planner().empty()) {
-    throw InputError("planner_tls", "secures the link to seek-planner; set planner (HOST:PORT) as well");
+    throw InputError("planner_tls",
+                     "secures the link to seek-planner; set planner (HOST:PORT) as well");
   }
   if (c.flight_recorder_cycles() == 0) c.set_flight_recorder_cycles(5000);
-  if (c.flight_recorder_cycles() > 600000) throw InputError("flight_recorder_cycles", "must be at most 600000");
+  if (c.flight_recorder_cycles() > 600000)
+    throw InputError("flight_recorder_cycles", "must be at most 600000");
 
   for (char ch : c.label()) {
     if (static_cast<unsigned char>(ch) < 0x20) {
-      throw InputError("label", "may not hold control characters (it names the trials in every table)");
+      throw InputError("label",
+                       "may not hold control characters (it names the trials in every table)");
     }
   }
   v1::TelemetryConfig* telemetry = c.mutable_telemetry();
   for (char ch : telemetry->fleet()) {
     // DDS partitions match '*' and '?' as wildcards: a fleet name must not reach other fleets.
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.') {
-      throw InputError("telemetry.fleet", "'" + telemetry->fleet() + "' may hold letters, digits, '-', '_' and '.' only");
+      throw InputError("telemetry.fleet", "'" + telemetry->fleet() +
+                                              "' may hold letters, digits, '-', '_' and '.' only");
     }
   }
-  if (telemetry->domain() > 232) throw InputError("telemetry.domain", "must be a DDS domain id, 0..232");
-  telemetry->set_state_rate(or_default(telemetry->state_rate(), 50, 10, 100, "telemetry.state_rate", "Hz"));
+  if (telemetry->domain() > 232)
+    throw InputError("telemetry.domain", "must be a DDS domain id, 0..232");
+  telemetry->set_state_rate(
+      or_default(telemetry->state_rate(), 50, 10, 100, "telemetry.state_rate", "Hz"));
   telemetry->set_republish_period(
       or_default(telemetry->republish_period(), 5, 0.1, 3600, "telemetry.republish_period", "s"));
 
@@ -101,40 +114,53 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
   const auto stiffness = [&](double value, double fallback, const std::string& field) {
     return or_default(value, fallback, limits.min_stiffness, limits.max_stiffness, field, "N/m");
   };
-  s.controller.motion_aligned_stiffness = !k.has_motion_aligned_stiffness() || k.motion_aligned_stiffness();
-  s.controller.stiffness_along = stiffness(k.stiffness_along(), kd.stiffness_along, "controller.stiffness_along");
+  s.controller.motion_aligned_stiffness =
+      !k.has_motion_aligned_stiffness() || k.motion_aligned_stiffness();
+  s.controller.stiffness_along =
+      stiffness(k.stiffness_along(), kd.stiffness_along, "controller.stiffness_along");
   s.controller.stiffness_perpendicular =
-      stiffness(k.stiffness_perpendicular(), kd.stiffness_perpendicular, "controller.stiffness_perpendicular");
+      stiffness(k.stiffness_perpendicular(), kd.stiffness_perpendicular,
+                "controller.stiffness_perpendicular");
   s.controller.stiffness_z = stiffness(k.stiffness_z(), kd.stiffness_z, "controller.stiffness_z");
-  s.controller.stiffness_rz = or_default(k.stiffness_rz(), kd.stiffness_rz, limits.min_stiffness_rz,
-                                         limits.max_stiffness_rz, "controller.stiffness_rz", "Nm/rad");
+  s.controller.stiffness_rz =
+      or_default(k.stiffness_rz(), kd.stiffness_rz, limits.min_stiffness_rz,
+                 limits.max_stiffness_rz, "controller.stiffness_rz", "Nm/rad");
   s.controller.damping = or_default(k.damping(), kd.damping, limits.min_damping, limits.max_damping,
                                     "controller.damping", "(normalised)");
-  s.controller.pressing_force = or_default(k.pressing_force(), kd.pressing_force, 0.0, 60, "controller.pressing_force", "N");
+  s.controller.pressing_force =
+      or_default(k.pressing_force(), kd.pressing_force, 0.0, 60, "controller.pressing_force", "N");
   s.controller.feed_forward = !c.plan().without_feed_forward();
 
   const v1::TrialConfig& t = c.trial();
   const control::TrialSettings& td = s.trial;
-  s.trial.success_depth = or_default(t.success_depth(), td.success_depth, 0.0001, 0.1, "trial.success_depth", "m");
-  s.trial.success_hold = or_default(t.success_hold(), td.success_hold, 0.001, 5, "trial.success_hold", "s");
-  s.trial.force_limit = or_default(t.force_limit(), td.force_limit, 1, 150, "trial.force_limit", "N");
-  s.trial.deviation_limit =
-      or_default(t.deviation_limit(), td.deviation_limit, 0.0005, 0.5, "trial.deviation_limit", "m");
-  s.trial.trial_timeout = or_default(t.trial_timeout(), td.trial_timeout, 0.1, 86400, "trial.trial_timeout", "s");
-  if (t.has_max_continuations()) s.trial.max_continuations = static_cast<int>(t.max_continuations());
-  if (s.trial.max_continuations > 100) throw InputError("trial.max_continuations", "must be at most 100");
+  s.trial.success_depth =
+      or_default(t.success_depth(), td.success_depth, 0.0001, 0.1, "trial.success_depth", "m");
+  s.trial.success_hold =
+      or_default(t.success_hold(), td.success_hold, 0.001, 5, "trial.success_hold", "s");
+  s.trial.force_limit =
+      or_default(t.force_limit(), td.force_limit, 1, 150, "trial.force_limit", "N");
+  s.trial.deviation_limit = or_default(t.deviation_limit(), td.deviation_limit, 0.0005, 0.5,
+                                       "trial.deviation_limit", "m");
+  s.trial.trial_timeout =
+      or_default(t.trial_timeout(), td.trial_timeout, 0.1, 86400, "trial.trial_timeout", "s");
+  if (t.has_max_continuations())
+    s.trial.max_continuations = static_cast<int>(t.max_continuations());
+  if (s.trial.max_continuations > 100)
+    throw InputError("trial.max_continuations", "must be at most 100");
   s.trial.ramp_time = or_default(t.ramp_time(), td.ramp_time, 0.01, 10, "trial.ramp_time", "s");
   s.trial.recording = !c.record_demonstrations().empty();
   s.trial.recording_period =
       or_default(c.recording_period(), td.recording_period, 0.001, 1, "recording_period", "s");
   s.trial.trace = !c.trace_folder().empty();
   if (s.trial.trace && s.trial.recording) {
-    throw InputError("trace_folder", "traces trials that run plans; recording mode runs none (unset one of them)");
+    throw InputError("trace_folder",
+                     "traces trials that run plans; recording mode runs none (unset one of them)");
   }
 
   s.planner_name = "demonstration";  // recording: the teacher is the planner
   if (!s.trial.recording) {
-    if (c.skill().empty()) throw InputError("skill", "is needed to plan (or set record_demonstrations to record)");
+    if (c.skill().empty())
+      throw InputError("skill", "is needed to plan (or set record_demonstrations to record)");
     v1::Skill message;
     convert::from_json(read_file(c.skill(), "skill"), c.skill(), &message);
     try {

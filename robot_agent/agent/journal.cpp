@@ -22,7 +22,8 @@ bool parse_line(const std::string& line, v1::JournalEntry* entry) {
 }
 
 // The complete entries and the byte length they span (a torn tail is not counted).
-std::vector<v1::JournalEntry> scan(const std::string& path, std::size_t* good_bytes, std::size_t* total_bytes) {
+std::vector<v1::JournalEntry> scan(const std::string& path, std::size_t* good_bytes,
+                                   std::size_t* total_bytes) {
   std::vector<v1::JournalEntry> entries;
   std::ifstream in(path, std::ios::binary);
   std::stringstream buffer;
@@ -55,7 +56,9 @@ Journal::Journal(const std::string& path) : path_(path) {
   const std::filesystem::path file(path);
   std::error_code ec;
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
-  if (ec) throw std::runtime_error("cannot create the journal's folder " + file.parent_path().string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create the journal's folder " + file.parent_path().string() +
+                             ": " + ec.message());
   std::size_t good = 0, total = 0;
   if (std::filesystem::exists(file)) {
     for (const v1::JournalEntry& e : scan(path, &good, &total)) {
@@ -64,7 +67,8 @@ Journal::Journal(const std::string& path) : path_(path) {
     }
   }
   fd_ = open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error("cannot open the journal " + path + ": " + std::strerror(errno));
+  if (fd_ < 0)
+    throw std::runtime_error("cannot open the journal " + path + ": " + std::strerror(errno));
   if (total > good) {
     // Cut the torn tail so that the next line starts clean.
     torn_bytes_ = total - good;
@@ -76,7 +80,8 @@ Journal::Journal(const std::string& path) : path_(path) {
     throw std::runtime_error("cannot use the journal " + path + ": " + std::strerror(errno));
   }
   // The file's name must survive a crash too.
-  const int dir = open(file.has_parent_path() ? file.parent_path().c_str() : ".", O_RDONLY | O_DIRECTORY);
+  const int dir =
+      open(file.has_parent_path() ? file.parent_path().c_str() : ".", O_RDONLY | O_DIRECTORY);
   if (dir >= 0) {
     fsync(dir);
     close(dir);
@@ -105,7 +110,8 @@ bool Journal::append(const v1::JournalEntry& entry) {
     }
     written += static_cast<std::size_t>(n);
   }
-  if (fsync(fd_) != 0) throw std::runtime_error("cannot fsync the journal " + path_ + ": " + std::strerror(errno));
+  if (fsync(fd_) != 0)
+    throw std::runtime_error("cannot fsync the journal " + path_ + ": " + std::strerror(errno));
   if (entry.has_begin()) begins_.push_back(entry.begin());
   if (entry.has_outcome()) outcomes_.insert(entry.outcome().trial_id());
   return true;

@@ -20,7 +20,8 @@ class LatestValue {
   // Producer: write into the back slot, then swap it with the middle one and mark it fresh.
   void publish(const T& value) {
     slots_[back_] = value;
-    const std::uint8_t previous = middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
+    const std::uint8_t previous =
+        middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
     back_ = previous & kIndex;
   }
 
@@ -36,9 +37,9 @@ class LatestValue {
  private:
   static constexpr std::uint8_t kFresh = 4, kIndex = 3;
   std::array<T, 3> slots_{};
-  std::uint8_t back_ = 0;                 // producer's
-  std::uint8_t front_ = 1;                // consumer's
-  std::atomic<std::uint8_t> middle_{2};   // shared: index | kFresh
+  std::uint8_t back_ = 0;                // producer's
+  std::uint8_t front_ = 1;               // consumer's
+  std::atomic<std::uint8_t> middle_{2};  // shared: index | kFresh
 };
 
 }  // namespace seek::agent

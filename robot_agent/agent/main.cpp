@@ -22,54 +22,74 @@ void on_signal(int) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"seek-agent: the FRI remote beside a KUKA LWR4+ (or seek-sim). It asks seek-planner for a plan per\n"
-               "trial, runs it in the 1 kHz Cartesian impedance loop with the plan's feed-forward wrenches, detects\n"
-               "success, aborts safely, and journals every trial. Flags override the configuration file.",
-               "seek-agent"};
+  CLI::App app{
+      "seek-agent: the FRI remote beside a KUKA LWR4+ (or seek-sim). It asks seek-planner for a "
+      "plan per\n"
+      "trial, runs it in the 1 kHz Cartesian impedance loop with the plan's feed-forward wrenches, "
+      "detects\n"
+      "success, aborts safely, and journals every trial. Flags override the configuration file.",
+      "seek-agent"};
   std::string config_path, log_level = "info";
   seek::v1::AgentConfig overrides;
-  std::string robot_id, fri_listen, planner, skill, journal, flight_recorder, record, planner_type, trace, plan_folder,
-      label;
+  std::string robot_id, fri_listen, planner, skill, journal, flight_recorder, record, planner_type,
+      trace, plan_folder, label;
   int samples = 0, match_samples = 0, max_trials = -1, max_continuations = -1;
   long long seed = -1;
   bool no_feed_forward = false, realtime = false, constant_stiffness = false;
-  app.add_option("-c,--config", config_path, "Configuration file (JSON of seek.v1.AgentConfig, proto/seek/v1/agent.proto)");
+  app.add_option("-c,--config", config_path,
+                 "Configuration file (JSON of seek.v1.AgentConfig, proto/seek/v1/agent.proto)");
   app.add_option("--robot-id", robot_id, "Names this robot in every record");
-  app.add_option("--label", label, "Free text on every record (an experiment's name); seekctl stats --by label");
-  app.add_option("--fri-listen", fri_listen, "HOST:PORT of the FRI remote (default 127.0.0.1:49938)");
+  app.add_option("--label", label,
+                 "Free text on every record (an experiment's name); seekctl stats --by label");
+  app.add_option("--fri-listen", fri_listen,
+                 "HOST:PORT of the FRI remote (default 127.0.0.1:49938)");
   app.add_option("--planner", planner, "seek-planner HOST:PORT (default: plan in-process)");
   std::string planner_tls_ca, planner_tls_cert, planner_tls_key;
-  app.add_option("--planner-tls-ca", planner_tls_ca, "Talk TLS to seek-planner, trusting this CA certificate (PEM)");
-  app.add_option("--planner-tls-cert", planner_tls_cert, "Client certificate (PEM) for mTLS to seek-planner");
-  app.add_option("--planner-tls-key", planner_tls_key, "Client private key (PEM) for mTLS to seek-planner");
+  app.add_option("--planner-tls-ca", planner_tls_ca,
+                 "Talk TLS to seek-planner, trusting this CA certificate (PEM)");
+  app.add_option("--planner-tls-cert", planner_tls_cert,
+                 "Client certificate (PEM) for mTLS to seek-planner");
+  app.add_option("--planner-tls-key", planner_tls_key,
+                 "Client private key (PEM) for mTLS to seek-planner");
   app.add_option("--skill", skill, "Skill JSON to plan with");
-  app.add_option("--planner-type", planner_type, "One of " + seek::planner_name_list() + " (overrides the file's plan)")
+  app.add_option("--planner-type", planner_type,
+                 "One of " + seek::planner_name_list() + " (overrides the file's plan)")
       ->check(CLI::IsMember(seek::planner_names()));
   app.add_option("--samples", samples, "TSHIX samples per plan");
-  app.add_option("--match-samples", match_samples,
-                 "Ergodic and random-walk plans as long as a TSHIX plan of this many samples (default 300)");
+  app.add_option(
+      "--match-samples", match_samples,
+      "Ergodic and random-walk plans as long as a TSHIX plan of this many samples (default 300)");
   app.add_option("--seed", seed, "Base of the per-trial seeds");
-  app.add_flag("--no-feed-forward", no_feed_forward, "No superposed wrench (the paper's controller analysis)");
-  app.add_flag("--constant-stiffness", constant_stiffness, "The same planar stiffness in every direction");
+  app.add_flag("--no-feed-forward", no_feed_forward,
+               "No superposed wrench (the paper's controller analysis)");
+  app.add_flag("--constant-stiffness", constant_stiffness,
+               "The same planar stiffness in every direction");
   app.add_option("--journal", journal, "Outcome journal file (default seek-agent.journal)");
-  app.add_option("--flight-recorder", flight_recorder, "Folder for flight records of aborted trials");
-  app.add_option("--trace", trace, "Folder for a CSV trace of every trial (pose, setpoint, wrenches at 100 Hz)");
-  app.add_option("--keep-plans", plan_folder, "Folder to keep every plan run in, as <plan id>.json");
+  app.add_option("--flight-recorder", flight_recorder,
+                 "Folder for flight records of aborted trials");
+  app.add_option("--trace", trace,
+                 "Folder for a CSV trace of every trial (pose, setpoint, wrenches at 100 Hz)");
+  app.add_option("--keep-plans", plan_folder,
+                 "Folder to keep every plan run in, as <plan id>.json");
   app.add_option("--max-continuations", max_continuations,
                  "Further plans from where one ran out without success (default 2; the paper: 0)");
-  app.add_option("--max-trials", max_trials, "Stop after this many trials (0: until the program stops)");
-  app.add_option("--record", record, "Recording mode: zero stiffness, write demonstrations into this folder");
+  app.add_option("--max-trials", max_trials,
+                 "Stop after this many trials (0: until the program stops)");
+  app.add_option("--record", record,
+                 "Recording mode: zero stiffness, write demonstrations into this folder");
   seek::telemetry::FleetSettings fleet;
   fleet.fleet.clear();
   double state_rate = 0;
-  seek::telemetry::add_fleet_flags(app, fleet,
-                                   "Publish outcomes, state and status to this fleet (seek-aggregator's --fleet); "
-                                   "off without one");
+  seek::telemetry::add_fleet_flags(
+      app, fleet,
+      "Publish outcomes, state and status to this fleet (seek-aggregator's --fleet); "
+      "off without one");
   app.add_option("--state-rate", state_rate, "RobotState samples per second, 10-100 (default 50)")
       ->group("Fleet telemetry (Cyclone DDS)");
   app.add_flag("--realtime-priority", realtime, "SCHED_FIFO and locked memory for the FRI thread");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))->capture_default_str();
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->capture_default_str();
   app.footer("Exit codes: 0 done, 2 bad configuration, 1 a failure at run time.");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
@@ -104,21 +124,26 @@ int main(int argc, char** argv) {
     if (realtime) config.set_realtime_priority(true);
     if (constant_stiffness) config.mutable_controller()->set_motion_aligned_stiffness(false);
     if (no_feed_forward) config.mutable_plan()->set_without_feed_forward(true);
-    if (const auto kind = seek::planner_kind(planner_type)) seek::convert::select_planner(*kind, config.mutable_plan());
+    if (const auto kind = seek::planner_kind(planner_type))
+      seek::convert::select_planner(*kind, config.mutable_plan());
     if (samples > 0) {
       if (config.plan().planner_case() != seek::v1::PlanOptions::kTshix &&
           config.plan().planner_case() != seek::v1::PlanOptions::PLANNER_NOT_SET) {
-        throw seek::InputError("--samples", "applies to TSHIX plans; for ergodic and random-walk plans give "
-                                            "--match-samples (their length)");
+        throw seek::InputError("--samples",
+                               "applies to TSHIX plans; for ergodic and random-walk plans give "
+                               "--match-samples (their length)");
       }
       config.mutable_plan()->mutable_tshix()->set_samples(static_cast<std::uint32_t>(samples));
     }
     if (match_samples > 0) {
       auto* plan = config.mutable_plan();
       if (!plan->has_ergodic() && !plan->has_random_walk()) {
-        throw seek::InputError("--match-samples", "applies to ergodic and random-walk plans; TSHIX plans take --samples");
+        throw seek::InputError(
+            "--match-samples",
+            "applies to ergodic and random-walk plans; TSHIX plans take --samples");
       }
-      if (plan->has_ergodic()) plan->mutable_ergodic()->set_match_samples(static_cast<std::uint32_t>(match_samples));
+      if (plan->has_ergodic())
+        plan->mutable_ergodic()->set_match_samples(static_cast<std::uint32_t>(match_samples));
       if (plan->has_random_walk()) {
         plan->mutable_random_walk()->set_match_samples(static_cast<std::uint32_t>(match_samples));
       }

@@ -17,11 +17,20 @@ namespace {
 
 int tool_column(Channel c) {
   switch (c) {
-    case Channel::kX: case Channel::kFx: return 0;
-    case Channel::kY: case Channel::kFy: return 1;
-    case Channel::kZ: case Channel::kFz: return 2;
-    case Channel::kRz: case Channel::kTz: return 3;
-    default: return -1;
+    case Channel::kX:
+    case Channel::kFx:
+      return 0;
+    case Channel::kY:
+    case Channel::kFy:
+      return 1;
+    case Channel::kZ:
+    case Channel::kFz:
+      return 2;
+    case Channel::kRz:
+    case Channel::kTz:
+      return 3;
+    default:
+      return -1;
   }
 }
 
@@ -37,12 +46,14 @@ std::uint64_t mix(std::uint64_t z) {
 PlanClient::PlanClient(PlanClientOptions options) : options_(std::move(options)) {
   const auto& motion = options_.skill.motion;
   const auto& wrench = options_.skill.wrench;
-  if (motion.size() > 4) throw std::runtime_error("the skill has more motion coordinates than x, y, z, rz");
+  if (motion.size() > 4)
+    throw std::runtime_error("the skill has more motion coordinates than x, y, z, rz");
   for (size_t i = 0; i < motion.size(); ++i) {
     motion_column_[i] = tool_column(motion[i]);
     if (motion_column_[i] < 0) {
-      throw std::runtime_error("the skill moves in " + std::string(channel_name(motion[i])) +
-                               "; this robot searches in x, y, z and rz (rotations about x and y are fixed)");
+      throw std::runtime_error(
+          "the skill moves in " + std::string(channel_name(motion[i])) +
+          "; this robot searches in x, y, z and rz (rotations about x and y are fixed)");
     }
   }
   for (size_t i = 0; i < wrench.size() && i < 4; ++i) {
@@ -74,18 +85,22 @@ control::ExecutablePlan* PlanClient::take() {
 
 std::uint64_t PlanClient::seed_for(int trial, int continuation) const {
   std::uint64_t robot = 1469598103934665603ull;  // FNV-1a of the robot id
-  for (char c : options_.robot_id) robot = (robot ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  return mix(options_.seed ^ mix(robot ^ mix(static_cast<std::uint64_t>(trial) * 1024 + static_cast<std::uint64_t>(continuation))));
+  for (char c : options_.robot_id)
+    robot = (robot ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return mix(options_.seed ^ mix(robot ^ mix(static_cast<std::uint64_t>(trial) * 1024 +
+                                             static_cast<std::uint64_t>(continuation))));
 }
 
-std::unique_ptr<control::ExecutablePlan> PlanClient::executable(const v1::SearchPlan& message) const {
+std::unique_ptr<control::ExecutablePlan> PlanClient::executable(
+    const v1::SearchPlan& message) const {
   const plan::SearchPlan plan = convert::from_proto(message, "plan");
   const Eigen::Index n = plan.t.size();
   control::ExecutablePlan::Matrix pose = control::ExecutablePlan::Matrix::Zero(n, 4);
   control::ExecutablePlan::Matrix wrench = control::ExecutablePlan::Matrix::Zero(n, 4);
   for (size_t j = 0; j < plan.motion.size(); ++j) {
     const int column = tool_column(plan.motion[j]);
-    if (column < 0) throw std::runtime_error("the plan moves in " + std::string(channel_name(plan.motion[j])));
+    if (column < 0)
+      throw std::runtime_error("the plan moves in " + std::string(channel_name(plan.motion[j])));
     pose.col(column) = plan.pose.col(static_cast<Eigen::Index>(j));
   }
   bool pressing = false;
@@ -95,7 +110,8 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::executable(const v1::Search
     wrench.col(column) = plan.feed_forward.col(static_cast<Eigen::Index>(j));
     pressing = pressing || plan.wrench[j] == Channel::kFz;
   }
-  auto out = std::make_unique<control::ExecutablePlan>(plan.t, std::move(pose), std::move(wrench), pressing);
+  auto out = std::make_unique<control::ExecutablePlan>(plan.t, std::move(pose), std::move(wrench),
+                                                       pressing);
   std::strncpy(out->plan_id.data(), message.id().c_str(), out->plan_id.size() - 1);
   out->seed = message.options().seed();
   return out;
@@ -106,10 +122,12 @@ v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
   options.set_seed(seed_for(request.trial, request.continuation));
   options.clear_start();
   if (request.continuation > 0) {
-    for (size_t j = 0; j < options_.skill.motion.size(); ++j) options.add_start(request.start[motion_column_[j]]);
+    for (size_t j = 0; j < options_.skill.motion.size(); ++j)
+      options.add_start(request.start[motion_column_[j]]);
   }
   if (!planner_) {
-    return convert::to_proto(plan::make_plan(options_.skill, convert::from_proto(options, "options")));
+    return convert::to_proto(
+        plan::make_plan(options_.skill, convert::from_proto(options, "options")));
   }
   v1::PlanRequest message;
   *message.mutable_skill() = options_.skill_message;
@@ -130,7 +148,8 @@ v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
 }
 
 void PlanClient::keep(const v1::SearchPlan& plan) const {
-  const std::filesystem::path file = std::filesystem::path(options_.plan_folder) / (plan.id() + ".json");
+  const std::filesystem::path file =
+      std::filesystem::path(options_.plan_folder) / (plan.id() + ".json");
   std::error_code ec;
   std::filesystem::create_directories(file.parent_path(), ec);
   std::ofstream out(file);
@@ -159,8 +178,9 @@ void PlanClient::run() {
         std::unique_ptr<control::ExecutablePlan> plan = executable(message);
         plan->continuation = request.continuation;
         if (!options_.plan_folder.empty()) keep(message);
-        spdlog::info("trial {}: plan {} ({:.1f} s{})", request.trial, plan->plan_id.data(), plan->duration(),
-                     request.continuation ? ", continuation " + std::to_string(request.continuation) : "");
+        spdlog::info(
+            "trial {}: plan {} ({:.1f} s{})", request.trial, plan->plan_id.data(), plan->duration(),
+            request.continuation ? ", continuation " + std::to_string(request.continuation) : "");
         if (!ready_.push(plan.get())) throw std::runtime_error("plan queue full");
         plan.release();
         break;
@@ -173,13 +193,13 @@ void PlanClient::run() {
         ++failures_;
         const double waited = std::chrono::duration<double>(Clock::now() - started).count();
         if (waited + backoff > options_.patience) {
-          spdlog::error("trial {}: no plan after {} attempts in {:.0f} s ({}); giving the trial up", request.trial,
-                        attempt, waited, e.what());
+          spdlog::error("trial {}: no plan after {} attempts in {:.0f} s ({}); giving the trial up",
+                        request.trial, attempt, waited, e.what());
           gave_up_trial_ = request.trial;
           break;
         }
-        spdlog::warn("trial {}: planner unavailable ({}); the robot holds, retrying in {:.1f} s", request.trial, e.what(),
-                     backoff);
+        spdlog::warn("trial {}: planner unavailable ({}); the robot holds, retrying in {:.1f} s",
+                     request.trial, e.what(), backoff);
         std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(backoff * 1e6)));
         backoff = std::min(backoff * 2, 5.0);
       }

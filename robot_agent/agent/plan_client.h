@@ -22,16 +22,16 @@
 namespace seek::agent {
 
 struct PlanClientOptions {
-  std::string address;          // seek-planner HOST:PORT; empty: in-process
-  rpc::ClientTls tls;           // plaintext unless tls.ca is set
-  double timeout = 10;          // s per call
-  double patience = 60;         // s of retries for one plan
+  std::string address;   // seek-planner HOST:PORT; empty: in-process
+  rpc::ClientTls tls;    // plaintext unless tls.ca is set
+  double timeout = 10;   // s per call
+  double patience = 60;  // s of retries for one plan
   v1::Skill skill_message;
   learn::Skill skill;
-  v1::PlanOptions options;      // the seed and the start are set per request
+  v1::PlanOptions options;  // the seed and the start are set per request
   std::uint64_t seed = 0;
   std::string robot_id;
-  std::string plan_folder;      // keep every plan as <plan id>.json here; empty: don't
+  std::string plan_folder;  // keep every plan as <plan id>.json here; empty: don't
 };
 
 // What a plan was, for the trial's record (read by the event thread).

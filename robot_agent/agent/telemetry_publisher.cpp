@@ -14,20 +14,29 @@ namespace {
 
 const char* fri_state_name(std::int16_t s) {
   switch (s) {
-    case 0: return "off";
-    case 1: return "monitor";
-    case 2: return "command";
-    default: return "invalid";
+    case 0:
+      return "off";
+    case 1:
+      return "monitor";
+    case 2:
+      return "command";
+    default:
+      return "invalid";
   }
 }
 
 const char* quality_name(std::int16_t q) {
   switch (q) {
-    case 0: return "unacceptable";
-    case 1: return "bad";
-    case 2: return "ok";
-    case 3: return "perfect";
-    default: return "invalid";
+    case 0:
+      return "unacceptable";
+    case 1:
+      return "bad";
+    case 2:
+      return "ok";
+    case 3:
+      return "perfect";
+    default:
+      return "invalid";
   }
 }
 
@@ -55,11 +64,14 @@ TelemetryPublisher::TelemetryPublisher(const TelemetrySettings& settings)
     if (e.has_outcome() && !acked.count(e.outcome().trial_id())) add_pending(e.outcome());
   }
   ack_file_.open(ack_path, std::ios::app);
-  if (!ack_file_) throw std::runtime_error("cannot write " + ack_path + " (the agent's acknowledged outcomes)");
+  if (!ack_file_)
+    throw std::runtime_error("cannot write " + ack_path + " (the agent's acknowledged outcomes)");
   unacknowledged_ = pending_.size();
   if (!pending_.empty()) {
-    spdlog::info("telemetry: {} journalled outcome(s) not yet acknowledged by seek-aggregator; publishing them",
-                 pending_.size());
+    spdlog::info(
+        "telemetry: {} journalled outcome(s) not yet acknowledged by seek-aggregator; publishing "
+        "them",
+        pending_.size());
   }
   thread_ = std::thread([this] { run(); });
 }
@@ -84,7 +96,8 @@ void TelemetryPublisher::add_pending(v1::TrialRecord record) {
     pending_[id].sample = std::make_unique<telemetry::OutcomeSample>(std::move(record));
   } catch (const InputError& e) {
     pending_.erase(id);
-    spdlog::error("telemetry: cannot publish trial {} ({}); it stays in the journal only", id, e.what());
+    spdlog::error("telemetry: cannot publish trial {} ({}); it stays in the journal only", id,
+                  e.what());
   }
 }
 
@@ -101,14 +114,19 @@ void TelemetryPublisher::acknowledge(const std::string& trial_id) {
 
 void TelemetryPublisher::run() {
   using Clock = std::chrono::steady_clock;
-  const auto state_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / settings_.state_rate));
+  const auto state_period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / settings_.state_rate));
   auto next_state = Clock::now();
   double last_status = 0;
   bool draining = false;
   while (true) {
     const double now = unix_seconds();
     try {
-      acks_.take([&](const seek_telemetry_OutcomeAck& ack) { acknowledge(ack.trial_id ? ack.trial_id : ""); }, 4096);
+      acks_.take(
+          [&](const seek_telemetry_OutcomeAck& ack) {
+            acknowledge(ack.trial_id ? ack.trial_id : "");
+          },
+          4096);
       std::deque<v1::TrialRecord> fresh;
       {
         std::lock_guard lock(queue_mutex_);
@@ -119,7 +137,8 @@ void TelemetryPublisher::run() {
       // New outcomes at once; unacknowledged ones again after a while, while someone listens.
       const bool listened = outcomes_.matched() > 0;
       for (auto& [id, p] : pending_) {
-        if (p.published_at == 0 || (listened && now - p.published_at >= settings_.republish_seconds)) {
+        if (p.published_at == 0 ||
+            (listened && now - p.published_at >= settings_.republish_seconds)) {
           p.sample->set_published_at(now);
           outcomes_.write(p.sample->sample());
           if (p.published_at == 0) p.first_published_at = now;

@@ -34,16 +34,16 @@ struct StateSnapshot {
   std::int16_t fri_state = 0, quality = -1;
   std::uint8_t phase = 0;
   std::int32_t campaign = 0;
-  std::int32_t trial = 0;          // 0: idle
-  double latency_max_us = 0;       // worst answer latency over the last 100 cycles
+  std::int32_t trial = 0;     // 0: idle
+  double latency_max_us = 0;  // worst answer latency over the last 100 cycles
   std::uint64_t cycles = 0, missed = 0;
 };
 
 struct TelemetrySettings {
   telemetry::FleetSettings fleet;
   std::string robot_id;
-  std::string journal;              // its outcomes are published; <journal>.acked is kept beside it
-  double state_rate = 50;           // Hz, 10-100
+  std::string journal;     // its outcomes are published; <journal>.acked is kept beside it
+  double state_rate = 50;  // Hz, 10-100
   double republish_seconds = 5;
   // Called on the telemetry thread when seek-aggregator acknowledges an outcome, with the unix
   // time it was first published (for latency figures); may be empty.
@@ -88,8 +88,8 @@ class TelemetryPublisher {
     double published_at = 0;  // unix s of the latest publication, 0: not yet
     double first_published_at = 0;
   };
-  std::map<std::string, Pending> pending_;   // publisher thread only
-  std::mutex queue_mutex_;                   // event thread -> publisher thread
+  std::map<std::string, Pending> pending_;  // publisher thread only
+  std::mutex queue_mutex_;                  // event thread -> publisher thread
   std::deque<v1::TrialRecord> queue_;
   LatestValue<StateSnapshot> state_;
   StateSnapshot last_state_;

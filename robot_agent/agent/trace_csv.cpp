@@ -20,7 +20,8 @@ std::string format(const char* pattern, double value) {
 
 void write_trace_header(std::ostream& out) {
   for (const std::string_view name : kTraceNumberColumns) out << name << ',';
-  for (std::size_t i = 0; i < kTraceLabelColumns.size(); ++i) out << kTraceLabelColumns[i] << (i + 1 < kTraceLabelColumns.size() ? ',' : '\n');
+  for (std::size_t i = 0; i < kTraceLabelColumns.size(); ++i)
+    out << kTraceLabelColumns[i] << (i + 1 < kTraceLabelColumns.size() ? ',' : '\n');
 }
 
 void write_trace_row(std::ostream& out, const TraceRow& row) {
@@ -49,34 +50,39 @@ Trace parse_trace_csv(std::string_view text, const std::string& source) {
       if (slot >= 0) throw InputError(table.where(-1, c, "'" + name + "'"), "column appears twice");
       slot = static_cast<int>(c);
     } else if (std::find(kIgnored.begin(), kIgnored.end(), name) == kIgnored.end()) {
-      throw InputError(table.where(-1, c, "'" + name + "'"),
-                       "unknown column; a trace has t, x y z rz, setpoint_*, fx fy fz tz, command_* "
-                       "(and phase, fri_state, quality)");
+      throw InputError(
+          table.where(-1, c, "'" + name + "'"),
+          "unknown column; a trace has t, x y z rz, setpoint_*, fx fy fz tz, command_* "
+          "(and phase, fri_state, quality)");
     }
   }
   for (std::size_t k = 0; k < kColumns.size(); ++k) {
     if (file_column[k] < 0) {
-      throw InputError(source + ":1", "no column '" + std::string(kColumns[k]) + "'; is this a seek-agent trace?");
+      throw InputError(source + ":1",
+                       "no column '" + std::string(kColumns[k]) + "'; is this a seek-agent trace?");
     }
   }
   const auto rows = static_cast<Eigen::Index>(table.rows());
-  if (rows < 2) throw InputError(source, "has " + std::to_string(rows) + " rows; a trace needs at least 2");
+  if (rows < 2)
+    throw InputError(source, "has " + std::to_string(rows) + " rows; a trace needs at least 2");
   Trace trace;
   trace.name = source;
   trace.t.resize(rows);
-  for (Eigen::MatrixXd* m : {&trace.pose, &trace.setpoint, &trace.wrench, &trace.command}) m->resize(rows, 4);
+  for (Eigen::MatrixXd* m : {&trace.pose, &trace.setpoint, &trace.wrench, &trace.command})
+    m->resize(rows, 4);
   for (Eigen::Index r = 0; r < rows; ++r) {
     const auto row = static_cast<std::size_t>(r);
     trace.t[r] = table.number(row, static_cast<std::size_t>(file_column[0]));
     if (r > 0 && !(trace.t[r] > trace.t[r - 1])) {
       throw InputError(table.where(r, static_cast<std::size_t>(file_column[0])),
-                       "must be greater than the previous time (" + format("%g", trace.t[r]) + " after " +
-                           format("%g", trace.t[r - 1]) + ")");
+                       "must be greater than the previous time (" + format("%g", trace.t[r]) +
+                           " after " + format("%g", trace.t[r - 1]) + ")");
     }
     Eigen::MatrixXd* blocks[] = {&trace.pose, &trace.setpoint, &trace.wrench, &trace.command};
     for (int b = 0; b < 4; ++b) {
       for (int i = 0; i < 4; ++i) {
-        (*blocks[b])(r, i) = table.number(row, static_cast<std::size_t>(file_column[static_cast<std::size_t>(1 + 4 * b + i)]));
+        (*blocks[b])(r, i) = table.number(
+            row, static_cast<std::size_t>(file_column[static_cast<std::size_t>(1 + 4 * b + i)]));
       }
     }
   }

@@ -15,11 +15,11 @@ namespace seek::agent {
 
 // The numeric columns, in file order: t, then four blocks of four.
 inline constexpr std::array<std::string_view, 17> kTraceNumberColumns = {
-    "t",          "x",          "y",          "z",          "rz",         "setpoint_x",
-    "setpoint_y", "setpoint_z", "setpoint_rz", "fx",        "fy",         "fz",
-    "tz",         "command_fx", "command_fy", "command_fz", "command_tz"};
+    "t",  "x",  "y",  "z",  "rz",         "setpoint_x", "setpoint_y", "setpoint_z", "setpoint_rz",
+    "fx", "fy", "fz", "tz", "command_fx", "command_fy", "command_fz", "command_tz"};
 // Text and codes, written for people and not drawn.
-inline constexpr std::array<std::string_view, 3> kTraceLabelColumns = {"phase", "fri_state", "quality"};
+inline constexpr std::array<std::string_view, 3> kTraceLabelColumns = {"phase", "fri_state",
+                                                                       "quality"};
 
 // One line of a trace as the agent writes it.
 struct TraceRow {

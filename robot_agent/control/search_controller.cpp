@@ -30,7 +30,8 @@ ToolVector SearchController::to_search(const ToolVector& base) const {
   return search;
 }
 
-ImpedanceCommand SearchController::command(const ExecutablePlan::Sample& sample, bool plan_presses) {
+ImpedanceCommand SearchController::command(const ExecutablePlan::Sample& sample,
+                                           bool plan_presses) {
   ImpedanceCommand c;
   c.setpoint = to_base(sample.pose);
   c.damping = ToolVector::Constant(settings_.damping);
@@ -40,8 +41,10 @@ ImpedanceCommand SearchController::command(const ExecutablePlan::Sample& sample,
   if (velocity.norm() > 1e-5) last_direction_ = velocity.normalized();
   if (settings_.motion_aligned_stiffness) {
     const double extra = settings_.stiffness_along - settings_.stiffness_perpendicular;
-    c.stiffness[0] = settings_.stiffness_perpendicular + extra * last_direction_.x() * last_direction_.x();
-    c.stiffness[1] = settings_.stiffness_perpendicular + extra * last_direction_.y() * last_direction_.y();
+    c.stiffness[0] =
+        settings_.stiffness_perpendicular + extra * last_direction_.x() * last_direction_.x();
+    c.stiffness[1] =
+        settings_.stiffness_perpendicular + extra * last_direction_.y() * last_direction_.y();
   } else {
     c.stiffness[0] = c.stiffness[1] = settings_.stiffness_along;
   }
@@ -59,16 +62,21 @@ ImpedanceCommand SearchController::command(const ExecutablePlan::Sample& sample,
 }
 
 bool CommandFilter::apply(ImpedanceCommand& c) {
-  bool clean = c.setpoint.allFinite() && c.stiffness.allFinite() && c.damping.allFinite() && c.wrench.allFinite();
+  bool clean = c.setpoint.allFinite() && c.stiffness.allFinite() && c.damping.allFinite() &&
+               c.wrench.allFinite();
   if (!clean) {
     c.setpoint = last_setpoint_;
     c.wrench.setZero();
-    c.stiffness = ToolVector(limits_.max_stiffness, limits_.max_stiffness, limits_.max_stiffness, limits_.max_stiffness_rz) * 0.2;
+    c.stiffness = ToolVector(limits_.max_stiffness, limits_.max_stiffness, limits_.max_stiffness,
+                             limits_.max_stiffness_rz) *
+                  0.2;
     c.damping = ToolVector::Constant(0.7);
   }
-  for (int i = 0; i < 3; ++i) c.stiffness[i] = std::clamp(c.stiffness[i], limits_.min_stiffness, limits_.max_stiffness);
+  for (int i = 0; i < 3; ++i)
+    c.stiffness[i] = std::clamp(c.stiffness[i], limits_.min_stiffness, limits_.max_stiffness);
   c.stiffness[3] = std::clamp(c.stiffness[3], limits_.min_stiffness_rz, limits_.max_stiffness_rz);
-  for (int i = 0; i < 4; ++i) c.damping[i] = std::clamp(c.damping[i], limits_.min_damping, limits_.max_damping);
+  for (int i = 0; i < 4; ++i)
+    c.damping[i] = std::clamp(c.damping[i], limits_.min_damping, limits_.max_damping);
   const double force = c.wrench.head<3>().norm();
   if (force > limits_.max_force) c.wrench.head<3>() *= limits_.max_force / force;
   c.wrench[3] = std::clamp(c.wrench[3], -limits_.max_torque, limits_.max_torque);
@@ -87,7 +95,8 @@ bool CommandFilter::apply(ImpedanceCommand& c) {
 ImpedanceCommand hold_command(const ToolVector& at, const ControllerSettings& settings) {
   ImpedanceCommand c;
   c.setpoint = at;
-  c.stiffness = {settings.stiffness_along, settings.stiffness_along, settings.stiffness_along, settings.stiffness_rz};
+  c.stiffness = {settings.stiffness_along, settings.stiffness_along, settings.stiffness_along,
+                 settings.stiffness_rz};
   c.damping = ToolVector::Constant(settings.damping);
   return c;
 }

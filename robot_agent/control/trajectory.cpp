@@ -33,8 +33,10 @@ ExecutablePlan::Sample ExecutablePlan::sample(double time, Eigen::Index& cursor)
   const double s = (time - t_[i]) / h;
   // Cubic Hermite basis and its derivative.
   const double s2 = s * s, s3 = s2 * s;
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-  const double d00 = (6 * s2 - 6 * s) / h, d10 = 3 * s2 - 4 * s + 1, d01 = (-6 * s2 + 6 * s) / h, d11 = 3 * s2 - 2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
+               h11 = s3 - s2;
+  const double d00 = (6 * s2 - 6 * s) / h, d10 = 3 * s2 - 4 * s + 1, d01 = (-6 * s2 + 6 * s) / h,
+               d11 = 3 * s2 - 2 * s;
   const auto p0 = pose_.row(i).transpose(), p1 = pose_.row(i + 1).transpose();
   const auto m0 = tangent_.row(i).transpose(), m1 = tangent_.row(i + 1).transpose();
   Sample out;

@@ -19,14 +19,22 @@ void set_krl(fri::Command* out, fri::RemoteState state, int trial, fri::TrialOut
 
 const char* to_string(Phase phase) {
   switch (phase) {
-    case Phase::kIdle: return "idle";
-    case Phase::kAwaitingPlan: return "awaiting plan";
-    case Phase::kReady: return "ready";
-    case Phase::kRunning: return "running";
-    case Phase::kContinuing: return "continuing";
-    case Phase::kRampDown: return "ramp down";
-    case Phase::kFinishing: return "finishing";
-    case Phase::kRecording: return "recording";
+    case Phase::kIdle:
+      return "idle";
+    case Phase::kAwaitingPlan:
+      return "awaiting plan";
+    case Phase::kReady:
+      return "ready";
+    case Phase::kRunning:
+      return "running";
+    case Phase::kContinuing:
+      return "continuing";
+    case Phase::kRampDown:
+      return "ramp down";
+    case Phase::kFinishing:
+      return "finishing";
+    case Phase::kRecording:
+      return "recording";
   }
   return "unknown";
 }
@@ -101,7 +109,8 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
   record_.max_force = std::max(record_.max_force, filtered_force_);
 
   if (state.fri_state != fri::State::kCommand) {
-    finish(state.quality < fri::Quality::kOk ? fri::TrialOutcome::kLinkQuality : fri::TrialOutcome::kControllerFault,
+    finish(state.quality < fri::Quality::kOk ? fri::TrialOutcome::kLinkQuality
+                                             : fri::TrialOutcome::kControllerFault,
            false);
     return true;
   }
@@ -147,7 +156,8 @@ ImpedanceCommand TrialRunner::running_command(double dt) {
 void TrialRunner::connection_lost() {
   if (phase_ == Phase::kIdle) return;
   if (outcome_pending_) {
-    if (outcome_ == fri::TrialOutcome::kNone || phase_ != Phase::kFinishing) outcome_ = fri::TrialOutcome::kLinkQuality;
+    if (outcome_ == fri::TrialOutcome::kNone || phase_ != Phase::kFinishing)
+      outcome_ = fri::TrialOutcome::kLinkQuality;
     record_.kind = TrialEvent::Kind::kOutcome;
     record_.outcome = outcome_;
     record_.duration = trial_time_;
@@ -171,8 +181,8 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       filter_.reset(state.commanded);
       // An earlier run of the remote started it: hold still and end it.
       orphaned = state.program == fri::ProgramState::kTrialRunning ||
-                 (state.program == fri::ProgramState::kTrialReady && state.trial == interrupted_trial_ &&
-                  state.campaign == interrupted_campaign_);
+                 (state.program == fri::ProgramState::kTrialReady &&
+                  state.trial == interrupted_trial_ && state.campaign == interrupted_campaign_);
       if (!orphaned && !stop_requested_ && state.program == fri::ProgramState::kTrialReady &&
           (state.trial != last_trial_ || state.campaign != last_campaign_)) {
         begin_trial(state);
@@ -186,7 +196,8 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
         phase_ = Phase::kReady;
       } else if (io_.planner_gave_up(trial_) || stop_requested_ ||
                  state.program != fri::ProgramState::kTrialReady) {
-        outcome_ = stop_requested_ ? fri::TrialOutcome::kStopped : fri::TrialOutcome::kPlannerUnavailable;
+        outcome_ =
+            stop_requested_ ? fri::TrialOutcome::kStopped : fri::TrialOutcome::kPlannerUnavailable;
         phase_ = Phase::kFinishing;
       }
       break;
@@ -234,7 +245,8 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       if (plan_time_ > plan_->duration() + settings_.plan_end_settle) {
         if (continuations_ < settings_.max_continuations) {
           ++continuations_;
-          io_.request_plan({trial_, continuations_, controller_.to_search(filter_.last_setpoint())});
+          io_.request_plan(
+              {trial_, continuations_, controller_.to_search(filter_.last_setpoint())});
           phase_ = Phase::kContinuing;
         } else {
           finish(fri::TrialOutcome::kPlanExhausted, true);
@@ -268,8 +280,10 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
         filter_.reset(state.commanded);
         // The controller is back in monitor mode: the trial is over.
         if (outcome_pending_) emit_outcome(state);
-        const bool same_trial_offered = state.program == fri::ProgramState::kTrialReady && state.trial == trial_;
-        if (state.program != fri::ProgramState::kTrialRunning && !same_trial_offered) phase_ = Phase::kIdle;
+        const bool same_trial_offered =
+            state.program == fri::ProgramState::kTrialReady && state.trial == trial_;
+        if (state.program != fri::ProgramState::kTrialRunning && !same_trial_offered)
+          phase_ = Phase::kIdle;
       }
       break;
 
@@ -299,11 +313,11 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
     finish(fri::TrialOutcome::kControllerFault, true);
   }
   if (phase_ == Phase::kRunning || phase_ == Phase::kContinuing) last_command_ = command;
-  if (settings_.trace && commanding && (phase_ == Phase::kRunning || phase_ == Phase::kContinuing ||
-                                        phase_ == Phase::kRampDown)) {
+  if (settings_.trace && commanding &&
+      (phase_ == Phase::kRunning || phase_ == Phase::kContinuing || phase_ == Phase::kRampDown)) {
     if (trial_time_ >= next_recording_) {
-      io_.record({trial_, trial_time_, state.pose, state.wrench, false, command.setpoint, command.wrench, phase_,
-                  state.quality});
+      io_.record({trial_, trial_time_, state.pose, state.wrench, false, command.setpoint,
+                  command.wrench, phase_, state.quality});
       next_recording_ += settings_.recording_period;
     }
   }
@@ -311,7 +325,8 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
   if (orphaned) {
     set_krl(out, fri::RemoteState::kDone, state.trial, fri::TrialOutcome::kInterrupted);
   } else {
-    set_krl(out, stop_requested_ && phase_ == Phase::kIdle ? fri::RemoteState::kStop : remote, trial_, outcome_);
+    set_krl(out, stop_requested_ && phase_ == Phase::kIdle ? fri::RemoteState::kStop : remote,
+            trial_, outcome_);
   }
 }
 

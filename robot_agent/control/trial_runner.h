@@ -28,9 +28,9 @@
 namespace seek::control {
 
 struct TrialSettings {
-  double success_depth = 0.005;    // m along the insertion axis (-z) below the start
-  double success_hold = 0.05;      // s
-  double force_limit = 80;         // N, on the force low-passed at force_filter_hz
+  double success_depth = 0.005;  // m along the insertion axis (-z) below the start
+  double success_hold = 0.05;    // s
+  double force_limit = 80;       // N, on the force low-passed at force_filter_hz
   double force_filter_hz = 30;
   double deviation_limit = 0.025;  // m between setpoint and tool in the plane
   double deviation_time = 0.1;     // s it may last
@@ -41,10 +41,19 @@ struct TrialSettings {
   double ramp_time = 0.3;          // s
   bool recording = false;          // recording mode: zero stiffness, samples out
   double recording_period = 0.01;  // s between recorded (or traced) samples
-  bool trace = false;              // trace every trial: samples out, each before the trial's outcome
+  bool trace = false;  // trace every trial: samples out, each before the trial's outcome
 };
 
-enum class Phase { kIdle, kAwaitingPlan, kReady, kRunning, kContinuing, kRampDown, kFinishing, kRecording };
+enum class Phase {
+  kIdle,
+  kAwaitingPlan,
+  kReady,
+  kRunning,
+  kContinuing,
+  kRampDown,
+  kFinishing,
+  kRecording
+};
 const char* to_string(Phase phase);
 
 struct PlanRequest {
@@ -74,8 +83,8 @@ struct RecordingSample {
   int trial = 0;
   double time = 0;
   ToolVector pose = ToolVector::Zero();
-  ToolVector wrench = ToolVector::Zero();  // environment on the tool, base axes
-  bool last = false;                       // the recording ends with this sample
+  ToolVector wrench = ToolVector::Zero();          // environment on the tool, base axes
+  bool last = false;                               // the recording ends with this sample
   ToolVector setpoint = ToolVector::Zero();        // traces only: the impedance setpoint
   ToolVector command_wrench = ToolVector::Zero();  // traces only: the superposed wrench
   Phase phase = Phase::kRecording;                 // traces only
@@ -97,7 +106,8 @@ class TrialIo {
 
 class TrialRunner {
  public:
-  TrialRunner(const ControllerSettings& controller, const CommandLimits& limits, const TrialSettings& trial, TrialIo& io);
+  TrialRunner(const ControllerSettings& controller, const CommandLimits& limits,
+              const TrialSettings& trial, TrialIo& io);
   ~TrialRunner();
 
   // One cycle: the answer to `state` into `out` (flags, setpoint, stiffness, damping, wrench,
@@ -143,9 +153,9 @@ class TrialRunner {
   std::int32_t interrupted_campaign_ = 0;
   ExecutablePlan* plan_ = nullptr;
   Eigen::Index cursor_ = 0;
-  double plan_time_ = 0;       // s into the current plan
-  double trial_time_ = 0;      // s in command mode
-  double phase_time_ = 0;      // s in the current phase
+  double plan_time_ = 0;   // s into the current plan
+  double trial_time_ = 0;  // s in command mode
+  double phase_time_ = 0;  // s in the current phase
   int continuations_ = 0;
   fri::TrialOutcome outcome_ = fri::TrialOutcome::kNone;
   TrialEvent record_{};

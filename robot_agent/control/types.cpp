@@ -27,17 +27,23 @@ RobotState robot_state_of(const fri::Measurement& m) {
 void fill_command(const ImpedanceCommand& command, double measured_rz, fri::Command* out) {
   out->flags = fri::flags::kCartesianImpedance;
   out->cartesian_pose = frame_of(command.setpoint);
-  out->cartesian_stiffness = {static_cast<float>(command.stiffness[0]), static_cast<float>(command.stiffness[1]),
-                              static_cast<float>(command.stiffness[2]), static_cast<float>(command.stiffness[3]),
-                              static_cast<float>(command.stiffness[3]), static_cast<float>(command.stiffness[3])};
-  out->cartesian_damping = {static_cast<float>(command.damping[0]), static_cast<float>(command.damping[1]),
-                            static_cast<float>(command.damping[2]), static_cast<float>(command.damping[3]),
-                            static_cast<float>(command.damping[3]), static_cast<float>(command.damping[3])};
+  out->cartesian_stiffness = {
+      static_cast<float>(command.stiffness[0]), static_cast<float>(command.stiffness[1]),
+      static_cast<float>(command.stiffness[2]), static_cast<float>(command.stiffness[3]),
+      static_cast<float>(command.stiffness[3]), static_cast<float>(command.stiffness[3])};
+  out->cartesian_damping = {
+      static_cast<float>(command.damping[0]), static_cast<float>(command.damping[1]),
+      static_cast<float>(command.damping[2]), static_cast<float>(command.damping[3]),
+      static_cast<float>(command.damping[3]), static_cast<float>(command.damping[3])};
   // Base-axis force into the tool frame (rotated by -rz).
   const double c = std::cos(measured_rz), s = std::sin(measured_rz);
   const ToolVector& w = command.wrench;
-  out->additional_wrench = {static_cast<float>(c * w[0] + s * w[1]), static_cast<float>(-s * w[0] + c * w[1]),
-                            static_cast<float>(w[2]), static_cast<float>(w[3]), 0, 0};
+  out->additional_wrench = {static_cast<float>(c * w[0] + s * w[1]),
+                            static_cast<float>(-s * w[0] + c * w[1]),
+                            static_cast<float>(w[2]),
+                            static_cast<float>(w[3]),
+                            0,
+                            0};
 }
 
 }  // namespace seek::control

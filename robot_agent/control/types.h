@@ -14,7 +14,7 @@ using ToolVector = Eigen::Vector4d;  // x, y, z, rz  or  Fx, Fy, Fz, Tz
 
 // What one measurement says, in seek's terms.
 struct RobotState {
-  double time = 0;                     // controller clock, s
+  double time = 0;  // controller clock, s
   fri::State fri_state = fri::State::kOff;
   fri::Quality quality = fri::Quality::kInvalid;
   ToolVector pose = ToolVector::Zero();       // measured
@@ -32,9 +32,9 @@ struct RobotState {
 //   f = K (setpoint - x) + D(damping) + wrench.
 struct ImpedanceCommand {
   ToolVector setpoint = ToolVector::Zero();
-  ToolVector stiffness = ToolVector::Zero();      // N/m x3, Nm/rad
-  ToolVector damping = ToolVector::Constant(0.7); // normalised
-  ToolVector wrench = ToolVector::Zero();         // superposed, base axes
+  ToolVector stiffness = ToolVector::Zero();       // N/m x3, Nm/rad
+  ToolVector damping = ToolVector::Constant(0.7);  // normalised
+  ToolVector wrench = ToolVector::Zero();          // superposed, base axes
 };
 
 // Decodes a measurement's fields. Real-time safe.

@@ -49,15 +49,15 @@ enum class RemoteState : std::int32_t {
 enum class TrialOutcome : std::int32_t {
   kNone = 0,
   kSuccess = 1,
-  kPlanExhausted = 2,   // every plan (and continuation) ran out without success
+  kPlanExhausted = 2,  // every plan (and continuation) ran out without success
   kForceLimit = 3,
-  kDeviation = 4,       // the tool strayed too far from its setpoint
+  kDeviation = 4,  // the tool strayed too far from its setpoint
   kTimeout = 5,
   kLinkQuality = 6,
   kPlannerUnavailable = 7,
-  kStopped = 8,         // stopped by the operator
-  kControllerFault = 9, // the controller left command mode on its own
-  kInterrupted = 10,    // the remote restarted during the trial and ended it on return
+  kStopped = 8,          // stopped by the operator
+  kControllerFault = 9,  // the controller left command mode on its own
+  kInterrupted = 10,     // the remote restarted during the trial and ended it on return
 };
 
 const char* to_string(ProgramState state);

@@ -17,7 +17,7 @@ struct LinkSummary {
   float jitter = 0;   // s, max - min latency in the window
   float miss_rate = 0;
   std::uint32_t miss_counter = 0;
-  int window = 0;     // packets the figures cover (< 100 at start)
+  int window = 0;  // packets the figures cover (< 100 at start)
 };
 
 class LinkStatistics {

@@ -24,7 +24,7 @@ class Writer {
   void field(std::int32_t v) { field(static_cast<std::uint32_t>(v)); }
   void field(float v) { field(std::bit_cast<std::uint32_t>(v)); }
   template <class Enum>
-    requires std::is_enum_v<Enum>
+  requires std::is_enum_v<Enum>
   void field(Enum v) {  // every FRI enum is 16 bits on the wire
     field(static_cast<std::uint16_t>(v));
   }
@@ -48,7 +48,8 @@ class Reader {
   }
   void field(std::uint32_t& v) {
     v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(bytes_[at_ + static_cast<size_t>(i)]) << (8 * i);
+    for (int i = 0; i < 4; ++i)
+      v |= static_cast<std::uint32_t>(bytes_[at_ + static_cast<size_t>(i)]) << (8 * i);
     at_ += 4;
   }
   void field(std::int32_t& v) {
@@ -62,7 +63,7 @@ class Reader {
     v = std::bit_cast<float>(u);
   }
   template <class Enum>
-    requires std::is_enum_v<Enum>
+  requires std::is_enum_v<Enum>
   void field(Enum& v) {  // sign-extended for the signed enums (kInvalid = -1)
     std::uint16_t u = 0;
     field(u);
@@ -82,8 +83,8 @@ class Reader {
   std::size_t at_ = 0;
 };
 
-// The FRI 1.x layouts, in wire order (robot_agent/fri/README.md). `P` is the packet, const for encoding;
-// `Fields` is a Writer or a Reader.
+// The FRI 1.x layouts, in wire order (robot_agent/fri/README.md). `P` is the packet, const for
+// encoding; `Fields` is a Writer or a Reader.
 template <class P, class Fields>
 void header_fields(P& h, Fields& f) {
   f.field(h.send_sequence);
@@ -165,7 +166,8 @@ bool finite(const std::array<float, N>& values) {
   return true;
 }
 
-DecodeError check_envelope(std::span<const std::uint8_t> bytes, std::size_t size, std::uint16_t id) {
+DecodeError check_envelope(std::span<const std::uint8_t> bytes, std::size_t size,
+                           std::uint16_t id) {
   if (bytes.size() != size) return DecodeError::kWrongSize;
   Reader r(bytes);
   Header h;
@@ -179,11 +181,16 @@ DecodeError check_envelope(std::span<const std::uint8_t> bytes, std::size_t size
 
 const char* decode_error_text(DecodeError error) {
   switch (error) {
-    case DecodeError::kNone: return "ok";
-    case DecodeError::kWrongSize: return "wrong datagram size";
-    case DecodeError::kWrongDatagramId: return "wrong datagram id";
-    case DecodeError::kWrongPacketSize: return "header packetSize disagrees with the datagram size";
-    case DecodeError::kNonFinite: return "a value is NaN or infinite";
+    case DecodeError::kNone:
+      return "ok";
+    case DecodeError::kWrongSize:
+      return "wrong datagram size";
+    case DecodeError::kWrongDatagramId:
+      return "wrong datagram id";
+    case DecodeError::kWrongPacketSize:
+      return "header packetSize disagrees with the datagram size";
+    case DecodeError::kNonFinite:
+      return "a value is NaN or infinite";
   }
   return "unknown";
 }
@@ -201,7 +208,8 @@ void encode(const Command& c, std::span<std::uint8_t, kCommandSize> bytes) {
 }
 
 DecodeError decode(std::span<const std::uint8_t> bytes, Measurement* m) {
-  if (const DecodeError e = check_envelope(bytes, kMeasurementSize, kMeasurementDatagramId); e != DecodeError::kNone) {
+  if (const DecodeError e = check_envelope(bytes, kMeasurementSize, kMeasurementDatagramId);
+      e != DecodeError::kNone) {
     return e;
   }
   Reader r(bytes);
@@ -219,7 +227,8 @@ DecodeError decode(std::span<const std::uint8_t> bytes, Measurement* m) {
 }
 
 DecodeError decode(std::span<const std::uint8_t> bytes, Command* c) {
-  if (const DecodeError e = check_envelope(bytes, kCommandSize, kCommandDatagramId); e != DecodeError::kNone) {
+  if (const DecodeError e = check_envelope(bytes, kCommandSize, kCommandDatagramId);
+      e != DecodeError::kNone) {
     return e;
   }
   Reader r(bytes);
@@ -227,8 +236,9 @@ DecodeError decode(std::span<const std::uint8_t> bytes, Command* c) {
   command_fields(*c, r);
   // Every setpoint the controller could act on must be finite, whatever the flags say.
   if (!finite(c->krl.reals) || !finite(c->joint_position) || !finite(c->cartesian_pose) ||
-      !finite(c->additional_joint_torque) || !finite(c->additional_wrench) || !finite(c->joint_stiffness) ||
-      !finite(c->joint_damping) || !finite(c->cartesian_stiffness) || !finite(c->cartesian_damping)) {
+      !finite(c->additional_joint_torque) || !finite(c->additional_wrench) ||
+      !finite(c->joint_stiffness) || !finite(c->joint_damping) || !finite(c->cartesian_stiffness) ||
+      !finite(c->cartesian_damping)) {
     return DecodeError::kNonFinite;
   }
   return DecodeError::kNone;
@@ -246,7 +256,8 @@ Eigen::Isometry3d to_isometry(const Frame& f) {
 Frame to_frame(const Eigen::Isometry3d& pose) {
   Frame f{};
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) f[static_cast<size_t>(4 * r + c)] = static_cast<float>(pose.linear()(r, c));
+    for (int c = 0; c < 3; ++c)
+      f[static_cast<size_t>(4 * r + c)] = static_cast<float>(pose.linear()(r, c));
     f[static_cast<size_t>(4 * r + 3)] = static_cast<float>(pose.translation()[r]);
   }
   return f;
@@ -258,9 +269,18 @@ Eigen::Vector4d tool_pose_of(const Frame& f) {
 
 Frame frame_of(const Eigen::Vector4d& pose) {
   const double c = std::cos(pose[3]), s = std::sin(pose[3]);
-  return {static_cast<float>(c), static_cast<float>(-s), 0, static_cast<float>(pose[0]),
-          static_cast<float>(s), static_cast<float>(c),  0, static_cast<float>(pose[1]),
-          0,                     0,                      1, static_cast<float>(pose[2])};
+  return {static_cast<float>(c),
+          static_cast<float>(-s),
+          0,
+          static_cast<float>(pose[0]),
+          static_cast<float>(s),
+          static_cast<float>(c),
+          0,
+          static_cast<float>(pose[1]),
+          0,
+          0,
+          1,
+          static_cast<float>(pose[2])};
 }
 
 Eigen::Matrix<double, 6, 1> to_force_torque(const Wrench& w) {

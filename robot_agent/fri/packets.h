@@ -27,8 +27,19 @@ inline constexpr std::uint16_t kDefaultRemotePort = 49938;
 inline constexpr int kJoints = 7;
 
 enum class State : std::int16_t { kInvalid = -1, kOff = 0, kMonitor = 1, kCommand = 2 };
-enum class Quality : std::int16_t { kInvalid = -1, kUnacceptable = 0, kBad = 1, kOk = 2, kPerfect = 3 };
-enum class ControlStrategy : std::uint16_t { kOther = 0, kJointPosition = 1, kCartesianImpedance = 2, kJointImpedance = 3 };
+enum class Quality : std::int16_t {
+  kInvalid = -1,
+  kUnacceptable = 0,
+  kBad = 1,
+  kOk = 2,
+  kPerfect = 3
+};
+enum class ControlStrategy : std::uint16_t {
+  kOther = 0,
+  kJointPosition = 1,
+  kCartesianImpedance = 2,
+  kJointImpedance = 3
+};
 
 // cmdFlags bits.
 namespace flags {
@@ -46,8 +57,8 @@ inline constexpr std::uint32_t kCartesianImpedance =
 }  // namespace flags
 
 struct Header {
-  std::uint16_t send_sequence = 0;     // own counter, +1 per packet (wraps)
-  std::uint16_t reflected_sequence = 0;// the send_sequence of the packet this answers
+  std::uint16_t send_sequence = 0;       // own counter, +1 per packet (wraps)
+  std::uint16_t reflected_sequence = 0;  // the send_sequence of the packet this answers
   std::uint16_t packet_size = 0;
   std::uint16_t datagram_id = 0;
 };
@@ -75,15 +86,15 @@ struct InterfaceState {
 };
 
 struct RobotState {
-  std::uint16_t power = 0;    // per-drive bits; non-zero = drives on
+  std::uint16_t power = 0;  // per-drive bits; non-zero = drives on
   ControlStrategy control = ControlStrategy::kOther;
   std::uint16_t error = 0;
   std::uint16_t warning = 0;
   std::array<float, kJoints> temperature{};
 };
 
-using Frame = std::array<float, 12>;   // 3x4 row-major, metres
-using Wrench = std::array<float, 6>;   // [Fx Fy Fz Tz Ty Tx]
+using Frame = std::array<float, 12>;  // 3x4 row-major, metres
+using Wrench = std::array<float, 6>;  // [Fx Fy Fz Tz Ty Tx]
 using Joints = std::array<float, kJoints>;
 
 struct Measurement {
@@ -112,7 +123,7 @@ struct Command {
   Joints joint_position{};
   Frame cartesian_pose{};
   Joints additional_joint_torque{};
-  Wrench additional_wrench{};            // addTcpFT
+  Wrench additional_wrench{};  // addTcpFT
   Joints joint_stiffness{};
   Joints joint_damping{};
   std::array<float, 6> cartesian_stiffness{};  // [Cx Cy Cz] N/m, [Ca(Rz) Cb(Ry) Cc(Rx)] Nm/rad

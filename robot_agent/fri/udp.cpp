@@ -23,7 +23,8 @@ sockaddr_in resolve(const std::string& host, std::uint16_t port) {
     hints.ai_socktype = SOCK_DGRAM;
     addrinfo* found = nullptr;
     if (getaddrinfo(name.c_str(), nullptr, &hints, &found) != 0 || !found) {
-      throw std::runtime_error("cannot resolve host '" + host + "'; give an IPv4 address such as 127.0.0.1");
+      throw std::runtime_error("cannot resolve host '" + host +
+                               "'; give an IPv4 address such as 127.0.0.1");
     }
     address.sin_addr = reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr;
     freeaddrinfo(found);
@@ -47,14 +48,16 @@ std::pair<std::string, std::uint16_t> split_address(const std::string& address) 
 
 UdpSocket::UdpSocket(const std::string& host, std::uint16_t port) {
   fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) throw std::runtime_error(std::string("cannot open a UDP socket: ") + std::strerror(errno));
+  if (fd_ < 0)
+    throw std::runtime_error(std::string("cannot open a UDP socket: ") + std::strerror(errno));
   const sockaddr_in address = resolve(host, port);
   if (bind(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
     const int error = errno;
     close(fd_);
     fd_ = -1;
-    throw std::runtime_error("cannot bind UDP " + host + ":" + std::to_string(port) + ": " + std::strerror(error) +
-                             (error == EADDRINUSE ? " (another process has it; stop it or choose another port)" : ""));
+    throw std::runtime_error(
+        "cannot bind UDP " + host + ":" + std::to_string(port) + ": " + std::strerror(error) +
+        (error == EADDRINUSE ? " (another process has it; stop it or choose another port)" : ""));
   }
 }
 
@@ -80,9 +83,11 @@ std::uint16_t UdpSocket::local_port() const {
   return ntohs(address.sin_port);
 }
 
-long UdpSocket::receive_newest(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout, sockaddr_in* from) {
+long UdpSocket::receive_newest(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout,
+                               sockaddr_in* from) {
   pollfd descriptor{fd_, POLLIN, 0};
-  const timespec wait{static_cast<time_t>(timeout.count() / 1000000), static_cast<long>((timeout.count() % 1000000) * 1000)};
+  const timespec wait{static_cast<time_t>(timeout.count() / 1000000),
+                      static_cast<long>((timeout.count() % 1000000) * 1000)};
   const int ready = ppoll(&descriptor, 1, &wait, nullptr);
   if (ready <= 0) return ready == 0 ? 0 : -1;
   long newest = -1;
@@ -97,19 +102,21 @@ long UdpSocket::receive_newest(std::span<std::uint8_t> buffer, std::chrono::micr
 }
 
 bool UdpSocket::send_to(std::span<const std::uint8_t> bytes, const sockaddr_in& to) {
-  return sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) ==
-         static_cast<ssize_t>(bytes.size());
+  return sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to),
+                sizeof to) == static_cast<ssize_t>(bytes.size());
 }
 
-FriRemoteSocket::FriRemoteSocket(const std::string& host, std::uint16_t port) : socket_(host, port) {}
+FriRemoteSocket::FriRemoteSocket(const std::string& host, std::uint16_t port)
+    : socket_(host, port) {}
 
 bool FriRemoteSocket::receive(Measurement* out, std::chrono::microseconds timeout) {
   sockaddr_in from{};
   const long n = socket_.receive_newest(buffer_, timeout, &from);
   if (n <= 0) return false;
   const auto size = static_cast<std::size_t>(n);
-  const DecodeError error = size > buffer_.size() ? DecodeError::kWrongSize
-                                                  : decode(std::span<const std::uint8_t>(buffer_.data(), size), out);
+  const DecodeError error = size > buffer_.size()
+                                ? DecodeError::kWrongSize
+                                : decode(std::span<const std::uint8_t>(buffer_.data(), size), out);
   if (error != DecodeError::kNone) {
     ++dropped_;
     last_error_ = error;

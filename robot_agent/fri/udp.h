@@ -34,7 +34,8 @@ class UdpSocket {
   std::uint16_t local_port() const;
   // Waits up to `timeout` for a datagram, then drains the socket keeping the newest one.
   // Returns its size, 0 on timeout, -1 on an error.
-  long receive_newest(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout, sockaddr_in* from);
+  long receive_newest(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout,
+                      sockaddr_in* from);
   bool send_to(std::span<const std::uint8_t> bytes, const sockaddr_in& to);
   int descriptor() const { return fd_; }
 
@@ -49,7 +50,8 @@ std::pair<std::string, std::uint16_t> split_address(const std::string& address);
 
 class FriRemoteSocket {
  public:
-  explicit FriRemoteSocket(const std::string& host = "127.0.0.1", std::uint16_t port = kDefaultRemotePort);
+  explicit FriRemoteSocket(const std::string& host = "127.0.0.1",
+                           std::uint16_t port = kDefaultRemotePort);
 
   // The newest valid measurement within `timeout`: true and `out` filled, or false (timeout).
   // Malformed datagrams are counted and dropped.

@@ -19,9 +19,11 @@ inline constexpr std::uint32_t kDefaultListLimit = 20, kMaxListLimit = 1000;
 
 class AggregatorService final : public v1::Aggregator::Service {
  public:
-  AggregatorService(const TrialStore& store, const FleetListener& listener, rpc::CallMetrics& metrics)
+  AggregatorService(const TrialStore& store, const FleetListener& listener,
+                    rpc::CallMetrics& metrics)
       : store_(store), listener_(listener), metrics_(metrics) {}
-  grpc::Status GetStats(grpc::ServerContext* context, const v1::StatsRequest* request, v1::StatsReply* reply) override;
+  grpc::Status GetStats(grpc::ServerContext* context, const v1::StatsRequest* request,
+                        v1::StatsReply* reply) override;
   grpc::Status ListTrials(grpc::ServerContext* context, const v1::ListTrialsRequest* request,
                           v1::ListTrialsReply* reply) override;
   grpc::Status ListRobots(grpc::ServerContext* context, const v1::ListRobotsRequest* request,

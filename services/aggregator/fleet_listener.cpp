@@ -7,19 +7,21 @@
 #include <chrono>
 
 #include "services/base/error.h"
-#include "services/telemetry/outcome.h"
 #include "services/base/wall_clock.h"
+#include "services/telemetry/outcome.h"
 
 namespace seek::aggregate {
 namespace {
 
-prometheus::Counter& counter(prometheus::Registry& registry, const std::string& name, const std::string& help) {
+prometheus::Counter& counter(prometheus::Registry& registry, const std::string& name,
+                             const std::string& help) {
   return prometheus::BuildCounter().Name(name).Help(help).Register(registry).Add({});
 }
 
 }  // namespace
 
-FleetListener::FleetListener(const ListenerSettings& settings, TrialStore& store, prometheus::Registry& metrics)
+FleetListener::FleetListener(const ListenerSettings& settings, TrialStore& store,
+                             prometheus::Registry& metrics)
     : settings_(settings),
       store_(store),
       participant_(settings.fleet),
@@ -28,17 +30,23 @@ FleetListener::FleetListener(const ListenerSettings& settings, TrialStore& store
       statuses_(participant_),
       acks_(participant_),
       waitset_(participant_),
-      received_metric_(counter(metrics, "seek_outcomes_received_total", "TrialOutcome samples taken")),
-      stored_metric_(counter(metrics, "seek_outcomes_stored_total", "Trials stored for the first time")),
-      duplicate_metric_(counter(metrics, "seek_outcomes_duplicate_total", "Outcomes already stored (republished)")),
-      rejected_metric_(counter(metrics, "seek_outcomes_rejected_total", "Malformed outcomes, not acknowledged")),
-      states_metric_(counter(metrics, "seek_robot_states_received_total", "RobotState samples taken")),
-      latency_metric_(prometheus::BuildHistogram()
-                          .Name("seek_outcome_latency_seconds")
-                          .Help("From an outcome's (re)publication to its durable storage")
-                          .Register(metrics)
-                          .Add({}, prometheus::Histogram::BucketBoundaries{0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1,
-                                                                            0.2, 0.5, 1, 2, 5, 10})) {
+      received_metric_(
+          counter(metrics, "seek_outcomes_received_total", "TrialOutcome samples taken")),
+      stored_metric_(
+          counter(metrics, "seek_outcomes_stored_total", "Trials stored for the first time")),
+      duplicate_metric_(counter(metrics, "seek_outcomes_duplicate_total",
+                                "Outcomes already stored (republished)")),
+      rejected_metric_(
+          counter(metrics, "seek_outcomes_rejected_total", "Malformed outcomes, not acknowledged")),
+      states_metric_(
+          counter(metrics, "seek_robot_states_received_total", "RobotState samples taken")),
+      latency_metric_(
+          prometheus::BuildHistogram()
+              .Name("seek_outcome_latency_seconds")
+              .Help("From an outcome's (re)publication to its durable storage")
+              .Register(metrics)
+              .Add({}, prometheus::Histogram::BucketBoundaries{0.001, 0.002, 0.005, 0.01, 0.02,
+                                                               0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10})) {
   waitset_.attach(outcomes_);
   waitset_.attach(states_);
   waitset_.attach(statuses_);
@@ -66,7 +74,8 @@ void FleetListener::run() {
             } catch (const InputError& e) {
               ++rejected_;
               rejected_metric_.Increment();
-              spdlog::error("rejected an outcome (not acknowledged; the agent keeps it): {}", e.what());
+              spdlog::error("rejected an outcome (not acknowledged; the agent keeps it): {}",
+                            e.what());
             }
           },
           4096);
@@ -148,7 +157,8 @@ std::vector<v1::RobotStatus> FleetListener::robots() const {
 }
 
 FleetListener::Counts FleetListener::counts() const {
-  return Counts{received_.load(), stored_.load(), duplicates_.load(), rejected_.load(), states_count_.load()};
+  return Counts{received_.load(), stored_.load(), duplicates_.load(), rejected_.load(),
+                states_count_.load()};
 }
 
 }  // namespace seek::aggregate

@@ -61,7 +61,8 @@ class FleetListener {
   telemetry::WaitSet waitset_;
 
   std::vector<v1::TrialRecord> batch_;  // taken, not yet stored (kept across a failing store)
-  std::atomic<std::uint64_t> received_{0}, stored_{0}, duplicates_{0}, rejected_{0}, states_count_{0};
+  std::atomic<std::uint64_t> received_{0}, stored_{0}, duplicates_{0}, rejected_{0},
+      states_count_{0};
   prometheus::Counter& received_metric_;
   prometheus::Counter& stored_metric_;
   prometheus::Counter& duplicate_metric_;

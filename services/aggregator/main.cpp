@@ -10,18 +10,22 @@
 #include "services/telemetry/fleet_flags.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"seek-aggregator: every trial outcome of a fleet, counted once, and success statistics.\n"
-               "Subscribes to the fleet's DDS telemetry (TrialOutcome, RobotState, AgentStatus), stores outcomes\n"
-               "in SQLite (WAL, synchronous=FULL; acknowledged to agents only once durable) and serves\n"
-               "seek.v1.Aggregator (GetStats, ListTrials, ListRobots) with health checking and reflection.",
-               "seek-aggregator"};
+  CLI::App app{
+      "seek-aggregator: every trial outcome of a fleet, counted once, and success statistics.\n"
+      "Subscribes to the fleet's DDS telemetry (TrialOutcome, RobotState, AgentStatus), stores "
+      "outcomes\n"
+      "in SQLite (WAL, synchronous=FULL; acknowledged to agents only once durable) and serves\n"
+      "seek.v1.Aggregator (GetStats, ListTrials, ListRobots) with health checking and reflection.",
+      "seek-aggregator"};
   seek::aggregate::AggregatorOptions options;
   seek::rpc::HostFlags flags;
-  seek::rpc::add_host_flags(app, options, flags, "SEEK_AGGREGATOR", "127.0.0.1:50052", "127.0.0.1:9465");
+  seek::rpc::add_host_flags(app, options, flags, "SEEK_AGGREGATOR", "127.0.0.1:50052",
+                            "127.0.0.1:9465");
   app.add_option("--db", options.database, "SQLite file of the trial store (created if missing)")
       ->envname("SEEK_AGGREGATOR_DB")
       ->capture_default_str();
-  app.add_option("--id", options.listener.aggregator_id, "This aggregator's name in acknowledgements")
+  app.add_option("--id", options.listener.aggregator_id,
+                 "This aggregator's name in acknowledgements")
       ->capture_default_str();
   seek::telemetry::add_fleet_flags(app, options.listener.fleet);
   try {
@@ -31,11 +35,15 @@ int main(int argc, char** argv) {
   }
   using seek::aggregate::AggregatorServer;
   return seek::rpc::serve<AggregatorServer>(
-      "seek-aggregator", options, flags, [&] { return std::make_unique<AggregatorServer>(options); },
+      "seek-aggregator", options, flags,
+      [&] { return std::make_unique<AggregatorServer>(options); },
       [&](AggregatorServer& server) {
-        spdlog::info("seek-aggregator listening on {}; fleet '{}' in DDS domain {}; {} trial(s) in {}; metrics {}",
-                     server.address(), options.listener.fleet.fleet, options.listener.fleet.domain,
-                     server.store().count(), options.database,
-                     options.metrics_listen.empty() ? "off" : "on http://" + server.metrics_address() + "/metrics");
+        spdlog::info(
+            "seek-aggregator listening on {}; fleet '{}' in DDS domain {}; {} trial(s) in {}; "
+            "metrics {}",
+            server.address(), options.listener.fleet.fleet, options.listener.fleet.domain,
+            server.store().count(), options.database,
+            options.metrics_listen.empty() ? "off"
+                                           : "on http://" + server.metrics_address() + "/metrics");
       });
 }

@@ -27,8 +27,8 @@ double quantile(const std::vector<double>& sorted, double q) {
 }
 
 const std::vector<std::string>& group_keys() {
-  static const std::vector<std::string> kKeys = {"label", "skill",    "planner", "samples", "feed_forward",
-                                                 "robot", "campaign", "outcome"};
+  static const std::vector<std::string> kKeys = {"label",        "skill", "planner",  "samples",
+                                                 "feed_forward", "robot", "campaign", "outcome"};
   return kKeys;
 }
 
@@ -43,7 +43,8 @@ void validate(const v1::StatsRequest& request) {
       throw InputError(where, "unknown key '" + key + "'; expected one of " + expected);
     }
     for (int j = 0; j < i; ++j) {
-      if (request.group_by(j) == key) throw InputError(where, "'" + key + "' is already grouped by");
+      if (request.group_by(j) == key)
+        throw InputError(where, "'" + key + "' is already grouped by");
     }
   }
 }
@@ -63,8 +64,8 @@ bool key_less(const std::vector<std::string>& a, const std::vector<std::string>&
     long long x = 0, y = 0;
     const auto ax = std::from_chars(a[i].data(), a[i].data() + a[i].size(), x);
     const auto by = std::from_chars(b[i].data(), b[i].data() + b[i].size(), y);
-    const bool numbers = ax.ec == std::errc() && ax.ptr == a[i].data() + a[i].size() && by.ec == std::errc() &&
-                         by.ptr == b[i].data() + b[i].size();
+    const bool numbers = ax.ec == std::errc() && ax.ptr == a[i].data() + a[i].size() &&
+                         by.ec == std::errc() && by.ptr == b[i].data() + b[i].size();
     return numbers ? x < y : a[i] < b[i];
   }
   return a.size() < b.size();
@@ -73,7 +74,8 @@ bool key_less(const std::vector<std::string>& a, const std::vector<std::string>&
 }  // namespace
 
 bool matches(const v1::TrialRecord& r, const v1::TrialFilter& f) {
-  if (!f.skill_id().empty() && r.skill_id().compare(0, f.skill_id().size(), f.skill_id()) != 0) return false;
+  if (!f.skill_id().empty() && r.skill_id().compare(0, f.skill_id().size(), f.skill_id()) != 0)
+    return false;
   if (!f.planner().empty() && r.planner() != f.planner()) return false;
   if (!f.robot_id().empty() && r.robot_id() != f.robot_id()) return false;
   if (f.samples() && tshix_samples(r) != f.samples()) return false;
@@ -88,7 +90,9 @@ std::string key_value(const v1::TrialRecord& r, const std::string& key) {
   if (key == "label") return r.label().empty() ? "-" : r.label();
   if (key == "skill") return r.skill_id();
   if (key == "planner") return r.planner().empty() ? "-" : r.planner();
-  if (key == "samples") return r.planner() == planner_name(PlannerKind::kTshix) ? std::to_string(tshix_samples(r)) : "-";
+  if (key == "samples")
+    return r.planner() == planner_name(PlannerKind::kTshix) ? std::to_string(tshix_samples(r))
+                                                            : "-";
   if (key == "feed_forward") return r.options().without_feed_forward() ? "off" : "on";
   if (key == "robot") return r.robot_id();
   if (key == "campaign") return std::to_string(r.campaign());
@@ -96,7 +100,8 @@ std::string key_value(const v1::TrialRecord& r, const std::string& key) {
   return "?";
 }
 
-v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records, const v1::StatsRequest& request) {
+v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records,
+                         const v1::StatsRequest& request) {
   validate(request);
   struct Group {
     std::vector<const v1::TrialRecord*> records;
@@ -113,7 +118,8 @@ v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records, const v1::
     if (inserted) groups.push_back({key, {}});
     groups[it->second].second.records.push_back(&r);
   }
-  std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return key_less(a.first, b.first); });
+  std::sort(groups.begin(), groups.end(),
+            [](const auto& a, const auto& b) { return key_less(a.first, b.first); });
   std::uint32_t total = 0;
   for (const auto& [key, group] : groups) {
     v1::StatsRow* row = reply.add_rows();

@@ -36,6 +36,7 @@ std::uint32_t tshix_samples(const v1::TrialRecord& record);
 std::string key_value(const v1::TrialRecord& record, const std::string& key);
 
 // One row per group of the records that match the filter, sorted by key (numbers as numbers).
-v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records, const v1::StatsRequest& request);
+v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records,
+                         const v1::StatsRequest& request);
 
 }  // namespace seek::aggregate

@@ -1,8 +1,8 @@
 #include "services/aggregator/trial_store.h"
 
-#include "services/aggregator/statistics.h"
-
 #include <stdexcept>
+
+#include "services/aggregator/statistics.h"
 
 namespace seek::aggregate {
 namespace {
@@ -35,7 +35,9 @@ class Statement {
   ~Statement() { sqlite3_finalize(statement_); }
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
-  void bind(int i, const std::string& v) { sqlite3_bind_text(statement_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT); }
+  void bind(int i, const std::string& v) {
+    sqlite3_bind_text(statement_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+  }
   void bind(int i, std::int64_t v) { sqlite3_bind_int64(statement_, i, v); }
   void bind(int i, double v) { sqlite3_bind_double(statement_, i, v); }
   void bind_blob(int i, const std::string& v) {
@@ -44,7 +46,8 @@ class Statement {
   // SQLITE_ROW or SQLITE_DONE; anything else throws.
   int step() {
     const int rc = sqlite3_step(statement_);
-    if (rc != SQLITE_ROW && rc != SQLITE_DONE) throw std::runtime_error(std::string("SQLite: ") + sqlite3_errmsg(db_));
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE)
+      throw std::runtime_error(std::string("SQLite: ") + sqlite3_errmsg(db_));
     return rc;
   }
   void reset() {
@@ -58,12 +61,12 @@ class Statement {
   sqlite3_stmt* statement_ = nullptr;
 };
 
-
 }  // namespace
 
 TrialStore::TrialStore(const std::string& path) : path_(path) {
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr) !=
-      SQLITE_OK) {
+  if (sqlite3_open_v2(path.c_str(), &db_,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
     const std::string reason = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     throw std::runtime_error("cannot open the trial store " + path + ": " + reason +
@@ -77,7 +80,8 @@ TrialStore::TrialStore(const std::string& path) : path_(path) {
     version.step();
     const int found = sqlite3_column_int(version.get(), 0);
     if (found > kSchemaVersion) {
-      throw std::runtime_error("schema version " + std::to_string(found) + " is newer than this seek-aggregator's (" +
+      throw std::runtime_error("schema version " + std::to_string(found) +
+                               " is newer than this seek-aggregator's (" +
                                std::to_string(kSchemaVersion) + "); run a newer seek-aggregator");
     }
     execute("BEGIN IMMEDIATE");
@@ -107,7 +111,8 @@ int TrialStore::insert(const std::vector<v1::TrialRecord>& records, double recei
   int added = 0;
   try {
     Statement insert(db_,
-                     "INSERT OR IGNORE INTO trials (trial_id, robot_id, campaign, skill_id, planner, samples, label, "
+                     "INSERT OR IGNORE INTO trials (trial_id, robot_id, campaign, skill_id, "
+                     "planner, samples, label, "
                      "success, finished_at, received_at, record) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
     for (const v1::TrialRecord& r : records) {
       insert.bind(1, r.trial_id());
@@ -133,7 +138,8 @@ int TrialStore::insert(const std::vector<v1::TrialRecord>& records, double recei
   return added;
 }
 
-std::vector<v1::TrialRecord> TrialStore::select(const v1::TrialFilter& f, std::uint32_t limit) const {
+std::vector<v1::TrialRecord> TrialStore::select(const v1::TrialFilter& f,
+                                                std::uint32_t limit) const {
   std::string sql = "SELECT record FROM trials WHERE 1";
   if (!f.skill_id().empty()) sql += " AND substr(skill_id, 1, length(:skill)) = :skill";
   if (!f.planner().empty()) sql += " AND planner = :planner";
@@ -164,7 +170,8 @@ std::vector<v1::TrialRecord> TrialStore::select(const v1::TrialFilter& f, std::u
     const void* blob = sqlite3_column_blob(query.get(), 0);
     const int bytes = sqlite3_column_bytes(query.get(), 0);
     v1::TrialRecord& r = records.emplace_back();
-    if (!r.ParseFromArray(blob, bytes)) throw std::runtime_error("trial store " + path_ + ": a stored record is corrupt");
+    if (!r.ParseFromArray(blob, bytes))
+      throw std::runtime_error("trial store " + path_ + ": a stored record is corrupt");
   }
   return records;
 }

@@ -7,8 +7,8 @@
 namespace seek {
 namespace {
 
-constexpr std::array<std::string_view, kChannelCount> kNames = {
-    "x", "y", "z", "rx", "ry", "rz", "fx", "fy", "fz", "tx", "ty", "tz"};
+constexpr std::array<std::string_view, kChannelCount> kNames = {"x",  "y",  "z",  "rx", "ry", "rz",
+                                                                "fx", "fy", "fz", "tx", "ty", "tz"};
 
 std::string all_names(bool pose) {
   std::string out;
@@ -52,8 +52,8 @@ std::vector<Channel> parse_channel_names(const std::vector<std::string>& names, 
     const std::string where = std::string(what) + "[" + std::to_string(i) + "]";
     std::optional<Channel> c = parse_channel(names[i]);
     if (!c || is_pose(*c) != pose) {
-      throw InputError(where, "'" + names[i] + "' is not a " + kind + "; expected one of " +
-                                  all_names(pose));
+      throw InputError(
+          where, "'" + names[i] + "' is not a " + kind + "; expected one of " + all_names(pose));
     }
     if (std::find(out.begin(), out.end(), *c) != out.end()) {
       throw InputError(where, "'" + names[i] + "' is listed twice");

@@ -10,7 +10,8 @@ namespace {
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -56,27 +57,33 @@ CsvTable::CsvTable(std::string_view text, std::string source, std::string_view e
   for (size_t r = 1; r < last; ++r) {
     const std::string where = source_ + ":" + std::to_string(r + 1);
     if (trim(lines[r]).empty()) {
-      throw InputError(where, "empty line; every row after the header needs " + std::to_string(header_.size()) + " values");
+      throw InputError(where, "empty line; every row after the header needs " +
+                                  std::to_string(header_.size()) + " values");
     }
     rows_.push_back(split_fields(lines[r]));
     if (rows_.back().size() != header_.size()) {
-      throw InputError(where, "has " + std::to_string(rows_.back().size()) + " values; the header has " +
-                                  std::to_string(header_.size()) + " columns");
+      throw InputError(where, "has " + std::to_string(rows_.back().size()) +
+                                  " values; the header has " + std::to_string(header_.size()) +
+                                  " columns");
     }
   }
 }
 
 double CsvTable::number(std::size_t row, std::size_t column) const {
   const std::string_view field = rows_[row][column];
-  const auto fail = [&](const std::string& why) { return InputError(where(static_cast<std::ptrdiff_t>(row), column), why); };
+  const auto fail = [&](const std::string& why) {
+    return InputError(where(static_cast<std::ptrdiff_t>(row), column), why);
+  };
   if (field.empty()) throw fail("empty value; expected a number");
   double value = 0;
   const char* begin = field.data();
   const char* end = begin + field.size();
   if (*begin == '+') ++begin;  // from_chars rejects a leading '+'
   const auto [ptr, error] = std::from_chars(begin, end, value);
-  if (error == std::errc::result_out_of_range) throw fail("'" + std::string(field) + "' is out of the range of a double");
-  if (error != std::errc() || ptr != end) throw fail("'" + std::string(field) + "' is not a number");
+  if (error == std::errc::result_out_of_range)
+    throw fail("'" + std::string(field) + "' is out of the range of a double");
+  if (error != std::errc() || ptr != end)
+    throw fail("'" + std::string(field) + "' is not a number");
   if (!std::isfinite(value)) throw fail("'" + std::string(field) + "' is not a finite number");
   return value;
 }
@@ -89,7 +96,8 @@ int CsvTable::find(std::string_view name) const {
 }
 
 std::string CsvTable::where(std::ptrdiff_t row, std::size_t column, std::string_view name) const {
-  return source_ + ":" + std::to_string(row + 2) + ": column " + std::to_string(column + 1) + " (" + std::string(name) + ")";
+  return source_ + ":" + std::to_string(row + 2) + ": column " + std::to_string(column + 1) + " (" +
+         std::string(name) + ")";
 }
 
 }  // namespace seek

@@ -14,7 +14,8 @@ class CsvTable {
   // Splits `text` (which must outlive the table); `source` names it in errors. Throws
   // InputError at a missing header (saying `expected_header`), an empty line before the end,
   // or a ragged row.
-  CsvTable(std::string_view text, std::string source, std::string_view expected_header = "column names");
+  CsvTable(std::string_view text, std::string source,
+           std::string_view expected_header = "column names");
 
   const std::string& source() const { return source_; }
   const std::vector<std::string_view>& header() const { return header_; }
@@ -26,7 +27,9 @@ class CsvTable {
   int find(std::string_view name) const;
   // "source:line: column N (name)" of a row's field; row -1 is the header.
   std::string where(std::ptrdiff_t row, std::size_t column, std::string_view name) const;
-  std::string where(std::ptrdiff_t row, std::size_t column) const { return where(row, column, header_[column]); }
+  std::string where(std::ptrdiff_t row, std::size_t column) const {
+    return where(row, column, header_[column]);
+  }
   std::size_t line_of(std::size_t row) const { return row + 2; }
 
  private:

@@ -52,8 +52,9 @@ class CancelledError : public std::runtime_error {
 
 }  // namespace seek
 
-#define SEEK_CHECK(condition) \
-  ((condition) ? static_cast<void>(0) : ::seek::throw_internal_error(#condition, __FILE__, __LINE__))
+#define SEEK_CHECK(condition)         \
+  ((condition) ? static_cast<void>(0) \
+               : ::seek::throw_internal_error(#condition, __FILE__, __LINE__))
 
 #ifdef NDEBUG
 #define SEEK_DEBUG_ASSERT(condition) static_cast<void>(0)

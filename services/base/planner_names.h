@@ -14,7 +14,8 @@ namespace seek {
 
 enum class PlannerKind { kTshix, kErgodic, kSpiral, kRandomWalk };
 
-inline constexpr std::array<std::string_view, 4> kPlannerNames = {"tshix", "ergodic", "spiral", "random_walk"};
+inline constexpr std::array<std::string_view, 4> kPlannerNames = {"tshix", "ergodic", "spiral",
+                                                                  "random_walk"};
 
 // TSHIX's samples per plan when a request leaves them out. A record's planner options may leave
 // them unset (records older than the agent's filled-in defaults); every reader takes this one.

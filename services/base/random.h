@@ -19,9 +19,7 @@ class Random {
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
 
   // Uniform in (0, 1): never 0, so it is safe under log().
-  double uniform_open() {
-    return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53;
-  }
+  double uniform_open() { return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53; }
 
   // Uniform integer in [0, n), unbiased (rejection of the short last interval). n > 0.
   std::uint64_t below(std::uint64_t n);

@@ -20,9 +20,9 @@ void validate_demonstration(const Demonstration& demo, const std::string& whole,
     any_pose = any_pose || is_pose(demo.channels[i]);
     for (size_t j = 0; j < i; ++j) {
       if (demo.channels[i] == demo.channels[j]) {
-        throw InputError(demo.channels_origin.empty() ? whole : demo.channels_origin,
-                         "channel '" + std::string(channel_name(demo.channels[i])) +
-                             "' appears twice");
+        throw InputError(
+            demo.channels_origin.empty() ? whole : demo.channels_origin,
+            "channel '" + std::string(channel_name(demo.channels[i])) + "' appears twice");
       }
     }
   }
@@ -44,12 +44,11 @@ void validate_demonstration(const Demonstration& demo, const std::string& whole,
       throw InputError(locate(i, -1), "must be a finite number");
     }
     if (i > 0 && !(demo.t[i] > demo.t[i - 1])) {
-      throw InputError(locate(i, -1),
-                       demo.t[i] == demo.t[i - 1]
-                           ? "duplicate timestamp " + format_double(demo.t[i])
-                           : "must be greater than the previous timestamp (" +
-                                 format_double(demo.t[i]) + " after " +
-                                 format_double(demo.t[i - 1]) + ")");
+      throw InputError(locate(i, -1), demo.t[i] == demo.t[i - 1]
+                                          ? "duplicate timestamp " + format_double(demo.t[i])
+                                          : "must be greater than the previous timestamp (" +
+                                                format_double(demo.t[i]) + " after " +
+                                                format_double(demo.t[i - 1]) + ")");
     }
     for (Eigen::Index c = 0; c < demo.values.cols(); ++c) {
       if (!std::isfinite(demo.values(i, c))) {

@@ -16,11 +16,11 @@ namespace seek {
 inline constexpr Eigen::Index kMinDemonstrationSamples = 10;
 
 struct Demonstration {
-  std::string name;              // e.g. the file name
-  std::string channels_origin;   // where the channel list came from, for messages ("a.csv:1")
-  std::vector<Channel> channels; // pose and wrench channels, in column order
-  Eigen::VectorXd t;             // s, strictly increasing
-  Eigen::MatrixXd values;        // one row per sample, one column per channel
+  std::string name;               // e.g. the file name
+  std::string channels_origin;    // where the channel list came from, for messages ("a.csv:1")
+  std::vector<Channel> channels;  // pose and wrench channels, in column order
+  Eigen::VectorXd t;              // s, strictly increasing
+  Eigen::MatrixXd values;         // one row per sample, one column per channel
 
   Eigen::Index samples() const { return t.size(); }
   std::optional<Eigen::Index> column(Channel channel) const;

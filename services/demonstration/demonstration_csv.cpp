@@ -18,8 +18,8 @@ Demonstration parse_demonstration_csv(std::string_view text, const std::string& 
   Demonstration demo;
   demo.name = source;
   demo.channels_origin = source + ":1";
-  int t_column = -1;                       // file column of t
-  std::vector<int> channel_of_column;      // file column -> index into demo.channels, -1 for t
+  int t_column = -1;                   // file column of t
+  std::vector<int> channel_of_column;  // file column -> index into demo.channels, -1 for t
   std::vector<size_t> file_column_of_channel;
   for (size_t c = 0; c < header.size(); ++c) {
     const std::string name(header[c]);
@@ -47,7 +47,8 @@ Demonstration parse_demonstration_csv(std::string_view text, const std::string& 
 
   const size_t rows = table.rows();
   demo.t.resize(static_cast<Eigen::Index>(rows));
-  demo.values.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(demo.channels.size()));
+  demo.values.resize(static_cast<Eigen::Index>(rows),
+                     static_cast<Eigen::Index>(demo.channels.size()));
   for (size_t r = 0; r < rows; ++r) {
     for (size_t c = 0; c < header.size(); ++c) {
       const double value = table.number(r, c);
@@ -60,12 +61,11 @@ Demonstration parse_demonstration_csv(std::string_view text, const std::string& 
     }
   }
 
-  validate_demonstration(
-      demo, source, [&](Eigen::Index sample, int column) {
-        const auto row = static_cast<std::ptrdiff_t>(sample);
-        if (column < 0) return table.where(row, static_cast<size_t>(t_column), "t");
-        return table.where(row, file_column_of_channel[static_cast<size_t>(column)]);
-      });
+  validate_demonstration(demo, source, [&](Eigen::Index sample, int column) {
+    const auto row = static_cast<std::ptrdiff_t>(sample);
+    if (column < 0) return table.where(row, static_cast<size_t>(t_column), "t");
+    return table.where(row, file_column_of_channel[static_cast<size_t>(column)]);
+  });
   return demo;
 }
 

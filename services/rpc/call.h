@@ -13,8 +13,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "services/rpc/call_metrics.h"
 #include "services/base/error.h"
+#include "services/rpc/call_metrics.h"
 
 namespace seek::rpc {
 
@@ -26,7 +26,8 @@ class UnavailableError : public std::runtime_error {
 
 // What one call's log line says besides its method, status and duration.
 struct CallRecord {
-  explicit CallRecord(const char* name, std::size_t bytes = 0) : method(name), request_bytes(bytes) {}
+  explicit CallRecord(const char* name, std::size_t bytes = 0)
+      : method(name), request_bytes(bytes) {}
   const char* method;
   std::size_t request_bytes;
   std::size_t reply_bytes = 0;
@@ -38,7 +39,8 @@ inline bool past_deadline(const grpc::ServerContext* context) {
 }
 
 template <class Body>
-grpc::Status handle_call(CallMetrics* metrics, grpc::ServerContext* context, CallRecord record, Body&& body) {
+grpc::Status handle_call(CallMetrics* metrics, grpc::ServerContext* context, CallRecord record,
+                         Body&& body) {
   const auto start = std::chrono::steady_clock::now();
   metrics->record_start(record.method);
   grpc::Status status = grpc::Status::OK;
@@ -56,14 +58,17 @@ grpc::Status handle_call(CallMetrics* metrics, grpc::ServerContext* context, Cal
   } catch (const UnavailableError& e) {
     status = grpc::Status(grpc::StatusCode::UNAVAILABLE, e.what());
   } catch (const std::exception& e) {
-    status = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error (a bug in seek): ") + e.what());
+    status = grpc::Status(grpc::StatusCode::INTERNAL,
+                          std::string("internal error (a bug in seek): ") + e.what());
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   metrics->record(record.method, status.error_code(), seconds);
   if (!status.ok()) record.reply_bytes = 0;
   spdlog::info("method={} status={} ms={:.3f} request_bytes={} reply_bytes={}{}{}{}", record.method,
-               status_code_name(status.error_code()), seconds * 1000, record.request_bytes, record.reply_bytes,
-               record.details, status.ok() ? "" : " error=", status.error_message());
+               status_code_name(status.error_code()), seconds * 1000, record.request_bytes,
+               record.reply_bytes, record.details,
+               status.ok() ? "" : " error=", status.error_message());
   return status;
 }
 

@@ -10,7 +10,8 @@
 
 namespace seek::rpc {
 
-std::shared_ptr<grpc::Channel> open_client_channel(const std::string& address, const ClientTls& tls) {
+std::shared_ptr<grpc::Channel> open_client_channel(const std::string& address,
+                                                   const ClientTls& tls) {
   if (tls.cert.empty() != tls.key.empty()) {
     throw InputError(tls.cert.empty() ? "tls-cert" : "tls-key",
                      "a client certificate and its key go together (mTLS): give both, or neither");

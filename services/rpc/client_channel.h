@@ -22,7 +22,8 @@ struct ClientTls {
 
 // Throws InputError naming the option or the file when the TLS settings are incomplete or a
 // file cannot be read. The channel itself connects lazily, at the first call.
-std::shared_ptr<grpc::Channel> open_client_channel(const std::string& address, const ClientTls& tls);
+std::shared_ptr<grpc::Channel> open_client_channel(const std::string& address,
+                                                   const ClientTls& tls);
 
 // Sets a deadline `seconds` from now.
 void set_deadline(grpc::ClientContext& context, double seconds);

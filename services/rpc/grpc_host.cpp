@@ -19,9 +19,10 @@ GrpcHost::GrpcHost(const HostOptions& options, const std::vector<grpc::Service*>
 
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!options.tls_certificate_pem.empty()) {
-    grpc::SslServerCredentialsOptions ssl(options.tls_client_ca_pem.empty()
-                                              ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
-                                              : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
+    grpc::SslServerCredentialsOptions ssl(
+        options.tls_client_ca_pem.empty()
+            ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
+            : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
     ssl.pem_root_certs = options.tls_client_ca_pem;
     ssl.pem_key_cert_pairs.push_back({options.tls_private_key_pem, options.tls_certificate_pem});
     credentials = grpc::SslServerCredentials(ssl);
@@ -41,8 +42,9 @@ GrpcHost::GrpcHost(const HostOptions& options, const std::vector<grpc::Service*>
   }
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {
-    throw std::runtime_error("cannot listen on " + options.listen +
-                             " (in use, or not an address of this machine); choose another with --listen");
+    throw std::runtime_error(
+        "cannot listen on " + options.listen +
+        " (in use, or not an address of this machine); choose another with --listen");
   }
   address_ = options.listen.substr(0, options.listen.rfind(':')) + ":" + std::to_string(port_);
   set_serving(true);
@@ -52,8 +54,9 @@ GrpcHost::GrpcHost(const HostOptions& options, const std::vector<grpc::Service*>
       exposer_ = std::make_unique<prometheus::Exposer>(options.metrics_listen);
     } catch (const std::exception& e) {
       server_->Shutdown();
-      throw std::runtime_error("cannot serve metrics on " + options.metrics_listen + " (" + e.what() +
-                               "); choose another with --metrics or turn them off with --metrics off");
+      throw std::runtime_error(
+          "cannot serve metrics on " + options.metrics_listen + " (" + e.what() +
+          "); choose another with --metrics or turn them off with --metrics off");
     }
     exposer_->RegisterCollectable(metrics);
     const std::vector<int> ports = exposer_->GetListeningPorts();

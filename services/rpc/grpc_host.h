@@ -16,20 +16,21 @@ namespace seek::rpc {
 
 struct HostOptions {
   std::string listen = "127.0.0.1:50051";  // port 0: any free port (see port())
-  int threads = 0;                          // most concurrent handler threads; 0 = gRPC's default
-  int max_message_bytes = 64 << 20;         // request and reply size limit
-  std::string tls_certificate_pem;          // with the key: TLS instead of plaintext
+  int threads = 0;                         // most concurrent handler threads; 0 = gRPC's default
+  int max_message_bytes = 64 << 20;        // request and reply size limit
+  std::string tls_certificate_pem;         // with the key: TLS instead of plaintext
   std::string tls_private_key_pem;
-  std::string tls_client_ca_pem;            // if set: clients must present a certificate it signed
-  std::string metrics_listen;               // host:port of the Prometheus endpoint; empty: none
+  std::string tls_client_ca_pem;  // if set: clients must present a certificate it signed
+  std::string metrics_listen;     // host:port of the Prometheus endpoint; empty: none
 };
 
 class GrpcHost {
  public:
   // Starts serving `services`, healthy under `health_name` and ""; `program` names the
   // process in errors. Throws std::runtime_error if an address cannot be bound.
-  GrpcHost(const HostOptions& options, const std::vector<grpc::Service*>& services, const std::string& health_name,
-           std::shared_ptr<prometheus::Registry> metrics, const std::string& program);
+  GrpcHost(const HostOptions& options, const std::vector<grpc::Service*>& services,
+           const std::string& health_name, std::shared_ptr<prometheus::Registry> metrics,
+           const std::string& program);
   ~GrpcHost();
 
   int port() const { return port_; }

@@ -4,7 +4,6 @@
 // stop on SIGINT or SIGTERM.
 
 #include <signal.h>
-
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -15,8 +14,8 @@
 #include <string>
 #include <thread>
 
-#include "services/rpc/grpc_host.h"
 #include "services/base/error.h"
+#include "services/rpc/grpc_host.h"
 
 namespace seek::rpc {
 
@@ -28,8 +27,9 @@ struct HostFlags {
 };
 
 // `env_prefix` as "SEEK_PLANNER"; `default_listen` and `default_metrics` as "127.0.0.1:50051".
-void add_host_flags(CLI::App& app, HostOptions& options, HostFlags& flags, const std::string& env_prefix,
-                    const std::string& default_listen, const std::string& default_metrics);
+void add_host_flags(CLI::App& app, HostOptions& options, HostFlags& flags,
+                    const std::string& env_prefix, const std::string& default_listen,
+                    const std::string& default_metrics);
 
 // Reads the PEM files and settles --metrics off and the message limit; logging as the flags
 // say. Throws InputError naming the flag.
@@ -40,7 +40,8 @@ void apply_host_flags(HostOptions& options, const HostFlags& flags);
 sigset_t block_termination_signals();
 
 // Waits for SIGINT or SIGTERM; logs it; calls `stop` with the grace period.
-void wait_for_termination(const sigset_t& signals, double grace_seconds, const std::function<void()>& stop);
+void wait_for_termination(const sigset_t& signals, double grace_seconds,
+                          const std::function<void()>& stop);
 
 // The rest of a service's main once its flags are parsed: block the termination signals,
 // apply the host flags, start the server (InputError: exit 2; any other failure: exit 1),
@@ -48,7 +49,8 @@ void wait_for_termination(const sigset_t& signals, double grace_seconds, const s
 // code. Server has shutdown(milliseconds) and wait().
 template <class Server>
 int serve(const char* program, HostOptions& options, const HostFlags& flags,
-          const std::function<std::unique_ptr<Server>()>& start, const std::function<void(Server&)>& announce) {
+          const std::function<std::unique_ptr<Server>()>& start,
+          const std::function<void(Server&)>& announce) {
   const sigset_t signals = block_termination_signals();
   std::unique_ptr<Server> server;
   try {

@@ -13,28 +13,34 @@ void RobotProgram::offer_next_trial(KrcController& krc) {
   // A uniform start in the (half) disc, by rejection.
   Eigen::Vector2d offset;
   do {
-    offset = Eigen::Vector2d(2 * random_.uniform() - 1, 2 * random_.uniform() - 1) * options_.start_radius;
+    offset = Eigen::Vector2d(2 * random_.uniform() - 1, 2 * random_.uniform() - 1) *
+             options_.start_radius;
   } while (offset.norm() > options_.start_radius || (options_.northern_half && offset.y() < 0));
   offset += options_.start_centre;
   const double rz = options_.start_rz * (2 * random_.uniform() - 1);
   const double c = std::cos(scene_.hole[2]), s = std::sin(scene_.hole[2]);
-  ToolVector start(scene_.hole[0] + c * offset.x() - s * offset.y(), scene_.hole[1] + s * offset.x() + c * offset.y(),
-                   options_.start_height, scene_.hole[2] + rz);
+  ToolVector start(scene_.hole[0] + c * offset.x() - s * offset.y(),
+                   scene_.hole[1] + s * offset.x() + c * offset.y(), options_.start_height,
+                   scene_.hole[2] + rz);
   if (options_.teach) {
     const bool socket = scene_.pins > 0;
     if (options_.teacher_starts.empty()) {
-      start = teacher_start(scene_, trial_ - 1, std::max(options_.trials, 1), socket, random_, options_.start_height);
+      start = teacher_start(scene_, trial_ - 1, std::max(options_.trials, 1), socket, random_,
+                            options_.start_height);
     } else {
-      const Eigen::Vector2d& o = options_.teacher_starts[static_cast<std::size_t>(trial_ - 1) % options_.teacher_starts.size()];
-      start = {scene_.hole[0] + c * o.x() - s * o.y(), scene_.hole[1] + s * o.x() + c * o.y(), options_.start_height,
-               scene_.hole[2] + rz};
+      const Eigen::Vector2d& o = options_.teacher_starts[static_cast<std::size_t>(trial_ - 1) %
+                                                         options_.teacher_starts.size()];
+      start = {scene_.hole[0] + c * o.x() - s * o.y(), scene_.hole[1] + s * o.x() + c * o.y(),
+               options_.start_height, scene_.hole[2] + rz};
     }
-    teacher_ = std::make_unique<Teacher>(scene_, start, socket, options_.teacher, options_.seed * 1000 + static_cast<std::uint64_t>(trial_));
+    teacher_ = std::make_unique<Teacher>(scene_, start, socket, options_.teacher,
+                                         options_.seed * 1000 + static_cast<std::uint64_t>(trial_));
   }
   krc.hold_at(start);
   current_ = TrialTruth{};
   current_.trial = trial_;
-  current_.start_offset = {start[0] - scene_.hole[0], start[1] - scene_.hole[1], start[3] - scene_.hole[2]};
+  current_.start_offset = {start[0] - scene_.hole[0], start[1] - scene_.hole[1],
+                           start[3] - scene_.hole[2]};
   trial_time_ = 0;
   deep_time_ = 0;
   state_ = fri::ProgramState::kIdle;  // settling; offered once still
@@ -46,7 +52,8 @@ void RobotProgram::track(KrcController& krc) {
   const ToolVector pose = cell.pose();
   const double depth = -pose[2];
   current_.max_depth = std::max(current_.max_depth, depth);
-  current_.min_distance = std::min(current_.min_distance, std::hypot(pose[0] - scene_.hole[0], pose[1] - scene_.hole[1]));
+  current_.min_distance = std::min(current_.min_distance,
+                                   std::hypot(pose[0] - scene_.hole[0], pose[1] - scene_.hole[1]));
   current_.max_force = std::max(current_.max_force, cell.contact_wrench().head<3>().norm());
   if (depth >= scene_.insertion_depth) {
     if (deep_time_ == 0) deep_since_ = trial_time_;
@@ -64,7 +71,8 @@ void RobotProgram::finish_trial(KrcController& krc, const std::string& override_
   krc.fri_stop();
   krc.set_external_force(ToolVector::Zero());
   current_.duration = trial_time_;
-  current_.agent_outcome = static_cast<fri::TrialOutcome>(krc.remote_krl().ints[fri::krl::kOutcome]);
+  current_.agent_outcome =
+      static_cast<fri::TrialOutcome>(krc.remote_krl().ints[fri::krl::kOutcome]);
   current_.controller_fault = krc.fault();
   const double radius = scene_.hole_radius;
   if (current_.inserted) {
@@ -116,7 +124,8 @@ void RobotProgram::tick(KrcController& krc) {
       trial_time_ += dt;
       track(krc);
       if (teacher_) {
-        krc.set_external_force(teacher_->hand_force(krc.cell().pose(), krc.cell().velocity(), trial_time_));
+        krc.set_external_force(
+            teacher_->hand_force(krc.cell().pose(), krc.cell().velocity(), trial_time_));
         if (teacher_->done(krc.cell().pose(), dt) || trial_time_ > options_.teacher.max_time) {
           krc.set_external_force(ToolVector::Zero());
           finish_trial(krc, "");

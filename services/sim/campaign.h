@@ -9,27 +9,27 @@
 #include <vector>
 
 #include "robot_agent/fri/handshake.h"
+#include "services/base/random.h"
 #include "services/sim/demonstrator.h"
 #include "services/sim/krc.h"
-#include "services/base/random.h"
 
 namespace seek::sim {
 
 struct CampaignOptions {
-  int trials = 0;                      // 0: one trial after another until the remote sends kStop
+  int trials = 0;  // 0: one trial after another until the remote sends kStop
   std::uint64_t seed = 1;
-  std::int32_t campaign_id = 0;        // on the KRL; seek-sim uses its start time
+  std::int32_t campaign_id = 0;  // on the KRL; seek-sim uses its start time
   // Starts: uniform in a disc around `start_centre` (target frame), optionally only its half
   // with y >= centre (the socket's "northern hemisphere"), and an angle uniform in +-start_rz.
   Eigen::Vector2d start_centre{0.0, 0.010};
   double start_radius = 0.015;
   bool northern_half = false;
   double start_rz = 0.0;
-  double start_height = 0.0005;        // m above the surface, held until command mode
-  double settle_time = 0.05;           // s held still before offering the trial
-  double good_link_before_start = 0.2; // s of at least OK link quality before friStart
-  double trial_time_limit = 900;       // s of simulated time: the program's own watchdog
-  double done_hold = 0.05;             // s held after a trial
+  double start_height = 0.0005;         // m above the surface, held until command mode
+  double settle_time = 0.05;            // s held still before offering the trial
+  double good_link_before_start = 0.2;  // s of at least OK link quality before friStart
+  double trial_time_limit = 900;        // s of simulated time: the program's own watchdog
+  double done_hold = 0.05;              // s held after a trial
   // Teaching: each trial the scripted blind teacher guides the robot (in command mode with
   // the remote commanding zero stiffness: gravity compensation) from a worst-case start until
   // the tool drops into the hole; the program then ends the trial.
@@ -75,9 +75,9 @@ class RobotProgram {
   Random random_;
   fri::ProgramState state_ = fri::ProgramState::kIdle;
   int trial_ = 0;
-  double state_time_ = 0;    // s in the current state
-  double trial_time_ = 0;    // s in command mode
-  double deep_time_ = 0;     // s continuously past the insertion depth
+  double state_time_ = 0;  // s in the current state
+  double trial_time_ = 0;  // s in command mode
+  double deep_time_ = 0;   // s continuously past the insertion depth
   double deep_since_ = 0;
   TrialTruth current_;
   std::unique_ptr<Teacher> teacher_;

@@ -3,7 +3,6 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -63,7 +62,8 @@ void SimulationCell::step(const ImpedanceTarget& target, double duration) {
     for (int i = 0; i < 4; ++i) {
       double error = target.setpoint[i] - data_->qpos[i];
       if (i == 3) error = std::remainder(error, 2 * std::numbers::pi);
-      const double damping = 2 * target.damping_ratio[i] * std::sqrt(std::max(target.stiffness[i], 0.0) * mass[i]);
+      const double damping =
+          2 * target.damping_ratio[i] * std::sqrt(std::max(target.stiffness[i], 0.0) * mass[i]);
       force[i] = target.stiffness[i] * error - damping * data_->qvel[i] + target.added_wrench[i];
     }
     apply(force);
@@ -80,9 +80,13 @@ void SimulationCell::step_with_force(const ToolVector& force, double duration) {
   }
 }
 
-ToolVector SimulationCell::pose() const { return {data_->qpos[0], data_->qpos[1], data_->qpos[2], data_->qpos[3]}; }
+ToolVector SimulationCell::pose() const {
+  return {data_->qpos[0], data_->qpos[1], data_->qpos[2], data_->qpos[3]};
+}
 
-ToolVector SimulationCell::velocity() const { return {data_->qvel[0], data_->qvel[1], data_->qvel[2], data_->qvel[3]}; }
+ToolVector SimulationCell::velocity() const {
+  return {data_->qvel[0], data_->qvel[1], data_->qvel[2], data_->qvel[3]};
+}
 
 Eigen::Matrix<double, 6, 1> SimulationCell::contact_wrench() const {
   Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
@@ -98,7 +102,8 @@ Eigen::Matrix<double, 6, 1> SimulationCell::contact_wrench() const {
     // from geom1 to geom2 along the normal.
     Eigen::Vector3d force = Eigen::Vector3d::Zero();
     for (int axis = 0; axis < 3; ++axis) {
-      force += local[axis] * Eigen::Vector3d(contact.frame[3 * axis], contact.frame[3 * axis + 1], contact.frame[3 * axis + 2]);
+      force += local[axis] * Eigen::Vector3d(contact.frame[3 * axis], contact.frame[3 * axis + 1],
+                                             contact.frame[3 * axis + 2]);
     }
     if (tool1) force = -force;
     const Eigen::Vector3d at(contact.pos[0], contact.pos[1], contact.pos[2]);

@@ -4,11 +4,10 @@
 #include <numbers>
 #include <vector>
 
-
 namespace seek::sim {
 
-Teacher::Teacher(const Scene& scene, const ToolVector& start, bool rotate, const TeacherOptions& options,
-                 std::uint64_t seed)
+Teacher::Teacher(const Scene& scene, const ToolVector& start, bool rotate,
+                 const TeacherOptions& options, std::uint64_t seed)
     : scene_(scene), options_(options), random_(seed), start_(start), rotate_(rotate) {
   // The teacher's guess of the hole: part of the way there, with an error.
   belief_ = start.head<2>() + options.belief_fraction * (scene.hole.head<2>() - start.head<2>());
@@ -27,16 +26,20 @@ ToolVector Teacher::hand_force(const ToolVector& pose, const ToolVector& velocit
     jitter_ = 0.8 * jitter_ + Eigen::Vector2d(random_.normal(), random_.normal()) * o.tremor * 0.6;
     next_update_ += o.sample_period;
   }
-  const Eigen::Vector2d target = belief_ + radius_ * Eigen::Vector2d(std::cos(angle_), std::sin(angle_)) + jitter_;
+  const Eigen::Vector2d target =
+      belief_ + radius_ * Eigen::Vector2d(std::cos(angle_), std::sin(angle_)) + jitter_;
   const double hand_damping = 2 * o.hand_damping_ratio * std::sqrt(o.hand_stiffness * mass_);
   ToolVector force;
-  force.head<2>() = o.hand_stiffness * (target - pose.head<2>()) - hand_damping * velocity.head<2>();
+  force.head<2>() =
+      o.hand_stiffness * (target - pose.head<2>()) - hand_damping * velocity.head<2>();
   force[2] = -o.press_force;
   force[3] = 0;
   if (rotate_) {
-    const double rz_target = start_[3] + o.turn_amplitude * std::sin(2 * std::numbers::pi * time / o.turn_period);
+    const double rz_target =
+        start_[3] + o.turn_amplitude * std::sin(2 * std::numbers::pi * time / o.turn_period);
     const double k = 0.05;  // Nm/rad of the wrist's turn
-    force[3] = k * std::remainder(rz_target - pose[3], 2 * std::numbers::pi) - 2 * 0.9 * std::sqrt(k * 2e-4) * velocity[3];
+    force[3] = k * std::remainder(rz_target - pose[3], 2 * std::numbers::pi) -
+               2 * 0.9 * std::sqrt(k * 2e-4) * velocity[3];
   }
   return force;
 }
@@ -46,15 +49,18 @@ bool Teacher::done(const ToolVector& pose, double dt) {
   return deep_time_ >= 0.3;
 }
 
-ToolVector teacher_start(const Scene& scene, int index, int count, bool socket, Random& random, double height) {
-  const double angle = 2 * std::numbers::pi * (static_cast<double>(index) + 0.3 * random.uniform()) / count;
-  const double distance = socket ? 0.005 + 0.002 * random.uniform() : 0.018 + 0.006 * random.uniform();
-  return {scene.hole[0] + distance * std::cos(angle), scene.hole[1] + distance * std::sin(angle), height,
-          scene.hole[2] + (socket ? 0.15 * (2 * random.uniform() - 1) : 0)};
+ToolVector teacher_start(const Scene& scene, int index, int count, bool socket, Random& random,
+                         double height) {
+  const double angle =
+      2 * std::numbers::pi * (static_cast<double>(index) + 0.3 * random.uniform()) / count;
+  const double distance =
+      socket ? 0.005 + 0.002 * random.uniform() : 0.018 + 0.006 * random.uniform();
+  return {scene.hole[0] + distance * std::cos(angle), scene.hole[1] + distance * std::sin(angle),
+          height, scene.hole[2] + (socket ? 0.15 * (2 * random.uniform() - 1) : 0)};
 }
 
-DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, bool rotate, const TeacherOptions& o,
-                                std::uint64_t seed) {
+DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, bool rotate,
+                                const TeacherOptions& o, std::uint64_t seed) {
   cell.reset(start);
   Teacher teacher(cell.scene(), start, rotate, o, seed);
   const double dt = cell.timestep();
@@ -87,12 +93,14 @@ DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, b
   }
 
   Demonstration& demo = result.demonstration;
-  demo.channels = rotate ? std::vector<Channel>{Channel::kX, Channel::kY, Channel::kZ, Channel::kRz, Channel::kFx,
-                                                Channel::kFy, Channel::kFz, Channel::kTz}
-                         : std::vector<Channel>{Channel::kX, Channel::kY, Channel::kZ, Channel::kFx, Channel::kFy,
-                                                Channel::kFz};
+  demo.channels = rotate
+                      ? std::vector<Channel>{Channel::kX,  Channel::kY,  Channel::kZ,  Channel::kRz,
+                                             Channel::kFx, Channel::kFy, Channel::kFz, Channel::kTz}
+                      : std::vector<Channel>{Channel::kX,  Channel::kY,  Channel::kZ,
+                                             Channel::kFx, Channel::kFy, Channel::kFz};
   demo.t = Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size()));
-  demo.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(demo.channels.size()));
+  demo.values.resize(static_cast<Eigen::Index>(rows.size()),
+                     static_cast<Eigen::Index>(demo.channels.size()));
   for (size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];
     if (rotate) {

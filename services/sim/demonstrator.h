@@ -10,17 +10,17 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "services/sim/cell.h"
 #include "services/base/random.h"
 #include "services/demonstration/demonstration.h"
+#include "services/sim/cell.h"
 
 namespace seek::sim {
 
 struct TeacherOptions {
-  double speed = 0.012;           // m/s along the spiral
-  double pitch = 0.0025;          // m between loops
-  double press_force = 12;        // N into the surface
-  double hand_stiffness = 2000;   // N/m of the hand's pull towards its target
+  double speed = 0.012;          // m/s along the spiral
+  double pitch = 0.0025;         // m between loops
+  double press_force = 12;       // N into the surface
+  double hand_stiffness = 2000;  // N/m of the hand's pull towards its target
   double hand_damping_ratio = 0.9;
   double belief_fraction = 0.35;  // how far from the start towards the hole the teacher guesses
   double belief_error = 0.003;    // m, std of the guess
@@ -34,7 +34,8 @@ struct TeacherOptions {
 // The teacher's hand, step by step: the force it puts on the tool.
 class Teacher {
  public:
-  Teacher(const Scene& scene, const ToolVector& start, bool rotate, const TeacherOptions& options, std::uint64_t seed);
+  Teacher(const Scene& scene, const ToolVector& start, bool rotate, const TeacherOptions& options,
+          std::uint64_t seed);
 
   // The hand's force (x, y, z, tz) at `time` s for the tool's pose and velocity; call once per
   // sample period or faster.
@@ -62,7 +63,8 @@ struct DemonstrationResult {
 
 // The worst-case start of teacher `index` of `count`, as in the paper: at the edge of the
 // search area, around the target.
-ToolVector teacher_start(const Scene& scene, int index, int count, bool socket, Random& random, double height);
+ToolVector teacher_start(const Scene& scene, int index, int count, bool socket, Random& random,
+                         double height);
 
 // Records one demonstration from `start` (x, y, z, rz); `rotate`: the teacher also turns about z.
 DemonstrationResult demonstrate(SimulationCell& cell, const ToolVector& start, bool rotate,

@@ -26,12 +26,18 @@ bool all_zero(const fri::Frame& frame) {
 
 std::string_view to_string(KrcFault fault) {
   switch (fault) {
-    case KrcFault::kNone: return "none";
-    case KrcFault::kLinkQuality: return "link quality below OK in command mode";
-    case KrcFault::kFlagsChanged: return "cmdFlags changed during command mode";
-    case KrcFault::kUninitialisedSetpoint: return "FRI interpolation error: uninitialised Cartesian setpoint";
-    case KrcFault::kSetpointJump: return "Cartesian setpoint jump";
-    case KrcFault::kLimitsExceeded: return "stiffness, damping or wrench outside limits";
+    case KrcFault::kNone:
+      return "none";
+    case KrcFault::kLinkQuality:
+      return "link quality below OK in command mode";
+    case KrcFault::kFlagsChanged:
+      return "cmdFlags changed during command mode";
+    case KrcFault::kUninitialisedSetpoint:
+      return "FRI interpolation error: uninitialised Cartesian setpoint";
+    case KrcFault::kSetpointJump:
+      return "Cartesian setpoint jump";
+    case KrcFault::kLimitsExceeded:
+      return "stiffness, damping or wrench outside limits";
   }
   return "unknown";
 }
@@ -76,10 +82,20 @@ void KrcController::measure(fri::Measurement* m, std::uint16_t sequence, double 
 
   const ToolVector pose = cell_.pose();
   // A Cartesian robot: the "joints" are x, y, z, rz.
-  m->measured_joint_position = {static_cast<float>(pose[0]), static_cast<float>(pose[1]), static_cast<float>(pose[2]),
-                                static_cast<float>(pose[3]), 0, 0, 0};
-  m->commanded_joint_position = {static_cast<float>(commanded_[0]), static_cast<float>(commanded_[1]),
-                                 static_cast<float>(commanded_[2]), static_cast<float>(commanded_[3]), 0, 0, 0};
+  m->measured_joint_position = {static_cast<float>(pose[0]),
+                                static_cast<float>(pose[1]),
+                                static_cast<float>(pose[2]),
+                                static_cast<float>(pose[3]),
+                                0,
+                                0,
+                                0};
+  m->commanded_joint_position = {static_cast<float>(commanded_[0]),
+                                 static_cast<float>(commanded_[1]),
+                                 static_cast<float>(commanded_[2]),
+                                 static_cast<float>(commanded_[3]),
+                                 0,
+                                 0,
+                                 0};
   m->commanded_joint_offset = {};
   m->measured_cartesian_pose = frame_of(pose);
   m->commanded_cartesian_pose = frame_of(commanded_);
@@ -88,8 +104,8 @@ void KrcController::measure(fri::Measurement* m, std::uint16_t sequence, double 
   const Eigen::Matrix<double, 6, 1> world = cell_.contact_wrench();
   const double c = std::cos(pose[3]), sn = std::sin(pose[3]);
   Eigen::Matrix<double, 6, 1> tool;
-  tool << c * world[0] + sn * world[1], -sn * world[0] + c * world[1], world[2], c * world[3] + sn * world[4],
-      -sn * world[3] + c * world[4], world[5];
+  tool << c * world[0] + sn * world[1], -sn * world[0] + c * world[1], world[2],
+      c * world[3] + sn * world[4], -sn * world[3] + c * world[4], world[5];
   m->estimated_external_wrench = fri::to_wrench(tool);
   m->measured_joint_torque = {};
   m->estimated_external_joint_torque = {};
@@ -103,7 +119,8 @@ KrcFault KrcController::check(const fri::Command& command) const {
   if (all_zero(command.cartesian_pose)) return KrcFault::kUninitialisedSetpoint;
   const ToolVector setpoint = tool_pose_of(command.cartesian_pose);
   if ((setpoint.head<3>() - commanded_.head<3>()).norm() > limits_.max_step ||
-      std::abs(std::remainder(setpoint[3] - commanded_[3], 2 * std::numbers::pi)) > limits_.max_step_rz) {
+      std::abs(std::remainder(setpoint[3] - commanded_[3], 2 * std::numbers::pi)) >
+          limits_.max_step_rz) {
     return KrcFault::kSetpointJump;
   }
   // The limits apply to the float32 values on the wire.
@@ -113,11 +130,14 @@ KrcFault KrcController::check(const fri::Command& command) const {
   const auto& k = command.cartesian_stiffness;
   const auto& d = command.cartesian_damping;
   for (int i = 0; i < 3; ++i) {
-    if (outside(k[static_cast<size_t>(i)], limits_.min_stiffness, limits_.max_stiffness)) return KrcFault::kLimitsExceeded;
+    if (outside(k[static_cast<size_t>(i)], limits_.min_stiffness, limits_.max_stiffness))
+      return KrcFault::kLimitsExceeded;
   }
-  if (outside(k[3], limits_.min_stiffness_rz, limits_.max_stiffness_rz)) return KrcFault::kLimitsExceeded;
+  if (outside(k[3], limits_.min_stiffness_rz, limits_.max_stiffness_rz))
+    return KrcFault::kLimitsExceeded;
   for (int i = 0; i < 4; ++i) {
-    if (outside(d[static_cast<size_t>(i)], limits_.min_damping, limits_.max_damping)) return KrcFault::kLimitsExceeded;
+    if (outside(d[static_cast<size_t>(i)], limits_.min_damping, limits_.max_damping))
+      return KrcFault::kLimitsExceeded;
   }
   const auto& w = command.additional_wrench;
   if (std::hypot(w[0], w[1], w[2]) > limits_.max_force || std::abs(w[3]) > limits_.max_torque) {

@@ -25,12 +25,12 @@
 namespace seek::sim {
 
 struct KrcLimits {
-  double max_step = 0.002;            // m of setpoint change per period
-  double max_step_rz = 0.02;          // rad per period
-  double min_stiffness = 0.01, max_stiffness = 5000;          // N/m
-  double min_stiffness_rz = 0.01, max_stiffness_rz = 300;     // Nm/rad
+  double max_step = 0.002;                                 // m of setpoint change per period
+  double max_step_rz = 0.02;                               // rad per period
+  double min_stiffness = 0.01, max_stiffness = 5000;       // N/m
+  double min_stiffness_rz = 0.01, max_stiffness_rz = 300;  // Nm/rad
   double min_damping = 0.1, max_damping = 1.0;
-  double max_force = 150, max_torque = 15;                    // N, Nm
+  double max_force = 150, max_torque = 15;  // N, Nm
 };
 
 enum class KrcFault {
@@ -85,12 +85,12 @@ class KrcController {
   fri::LinkSummary link_summary_;
   std::uint16_t last_sequence_ = 0;
   double good_link_time_ = 0;
-  ImpedanceTarget target_;            // what the servo tracks now
+  ImpedanceTarget target_;  // what the servo tracks now
   ToolVector external_force_ = ToolVector::Zero();
   ToolVector commanded_ = ToolVector::Zero();  // the commanded pose (cmdCartPos)
-  std::uint32_t command_flags_ = 0;   // latched at friStart
-  fri::KrlData remote_krl_{};         // $FRI_FRM_* of the last command
-  fri::KrlData program_krl_{};        // $FRI_TO_* the program sends
+  std::uint32_t command_flags_ = 0;            // latched at friStart
+  fri::KrlData remote_krl_{};                  // $FRI_FRM_* of the last command
+  fri::KrlData program_krl_{};                 // $FRI_TO_* the program sends
 };
 
 using fri::frame_of;

@@ -11,17 +11,17 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
 #include "robot_agent/fri/udp.h"
-#include "services/sim/campaign.h"
-#include "services/sim/demonstrator.h"
 #include "seek/v1/campaign.pb.h"
 #include "services/demonstration/demonstration_csv.h"
+#include "services/sim/campaign.h"
+#include "services/sim/demonstrator.h"
 
 namespace {
 
@@ -34,8 +34,8 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-std::string truth_line(const seek::sim::TrialTruth& t, const seek::sim::Scene& scene, const std::string& kind,
-                       std::uint64_t seed) {
+std::string truth_line(const seek::sim::TrialTruth& t, const seek::sim::Scene& scene,
+                       const std::string& kind, std::uint64_t seed) {
   seek::v1::TrialTruth m;
   m.set_trial(static_cast<std::uint32_t>(t.trial));
   m.set_scene(kind);
@@ -77,9 +77,10 @@ struct Lateness {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"seek-sim: a simulated KUKA LWR4+ cell that plays the KRC over FRI (MuJoCo), with trial\n"
-               "campaigns and ground truth, and a scripted blind demonstrator.",
-               "seek-sim"};
+  CLI::App app{
+      "seek-sim: a simulated KUKA LWR4+ cell that plays the KRC over FRI (MuJoCo), with trial\n"
+      "campaigns and ground truth, and a scripted blind demonstrator.",
+      "seek-sim"};
   seek::sim::SceneParameters scene_parameters;
   seek::sim::CampaignOptions campaign;
   std::string scene_name = "peg", remote = "127.0.0.1:49938", mode = "lockstep", output;
@@ -89,64 +90,122 @@ int main(int argc, char** argv) {
   std::vector<double> hole_xy, start_centre;
 
   app.add_option("--scene", scene_name, "peg (2-D peg-in-hole) or socket (3-D Europlug-in-socket)")
-      ->check(CLI::IsMember({"peg", "socket"}))->capture_default_str();
-  app.add_option("--remote", remote, "HOST:PORT where the FRI remote listens")->capture_default_str();
-  app.add_option("--period", period, "FRI sample period, s")->check(CLI::Range(0.001, 0.1))->capture_default_str();
-  app.add_option("--mode", mode, "lockstep: step when the answer arrives (as fast as the remote); realtime: keep the "
-                                 "wall-clock period")
-      ->check(CLI::IsMember({"lockstep", "realtime"}))->capture_default_str();
-  app.add_option("--answer-timeout", answer_timeout, "lockstep: s to wait for an answer before counting a miss")
-      ->check(CLI::Range(0.0001, 10.0))->capture_default_str();
-  app.add_option("--duration", duration, "Stop after this many simulated seconds (0: when the campaign ends)");
+      ->check(CLI::IsMember({"peg", "socket"}))
+      ->capture_default_str();
+  app.add_option("--remote", remote, "HOST:PORT where the FRI remote listens")
+      ->capture_default_str();
+  app.add_option("--period", period, "FRI sample period, s")
+      ->check(CLI::Range(0.001, 0.1))
+      ->capture_default_str();
+  app.add_option(
+         "--mode", mode,
+         "lockstep: step when the answer arrives (as fast as the remote); realtime: keep the "
+         "wall-clock period")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  app.add_option("--answer-timeout", answer_timeout,
+                 "lockstep: s to wait for an answer before counting a miss")
+      ->check(CLI::Range(0.0001, 10.0))
+      ->capture_default_str();
+  app.add_option("--duration", duration,
+                 "Stop after this many simulated seconds (0: when the campaign ends)");
   app.add_option("-o,--output", output, "Folder for truth.jsonl, scene.xml and demonstrations");
-  app.add_flag("--realtime-priority", realtime_priority, "SCHED_FIFO and locked memory (needs privileges)");
+  app.add_flag("--realtime-priority", realtime_priority,
+               "SCHED_FIFO and locked memory (needs privileges)");
   app.add_flag("-q,--quiet", quiet, "No progress lines");
 
   const std::string scene_group = "Scene";
-  app.add_option("--hole", hole_xy, "Target position x,y in the world, m")->delimiter(',')->expected(2)->group(scene_group);
-  app.add_option("--hole-angle", scene_parameters.hole_angle, "Socket orientation about z, rad")->group(scene_group);
-  app.add_option("--friction", scene_parameters.friction, "Sliding friction tool-fixture")->capture_default_str()->group(scene_group);
-  app.add_option("--joint-friction", scene_parameters.tool.joint_friction, "Coulomb friction of each translation, N")
-      ->capture_default_str()->group(scene_group);
-  app.add_option("--tool-mass", scene_parameters.tool.mass, "kg")->capture_default_str()->group(scene_group);
-  app.add_option("--hole-radius", scene_parameters.peg.hole_radius, "peg: m")->capture_default_str()->group(scene_group);
-  app.add_option("--clearance", scene_parameters.peg.clearance, "peg: m between peg and hole")->capture_default_str()->group(scene_group);
-  app.add_option("--chamfer", scene_parameters.peg.chamfer, "peg: m, 45-degree bevel of the hole")->capture_default_str()->group(scene_group);
-  app.add_option("--insertion-depth", scene_parameters.peg.insertion_depth, "m below the surface that counts as in")
-      ->capture_default_str()->group(scene_group);
-  app.add_option("--valley-width", scene_parameters.socket.valley_width, "socket: m")->capture_default_str()->group(scene_group);
-  app.add_option("--valley-depth", scene_parameters.socket.valley_depth, "socket: m")->capture_default_str()->group(scene_group);
+  app.add_option("--hole", hole_xy, "Target position x,y in the world, m")
+      ->delimiter(',')
+      ->expected(2)
+      ->group(scene_group);
+  app.add_option("--hole-angle", scene_parameters.hole_angle, "Socket orientation about z, rad")
+      ->group(scene_group);
+  app.add_option("--friction", scene_parameters.friction, "Sliding friction tool-fixture")
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--joint-friction", scene_parameters.tool.joint_friction,
+                 "Coulomb friction of each translation, N")
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--tool-mass", scene_parameters.tool.mass, "kg")
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--hole-radius", scene_parameters.peg.hole_radius, "peg: m")
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--clearance", scene_parameters.peg.clearance, "peg: m between peg and hole")
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--chamfer", scene_parameters.peg.chamfer, "peg: m, 45-degree bevel of the hole")
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--insertion-depth", scene_parameters.peg.insertion_depth,
+                 "m below the surface that counts as in")
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--valley-width", scene_parameters.socket.valley_width, "socket: m")
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--valley-depth", scene_parameters.socket.valley_depth, "socket: m")
+      ->capture_default_str()
+      ->group(scene_group);
 
   const std::string campaign_group = "Campaign";
-  app.add_option("--trials", campaign.trials, "Trials (0: until the remote sends stop)")->capture_default_str()->group(campaign_group);
-  app.add_option("--seed", campaign.seed, "Seed of the start offsets")->capture_default_str()->group(campaign_group);
-  app.add_option("--start-centre", start_centre, "Centre of the start region relative to the target, x,y m")
-      ->delimiter(',')->expected(2)->group(campaign_group);
-  app.add_option("--start-radius", campaign.start_radius, "Radius of the start region, m")->capture_default_str()->group(campaign_group);
-  app.add_flag("--northern", campaign.northern_half, "Only the half of the start region with y >= its centre")->group(campaign_group);
-  app.add_option("--start-rz", campaign.start_rz, "Start angle uniform in +-this, rad")->capture_default_str()->group(campaign_group);
-  app.add_option("--trial-time-limit", campaign.trial_time_limit, "Simulated s before the program ends a trial")
-      ->capture_default_str()->group(campaign_group);
+  app.add_option("--trials", campaign.trials, "Trials (0: until the remote sends stop)")
+      ->capture_default_str()
+      ->group(campaign_group);
+  app.add_option("--seed", campaign.seed, "Seed of the start offsets")
+      ->capture_default_str()
+      ->group(campaign_group);
+  app.add_option("--start-centre", start_centre,
+                 "Centre of the start region relative to the target, x,y m")
+      ->delimiter(',')
+      ->expected(2)
+      ->group(campaign_group);
+  app.add_option("--start-radius", campaign.start_radius, "Radius of the start region, m")
+      ->capture_default_str()
+      ->group(campaign_group);
+  app.add_flag("--northern", campaign.northern_half,
+               "Only the half of the start region with y >= its centre")
+      ->group(campaign_group);
+  app.add_option("--start-rz", campaign.start_rz, "Start angle uniform in +-this, rad")
+      ->capture_default_str()
+      ->group(campaign_group);
+  app.add_option("--trial-time-limit", campaign.trial_time_limit,
+                 "Simulated s before the program ends a trial")
+      ->capture_default_str()
+      ->group(campaign_group);
 
   const std::string teacher_group = "Demonstrator";
-  app.add_option("--demonstrate", demonstrations, "Record this many blind demonstrations into --output and exit")
+  app.add_option("--demonstrate", demonstrations,
+                 "Record this many blind demonstrations into --output and exit")
       ->group(teacher_group);
   app.add_flag("--teach", campaign.teach,
-               "Teaching campaign over FRI: the scripted teacher guides the robot each trial while the remote "
+               "Teaching campaign over FRI: the scripted teacher guides the robot each trial while "
+               "the remote "
                "(seek-agent --record) commands zero stiffness and records")
       ->group(teacher_group);
-  app.add_option("--teacher-speed", campaign.teacher.speed, "m/s")->capture_default_str()->group(teacher_group);
-  app.add_option("--teacher-press", campaign.teacher.press_force, "N")->capture_default_str()->group(teacher_group);
-  app.add_option("--teacher-tremor", campaign.teacher.tremor, "m")->capture_default_str()->group(teacher_group);
+  app.add_option("--teacher-speed", campaign.teacher.speed, "m/s")
+      ->capture_default_str()
+      ->group(teacher_group);
+  app.add_option("--teacher-press", campaign.teacher.press_force, "N")
+      ->capture_default_str()
+      ->group(teacher_group);
+  app.add_option("--teacher-tremor", campaign.teacher.tremor, "m")
+      ->capture_default_str()
+      ->group(teacher_group);
   std::vector<double> teacher_starts;
   app.add_option("--teacher-starts", teacher_starts,
-                 "With --teach: x1,y1[,x2,y2...] where the teachers start, relative to the target, m (one per trial, "
+                 "With --teach: x1,y1[,x2,y2...] where the teachers start, relative to the target, "
+                 "m (one per trial, "
                  "cycling; the angle as --start-rz); default: worst-case starts around the target")
       ->delimiter(',')
       ->group(teacher_group);
   CLI11_PARSE(app, argc, argv);
   if (teacher_starts.size() % 2 != 0) {
-    std::fprintf(stderr, "seek-sim: error: --teacher-starts: %zu numbers; expected pairs x,y\n", teacher_starts.size());
+    std::fprintf(stderr, "seek-sim: error: --teacher-starts: %zu numbers; expected pairs x,y\n",
+                 teacher_starts.size());
     return 2;
   }
   for (std::size_t i = 0; i + 1 < teacher_starts.size(); i += 2) {
@@ -189,19 +248,22 @@ int main(int argc, char** argv) {
       // Worst-case starts, as in the paper: around the hole at the edge of the search area.
       const seek::sim::ToolVector start =
           seek::sim::teacher_start(scene, i, demonstrations, socket, random, campaign.start_height);
-      seek::sim::DemonstrationResult r = seek::sim::demonstrate(*cell, start, socket, campaign.teacher, campaign.seed * 1000 + static_cast<std::uint64_t>(i));
+      seek::sim::DemonstrationResult r =
+          seek::sim::demonstrate(*cell, start, socket, campaign.teacher,
+                                 campaign.seed * 1000 + static_cast<std::uint64_t>(i));
       char name[64];
       std::snprintf(name, sizeof name, "demo_%02d.csv", i + 1);
       std::ofstream(output + "/" + name) << format_demonstration_csv(r.demonstration);
       ++written;
       if (!quiet) {
-        std::printf("demonstration %d/%d: %s after %.1f s (%ld samples) -> %s/%s\n", i + 1, demonstrations,
-                    r.inserted ? "inserted" : "gave up", r.time, static_cast<long>(r.demonstration.samples()),
-                    output.c_str(), name);
+        std::printf("demonstration %d/%d: %s after %.1f s (%ld samples) -> %s/%s\n", i + 1,
+                    demonstrations, r.inserted ? "inserted" : "gave up", r.time,
+                    static_cast<long>(r.demonstration.samples()), output.c_str(), name);
         std::fflush(stdout);
       }
     }
-    if (cell->warnings() > 0) std::fprintf(stderr, "seek-sim: warning: MuJoCo raised %d warnings\n", cell->warnings());
+    if (cell->warnings() > 0)
+      std::fprintf(stderr, "seek-sim: warning: MuJoCo raised %d warnings\n", cell->warnings());
     return written == demonstrations ? 0 : 1;
   }
 
@@ -217,8 +279,10 @@ int main(int argc, char** argv) {
   if (realtime_priority) {
     sched_param priority{};
     priority.sched_priority = 80;
-    if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-      std::fprintf(stderr, "seek-sim: warning: no real-time priority (run as root or with CAP_SYS_NICE)\n");
+    if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0 ||
+        mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      std::fprintf(stderr,
+                   "seek-sim: warning: no real-time priority (run as root or with CAP_SYS_NICE)\n");
     }
   }
   std::signal(SIGINT, on_signal);
@@ -231,9 +295,10 @@ int main(int argc, char** argv) {
   std::ofstream truth;
   if (!output.empty()) truth.open(output + "/truth.jsonl", std::ios::app);
   if (!quiet) {
-    std::printf("seek-sim: %s scene (%d geoms), streaming FRI to %s every %.1f ms in %s mode; %s\n", scene_name.c_str(),
-                scene.geoms, remote.c_str(), period * 1000, mode.c_str(),
-                campaign.trials > 0 ? (std::to_string(campaign.trials) + " trials").c_str() : "trials until stopped");
+    std::printf("seek-sim: %s scene (%d geoms), streaming FRI to %s every %.1f ms in %s mode; %s\n",
+                scene_name.c_str(), scene.geoms, remote.c_str(), period * 1000, mode.c_str(),
+                campaign.trials > 0 ? (std::to_string(campaign.trials) + " trials").c_str()
+                                    : "trials until stopped");
     std::fflush(stdout);
   }
 
@@ -265,12 +330,15 @@ int main(int argc, char** argv) {
     // has a period from when the measurement actually left: a simulator late by its own
     // scheduling (a busy or virtual machine) is not a bad link, and is counted apart.
     bool answered = false;
-    const auto wait_until = realtime ? sent_at + period_duration - std::chrono::microseconds(200)
-                                     : sent_at + std::chrono::microseconds(static_cast<long>(answer_timeout * 1e6));
+    const auto wait_until =
+        realtime ? sent_at + period_duration - std::chrono::microseconds(200)
+                 : sent_at + std::chrono::microseconds(static_cast<long>(answer_timeout * 1e6));
     while (!answered) {
-      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(wait_until - Clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::microseconds>(wait_until - Clock::now());
       if (left.count() <= 0) break;
-      if (socket->receive(&command, left) && command.header.reflected_sequence == sequence) answered = true;
+      if (socket->receive(&command, left) && command.header.reflected_sequence == sequence)
+        answered = true;
     }
     krc.advance(answered ? &command : nullptr, seconds_since(start));
     program.tick(krc);
@@ -285,23 +353,31 @@ int main(int argc, char** argv) {
       inserted += t.inserted ? 1 : 0;
       if (truth.is_open()) truth << truth_line(t, scene, scene_name, campaign.seed) << std::endl;
       if (!quiet) {
-        std::printf("trial %d%s: %s%s, agent: %s, %.1f s simulated, peak contact force %.0f N (%d/%d inserted; %.1fx real time)\n",
-                    t.trial, campaign.trials > 0 ? ("/" + std::to_string(campaign.trials)).c_str() : "", t.reason.c_str(),
-                    t.inserted ? (" after " + std::to_string(t.time_to_insertion).substr(0, 5) + " s").c_str() : "",
-                    seek::fri::to_string(t.agent_outcome), t.duration, t.max_force, inserted, trials_done,
-                    cell->time() / seconds_since(start));
+        std::printf(
+            "trial %d%s: %s%s, agent: %s, %.1f s simulated, peak contact force %.0f N (%d/%d "
+            "inserted; %.1fx real time)\n",
+            t.trial, campaign.trials > 0 ? ("/" + std::to_string(campaign.trials)).c_str() : "",
+            t.reason.c_str(),
+            t.inserted
+                ? (" after " + std::to_string(t.time_to_insertion).substr(0, 5) + " s").c_str()
+                : "",
+            seek::fri::to_string(t.agent_outcome), t.duration, t.max_force, inserted, trials_done,
+            cell->time() / seconds_since(start));
         std::fflush(stdout);
       }
     }
     if (cell->warnings() > warnings_reported) {
       warnings_reported = cell->warnings();
-      std::fprintf(stderr, "seek-sim: warning: MuJoCo raised a warning (%d so far)\n", warnings_reported);
+      std::fprintf(stderr, "seek-sim: warning: MuJoCo raised a warning (%d so far)\n",
+                   warnings_reported);
     }
     if (!quiet && std::chrono::duration<double>(Clock::now() - last_progress).count() > 10) {
       last_progress = Clock::now();
-      std::printf("  %.0f s simulated (%.1fx real time), FRI %s, quality %d, program: %s trial %d\n", cell->time(),
-                  cell->time() / seconds_since(start), krc.state() == seek::fri::State::kCommand ? "command" : "monitor",
-                  static_cast<int>(krc.quality()), seek::fri::to_string(program.state()), program.trial());
+      std::printf(
+          "  %.0f s simulated (%.1fx real time), FRI %s, quality %d, program: %s trial %d\n",
+          cell->time(), cell->time() / seconds_since(start),
+          krc.state() == seek::fri::State::kCommand ? "command" : "monitor",
+          static_cast<int>(krc.quality()), seek::fri::to_string(program.state()), program.trial());
       std::fflush(stdout);
     }
     // After the campaign, keep streaming a moment (0.5 s simulated) so the remote sees the
@@ -316,12 +392,14 @@ int main(int argc, char** argv) {
   }
   const double wall = seconds_since(start);
   if (!quiet) {
-    std::printf("seek-sim: %d/%d trials inserted; %.1f s simulated in %.1f s (%.1fx real time)\n", inserted, trials_done,
-                cell->time(), wall, cell->time() / wall);
+    std::printf("seek-sim: %d/%d trials inserted; %.1f s simulated in %.1f s (%.1fx real time)\n",
+                inserted, trials_done, cell->time(), wall, cell->time() / wall);
     if (realtime) {
-      std::printf("period lateness: p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us; %ld overrun(s) of a period\n",
-                  lateness.quantile(0.5) * 1e6, lateness.quantile(0.99) * 1e6, lateness.quantile(0.999) * 1e6,
-                  lateness.quantile(1.0) * 1e6, overruns);
+      std::printf(
+          "period lateness: p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us; %ld overrun(s) "
+          "of a period\n",
+          lateness.quantile(0.5) * 1e6, lateness.quantile(0.99) * 1e6,
+          lateness.quantile(0.999) * 1e6, lateness.quantile(1.0) * 1e6, overruns);
     }
   }
   return 0;

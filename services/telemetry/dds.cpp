@@ -1,11 +1,11 @@
 #include "services/telemetry/dds.h"
 
-#include "services/base/error.h"
-
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
+
+#include "services/base/error.h"
 
 namespace seek::telemetry {
 
@@ -32,7 +32,9 @@ Entity& Entity::operator=(Entity&& other) noexcept {
 std::string config_xml(const std::string& config) {
   if (config.empty() || config.front() == '<') return config;
   std::ifstream in(config);
-  if (!in) throw InputError(config, "cannot read this Cyclone DDS configuration (see deploy/cyclonedds/ for examples)");
+  if (!in)
+    throw InputError(
+        config, "cannot read this Cyclone DDS configuration (see deploy/cyclonedds/ for examples)");
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -61,9 +63,10 @@ std::shared_ptr<Entity> configured_domain(std::uint32_t id, const std::string& c
   // Made outside this layer (by CYCLONEDDS_URI and an earlier participant): use it as it is.
   if (domain == DDS_RETCODE_PRECONDITION_NOT_MET) return nullptr;
   if (domain < 0) {
-    throw InputError(config.front() == '<' ? "the Cyclone DDS configuration" : config,
-                     std::string("Cyclone DDS refused it (") + dds_strretcode(domain) +
-                         "; its own message above names the element); deploy/cyclonedds/ has working ones");
+    throw InputError(
+        config.front() == '<' ? "the Cyclone DDS configuration" : config,
+        std::string("Cyclone DDS refused it (") + dds_strretcode(domain) +
+            "; its own message above names the element); deploy/cyclonedds/ has working ones");
   }
   auto shared = std::make_shared<Entity>(domain);
   domains[id] = shared;
@@ -74,28 +77,33 @@ std::shared_ptr<Entity> configured_domain(std::uint32_t id, const std::string& c
 
 Participant::Participant(const FleetSettings& settings) : settings_(settings) {
   if (!settings.config.empty()) domain_ = configured_domain(settings.domain, settings.config);
-  participant_ = Entity(created(dds_create_participant(settings.domain, nullptr, nullptr),
-                                "creating a participant in domain " + std::to_string(settings.domain)));
+  participant_ =
+      Entity(created(dds_create_participant(settings.domain, nullptr, nullptr),
+                     "creating a participant in domain " + std::to_string(settings.domain)));
   Qos partition(dds_create_qos());
   dds_qset_partition1(partition.qos, settings.fleet.c_str());
-  publisher_ = Entity(created(dds_create_publisher(participant_.get(), partition.qos, nullptr), "creating a publisher"));
-  subscriber_ = Entity(created(dds_create_subscriber(participant_.get(), partition.qos, nullptr), "creating a subscriber"));
+  publisher_ = Entity(created(dds_create_publisher(participant_.get(), partition.qos, nullptr),
+                              "creating a publisher"));
+  subscriber_ = Entity(created(dds_create_subscriber(participant_.get(), partition.qos, nullptr),
+                               "creating a subscriber"));
 }
 
-dds_entity_t create_topic(const Participant& participant, const char* name, const dds_topic_descriptor_t& descriptor,
-                          dds_qos_t* qos) {
+dds_entity_t create_topic(const Participant& participant, const char* name,
+                          const dds_topic_descriptor_t& descriptor, dds_qos_t* qos) {
   Qos owned(qos);
   return created(dds_create_topic(participant.get(), &descriptor, name, owned.qos, nullptr),
                  std::string("creating topic ") + name);
 }
 
-dds_entity_t create_writer(const Participant& participant, dds_entity_t topic, dds_qos_t* qos, const char* name) {
+dds_entity_t create_writer(const Participant& participant, dds_entity_t topic, dds_qos_t* qos,
+                           const char* name) {
   Qos owned(qos);
   return created(dds_create_writer(participant.publisher(), topic, owned.qos, nullptr),
                  std::string("creating a writer of ") + name);
 }
 
-dds_entity_t create_reader(const Participant& participant, dds_entity_t topic, dds_qos_t* qos, const char* name) {
+dds_entity_t create_reader(const Participant& participant, dds_entity_t topic, dds_qos_t* qos,
+                           const char* name) {
   Qos owned(qos);
   return created(dds_create_reader(participant.subscriber(), topic, owned.qos, nullptr),
                  std::string("creating a reader of ") + name);
@@ -116,18 +124,21 @@ std::uint32_t matched_subscriptions(dds_entity_t writer) {
 WaitSet::WaitSet(const Participant& participant)
     : waitset_(created(dds_create_waitset(participant.get()), "creating a waitset")),
       guard_(created(dds_create_guardcondition(participant.get()), "creating a guard condition")) {
-  check(dds_waitset_attach(waitset_.get(), guard_.get(), guard_.get()), "attaching a guard condition");
+  check(dds_waitset_attach(waitset_.get(), guard_.get(), guard_.get()),
+        "attaching a guard condition");
 }
 
 void WaitSet::attach_reader(dds_entity_t reader) {
   // A read condition stays triggered while samples are unread, unlike the data-available status.
-  const dds_entity_t condition = created(dds_create_readcondition(reader, DDS_ANY_STATE), "creating a read condition");
+  const dds_entity_t condition =
+      created(dds_create_readcondition(reader, DDS_ANY_STATE), "creating a read condition");
   conditions_.emplace_back(condition);
   check(dds_waitset_attach(waitset_.get(), condition, reader), "attaching a reader");
 }
 
 bool WaitSet::wait(std::chrono::nanoseconds timeout) {
-  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count() > 0 ? timeout.count() : 0);
+  const dds_return_t n =
+      dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count() > 0 ? timeout.count() : 0);
   check(n, "waiting");
   bool triggered = false;
   check(dds_take_guardcondition(guard_.get(), &triggered), "resetting a guard condition");

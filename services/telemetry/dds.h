@@ -76,12 +76,12 @@ struct TopicTraits {
 };
 
 // The topics (defined in qos.cpp).
-#define SEEK_TELEMETRY_TOPIC(T)                                 \
-  template <>                                                   \
-  const char* TopicTraits<T>::name();                           \
-  template <>                                                   \
-  const dds_topic_descriptor_t& TopicTraits<T>::descriptor();   \
-  template <>                                                   \
+#define SEEK_TELEMETRY_TOPIC(T)                               \
+  template <>                                                 \
+  const char* TopicTraits<T>::name();                         \
+  template <>                                                 \
+  const dds_topic_descriptor_t& TopicTraits<T>::descriptor(); \
+  template <>                                                 \
   dds_qos_t* TopicTraits<T>::qos();
 SEEK_TELEMETRY_TOPIC(seek_telemetry_TrialOutcome)
 SEEK_TELEMETRY_TOPIC(seek_telemetry_OutcomeAck)
@@ -89,10 +89,12 @@ SEEK_TELEMETRY_TOPIC(seek_telemetry_RobotState)
 SEEK_TELEMETRY_TOPIC(seek_telemetry_AgentStatus)
 #undef SEEK_TELEMETRY_TOPIC
 
-dds_entity_t create_topic(const Participant& participant, const char* name, const dds_topic_descriptor_t& descriptor,
-                          dds_qos_t* qos);
-dds_entity_t create_writer(const Participant& participant, dds_entity_t topic, dds_qos_t* qos, const char* name);
-dds_entity_t create_reader(const Participant& participant, dds_entity_t topic, dds_qos_t* qos, const char* name);
+dds_entity_t create_topic(const Participant& participant, const char* name,
+                          const dds_topic_descriptor_t& descriptor, dds_qos_t* qos);
+dds_entity_t create_writer(const Participant& participant, dds_entity_t topic, dds_qos_t* qos,
+                           const char* name);
+dds_entity_t create_reader(const Participant& participant, dds_entity_t topic, dds_qos_t* qos,
+                           const char* name);
 void check(dds_return_t code, const std::string& what);
 std::uint32_t matched_publications(dds_entity_t reader);
 std::uint32_t matched_subscriptions(dds_entity_t writer);
@@ -101,13 +103,18 @@ template <class T>
 class Writer {
  public:
   explicit Writer(const Participant& participant)
-      : topic_(create_topic(participant, TopicTraits<T>::name(), TopicTraits<T>::descriptor(), TopicTraits<T>::qos())),
-        writer_(create_writer(participant, topic_.get(), TopicTraits<T>::qos(), TopicTraits<T>::name())) {}
+      : topic_(create_topic(participant, TopicTraits<T>::name(), TopicTraits<T>::descriptor(),
+                            TopicTraits<T>::qos())),
+        writer_(create_writer(participant, topic_.get(), TopicTraits<T>::qos(),
+                              TopicTraits<T>::name())) {}
   // Reliable writers may block up to the QoS's max_blocking_time: never call from the 1 kHz loop.
-  void write(const T& sample) { check(dds_write(writer_.get(), &sample), std::string("writing ") + TopicTraits<T>::name()); }
+  void write(const T& sample) {
+    check(dds_write(writer_.get(), &sample), std::string("writing ") + TopicTraits<T>::name());
+  }
   // The instance (the sample's key) will not be written again; its history may be dropped.
   void unregister(const T& sample) {
-    check(dds_unregister_instance(writer_.get(), &sample), std::string("unregistering ") + TopicTraits<T>::name());
+    check(dds_unregister_instance(writer_.get(), &sample),
+          std::string("unregistering ") + TopicTraits<T>::name());
   }
   std::uint32_t matched() const { return matched_subscriptions(writer_.get()); }
   dds_entity_t get() const { return writer_.get(); }
@@ -120,8 +127,10 @@ template <class T>
 class Reader {
  public:
   explicit Reader(const Participant& participant)
-      : topic_(create_topic(participant, TopicTraits<T>::name(), TopicTraits<T>::descriptor(), TopicTraits<T>::qos())),
-        reader_(create_reader(participant, topic_.get(), TopicTraits<T>::qos(), TopicTraits<T>::name())) {}
+      : topic_(create_topic(participant, TopicTraits<T>::name(), TopicTraits<T>::descriptor(),
+                            TopicTraits<T>::qos())),
+        reader_(create_reader(participant, topic_.get(), TopicTraits<T>::qos(),
+                              TopicTraits<T>::name())) {}
 
   // Takes up to `max` samples and calls `visit` for each one that carries data (disposals and
   // unregistrations carry none). Returns the number visited.
@@ -133,7 +142,8 @@ class Reader {
     while (max > 0) {
       samples[0] = nullptr;  // loan
       const int want = max < kBatch ? max : kBatch;
-      const dds_return_t n = dds_take(reader_.get(), samples, infos, static_cast<size_t>(want), static_cast<uint32_t>(want));
+      const dds_return_t n = dds_take(reader_.get(), samples, infos, static_cast<size_t>(want),
+                                      static_cast<uint32_t>(want));
       check(n, std::string("taking ") + TopicTraits<T>::name());
       for (int i = 0; i < n; ++i) {
         if (infos[i].valid_data) {

@@ -9,7 +9,8 @@
 namespace seek::telemetry {
 
 // `fleet_help` says what the fleet name does for this program.
-void add_fleet_flags(CLI::App& app, FleetSettings& fleet,
-                     const std::string& fleet_help = "Fleet name: the DDS partition agents and aggregator share");
+void add_fleet_flags(
+    CLI::App& app, FleetSettings& fleet,
+    const std::string& fleet_help = "Fleet name: the DDS partition agents and aggregator share");
 
 }  // namespace seek::telemetry

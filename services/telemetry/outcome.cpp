@@ -10,11 +10,14 @@ namespace {
 
 void check_no_nul(const v1::TrialRecord& r) {
   const std::pair<const char*, const std::string*> fields[] = {
-      {"trial_id", &r.trial_id()}, {"robot_id", &r.robot_id()}, {"skill_id", &r.skill_id()}, {"planner", &r.planner()},
-      {"outcome", &r.outcome()},   {"agent_version", &r.agent_version()}, {"label", &r.label()}};
+      {"trial_id", &r.trial_id()}, {"robot_id", &r.robot_id()},
+      {"skill_id", &r.skill_id()}, {"planner", &r.planner()},
+      {"outcome", &r.outcome()},   {"agent_version", &r.agent_version()},
+      {"label", &r.label()}};
   for (const auto& [name, value] : fields) {
     if (value->find('\0') != std::string::npos) {
-      throw InputError("TrialOutcome " + r.trial_id() + ": " + name, "holds a NUL character, which a DDS string cannot carry");
+      throw InputError("TrialOutcome " + r.trial_id() + ": " + name,
+                       "holds a NUL character, which a DDS string cannot carry");
     }
   }
   for (int i = 0; i < r.plan_ids_size(); ++i) {
@@ -27,7 +30,8 @@ void check_no_nul(const v1::TrialRecord& r) {
 
 }  // namespace
 
-OutcomeSample::OutcomeSample(v1::TrialRecord record, double published_at) : record_(std::move(record)) {
+OutcomeSample::OutcomeSample(v1::TrialRecord record, double published_at)
+    : record_(std::move(record)) {
   check_no_nul(record_);
   google::protobuf::util::JsonPrintOptions compact;
   compact.preserve_proto_field_names = true;
@@ -77,8 +81,10 @@ v1::TrialRecord to_record(const seek_telemetry_TrialOutcome& s) {
   for (uint32_t i = 0; i < s.plan_ids._length; ++i) r.add_plan_ids(text_of(s.plan_ids._buffer[i]));
   r.set_planner(text_of(s.planner));
   const std::string options = text_of(s.options_json);
-  if (!options.empty() && !google::protobuf::util::JsonStringToMessage(options, r.mutable_options()).ok()) {
-    throw InputError("TrialOutcome " + r.trial_id() + ": options_json", "not seek.v1.PlanOptions JSON: " + options);
+  if (!options.empty() &&
+      !google::protobuf::util::JsonStringToMessage(options, r.mutable_options()).ok()) {
+    throw InputError("TrialOutcome " + r.trial_id() + ": options_json",
+                     "not seek.v1.PlanOptions JSON: " + options);
   }
   r.set_seed(s.seed);
   for (uint32_t i = 0; i < s.start_pose._length; ++i) r.add_start_pose(s.start_pose._buffer[i]);

@@ -14,7 +14,9 @@ dds_qos_t* reliable() {
 
 // Outcomes: kept by the writer for late-joining aggregators until acknowledged.
 template <>
-const char* TopicTraits<seek_telemetry_TrialOutcome>::name() { return "seek_TrialOutcome"; }
+const char* TopicTraits<seek_telemetry_TrialOutcome>::name() {
+  return "seek_TrialOutcome";
+}
 template <>
 const dds_topic_descriptor_t& TopicTraits<seek_telemetry_TrialOutcome>::descriptor() {
   return seek_telemetry_TrialOutcome_desc;
@@ -28,7 +30,9 @@ dds_qos_t* TopicTraits<seek_telemetry_TrialOutcome>::qos() {
 }
 
 template <>
-const char* TopicTraits<seek_telemetry_OutcomeAck>::name() { return "seek_OutcomeAck"; }
+const char* TopicTraits<seek_telemetry_OutcomeAck>::name() {
+  return "seek_OutcomeAck";
+}
 template <>
 const dds_topic_descriptor_t& TopicTraits<seek_telemetry_OutcomeAck>::descriptor() {
   return seek_telemetry_OutcomeAck_desc;
@@ -42,7 +46,9 @@ dds_qos_t* TopicTraits<seek_telemetry_OutcomeAck>::qos() {
 
 // State: the newest sample per robot is all anyone wants; a lost one is replaced 10 ms later.
 template <>
-const char* TopicTraits<seek_telemetry_RobotState>::name() { return "seek_RobotState"; }
+const char* TopicTraits<seek_telemetry_RobotState>::name() {
+  return "seek_RobotState";
+}
 template <>
 const dds_topic_descriptor_t& TopicTraits<seek_telemetry_RobotState>::descriptor() {
   return seek_telemetry_RobotState_desc;
@@ -57,7 +63,9 @@ dds_qos_t* TopicTraits<seek_telemetry_RobotState>::qos() {
 
 // Status: the latest per robot, also for late joiners; a writer silent for 3 s is not alive.
 template <>
-const char* TopicTraits<seek_telemetry_AgentStatus>::name() { return "seek_AgentStatus"; }
+const char* TopicTraits<seek_telemetry_AgentStatus>::name() {
+  return "seek_AgentStatus";
+}
 template <>
 const dds_topic_descriptor_t& TopicTraits<seek_telemetry_AgentStatus>::descriptor() {
   return seek_telemetry_AgentStatus_desc;

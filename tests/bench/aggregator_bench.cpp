@@ -3,9 +3,8 @@
 
 #include <benchmark/benchmark.h>
 #include <grpcpp/create_channel.h>
-#include <unistd.h>
-
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <memory>
@@ -20,7 +19,8 @@ constexpr int kTrials = 100000;
 
 std::string store_path() {
   static const std::string path = [] {
-    const std::string p = std::filesystem::temp_directory_path() / ("seek_aggregator_bench_" + std::to_string(getpid()) + ".db");
+    const std::string p = std::filesystem::temp_directory_path() /
+                          ("seek_aggregator_bench_" + std::to_string(getpid()) + ".db");
     seek::aggregate::TrialStore store(p);
     std::vector<seek::v1::TrialRecord> batch;
     const char* planners[] = {"tshix", "ergodic", "spiral", "random_walk"};
@@ -68,7 +68,8 @@ BENCHMARK(BM_SelectAll)->Unit(benchmark::kMillisecond);
 void BM_StatsInProcess(benchmark::State& state) {
   seek::aggregate::TrialStore store(store_path());
   const auto request = by_planner_and_samples();
-  for (auto _ : state) benchmark::DoNotOptimize(seek::aggregate::summarise(store.select(request.filter()), request));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(seek::aggregate::summarise(store.select(request.filter()), request));
   state.SetItemsProcessed(state.iterations() * kTrials);
 }
 BENCHMARK(BM_StatsInProcess)->Unit(benchmark::kMillisecond);
@@ -77,7 +78,8 @@ void BM_StatsOneRobotInProcess(benchmark::State& state) {
   seek::aggregate::TrialStore store(store_path());
   auto request = by_planner_and_samples();
   request.mutable_filter()->set_robot_id("robot-7");
-  for (auto _ : state) benchmark::DoNotOptimize(seek::aggregate::summarise(store.select(request.filter()), request));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(seek::aggregate::summarise(store.select(request.filter()), request));
 }
 BENCHMARK(BM_StatsOneRobotInProcess)->Unit(benchmark::kMillisecond);
 
@@ -88,7 +90,8 @@ void BM_GetStatsOverGrpc(benchmark::State& state) {
   options.database = store_path();
   options.listener.fleet.fleet = "bench-" + std::to_string(getpid());
   seek::aggregate::AggregatorServer server(options);
-  auto stub = seek::v1::Aggregator::NewStub(grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
+  auto stub = seek::v1::Aggregator::NewStub(
+      grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
   const auto request = by_planner_and_samples();
   for (auto _ : state) {
     grpc::ClientContext context;

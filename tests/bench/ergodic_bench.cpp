@@ -16,13 +16,14 @@
 namespace seek::bench {
 namespace {
 
-
 const learn::Skill& socket() {
   static const learn::Skill skill = testing::socket_skill();
   return skill;
 }
 
-const learn::Skill& skill_for(int dimension) { return dimension == 2 ? testing::example_skill() : socket(); }
+const learn::Skill& skill_for(int dimension) {
+  return dimension == 2 ? testing::example_skill() : socket();
+}
 
 // The problem for a path as long as the TSHIX plan of `samples` points (seed 1).
 plan::ErgodicProblem problem(int dimension, int samples) {
@@ -49,12 +50,18 @@ void BM_Ergodic(benchmark::State& state) {
   state.counters["metric"] = p.metric(y);
   state.counters["steps"] = p.steps();
   state.counters["K"] = p.basis().per_dimension();
-  state.SetLabel(std::string(algorithm == 0 ? "smc" : algorithm == 1 ? "pto" : "direct") +
+  state.SetLabel(std::string(algorithm == 0   ? "smc"
+                             : algorithm == 1 ? "pto"
+                                              : "direct") +
                  (algorithm == 0 ? "" : " (from smc)"));
 }
 BENCHMARK(BM_Ergodic)
-    ->Args({2, 0, 0})->Args({2, 1, 100})->Args({2, 2, 100})
-    ->Args({3, 0, 0})->Args({3, 1, 100})->Args({3, 2, 100})
+    ->Args({2, 0, 0})
+    ->Args({2, 1, 100})
+    ->Args({2, 2, 100})
+    ->Args({3, 0, 0})
+    ->Args({3, 1, 100})
+    ->Args({3, 2, 100})
     ->Unit(benchmark::kMillisecond);
 
 // The ergodic metric at equal length: TSHIX (mean over 5 seeds) against SMC, PTO and direct.
@@ -88,7 +95,8 @@ void BM_MetricAtEqualLength(benchmark::State& state) {
 BENCHMARK(BM_MetricAtEqualLength)
     ->ArgsProduct({{2}, {100, 200, 300, 400, 500, 600}})
     ->Args({3, 600})
-    ->Iterations(1)->Unit(benchmark::kMillisecond);
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace seek::bench

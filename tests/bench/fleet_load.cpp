@@ -5,8 +5,8 @@
 // stored in SQLite -> ack back), lost outcomes, and - given the aggregator's address and pid -
 // the RobotState rate it took and its CPU. It measures; exit code 1 only if outcomes are missing.
 //
-//   build/bin/seek-aggregator --listen 127.0.0.1:50052 --dds-config deploy/cyclonedds/loopback.xml &
-//   build/bin/fleet_load --agents 32 --state-rate 100 --seconds 30 --aggregator 127.0.0.1:50052
+//   build/bin/seek-aggregator --listen 127.0.0.1:50052 --dds-config deploy/cyclonedds/loopback.xml
+//   & build/bin/fleet_load --agents 32 --state-rate 100 --seconds 30 --aggregator 127.0.0.1:50052
 //       --aggregator-pid $! --dds-config deploy/cyclonedds/loopback.xml   (one line)
 
 #include <grpcpp/create_channel.h>
@@ -17,19 +17,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <sstream>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 #include <vector>
 
 #include "robot_agent/agent/journal.h"
 #include "robot_agent/agent/telemetry_publisher.h"
 #include "seek/v1/aggregator.grpc.pb.h"
-#include "services/telemetry/fleet_flags.h"
 #include "services/base/wall_clock.h"
+#include "services/telemetry/fleet_flags.h"
 
 namespace {
 
@@ -70,20 +70,28 @@ std::uint64_t states_received(seek::v1::Aggregator::Stub& stub, const std::strin
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fleet_load: simulated seek-agents publishing telemetry to a fleet, and what seek-aggregator took.",
-               "fleet_load"};
+  CLI::App app{
+      "fleet_load: simulated seek-agents publishing telemetry to a fleet, and what seek-aggregator "
+      "took.",
+      "fleet_load"};
   int agents = 32, aggregator_pid = 0;
   double state_rate = 100, seconds = 30, outcome_period = 1.0, ack_timeout = 60;
   std::string folder = "fleet-load", aggregator, prefix = "load-" + std::to_string(getpid()) + "-";
   seek::telemetry::FleetSettings fleet;
-  app.add_option("--agents", agents, "Simulated agents (one DDS publisher each)")->capture_default_str();
-  app.add_option("--state-rate", state_rate, "RobotState per agent per second (10-100)")->capture_default_str();
+  app.add_option("--agents", agents, "Simulated agents (one DDS publisher each)")
+      ->capture_default_str();
+  app.add_option("--state-rate", state_rate, "RobotState per agent per second (10-100)")
+      ->capture_default_str();
   app.add_option("--seconds", seconds, "How long to publish")->capture_default_str();
-  app.add_option("--outcome-period", outcome_period, "s between one agent's outcomes")->capture_default_str();
-  app.add_option("--ack-timeout", ack_timeout, "s to wait for the last acknowledgements")->capture_default_str();
-  app.add_option("--folder", folder, "Where the agents' journals go (emptied first)")->capture_default_str();
+  app.add_option("--outcome-period", outcome_period, "s between one agent's outcomes")
+      ->capture_default_str();
+  app.add_option("--ack-timeout", ack_timeout, "s to wait for the last acknowledgements")
+      ->capture_default_str();
+  app.add_option("--folder", folder, "Where the agents' journals go (emptied first)")
+      ->capture_default_str();
   app.add_option("--robot-prefix", prefix, "Robot ids are <prefix><n>")->capture_default_str();
-  app.add_option("--aggregator", aggregator, "seek-aggregator's gRPC address, to read what it took");
+  app.add_option("--aggregator", aggregator,
+                 "seek-aggregator's gRPC address, to read what it took");
   app.add_option("--aggregator-pid", aggregator_pid, "seek-aggregator's pid, to measure its CPU");
   seek::telemetry::add_fleet_flags(app, fleet);
   CLI11_PARSE(app, argc, argv);
@@ -110,10 +118,13 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<seek::v1::Aggregator::Stub> stub;
   if (!aggregator.empty()) {
-    stub = seek::v1::Aggregator::NewStub(grpc::CreateChannel(aggregator, grpc::InsecureChannelCredentials()));
+    stub = seek::v1::Aggregator::NewStub(
+        grpc::CreateChannel(aggregator, grpc::InsecureChannelCredentials()));
   }
-  std::printf("fleet_load: %d agents, RobotState at %.0f Hz, an outcome per agent every %.2f s, for %.0f s\n", agents,
-              state_rate, outcome_period, seconds);
+  std::printf(
+      "fleet_load: %d agents, RobotState at %.0f Hz, an outcome per agent every %.2f s, for %.0f "
+      "s\n",
+      agents, state_rate, outcome_period, seconds);
 
   const std::uint64_t states_before = stub ? states_received(*stub, prefix) : 0;
   const double cpu_before = aggregator_pid ? cpu_seconds(aggregator_pid) : 0;
@@ -157,7 +168,8 @@ int main(int argc, char** argv) {
       publishers[static_cast<std::size_t>(i)]->publish(*r);
       ++published;
     }
-    next_outcome += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(outcome_period));
+    next_outcome +=
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(outcome_period));
   }
   const double publish_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   const double cpu_after = aggregator_pid ? cpu_seconds(aggregator_pid) : 0;
@@ -177,18 +189,21 @@ int main(int argc, char** argv) {
               static_cast<std::size_t>(published) - unacknowledged, unacknowledged);
   {
     std::lock_guard lock(mutex);
-    std::printf("acknowledgement latency (publish -> SQLite -> ack): p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
-                1000 * percentile(latencies, 0.5), 1000 * percentile(latencies, 0.99),
-                1000 * percentile(latencies, 1.0));
+    std::printf(
+        "acknowledgement latency (publish -> SQLite -> ack): p50 %.1f ms, p99 %.1f ms, max %.1f "
+        "ms\n",
+        1000 * percentile(latencies, 0.5), 1000 * percentile(latencies, 0.99),
+        1000 * percentile(latencies, 1.0));
   }
   if (stub) {
     const double offered = agents * state_rate * publish_seconds;
     const double delivered = static_cast<double>(states_after - states_before);
-    std::printf("RobotState taken by seek-aggregator: %.0f/s of %.0f/s offered (%.1f%%)\n", delivered / publish_seconds,
-                offered / publish_seconds, 100 * delivered / offered);
+    std::printf("RobotState taken by seek-aggregator: %.0f/s of %.0f/s offered (%.1f%%)\n",
+                delivered / publish_seconds, offered / publish_seconds, 100 * delivered / offered);
   }
   if (aggregator_pid) {
-    std::printf("seek-aggregator CPU: %.1f%% of one core\n", 100 * (cpu_after - cpu_before) / publish_seconds);
+    std::printf("seek-aggregator CPU: %.1f%% of one core\n",
+                100 * (cpu_after - cpu_before) / publish_seconds);
   }
   publishers.clear();
   return unacknowledged == 0 ? 0 : 1;

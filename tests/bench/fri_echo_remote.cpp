@@ -18,14 +18,17 @@ int main(int argc, char** argv) {
   int port = 49938;
   double idle_exit = 2.0;
   app.add_option("--port", port, "UDP port to listen on")->capture_default_str();
-  app.add_option("--idle-exit", idle_exit, "Exit after this many seconds without a measurement")->capture_default_str();
+  app.add_option("--idle-exit", idle_exit, "Exit after this many seconds without a measurement")
+      ->capture_default_str();
   bool realtime_priority = false;
-  app.add_flag("--realtime-priority", realtime_priority, "SCHED_FIFO and locked memory (needs privileges)");
+  app.add_flag("--realtime-priority", realtime_priority,
+               "SCHED_FIFO and locked memory (needs privileges)");
   CLI11_PARSE(app, argc, argv);
   if (realtime_priority) {
     sched_param priority{};
     priority.sched_priority = 79;
-    if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0 ||
+        mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
       std::fprintf(stderr, "fri_echo_remote: warning: no real-time priority\n");
     }
   }
@@ -35,7 +38,8 @@ int main(int argc, char** argv) {
   while (remote.cycle(
       [&](const seek::fri::Measurement& m, seek::fri::Command& c) {
         const int trial = seek::testing::FriTestRemote::trial(m);
-        c.krl.ints[seek::fri::krl::kRemoteState] = static_cast<std::int32_t>(seek::fri::RemoteState::kReady);
+        c.krl.ints[seek::fri::krl::kRemoteState] =
+            static_cast<std::int32_t>(seek::fri::RemoteState::kReady);
         c.krl.ints[seek::fri::krl::kRemoteTrial] = trial;
       },
       true, timeout)) {

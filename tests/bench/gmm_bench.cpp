@@ -59,12 +59,13 @@ void report(benchmark::State& state, const learn::MixtureSelection& selection) {
   for (const char* file : {"sklearn_gmm_6d.txt", "sklearn_gmm_6d_single_thread.txt"}) {
     const auto reference = read_reference(file);
     if (!reference.count("total_seconds")) continue;
-    const std::string suffix = std::string(file).find("single") != std::string::npos ? "_1thread" : "";
+    const std::string suffix =
+        std::string(file).find("single") != std::string::npos ? "_1thread" : "";
     state.counters["sklearn_s" + suffix] = reference.at("total_seconds");
     state.counters["sklearn_loglik" + suffix] = reference.at("bic_mean_log_likelihood");
     // Speed-up: sklearn seconds per fit over ours (items/s of 1 fit => seconds^-1).
-    state.counters["speedup_vs_sklearn" + suffix] =
-        benchmark::Counter(reference.at("total_seconds"), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["speedup_vs_sklearn" + suffix] = benchmark::Counter(
+        reference.at("total_seconds"), benchmark::Counter::kIsIterationInvariantRate);
   }
 }
 

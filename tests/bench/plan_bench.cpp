@@ -20,7 +20,6 @@
 namespace seek::bench {
 namespace {
 
-
 plan::PlanRequest tshix(int samples, std::uint64_t seed) {
   plan::PlanRequest request;
   plan::TshixOptions options;
@@ -31,7 +30,8 @@ plan::PlanRequest tshix(int samples, std::uint64_t seed) {
 }
 
 // The paper's mean CPU times (Table II), s.
-const std::map<int, double> kPaperSeconds = {{100, 13.8}, {200, 34.1}, {300, 61.9}, {400, 94.3}, {500, 135.6}};
+const std::map<int, double> kPaperSeconds = {
+    {100, 13.8}, {200, 34.1}, {300, 61.9}, {400, 94.3}, {500, 135.6}};
 
 void BM_PlanTshix2D(benchmark::State& state) {
   const int samples = static_cast<int>(state.range(0));
@@ -45,8 +45,8 @@ void BM_PlanTshix2D(benchmark::State& state) {
   state.counters["ergodic"] = plan.statistics.ergodic_metric;
   if (kPaperSeconds.count(samples)) {
     // paper seconds / our seconds, as a rate counter (paper seconds per iteration).
-    state.counters["speedup_vs_paper_xmachine"] =
-        benchmark::Counter(kPaperSeconds.at(samples), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["speedup_vs_paper_xmachine"] = benchmark::Counter(
+        kPaperSeconds.at(samples), benchmark::Counter::kIsIterationInvariantRate);
   }
 }
 BENCHMARK(BM_PlanTshix2D)->Arg(100)->Arg(300)->Arg(500)->Arg(5000)->Unit(benchmark::kMillisecond);
@@ -71,7 +71,8 @@ BENCHMARK(BM_PlanTshix3D)->Arg(600)->Unit(benchmark::kMillisecond);
 void BM_TshixCoverage(benchmark::State& state) {
   plan::PlanRequest request = tshix(static_cast<int>(state.range(0)), 0);
   auto& options = std::get<plan::TshixOptions>(request.planner);
-  options.sampling = state.range(1) ? plan::SamplingTarget::kCoverageMatched : plan::SamplingTarget::kDistribution;
+  options.sampling =
+      state.range(1) ? plan::SamplingTarget::kCoverageMatched : plan::SamplingTarget::kDistribution;
   options.smoothing_window = static_cast<int>(state.range(2));
   options.resample_by_arc_length = state.range(3) != 0;
   double metric = 0, length = 0;
@@ -93,22 +94,26 @@ void BM_TshixCoverage(benchmark::State& state) {
 }
 BENCHMARK(BM_TshixCoverage)
     ->ArgsProduct({{100, 300, 600, 1200}, {0, 1}, {1, 5}, {0}})
-    ->Args({300, 0, 9, 0})->Args({300, 0, 5, 1})->Args({300, 1, 5, 1})
-    ->Iterations(1)->Unit(benchmark::kMillisecond);
+    ->Args({300, 0, 9, 0})
+    ->Args({300, 0, 5, 1})
+    ->Args({300, 1, 5, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 // ---- itinerary quality ----
 
 struct Instance {
   Eigen::MatrixXd points;
   Eigen::VectorXd start;
-  double bhh;  // Beardwood-Halton-Hammersley estimate of the optimal tour
+  double bhh;             // Beardwood-Halton-Hammersley estimate of the optimal tour
   std::string reference;  // name in tsp_reference.txt
 };
 
 Instance instance(int which) {
   if (which == 0) {
     // Uniform in the unit square: L ~ 0.7124 sqrt(n A).
-    return {uniform_points(500, 2, 500), Eigen::Vector2d(0.5, 0.5), 0.7124 * std::sqrt(500.0), "uniform500"};
+    return {uniform_points(500, 2, 500), Eigen::Vector2d(0.5, 0.5), 0.7124 * std::sqrt(500.0),
+            "uniform500"};
   }
   // Standard normal: L ~ 0.7124 sqrt(n) int sqrt(rho) = 0.7124 sqrt(n) 2 sqrt(2 pi).
   return {gaussian_points(500, 2, 501), Eigen::Vector2d(0, 0),
@@ -137,7 +142,10 @@ double best_known(int which) {
     const Instance inst = instance(which);
     double best = 1e300;
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-      best = std::min(best, plan::shortest_open_itinerary(inst.points, inst.start, {.kicks = 200000, .kick_window = 50, .seed = seed}).length);
+      best = std::min(
+          best, plan::shortest_open_itinerary(inst.points, inst.start,
+                                              {.kicks = 200000, .kick_window = 50, .seed = seed})
+                    .length);
     }
     cache[which] = best;
   }
@@ -153,7 +161,8 @@ void BM_ItineraryQuality(benchmark::State& state) {
   double sum = 0;
   int runs = 0;
   for (auto _ : state) {
-    itinerary = plan::shortest_open_itinerary(inst.points, inst.start, {.kicks = kicks, .seed = ++seed});
+    itinerary =
+        plan::shortest_open_itinerary(inst.points, inst.start, {.kicks = kicks, .seed = ++seed});
     sum += itinerary.length;
     ++runs;
   }
@@ -167,15 +176,21 @@ void BM_ItineraryQuality(benchmark::State& state) {
   if (reference.count("ga_length")) {
     state.counters["ga_length"] = reference.at("ga_length");
     state.counters["ga_over_ours"] = reference.at("ga_length") / mean;
-    state.counters["speedup_vs_ga_same_machine"] =
-        benchmark::Counter(reference.at("ga_seconds"), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["speedup_vs_ga_same_machine"] = benchmark::Counter(
+        reference.at("ga_seconds"), benchmark::Counter::kIsIterationInvariantRate);
     state.counters["christofides_over_ours"] = reference.at("christofides_length") / mean;
   }
-  state.SetLabel(inst.reference + (kicks == 0 ? " local search only" : kicks == 500 ? " default budget (n kicks)" : ""));
+  state.SetLabel(inst.reference + (kicks == 0     ? " local search only"
+                                   : kicks == 500 ? " default budget (n kicks)"
+                                                  : ""));
 }
 BENCHMARK(BM_ItineraryQuality)
-    ->Args({0, 0})->Args({0, 500})->Args({0, 4000})
-    ->Args({1, 0})->Args({1, 500})->Args({1, 4000})
+    ->Args({0, 0})
+    ->Args({0, 500})
+    ->Args({0, 4000})
+    ->Args({1, 0})
+    ->Args({1, 500})
+    ->Args({1, 4000})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

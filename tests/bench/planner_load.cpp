@@ -69,7 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--samples", samples, "TSHIX samples per plan")->capture_default_str();
   app.add_option("--seconds", seconds, "How long to keep the load up")->capture_default_str();
   app.add_option("--server-pid", server_pid, "Sample this process's resident memory every 5 s");
-  app.add_option("--in-process-seconds", in_process_seconds, "How long to measure the in-process rate")
+  app.add_option("--in-process-seconds", in_process_seconds,
+                 "How long to measure the in-process rate")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -87,19 +88,24 @@ int main(int argc, char** argv) {
     long plans = 0;
     while (std::chrono::duration<double>(Clock::now() - begin).count() < in_process_seconds) {
       request.mutable_options()->set_seed(static_cast<std::uint64_t>(plans));
-      const auto plan = seek::plan::make_plan(skill, seek::convert::from_proto(request.options(), "options"));
+      const auto plan =
+          seek::plan::make_plan(skill, seek::convert::from_proto(request.options(), "options"));
       seek::v1::SearchPlan message = seek::convert::to_proto(plan);
       ++plans;
     }
-    const double rate = static_cast<double>(plans) / std::chrono::duration<double>(Clock::now() - begin).count();
-    std::printf("in-process: %.1f plans/s on one core (%d samples, with conversion to the message)\n", rate, samples);
+    const double rate =
+        static_cast<double>(plans) / std::chrono::duration<double>(Clock::now() - begin).count();
+    std::printf(
+        "in-process: %.1f plans/s on one core (%d samples, with conversion to the message)\n", rate,
+        samples);
     std::printf("in-process x 2 cores: %.1f plans/s\n", 2 * rate);
     std::fflush(stdout);
   }
 
   grpc::ChannelArguments arguments;
   arguments.SetMaxReceiveMessageSize(256 << 20);
-  auto stub = seek::v1::Planner::NewStub(grpc::CreateCustomChannel(server, grpc::InsecureChannelCredentials(), arguments));
+  auto stub = seek::v1::Planner::NewStub(
+      grpc::CreateCustomChannel(server, grpc::InsecureChannelCredentials(), arguments));
   grpc::CompletionQueue queue;
   std::uint64_t seed = 1000000;
   auto issue = [&] {
@@ -129,7 +135,8 @@ int main(int argc, char** argv) {
       ++errors;
       if (errors <= 5) std::fprintf(stderr, "error: %s\n", call->status.error_message().c_str());
     }
-    latencies.push_back(std::chrono::duration<double, std::milli>(Clock::now() - call->started).count());
+    latencies.push_back(
+        std::chrono::duration<double, std::milli>(Clock::now() - call->started).count());
     delete call;
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - begin).count() < seconds) {
@@ -150,12 +157,15 @@ int main(int argc, char** argv) {
     }
   }
   const double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
-  std::printf("\n%ld calls in %.1f s at %d in flight: %.1f plans/s, %ld errors\n", completed, elapsed, concurrency,
-              static_cast<double>(completed) / elapsed, errors);
+  std::printf("\n%ld calls in %.1f s at %d in flight: %.1f plans/s, %ld errors\n", completed,
+              elapsed, concurrency, static_cast<double>(completed) / elapsed, errors);
   std::printf("latency ms: p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f\n", percentile(latencies, 0.5),
-              percentile(latencies, 0.99), percentile(latencies, 0.999), percentile(latencies, 1.0));
+              percentile(latencies, 0.99), percentile(latencies, 0.999),
+              percentile(latencies, 1.0));
   std::printf("load generator CPU: %.1f s (%.0f %% of one core)\n", cpu_seconds() - cpu_begin,
               100 * (cpu_seconds() - cpu_begin) / elapsed);
-  if (server_pid) std::printf("server RSS KiB: first sample %ld, last %ld, peak %ld\n", first_rss, last_rss, peak_rss);
+  if (server_pid)
+    std::printf("server RSS KiB: first sample %ld, last %ld, peak %ld\n", first_rss, last_rss,
+                peak_rss);
   return errors == 0 ? 0 : 1;
 }

@@ -18,8 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const seek::InputError&) {
     return 0;
   }
-  const Demonstration again =
-      parse_demonstration_csv(format_demonstration_csv(demo), "again.csv");
-  if (again.t != demo.t || again.values != demo.values || again.channels != demo.channels) std::abort();
+  const Demonstration again = parse_demonstration_csv(format_demonstration_csv(demo), "again.csv");
+  if (again.t != demo.t || again.values != demo.values || again.channels != demo.channels)
+    std::abort();
   return 0;
 }

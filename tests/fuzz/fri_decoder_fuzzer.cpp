@@ -21,7 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (seek::fri::decode(bytes, &command) == seek::fri::DecodeError::kNone) {
     std::array<std::uint8_t, seek::fri::kCommandSize> again{};
     seek::fri::encode(command, again);
-    if (std::memcmp(again.data() + 140, data + 140, seek::fri::kCommandSize - 140) != 0) std::abort();
+    if (std::memcmp(again.data() + 140, data + 140, seek::fri::kCommandSize - 140) != 0)
+      std::abort();
   }
   return 0;
 }

@@ -29,12 +29,17 @@ using testing::eventually;
 using namespace std::chrono_literals;
 
 // A seek-planner on a port of the system's choosing.
-std::unique_ptr<testing::ServiceProcess> start_planner(const std::string& log, const std::string& listen = "127.0.0.1:0") {
+std::unique_ptr<testing::ServiceProcess> start_planner(const std::string& log,
+                                                       const std::string& listen = "127.0.0.1:0") {
   return std::make_unique<testing::ServiceProcess>(
-      std::vector<std::string>{testing::binary("seek-planner"), "--listen", listen, "--metrics", "off"}, log);
+      std::vector<std::string>{testing::binary("seek-planner"), "--listen", listen, "--metrics",
+                               "off"},
+      log);
 }
 
-std::string skill_file() { return std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json"; }
+std::string skill_file() {
+  return std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json";
+}
 
 struct Outcomes {
   std::map<std::string, int> count;  // trial id -> outcomes recorded
@@ -54,19 +59,31 @@ Outcomes read_outcomes(const std::string& journal) {
   return o;
 }
 
-std::vector<std::string> sim_args(int port, int trials, double cx, double cy, double radius, const std::string& out) {
-  return {testing::binary("seek-sim"), "--remote", "127.0.0.1:" + std::to_string(port), "--trials",
-          std::to_string(trials), "--start-centre", std::to_string(cx) + "," + std::to_string(cy), "--start-radius",
-          std::to_string(radius), "-o", out};
+std::vector<std::string> sim_args(int port, int trials, double cx, double cy, double radius,
+                                  const std::string& out) {
+  return {testing::binary("seek-sim"),
+          "--remote",
+          "127.0.0.1:" + std::to_string(port),
+          "--trials",
+          std::to_string(trials),
+          "--start-centre",
+          std::to_string(cx) + "," + std::to_string(cy),
+          "--start-radius",
+          std::to_string(radius),
+          "-o",
+          out};
 }
 
-std::size_t outcome_count(const std::string& journal) { return read_outcomes(journal).records.size(); }
+std::size_t outcome_count(const std::string& journal) {
+  return read_outcomes(journal).records.size();
+}
 
 TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
   const std::string dir = testing::scratch_directory("AgentProcess.Trials");
   const auto planner = start_planner(dir + "/planner.log");
-  AgentProcess agent({"--planner", planner->address(), "--skill", skill_file(), "--journal", dir + "/journal.jsonl",
-                      "--samples", "200", "--trace", dir + "/traces", "--keep-plans", dir + "/plans"},
+  AgentProcess agent({"--planner", planner->address(), "--skill", skill_file(), "--journal",
+                      dir + "/journal.jsonl", "--samples", "200", "--trace", dir + "/traces",
+                      "--keep-plans", dir + "/plans"},
                      dir + "/agent.log");
   Process sim(sim_args(agent.fri_port(), 3, 0.0, 0.004, 0.002, dir + "/sim"), dir + "/sim.log");
   EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
@@ -81,7 +98,8 @@ TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
     EXPECT_EQ(r.planner(), "tshix");
     ASSERT_GE(r.plan_ids_size(), 1);
     // Every plan run is kept, and every trial traced.
-    EXPECT_TRUE(std::filesystem::exists(dir + "/plans/" + r.plan_ids(0) + ".json")) << r.plan_ids(0);
+    EXPECT_TRUE(std::filesystem::exists(dir + "/plans/" + r.plan_ids(0) + ".json"))
+        << r.plan_ids(0);
     std::string trace_name = r.trial_id();
     std::replace(trace_name.begin(), trace_name.end(), '/', '_');
     EXPECT_THAT(read_file(dir + "/traces/trace_" + trace_name + ".csv"), HasSubstr("setpoint_x"));
@@ -94,7 +112,9 @@ TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
 
 TEST(AgentProcess, AStartFarOutsideTheDistributionFails) {
   const std::string dir = testing::scratch_directory("AgentProcess.Far");
-  AgentProcess agent({"--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "100"}, dir + "/agent.log");
+  AgentProcess agent(
+      {"--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "100"},
+      dir + "/agent.log");
   Process sim(sim_args(agent.fri_port(), 1, 0.06, 0.0, 0.0, dir + "/sim"), dir + "/sim.log");
   EXPECT_EQ(agent.wait(), 0);
   sim.wait();
@@ -106,15 +126,18 @@ TEST(AgentProcess, AStartFarOutsideTheDistributionFails) {
 
 TEST(AgentProcess, ASilentSimulatorEndsTheTrial) {
   const std::string dir = testing::scratch_directory("AgentProcess.Silent");
-  AgentProcess agent({"--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "300", "--max-trials", "1"},
+  AgentProcess agent({"--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples",
+                      "300", "--max-trials", "1"},
                      dir + "/agent.log");
   Process sim(sim_args(agent.fri_port(), 3, 0.03, 0.0, 0.0, dir + "/sim"), dir + "/sim.log");
   // The controller vanishes once the trial runs its plan.
-  ASSERT_TRUE(eventually([&] { return agent.find_in_log("started at") && agent.find_in_log(": plan "); }, 20s,
-                         "the trial started and its plan"))
+  ASSERT_TRUE(
+      eventually([&] { return agent.find_in_log("started at") && agent.find_in_log(": plan "); },
+                 20s, "the trial started and its plan"))
       << read_file(dir + "/agent.log");
   sim.kill_now();
-  ASSERT_TRUE(eventually([&] { return outcome_count(dir + "/journal.jsonl") > 0; }, 10s, "the trial's outcome journalled"))
+  ASSERT_TRUE(eventually([&] { return outcome_count(dir + "/journal.jsonl") > 0; }, 10s,
+                         "the trial's outcome journalled"))
       << read_file(dir + "/agent.log");
   const Outcomes o = read_outcomes(dir + "/journal.jsonl");
   ASSERT_EQ(o.records.size(), 1u) << read_file(dir + "/agent.log");
@@ -124,7 +147,8 @@ TEST(AgentProcess, ASilentSimulatorEndsTheTrial) {
 
 TEST(AgentProcess, TheJournalSurvivesAKillWithoutDuplicates) {
   const std::string dir = testing::scratch_directory("AgentProcess.Kill");
-  std::vector<std::string> agent_args = {"--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "300"};
+  std::vector<std::string> agent_args = {
+      "--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "300"};
   std::unique_ptr<Process> sim;
   int port = 0;
   {
@@ -161,8 +185,8 @@ TEST(AgentProcess, AMissingPlannerMakesTheTrialWaitThenItRuns) {
   const std::string dir = testing::scratch_directory("AgentProcess.Backoff");
   // A port the system chose, then left free: the planner comes up there later.
   std::string planner_address = start_planner(dir + "/planner0.log")->address();
-  AgentProcess agent({"--planner", planner_address, "--skill", skill_file(), "--journal", dir + "/journal.jsonl",
-                      "--samples", "200"},
+  AgentProcess agent({"--planner", planner_address, "--skill", skill_file(), "--journal",
+                      dir + "/journal.jsonl", "--samples", "200"},
                      dir + "/agent.log");
   Process sim(sim_args(agent.fri_port(), 1, 0.0, 0.004, 0.0, dir + "/sim"), dir + "/sim.log");
   ASSERT_TRUE(eventually([&] { return agent.find_in_log("planner unavailable").has_value(); }, 20s,
@@ -178,15 +202,17 @@ TEST(AgentProcess, AMissingPlannerMakesTheTrialWaitThenItRuns) {
 
 TEST(AgentProcess, RecordingModeRecordsTheTeacherOverFri) {
   const std::string dir = testing::scratch_directory("AgentProcess.Record");
-  AgentProcess agent({"--record", dir + "/demos", "--journal", dir + "/journal.jsonl"}, dir + "/agent.log");
-  Process sim({testing::binary("seek-sim"), "--remote", "127.0.0.1:" + std::to_string(agent.fri_port()), "--trials", "2",
-               "--teach", "-o", dir + "/sim"},
-              dir + "/sim.log");
+  AgentProcess agent({"--record", dir + "/demos", "--journal", dir + "/journal.jsonl"},
+                     dir + "/agent.log");
+  Process sim(
+      {testing::binary("seek-sim"), "--remote", "127.0.0.1:" + std::to_string(agent.fri_port()),
+       "--trials", "2", "--teach", "-o", dir + "/sim"},
+      dir + "/sim.log");
   EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
   sim.wait();
-  const auto fit = testing::run_process({testing::binary("seekctl"), "fit", dir + "/demos/robot-1_demo_001.csv",
-                                         dir + "/demos/robot-1_demo_002.csv", "--wrench", "fx,fy", "-q", "-o",
-                                         dir + "/skill.json"});
+  const auto fit = testing::run_process(
+      {testing::binary("seekctl"), "fit", dir + "/demos/robot-1_demo_001.csv",
+       dir + "/demos/robot-1_demo_002.csv", "--wrench", "fx,fy", "-q", "-o", dir + "/skill.json"});
   EXPECT_EQ(fit.exit_code, 0) << fit.err;
 }
 

@@ -1,11 +1,11 @@
 // The trial state machine against the in-process controller and physics: success and every way a
 // trial can end otherwise, with no setpoint jump and nothing non-finite on the wire.
 
-#include "robot_agent/control/trial_runner.h"
+#include "tests/support/control_loop.h"
 
 #include <gtest/gtest.h>
 
-#include "tests/support/control_loop.h"
+#include "robot_agent/control/trial_runner.h"
 
 namespace seek::control {
 namespace {
@@ -124,7 +124,8 @@ TEST(TrialRunner, ALinkFaultEndsTheTrial) {
   for (int i = 0; i < 2000 && loop.outcomes() == 0; ++i) loop.cycle();
   ASSERT_EQ(loop.outcomes(), 1);
   const fri::TrialOutcome outcome = loop.io.outcome()->outcome;
-  EXPECT_TRUE(outcome == fri::TrialOutcome::kLinkQuality || outcome == fri::TrialOutcome::kControllerFault);
+  EXPECT_TRUE(outcome == fri::TrialOutcome::kLinkQuality ||
+              outcome == fri::TrialOutcome::kControllerFault);
   expect_clean(loop);
 }
 

@@ -17,24 +17,24 @@ TEST(Demo, RunsTheWholeLoopAndLeavesItsFiles) {
   const std::string dir = testing::scratch_directory("Demo.WholeLoop") + "/out";
   const std::string bin = std::filesystem::path(testing::binary("seekctl")).parent_path().string();
   const testing::ProcessResult demo = testing::run_process(
-      {std::string(SEEK_SOURCE_DIR) + "/clients/demo/seek-demo", "--trials", "2", "--demos", "2", "--samples", "200",
-       "--output", dir, "--bin", bin});
+      {std::string(SEEK_SOURCE_DIR) + "/clients/demo/seek-demo", "--trials", "2", "--demos", "2",
+       "--samples", "200", "--output", dir, "--bin", bin});
   ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
   EXPECT_THAT(demo.out, HasSubstr("trial 2/2:"));
   EXPECT_THAT(demo.out, HasSubstr("success table (seekctl stats, from seek-aggregator)"));
   EXPECT_THAT(demo.out, HasSubstr("planner  samples  feed_forward  successes"));
   EXPECT_THAT(demo.out, HasSubstr("2 trials"));
   EXPECT_THAT(demo.out, HasSubstr("tshix    200"));
-  for (const char* file : {"skill.json", "outcomes.journal", "aggregator.db", "success.txt", "figures/skill.svg",
-                           "figures/plan.svg", "figures/success.svg", "figures/forces.svg", "demos", "plans", "traces",
-                           "sim/truth.jsonl"}) {
+  for (const char* file : {"skill.json", "outcomes.journal", "aggregator.db", "success.txt",
+                           "figures/skill.svg", "figures/plan.svg", "figures/success.svg",
+                           "figures/forces.svg", "demos", "plans", "traces", "sim/truth.jsonl"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
   }
 }
 
 TEST(Demo, BadFlagsSayWhatIsExpected) {
-  const testing::ProcessResult bad =
-      testing::run_process({std::string(SEEK_SOURCE_DIR) + "/clients/demo/seek-demo", "--scene", "table"});
+  const testing::ProcessResult bad = testing::run_process(
+      {std::string(SEEK_SOURCE_DIR) + "/clients/demo/seek-demo", "--scene", "table"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--scene must be peg or socket, not 'table'"));
 }

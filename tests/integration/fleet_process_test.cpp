@@ -23,19 +23,29 @@ namespace seek {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::BackgroundProcess;
-using testing::ServiceProcess;
 using testing::AgentProcess;
+using testing::BackgroundProcess;
 using testing::eventually;
+using testing::ServiceProcess;
 
 std::vector<std::string> aggregator_args(const std::string& db, const std::string& config) {
-  return {testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--metrics", "off", "--db", db,
-          "--fleet", "fleet-test", "--dds-config", config};
+  return {testing::binary("seek-aggregator"),
+          "--listen",
+          "127.0.0.1:0",
+          "--metrics",
+          "off",
+          "--db",
+          db,
+          "--fleet",
+          "fleet-test",
+          "--dds-config",
+          config};
 }
 
 // Every trial id the aggregator holds (ListTrials pages through by `until`).
 std::multiset<std::string> stored_ids(const std::string& address) {
-  auto stub = v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  auto stub =
+      v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + 5s);
   v1::ListTrialsRequest request;
@@ -48,7 +58,8 @@ std::multiset<std::string> stored_ids(const std::string& address) {
 }
 
 std::uint32_t stats_trials(const std::string& address) {
-  auto stub = v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  auto stub =
+      v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + 5s);
   v1::StatsReply reply;
@@ -56,7 +67,8 @@ std::uint32_t stats_trials(const std::string& address) {
 }
 
 std::vector<v1::RobotStatus> robots(const std::string& address) {
-  auto stub = v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  auto stub =
+      v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + 5s);
   v1::ListRobotsReply reply;
@@ -101,19 +113,21 @@ TEST(FleetProcess, ManyAgentProcessesAndALateAggregatorCountEveryOutcomeOnce) {
     const std::string prefix = "p" + std::to_string(i) + "-";
     agents.push_back(std::make_unique<BackgroundProcess>(
         std::vector<std::string>{testing::binary("fleet_load"), "--agents", "1", "--seconds", "1.2",
-                                 "--outcome-period", "0.4", "--state-rate", "20", "--folder", folder,
-                                 "--robot-prefix", prefix, "--fleet", "fleet-test", "--dds-config", config,
-                                 "--ack-timeout", "30"},
+                                 "--outcome-period", "0.4", "--state-rate", "20", "--folder",
+                                 folder, "--robot-prefix", prefix, "--fleet", "fleet-test",
+                                 "--dds-config", config, "--ack-timeout", "30"},
         folder + ".log"));
     journals.push_back(folder + "/" + prefix + "0.journal");
   }
   // The aggregator joins after the outcomes were published: transient-local delivers them.
-  ASSERT_TRUE(eventually([&] { return journalled(journals).outcomes.size() >= static_cast<std::size_t>(3 * kAgents); },
-                         30s, "every simulated agent's outcomes journalled"));
+  ASSERT_TRUE(eventually(
+      [&] { return journalled(journals).outcomes.size() >= static_cast<std::size_t>(3 * kAgents); },
+      30s, "every simulated agent's outcomes journalled"));
   ServiceProcess aggregator(aggregator_args(dir + "/trials.db", config), dir + "/aggregator.log");
   ASSERT_FALSE(aggregator.address().empty()) << aggregator.log();
   for (int i = 0; i < kAgents; ++i) {
-    EXPECT_EQ(agents[static_cast<std::size_t>(i)]->wait(), 0) << agents[static_cast<std::size_t>(i)]->log();
+    EXPECT_EQ(agents[static_cast<std::size_t>(i)]->wait(), 0)
+        << agents[static_cast<std::size_t>(i)]->log();
   }
   const Journalled expected = journalled(journals);
   ASSERT_GE(expected.outcomes.size(), static_cast<std::size_t>(3 * kAgents));
@@ -126,8 +140,17 @@ TEST(FleetProcess, ManyAgentProcessesAndALateAggregatorCountEveryOutcomeOnce) {
 }
 
 std::vector<std::string> sim_args(int port, int trials, const std::string& out) {
-  return {testing::binary("seek-sim"), "--remote", "127.0.0.1:" + std::to_string(port), "--trials",
-          std::to_string(trials), "--start-centre", "0.03,0", "--start-radius", "0", "-o", out};
+  return {testing::binary("seek-sim"),
+          "--remote",
+          "127.0.0.1:" + std::to_string(port),
+          "--trials",
+          std::to_string(trials),
+          "--start-centre",
+          "0.03,0",
+          "--start-radius",
+          "0",
+          "-o",
+          out};
 }
 
 TEST(FleetProcess, KillingTheAggregatorAndAnAgentLosesAndDuplicatesNothing) {
@@ -135,14 +158,20 @@ TEST(FleetProcess, KillingTheAggregatorAndAnAgentLosesAndDuplicatesNothing) {
   const std::string config = testing::dds_test_config();
   const std::string db = dir + "/trials.db", journal = dir + "/agent.journal";
   std::vector<std::string> agent_args = {
-      "--skill", std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json", "--journal", journal,
-      "--samples", "300", "--fleet", "fleet-test", "--dds-config", config, "--robot-id", "killed"};
+      "--skill",      std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json",
+      "--journal",    journal,
+      "--samples",    "300",
+      "--fleet",      "fleet-test",
+      "--dds-config", config,
+      "--robot-id",   "killed"};
   std::unique_ptr<BackgroundProcess> sim;
   {
-    auto first_aggregator = std::make_unique<ServiceProcess>(aggregator_args(db, config), dir + "/aggregator1.log");
+    auto first_aggregator =
+        std::make_unique<ServiceProcess>(aggregator_args(db, config), dir + "/aggregator1.log");
     ASSERT_FALSE(first_aggregator->address().empty()) << first_aggregator->log();
     AgentProcess agent(agent_args, dir + "/agent1.log");
-    agent_args.insert(agent_args.end(), {"--fri-listen", "127.0.0.1:" + std::to_string(agent.fri_port())});
+    agent_args.insert(agent_args.end(),
+                      {"--fri-listen", "127.0.0.1:" + std::to_string(agent.fri_port())});
     // A second per unanswered measurement: the link holds while the agent restarts.
     std::vector<std::string> args = sim_args(agent.fri_port(), 4, dir + "/sim");
     args.insert(args.end(), {"--answer-timeout", "1"});
@@ -151,7 +180,8 @@ TEST(FleetProcess, KillingTheAggregatorAndAnAgentLosesAndDuplicatesNothing) {
     // acknowledged) the first outcome...
     ASSERT_TRUE(eventually(
         [&] {
-          return agent.find_in_log("/2: started at").has_value() && !testing::read_file(journal + ".acked").empty();
+          return agent.find_in_log("/2: started at").has_value() &&
+                 !testing::read_file(journal + ".acked").empty();
         },
         60s, "the second trial under way and the first outcome acknowledged"))
         << agent.log();

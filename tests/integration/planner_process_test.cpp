@@ -17,7 +17,6 @@
 #include "tests/support/eventually.h"
 #include "tests/support/process.h"
 
-
 namespace seek {
 namespace {
 
@@ -27,15 +26,17 @@ using ::testing::HasSubstr;
 class PlannerProcess : public testing::ServiceProcess {
  public:
   explicit PlannerProcess(const std::string& dir)
-      : ServiceProcess({testing::binary("seek-planner"), "--listen", "127.0.0.1:0", "--metrics", "127.0.0.1:0"},
+      : ServiceProcess({testing::binary("seek-planner"), "--listen", "127.0.0.1:0", "--metrics",
+                        "127.0.0.1:0"},
                        dir + "/planner.log") {}
 };
 
 std::string fit_example(const std::string& dir, const std::string& server) {
   const std::string demos = std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/";
-  const auto fit = testing::run_process({testing::binary("seekctl"), "fit", demos + "teacher_a_north.csv",
-                                         demos + "teacher_b_west.csv", "--wrench", "fx,fy", "-q", "--server", server,
-                                         "-o", dir + "/skill.json"});
+  const auto fit =
+      testing::run_process({testing::binary("seekctl"), "fit", demos + "teacher_a_north.csv",
+                            demos + "teacher_b_west.csv", "--wrench", "fx,fy", "-q", "--server",
+                            server, "-o", dir + "/skill.json"});
   EXPECT_EQ(fit.exit_code, 0) << fit.err;
   return dir + "/skill.json";
 }
@@ -45,7 +46,8 @@ TEST(PlannerProcess, StartsAnswersHealthAndReflectionAndStopsCleanly) {
   PlannerProcess planner(dir);
   ASSERT_FALSE(planner.address().empty()) << planner.log();
 
-  const auto health = testing::run_process({testing::binary("seekctl"), "health", "--server", planner.address()});
+  const auto health =
+      testing::run_process({testing::binary("seekctl"), "health", "--server", planner.address()});
   EXPECT_EQ(health.exit_code, 0) << health.err;
   EXPECT_THAT(health.out, HasSubstr("seek.v1.Planner: SERVING"));
 
@@ -71,9 +73,14 @@ TEST(PlannerProcess, StartsAnswersHealthAndReflectionAndStopsCleanly) {
 
   // Plans through seekctl --server, and the metrics count them.
   const std::string skill = fit_example(dir, planner.address());
-  EXPECT_EQ(testing::run_process({testing::binary("seekctl"), "plan", skill, "--server", planner.address(), "-q"}).exit_code, 0);
-  const auto metrics = testing::run_process({"/usr/bin/curl", "-s", "http://" + planner.metrics() + "/metrics"});
-  EXPECT_THAT(metrics.out, HasSubstr("grpc_server_handled_total{grpc_code=\"OK\",grpc_method=\"PlanSearch\""));
+  EXPECT_EQ(testing::run_process(
+                {testing::binary("seekctl"), "plan", skill, "--server", planner.address(), "-q"})
+                .exit_code,
+            0);
+  const auto metrics =
+      testing::run_process({"/usr/bin/curl", "-s", "http://" + planner.metrics() + "/metrics"});
+  EXPECT_THAT(metrics.out,
+              HasSubstr("grpc_server_handled_total{grpc_code=\"OK\",grpc_method=\"PlanSearch\""));
   EXPECT_THAT(metrics.out, HasSubstr("grpc_server_handling_seconds_bucket"));
 
   EXPECT_EQ(planner.terminate(), 0);
@@ -87,15 +94,17 @@ TEST(PlannerProcess, SigtermLetsACallInFlightFinish) {
   ASSERT_FALSE(planner.address().empty()) << planner.log();
   const std::string skill = fit_example(dir, planner.address());
   std::thread client([&] {
-    const auto r = testing::run_process({testing::binary("seekctl"), "plan", skill, "--server", planner.address(),
-                                         "--planner", "ergodic", "--iterations", "1500", "-q", "-o", dir + "/plan.json"});
+    const auto r = testing::run_process({testing::binary("seekctl"), "plan", skill, "--server",
+                                         planner.address(), "--planner", "ergodic", "--iterations",
+                                         "1500", "-q", "-o", dir + "/plan.json"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
   });
   // SIGTERM once the call is in flight, as the planner's metrics say.
   const std::regex started("grpc_server_started_total\\{[^}]*PlanSearch[^}]*\\} [1-9]");
   ASSERT_TRUE(testing::eventually(
       [&] {
-        const auto metrics = testing::run_process({"/usr/bin/curl", "-s", "http://" + planner.metrics() + "/metrics"});
+        const auto metrics = testing::run_process(
+            {"/usr/bin/curl", "-s", "http://" + planner.metrics() + "/metrics"});
         return std::regex_search(metrics.out, started);
       },
       std::chrono::seconds(20), "PlanSearch in flight"));
@@ -113,37 +122,47 @@ TEST(PlannerProcess, SeekctlGivesTheSameResultsRemotelyAsInProcess) {
   const std::string seekctl = testing::binary("seekctl");
   // The same skill fitted in-process.
   const std::string demos = std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/";
-  ASSERT_EQ(testing::run_process({seekctl, "fit", demos + "teacher_a_north.csv", demos + "teacher_b_west.csv", "--wrench",
-                                  "fx,fy", "-q", "-o", dir + "/local_skill.json"}).exit_code, 0);
+  ASSERT_EQ(testing::run_process({seekctl, "fit", demos + "teacher_a_north.csv",
+                                  demos + "teacher_b_west.csv", "--wrench", "fx,fy", "-q", "-o",
+                                  dir + "/local_skill.json"})
+                .exit_code,
+            0);
   std::ifstream a(skill), b(dir + "/local_skill.json");
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}),
+            std::string(std::istreambuf_iterator<char>(b), {}));
 
   for (const std::vector<std::string>& options :
        {std::vector<std::string>{"--samples", "400", "--seed", "9"},
         std::vector<std::string>{"--planner", "ergodic", "--algorithm", "smc"},
         std::vector<std::string>{"--planner", "spiral"}}) {
     std::vector<std::string> local = {seekctl, "plan", skill, "-q", "-o", dir + "/local.json"};
-    std::vector<std::string> remote = {seekctl, "plan", skill, "-q", "-o", dir + "/remote.json", "--server", planner.address()};
+    std::vector<std::string> remote = {
+        seekctl, "plan", skill, "-q", "-o", dir + "/remote.json", "--server", planner.address()};
     local.insert(local.end(), options.begin(), options.end());
     remote.insert(remote.end(), options.begin(), options.end());
     ASSERT_EQ(testing::run_process(local).exit_code, 0);
     ASSERT_EQ(testing::run_process(remote).exit_code, 0);
     std::ifstream l(dir + "/local.json"), r(dir + "/remote.json");
-    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(l), {}), std::string(std::istreambuf_iterator<char>(r), {}))
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(l), {}),
+              std::string(std::istreambuf_iterator<char>(r), {}))
         << options[1];
   }
 
   // Bad input: exit 2 with the option named; an unreachable server: exit 1 with what to do.
-  const auto bad = testing::run_process({seekctl, "plan", skill, "--samples", "1", "--server", planner.address()});
+  const auto bad = testing::run_process(
+      {seekctl, "plan", skill, "--samples", "1", "--server", planner.address()});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--samples: 1 is too few"));
-  const auto over = testing::run_process({seekctl, "plan", skill, "--samples", "30000", "--server", planner.address()});
+  const auto over = testing::run_process(
+      {seekctl, "plan", skill, "--samples", "30000", "--server", planner.address()});
   EXPECT_EQ(over.exit_code, 2);
-  const auto away = testing::run_process({seekctl, "plan", skill, "--server", "127.0.0.1:1", "--timeout", "2"});
+  const auto away =
+      testing::run_process({seekctl, "plan", skill, "--server", "127.0.0.1:1", "--timeout", "2"});
   EXPECT_EQ(away.exit_code, 1);
   EXPECT_THAT(away.err, HasSubstr("is it running? Start it with build/bin/seek-planner"));
-  const auto slow = testing::run_process({seekctl, "plan", skill, "--server", planner.address(), "--planner", "ergodic",
-                                          "--iterations", "100000", "--steps", "5000", "--timeout", "0.3"});
+  const auto slow = testing::run_process({seekctl, "plan", skill, "--server", planner.address(),
+                                          "--planner", "ergodic", "--iterations", "100000",
+                                          "--steps", "5000", "--timeout", "0.3"});
   EXPECT_EQ(slow.exit_code, 1);
   EXPECT_THAT(slow.err, HasSubstr("raise --timeout"));
 }
@@ -152,7 +171,8 @@ TEST(PlannerProcess, ABusyPortIsAClearError) {
   const std::string dir = testing::scratch_directory("PlannerProcess.Busy");
   PlannerProcess first(dir);
   ASSERT_FALSE(first.address().empty());
-  const auto second = testing::run_process({testing::binary("seek-planner"), "--listen", first.address(), "--metrics", "off"});
+  const auto second = testing::run_process(
+      {testing::binary("seek-planner"), "--listen", first.address(), "--metrics", "off"});
   EXPECT_EQ(second.exit_code, 1);
   EXPECT_THAT(second.err, HasSubstr("cannot listen on " + first.address()));
 }

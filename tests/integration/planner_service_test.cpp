@@ -13,9 +13,9 @@
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "seek/v1/planner.grpc.pb.h"
+#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
-#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/plan/planner.h"
 #include "services/planner/server/planner_server.h"
 #include "tests/support/eventually.h"
@@ -26,14 +26,16 @@ namespace seek {
 namespace {
 
 using ::testing::HasSubstr;
-using ::testing::StartsWith;
 using testing::read_file;
+using ::testing::StartsWith;
 
 v1::FitSkillRequest example_fit_request() {
   v1::FitSkillRequest request;
-  for (const char* name : {"teacher_a_north.csv", "teacher_b_west.csv", "teacher_c_south_irregular.csv"}) {
+  for (const char* name :
+       {"teacher_a_north.csv", "teacher_b_west.csv", "teacher_c_south_irregular.csv"}) {
     const std::string path = std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/" + name;
-    *request.add_demonstrations() = convert::to_proto(parse_demonstration_csv(read_file(path), name));
+    *request.add_demonstrations() =
+        convert::to_proto(parse_demonstration_csv(read_file(path), name));
   }
   request.mutable_options()->add_motion("x");
   request.mutable_options()->add_motion("y");
@@ -43,7 +45,8 @@ v1::FitSkillRequest example_fit_request() {
 }
 
 std::chrono::system_clock::time_point in(double seconds) {
-  return std::chrono::system_clock::now() + std::chrono::microseconds(static_cast<long>(seconds * 1e6));
+  return std::chrono::system_clock::now() +
+         std::chrono::microseconds(static_cast<long>(seconds * 1e6));
 }
 
 class PlannerServiceTest : public ::testing::Test {
@@ -54,7 +57,8 @@ class PlannerServiceTest : public ::testing::Test {
     grpc::ChannelArguments arguments;
     arguments.SetMaxSendMessageSize(256 << 20);
     arguments.SetMaxReceiveMessageSize(256 << 20);
-    channel_ = grpc::CreateCustomChannel(server_->address(), grpc::InsecureChannelCredentials(), arguments);
+    channel_ = grpc::CreateCustomChannel(server_->address(), grpc::InsecureChannelCredentials(),
+                                         arguments);
     stub_ = v1::Planner::NewStub(channel_);
   }
   void SetUp() override { start(); }
@@ -68,7 +72,8 @@ class PlannerServiceTest : public ::testing::Test {
     return skill;
   }
 
-  grpc::Status call_plan(const v1::PlanRequest& request, v1::SearchPlan* reply, double deadline = 30) {
+  grpc::Status call_plan(const v1::PlanRequest& request, v1::SearchPlan* reply,
+                         double deadline = 30) {
     grpc::ClientContext context;
     context.set_deadline(in(deadline));
     return stub_->PlanSearch(&context, request, reply);
@@ -100,8 +105,10 @@ TEST_F(PlannerServiceTest, FitPlanAndScoreRoundTrip) {
 
   // The same bytes as in-process planning.
   const learn::Skill core_skill = convert::from_proto(skill, "skill");
-  const plan::PlanRequest core_request = convert::from_proto(tshix_request(skill, 300, 5).options(), "options");
-  EXPECT_EQ(convert::to_proto(plan::make_plan(core_skill, core_request)).SerializeAsString(), plan.SerializeAsString());
+  const plan::PlanRequest core_request =
+      convert::from_proto(tshix_request(skill, 300, 5).options(), "options");
+  EXPECT_EQ(convert::to_proto(plan::make_plan(core_skill, core_request)).SerializeAsString(),
+            plan.SerializeAsString());
 
   v1::ScoreRequest score;
   *score.mutable_skill() = skill;
@@ -138,7 +145,8 @@ v1::Demonstration long_demonstration(int samples) {
     v1::DemonstrationSample* s = demo.add_samples();
     s->set_t(0.001 * i);
     const double phase = 0.0005 * i;
-    for (double v : {0.01 * std::sin(phase), 0.01 * std::sin(1.3 * phase), -std::cos(phase), -std::sin(phase)}) {
+    for (double v : {0.01 * std::sin(phase), 0.01 * std::sin(1.3 * phase), -std::cos(phase),
+                     -std::sin(phase)}) {
       s->add_values(v);
     }
   }
@@ -158,7 +166,8 @@ TEST_F(PlannerServiceTest, StreamsDemonstrationsLargerThanTheMessageLimit) {
   {
     grpc::ClientContext context;
     v1::Skill skill;
-    EXPECT_EQ(stub_->FitSkill(&context, request, &skill).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_EQ(stub_->FitSkill(&context, request, &skill).error_code(),
+              grpc::StatusCode::RESOURCE_EXHAUSTED);
   }
   // Streamed in chunks: fine.
   grpc::ClientContext context;
@@ -175,7 +184,8 @@ TEST_F(PlannerServiceTest, StreamsDemonstrationsLargerThanTheMessageLimit) {
         chunk.set_name(source.name());
         *chunk.mutable_channels() = source.channels();
       }
-      for (int i = begin; i < std::min(source.samples_size(), begin + 10000); ++i) *chunk.add_samples() = source.samples(i);
+      for (int i = begin; i < std::min(source.samples_size(), begin + 10000); ++i)
+        *chunk.add_samples() = source.samples(i);
       ASSERT_TRUE(writer->Write(chunk));
     }
   }
@@ -206,7 +216,8 @@ TEST_F(PlannerServiceTest, EveryValidationErrorNamesItsFieldWithTheRightCode) {
   };
 
   v1::FitSkillRequest bad_time = example_fit_request();
-  bad_time.mutable_demonstrations(1)->mutable_samples(40)->set_t(bad_time.demonstrations(1).samples(39).t());
+  bad_time.mutable_demonstrations(1)->mutable_samples(40)->set_t(
+      bad_time.demonstrations(1).samples(39).t());
   v1::FitSkillRequest no_motion = example_fit_request();
   no_motion.mutable_options()->clear_motion();
   v1::FitSkillRequest bad_channel = example_fit_request();
@@ -218,10 +229,14 @@ TEST_F(PlannerServiceTest, EveryValidationErrorNamesItsFieldWithTheRightCode) {
       {fit_failure(bad_time),
        {grpc::StatusCode::INVALID_ARGUMENT,
         "demonstrations[1].samples[40].t: duplicate timestamp"}},
-      {fit_failure(no_motion), {grpc::StatusCode::INVALID_ARGUMENT, "options.motion: at least one motion coordinate"}},
-      {fit_failure(bad_channel), {grpc::StatusCode::INVALID_ARGUMENT, "options.motion[1]: 'q' is not a pose coordinate"}},
-      {fit_failure(missing_column), {grpc::StatusCode::INVALID_ARGUMENT, "demonstrations[0].channels: no channel 'rz'"}},
-      {plan_failure(tshix_request(skill, 1, 0)), {grpc::StatusCode::INVALID_ARGUMENT, "options.tshix.samples: 1 is too few"}},
+      {fit_failure(no_motion),
+       {grpc::StatusCode::INVALID_ARGUMENT, "options.motion: at least one motion coordinate"}},
+      {fit_failure(bad_channel),
+       {grpc::StatusCode::INVALID_ARGUMENT, "options.motion[1]: 'q' is not a pose coordinate"}},
+      {fit_failure(missing_column),
+       {grpc::StatusCode::INVALID_ARGUMENT, "demonstrations[0].channels: no channel 'rz'"}},
+      {plan_failure(tshix_request(skill, 1, 0)),
+       {grpc::StatusCode::INVALID_ARGUMENT, "options.tshix.samples: 1 is too few"}},
       {plan_failure(tshix_request(skill, 30000, 0)),
        {grpc::StatusCode::RESOURCE_EXHAUSTED, "options.tshix.samples: 30000 is above the limit"}},
   };
@@ -238,15 +253,21 @@ TEST_F(PlannerServiceTest, EveryValidationErrorNamesItsFieldWithTheRightCode) {
   EXPECT_THAT(plan_failure(edited).message, StartsWith("skill.id: "));
   v1::PlanRequest asymmetric = tshix_request(skill, 100, 0);
   asymmetric.mutable_skill()->clear_id();
-  asymmetric.mutable_skill()->mutable_exploration()->mutable_mixture()->mutable_components(0)->set_covariance(1, 1);
+  asymmetric.mutable_skill()
+      ->mutable_exploration()
+      ->mutable_mixture()
+      ->mutable_components(0)
+      ->set_covariance(1, 1);
   EXPECT_THAT(plan_failure(asymmetric).message,
               StartsWith("skill.exploration.mixture.components[0].covariance: is not symmetric"));
   v1::PlanRequest bad_period = tshix_request(skill, 100, 0);
   bad_period.mutable_options()->mutable_timing()->set_period(5);
-  EXPECT_THAT(plan_failure(bad_period).message, StartsWith("options.timing.period: must be between"));
+  EXPECT_THAT(plan_failure(bad_period).message,
+              StartsWith("options.timing.period: must be between"));
   v1::PlanRequest bad_start = tshix_request(skill, 100, 0);
   bad_start.mutable_options()->add_start(std::nan(""));
-  EXPECT_THAT(plan_failure(bad_start).message, StartsWith("options.start[0]: must be a finite number"));
+  EXPECT_THAT(plan_failure(bad_start).message,
+              StartsWith("options.start[0]: must be a finite number"));
 
   // Score without a trajectory; upload without options.
   v1::ScoreRequest score;
@@ -265,7 +286,8 @@ TEST_F(PlannerServiceTest, EveryValidationErrorNamesItsFieldWithTheRightCode) {
   writer->WritesDone();
   const grpc::Status upload_status = writer->Finish();
   EXPECT_EQ(upload_status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(upload_status.error_message(), StartsWith("chunks[0].options: the first chunk must carry"));
+  EXPECT_THAT(upload_status.error_message(),
+              StartsWith("chunks[0].options: the first chunk must carry"));
 }
 
 TEST_F(PlannerServiceTest, ALongErgodicPlanStopsAtItsDeadline) {
@@ -278,7 +300,8 @@ TEST_F(PlannerServiceTest, ALongErgodicPlanStopsAtItsDeadline) {
   const auto started = std::chrono::steady_clock::now();
   v1::SearchPlan reply;
   const grpc::Status status = call_plan(request, &reply, 0.5);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   EXPECT_LT(seconds, 5.0);
   // The server is free again at once.
@@ -306,8 +329,9 @@ TEST_F(PlannerServiceTest, HealthGoesNotServingOnShutdownWhileInFlightCallsFinis
     v1::SearchPlan reply;
     return call_plan(slow, &reply).error_code();
   });
-  ASSERT_TRUE(testing::eventually([&] { return server_->metrics().started("PlanSearch") > started; },
-                                  std::chrono::seconds(10), "the slow call in flight"));
+  ASSERT_TRUE(
+      testing::eventually([&] { return server_->metrics().started("PlanSearch") > started; },
+                          std::chrono::seconds(10), "the slow call in flight"));
   std::thread stopper([&] { server_->shutdown(std::chrono::seconds(20)); });
   ASSERT_TRUE(watch->Read(&response));
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
@@ -316,7 +340,8 @@ TEST_F(PlannerServiceTest, HealthGoesNotServingOnShutdownWhileInFlightCallsFinis
   stopper.join();
   // After shutdown, nothing is served.
   v1::SearchPlan reply;
-  EXPECT_EQ(call_plan(tshix_request(skill, 100, 1), &reply, 2).error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(call_plan(tshix_request(skill, 100, 1), &reply, 2).error_code(),
+            grpc::StatusCode::UNAVAILABLE);
 }
 
 TEST_F(PlannerServiceTest, ManyClientsAtOnceGetTheSameAnswersAsOneAtATime) {
@@ -324,21 +349,25 @@ TEST_F(PlannerServiceTest, ManyClientsAtOnceGetTheSameAnswersAsOneAtATime) {
   std::vector<std::string> sequential;
   for (int seed = 0; seed < 24; ++seed) {
     v1::SearchPlan reply;
-    ASSERT_TRUE(call_plan(tshix_request(skill, 200, static_cast<std::uint64_t>(seed)), &reply).ok());
+    ASSERT_TRUE(
+        call_plan(tshix_request(skill, 200, static_cast<std::uint64_t>(seed)), &reply).ok());
     sequential.push_back(reply.SerializeAsString());
   }
   std::vector<std::future<std::string>> concurrent;
   for (int seed = 0; seed < 24; ++seed) {
     concurrent.push_back(std::async(std::launch::async, [&, seed] {
-      auto stub = v1::Planner::NewStub(grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials()));
+      auto stub = v1::Planner::NewStub(
+          grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials()));
       grpc::ClientContext context;
       context.set_deadline(in(60));
       v1::SearchPlan reply;
-      const grpc::Status status = stub->PlanSearch(&context, tshix_request(skill, 200, static_cast<std::uint64_t>(seed)), &reply);
+      const grpc::Status status = stub->PlanSearch(
+          &context, tshix_request(skill, 200, static_cast<std::uint64_t>(seed)), &reply);
       return status.ok() ? reply.SerializeAsString() : "error: " + status.error_message();
     }));
   }
-  for (int seed = 0; seed < 24; ++seed) EXPECT_EQ(concurrent[static_cast<size_t>(seed)].get(), sequential[static_cast<size_t>(seed)]);
+  for (int seed = 0; seed < 24; ++seed)
+    EXPECT_EQ(concurrent[static_cast<size_t>(seed)].get(), sequential[static_cast<size_t>(seed)]);
 }
 
 // ---- TLS, with certificates made for this test ----
@@ -360,7 +389,8 @@ TEST(PlannerServiceTls, RoundTripsOverTlsAndRequiresClientCertificatesForMtls) {
       ssl.pem_cert_chain = read_file(dir + "/client.pem");
       ssl.pem_private_key = read_file(dir + "/client.key");
     }
-    auto stub = v1::Planner::NewStub(grpc::CreateChannel(server.address(), grpc::SslCredentials(ssl)));
+    auto stub =
+        v1::Planner::NewStub(grpc::CreateChannel(server.address(), grpc::SslCredentials(ssl)));
     grpc::ClientContext context;
     context.set_deadline(in(10));
     v1::Skill skill;
@@ -370,7 +400,8 @@ TEST(PlannerServiceTls, RoundTripsOverTlsAndRequiresClientCertificatesForMtls) {
   EXPECT_TRUE(with.ok()) << with.error_message();
   EXPECT_FALSE(call(false).ok());
   // Plaintext to a TLS port fails too.
-  auto plain = v1::Planner::NewStub(grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
+  auto plain = v1::Planner::NewStub(
+      grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
   grpc::ClientContext context;
   context.set_deadline(in(5));
   v1::Skill skill;

@@ -12,10 +12,10 @@
 namespace seek {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::binary;
-using testing::run_process;
+using ::testing::HasSubstr;
 using testing::read_file;
+using testing::run_process;
 
 const std::string kDemos = std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/";
 
@@ -24,9 +24,7 @@ std::vector<std::string> example_demo_paths() {
           kDemos + "teacher_c_south_irregular.csv"};
 }
 
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 TEST(SeekctlFit, FitsTheExampleDemonstrationsAndWritesTheSkill) {
   const std::string dir = testing::scratch_directory("SeekctlFit.Fits");
@@ -38,7 +36,8 @@ TEST(SeekctlFit, FitsTheExampleDemonstrationsAndWritesTheSkill) {
   const testing::ProcessResult result = run_process(argv);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_THAT(result.out, HasSubstr("3 demonstration(s)"));
-  EXPECT_THAT(result.out, HasSubstr("exploration distribution (search frame): 1 Gaussian component(s)"));
+  EXPECT_THAT(result.out,
+              HasSubstr("exploration distribution (search frame): 1 Gaussian component(s)"));
   EXPECT_THAT(result.out, HasSubstr("moving +x at"));
   EXPECT_THAT(result.out, HasSubstr("(irregular period: resampled)"));
 
@@ -56,8 +55,10 @@ TEST(SeekctlFit, ABadCsvGivesOneLineNamingFileLineAndColumn) {
   write_file(dir + "/bad.csv", text);
   const testing::ProcessResult result = run_process({binary("seekctl"), "fit", dir + "/bad.csv"});
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_EQ(result.err, "seekctl: error: " + dir +
-                            "/bad.csv:8: column 1 (t): must be greater than the previous timestamp (4 after 5)\n");
+  EXPECT_EQ(
+      result.err,
+      "seekctl: error: " + dir +
+          "/bad.csv:8: column 1 (t): must be greater than the previous timestamp (4 after 5)\n");
   EXPECT_TRUE(result.out.empty());
 }
 
@@ -72,7 +73,8 @@ TEST(SeekctlFit, BadInputExitsWithTwo) {
       {{"fit", demo, "--motion", "x,q"}, "--motion[1]: 'q' is not a pose coordinate"},
       {{"fit", demo, "--motion", "x,rz"}, "no channel 'rz' (requested as a motion coordinate)"},
       {{"fit", demo, "--components", "many"}, "--components: 'many' is not a component count"},
-      {{"fit", demo, "--no-such-option"}, "The following argument was not expected: --no-such-option"},
+      {{"fit", demo, "--no-such-option"},
+       "The following argument was not expected: --no-such-option"},
       {{"fit"}, "demonstrations is required"},
   };
   for (const Case& c : cases) {
@@ -87,9 +89,9 @@ TEST(SeekctlFit, BadInputExitsWithTwo) {
 TEST(SeekctlFit, HelpListsEveryOption) {
   const testing::ProcessResult result = run_process({binary("seekctl"), "fit", "--help"});
   EXPECT_EQ(result.exit_code, 0);
-  for (const char* option : {"--motion", "--wrench", "--components", "--max-components",
-                             "--dynamics-components", "--rotation-length-scale", "--resample-period",
-                             "--restarts", "--seed", "--output"}) {
+  for (const char* option :
+       {"--motion", "--wrench", "--components", "--max-components", "--dynamics-components",
+        "--rotation-length-scale", "--resample-period", "--restarts", "--seed", "--output"}) {
     EXPECT_THAT(result.out, HasSubstr(option));
   }
 }

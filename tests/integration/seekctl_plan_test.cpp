@@ -5,25 +5,26 @@
 
 #include <fstream>
 
+#include "services/demonstration/demonstration_csv.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
-#include "services/demonstration/demonstration_csv.h"
 #include "tests/support/process.h"
 
 namespace seek {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::binary;
-using testing::run_process;
+using ::testing::HasSubstr;
 using testing::read_file;
+using testing::run_process;
 
 // Fits the example skill once into the scratch folder.
 std::string fitted_skill(const std::string& dir) {
   const std::string demos = std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/";
-  const testing::ProcessResult fit = run_process(
-      {binary("seekctl"), "fit", demos + "teacher_a_north.csv", demos + "teacher_b_west.csv",
-       demos + "teacher_c_south_irregular.csv", "--wrench", "fx,fy", "-q", "-o", dir + "/skill.json"});
+  const testing::ProcessResult fit =
+      run_process({binary("seekctl"), "fit", demos + "teacher_a_north.csv",
+                   demos + "teacher_b_west.csv", demos + "teacher_c_south_irregular.csv",
+                   "--wrench", "fx,fy", "-q", "-o", dir + "/skill.json"});
   EXPECT_EQ(fit.exit_code, 0) << fit.err;
   return dir + "/skill.json";
 }
@@ -31,12 +32,13 @@ std::string fitted_skill(const std::string& dir) {
 TEST(SeekctlPlan, WritesCsvAndJsonPlansThatAgree) {
   const std::string dir = testing::scratch_directory("SeekctlPlan.Writes");
   const std::string skill = fitted_skill(dir);
-  const auto csv = run_process({binary("seekctl"), "plan", skill, "--samples", "200", "--seed", "4", "-o", dir + "/plan.csv"});
+  const auto csv = run_process({binary("seekctl"), "plan", skill, "--samples", "200", "--seed", "4",
+                                "-o", dir + "/plan.csv"});
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
   EXPECT_THAT(csv.out, HasSubstr("(tshix) for skill"));
   EXPECT_THAT(csv.out, HasSubstr("ergodic metric"));
-  const auto json = run_process({binary("seekctl"), "plan", skill, "--samples", "200", "--seed", "4",
-                                 "--include-itinerary", "-q", "-o", dir + "/plan.json"});
+  const auto json = run_process({binary("seekctl"), "plan", skill, "--samples", "200", "--seed",
+                                 "4", "--include-itinerary", "-q", "-o", dir + "/plan.json"});
   ASSERT_EQ(json.exit_code, 0) << json.err;
   EXPECT_TRUE(json.out.empty());
 
@@ -57,10 +59,16 @@ TEST(SeekctlPlan, TheSameSeedGivesTheSameBytes) {
   const std::string dir = testing::scratch_directory("SeekctlPlan.Same");
   const std::string skill = fitted_skill(dir);
   for (const char* name : {"a.json", "b.json"}) {
-    ASSERT_EQ(run_process({binary("seekctl"), "plan", skill, "--seed", "11", "-q", "-o", dir + "/" + name}).exit_code, 0);
+    ASSERT_EQ(run_process(
+                  {binary("seekctl"), "plan", skill, "--seed", "11", "-q", "-o", dir + "/" + name})
+                  .exit_code,
+              0);
   }
   EXPECT_EQ(read_file(dir + "/a.json"), read_file(dir + "/b.json"));
-  ASSERT_EQ(run_process({binary("seekctl"), "plan", skill, "--seed", "12", "-q", "-o", dir + "/c.json"}).exit_code, 0);
+  ASSERT_EQ(
+      run_process({binary("seekctl"), "plan", skill, "--seed", "12", "-q", "-o", dir + "/c.json"})
+          .exit_code,
+      0);
   EXPECT_NE(read_file(dir + "/a.json"), read_file(dir + "/c.json"));
 }
 
@@ -68,7 +76,8 @@ TEST(SeekctlPlan, BaselinesPlanToo) {
   const std::string dir = testing::scratch_directory("SeekctlPlan.Baselines");
   const std::string skill = fitted_skill(dir);
   for (const char* planner : {"spiral", "random_walk"}) {
-    const auto r = run_process({binary("seekctl"), "plan", skill, "--planner", planner, "-o", dir + "/p.csv"});
+    const auto r =
+        run_process({binary("seekctl"), "plan", skill, "--planner", planner, "-o", dir + "/p.csv"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_THAT(r.out, HasSubstr(std::string("(") + planner + ")"));
   }
@@ -77,15 +86,20 @@ TEST(SeekctlPlan, BaselinesPlanToo) {
 TEST(SeekctlPlan, ErgodicPlansComeOutOfEveryAlgorithmAndScoreBetterThanTshix) {
   const std::string dir = testing::scratch_directory("SeekctlPlan.Ergodic");
   const std::string skill = fitted_skill(dir);
-  ASSERT_EQ(run_process({binary("seekctl"), "plan", skill, "-q", "-o", dir + "/tshix.json"}).exit_code, 0);
+  ASSERT_EQ(
+      run_process({binary("seekctl"), "plan", skill, "-q", "-o", dir + "/tshix.json"}).exit_code,
+      0);
   for (const char* algorithm : {"smc", "pto", "direct"}) {
-    const auto r = run_process({binary("seekctl"), "plan", skill, "--planner", "ergodic", "--algorithm", algorithm,
-                                "--iterations", "30", "-o", dir + "/" + algorithm + ".json"});
+    const auto r =
+        run_process({binary("seekctl"), "plan", skill, "--planner", "ergodic", "--algorithm",
+                     algorithm, "--iterations", "30", "-o", dir + "/" + algorithm + ".json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_THAT(r.out, HasSubstr("(ergodic)"));
   }
-  const auto score = run_process({binary("seekctl"), "score", skill, dir + "/tshix.json", dir + "/smc.json",
-                                  dir + "/direct.json", std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/teacher_a_north.csv"});
+  const auto score =
+      run_process({binary("seekctl"), "score", skill, dir + "/tshix.json", dir + "/smc.json",
+                   dir + "/direct.json",
+                   std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/teacher_a_north.csv"});
   ASSERT_EQ(score.exit_code, 0) << score.err;
   // One line per file, each with its metric; the optimised plan scores lowest.
   auto metric_of = [&](const std::string& name) {
@@ -97,7 +111,9 @@ TEST(SeekctlPlan, ErgodicPlansComeOutOfEveryAlgorithmAndScoreBetterThanTshix) {
   EXPECT_LT(metric_of("smc.json"), metric_of("tshix.json"));
   EXPECT_GT(metric_of("teacher_a_north.csv"), 0);
 
-  const auto missing = run_process({binary("seekctl"), "score", skill, std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/gmm/VERSIONS.csv"});
+  const auto missing =
+      run_process({binary("seekctl"), "score", skill,
+                   std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/gmm/VERSIONS.csv"});
   EXPECT_EQ(missing.exit_code, 2);
 }
 
@@ -131,7 +147,8 @@ TEST(SeekctlPlan, BadOptionsNameTheOptionAndExitWithTwo) {
     EXPECT_THAT(r.err, HasSubstr(c.message));
   }
   // A skill file that is not a skill.
-  std::ofstream(dir + "/broken.json") << "{\"motion\": [\"x\"], \"exploration\": {\"mixture\": {}}}";
+  std::ofstream(dir + "/broken.json")
+      << "{\"motion\": [\"x\"], \"exploration\": {\"mixture\": {}}}";
   const auto broken = run_process({binary("seekctl"), "plan", dir + "/broken.json"});
   EXPECT_EQ(broken.exit_code, 2);
   EXPECT_THAT(broken.err, HasSubstr("broken.json: skill.motion_units"));

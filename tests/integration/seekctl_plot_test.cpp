@@ -10,41 +10,50 @@
 namespace seek {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::binary;
-using testing::run_process;
+using ::testing::HasSubstr;
 using testing::read_file;
+using testing::run_process;
 
-const std::string kSkill = std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json";
+const std::string kSkill =
+    std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json";
 const std::string kDemos = std::string(SEEK_SOURCE_DIR) + "/clients/data/demos/peg2d/";
 
 TEST(SeekctlPlot, DrawsASkillWithItsDemonstrationsAndAPlanOverIt) {
   const std::string dir = testing::scratch_directory("SeekctlPlot.Draws");
-  const auto skill = run_process({binary("seekctl"), "plot", "skill", kSkill, "--demos", kDemos + "teacher_a_north.csv",
-                                  "-o", dir + "/skill.svg"});
+  const auto skill = run_process({binary("seekctl"), "plot", "skill", kSkill, "--demos",
+                                  kDemos + "teacher_a_north.csv", "-o", dir + "/skill.svg"});
   ASSERT_EQ(skill.exit_code, 0) << skill.err;
   EXPECT_THAT(skill.out, HasSubstr("skill figure: " + dir + "/skill.svg"));
   EXPECT_THAT(read_file(dir + "/skill.svg"), HasSubstr("where the demonstrators searched"));
 
-  ASSERT_EQ(run_process({binary("seekctl"), "plan", kSkill, "--samples", "100", "--include-itinerary", "-q", "-o",
-                         dir + "/plan.json"}).exit_code, 0);
-  const auto plan = run_process({binary("seekctl"), "plot", "plan", dir + "/plan.json", "--skill", kSkill, "-o",
-                                 dir + "/plan.svg"});
+  ASSERT_EQ(run_process({binary("seekctl"), "plan", kSkill, "--samples", "100",
+                         "--include-itinerary", "-q", "-o", dir + "/plan.json"})
+                .exit_code,
+            0);
+  const auto plan = run_process({binary("seekctl"), "plot", "plan", dir + "/plan.json", "--skill",
+                                 kSkill, "-o", dir + "/plan.svg"});
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
   EXPECT_THAT(read_file(dir + "/plan.svg"), HasSubstr("sampled points"));
 }
 
 TEST(SeekctlPlot, WrongInputsAreExitCodeTwoWithWhatToDo) {
   const std::string dir = testing::scratch_directory("SeekctlPlot.Wrong");
-  ASSERT_EQ(run_process({binary("seekctl"), "plan", kSkill, "-q", "-o", dir + "/plan.csv"}).exit_code, 0);
-  const auto csv = run_process({binary("seekctl"), "plot", "plan", dir + "/plan.csv", "-o", dir + "/x.svg"});
+  ASSERT_EQ(
+      run_process({binary("seekctl"), "plan", kSkill, "-q", "-o", dir + "/plan.csv"}).exit_code, 0);
+  const auto csv =
+      run_process({binary("seekctl"), "plot", "plan", dir + "/plan.csv", "-o", dir + "/x.svg"});
   EXPECT_EQ(csv.exit_code, 2);
   EXPECT_THAT(csv.err, HasSubstr("plot plan reads plan.json"));
 
   // A skill that is not the plan's.
-  ASSERT_EQ(run_process({binary("seekctl"), "fit", kDemos + "teacher_a_north.csv", "--wrench", "fx,fy", "-q", "-o",
-                         dir + "/other.json"}).exit_code, 0);
-  ASSERT_EQ(run_process({binary("seekctl"), "plan", kSkill, "-q", "-o", dir + "/plan.json"}).exit_code, 0);
+  ASSERT_EQ(run_process({binary("seekctl"), "fit", kDemos + "teacher_a_north.csv", "--wrench",
+                         "fx,fy", "-q", "-o", dir + "/other.json"})
+                .exit_code,
+            0);
+  ASSERT_EQ(
+      run_process({binary("seekctl"), "plan", kSkill, "-q", "-o", dir + "/plan.json"}).exit_code,
+      0);
   const auto other = run_process({binary("seekctl"), "plot", "plan", dir + "/plan.json", "--skill",
                                   dir + "/other.json", "-o", dir + "/x.svg"});
   EXPECT_EQ(other.exit_code, 2);
@@ -52,7 +61,8 @@ TEST(SeekctlPlot, WrongInputsAreExitCodeTwoWithWhatToDo) {
   EXPECT_THAT(other.err, HasSubstr("the plan was made from"));
 
   std::ofstream(dir + "/trace.csv") << "t,x\n0,1\n";
-  const auto trace = run_process({binary("seekctl"), "plot", "trace", dir + "/trace.csv", "-o", dir + "/x.svg"});
+  const auto trace =
+      run_process({binary("seekctl"), "plot", "trace", dir + "/trace.csv", "-o", dir + "/x.svg"});
   EXPECT_EQ(trace.exit_code, 2);
   EXPECT_THAT(trace.err, HasSubstr("trace.csv:1: no column 'y'"));
 

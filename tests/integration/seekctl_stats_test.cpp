@@ -17,35 +17,38 @@ const std::string kJournal = std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/jou
 
 TEST(SeekctlStats, PrintsTheTableInEachFormatAndDrawsIt) {
   const std::string dir = testing::scratch_directory("SeekctlStats.Formats");
-  const auto table = testing::run_process(
-      {testing::binary("seekctl"), "stats", "--journal", kJournal, "--by", "planner,samples", "--svg", dir + "/s.svg"});
+  const auto table =
+      testing::run_process({testing::binary("seekctl"), "stats", "--journal", kJournal, "--by",
+                            "planner,samples", "--svg", dir + "/s.svg"});
   ASSERT_EQ(table.exit_code, 0) << table.err;
   EXPECT_THAT(table.out, HasSubstr("planner  samples  successes"));
   EXPECT_THAT(table.out, HasSubstr("tshix    300"));
   EXPECT_THAT(table.out, HasSubstr("2 trials"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/s.svg"));
   EXPECT_THAT(table.out, HasSubstr("success figure: " + dir + "/s.svg"));
-  const auto csv = testing::run_process(
-      {testing::binary("seekctl"), "stats", "--journal", kJournal, "--format", "csv", "--svg", dir + "/c.svg"});
+  const auto csv = testing::run_process({testing::binary("seekctl"), "stats", "--journal", kJournal,
+                                         "--format", "csv", "--svg", dir + "/c.svg"});
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
   EXPECT_THAT(csv.out, HasSubstr("trials,successes,success_rate,rate_low,rate_high"));
   EXPECT_THAT(csv.out, Not(HasSubstr("success figure")));  // stdout stays CSV
   EXPECT_THAT(csv.err, HasSubstr("success figure: " + dir + "/c.svg"));
-  const auto json = testing::run_process({testing::binary("seekctl"), "stats", "--journal", kJournal, "--format", "json"});
+  const auto json = testing::run_process(
+      {testing::binary("seekctl"), "stats", "--journal", kJournal, "--format", "json"});
   ASSERT_EQ(json.exit_code, 0) << json.err;
   EXPECT_THAT(json.out, HasSubstr("\"trials\": 2"));
 }
 
 TEST(SeekctlStats, BadInputIsNamedWithExitCodeTwo) {
-  const auto key = testing::run_process({testing::binary("seekctl"), "stats", "--journal", kJournal, "--by", "colour"});
+  const auto key = testing::run_process(
+      {testing::binary("seekctl"), "stats", "--journal", kJournal, "--by", "colour"});
   EXPECT_EQ(key.exit_code, 2);
   EXPECT_THAT(key.err, HasSubstr("--by"));
   EXPECT_THAT(key.err, HasSubstr("colour"));
   const auto neither = testing::run_process({testing::binary("seekctl"), "stats"});
   EXPECT_EQ(neither.exit_code, 2);
   EXPECT_THAT(neither.err, HasSubstr("--server"));
-  const auto unreachable =
-      testing::run_process({testing::binary("seekctl"), "stats", "--server", "127.0.0.1:1", "--timeout", "2"});
+  const auto unreachable = testing::run_process(
+      {testing::binary("seekctl"), "stats", "--server", "127.0.0.1:1", "--timeout", "2"});
   EXPECT_EQ(unreachable.exit_code, 1);
   EXPECT_THAT(unreachable.err, HasSubstr("seek-aggregator"));
 }

@@ -10,20 +10,20 @@
 #include <thread>
 
 #include "services/sim/krc.h"
-#include "tests/support/fri_test_remote.h"
 #include "tests/support/background_process.h"
+#include "tests/support/fri_test_remote.h"
 #include "tests/support/process.h"
-
 
 namespace seek {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::FriTestRemote;
+using ::testing::HasSubstr;
 
 class SimProcess : public testing::BackgroundProcess {
  public:
-  explicit SimProcess(const std::vector<std::string>& args) : BackgroundProcess(with_binary(args), "") {}
+  explicit SimProcess(const std::vector<std::string>& args)
+      : BackgroundProcess(with_binary(args), "") {}
 
  private:
   static std::vector<std::string> with_binary(std::vector<std::string> args) {
@@ -39,35 +39,43 @@ std::vector<std::string> read_lines(const std::string& path) {
   return lines;
 }
 
-sim::ToolVector measured(const fri::Measurement& m) { return sim::tool_pose_of(m.measured_cartesian_pose); }
+sim::ToolVector measured(const fri::Measurement& m) {
+  return sim::tool_pose_of(m.measured_cartesian_pose);
+}
 
 // Runs the handshake for `trial` up to command mode.
 void enter_command_mode(FriTestRemote& remote, int trial) {
-  ASSERT_TRUE(remote.until([&](const fri::Measurement& m) {
-    return FriTestRemote::program_state(m) == fri::ProgramState::kTrialReady && FriTestRemote::trial(m) == trial;
-  }, 20000));
+  ASSERT_TRUE(remote.until(
+      [&](const fri::Measurement& m) {
+        return FriTestRemote::program_state(m) == fri::ProgramState::kTrialReady &&
+               FriTestRemote::trial(m) == trial;
+      },
+      20000));
   remote.set_remote_state(fri::RemoteState::kReady, trial);
-  ASSERT_TRUE(remote.until([](const fri::Measurement& m) { return m.interface.state == fri::State::kCommand; }, 5000));
+  ASSERT_TRUE(remote.until(
+      [](const fri::Measurement& m) { return m.interface.state == fri::State::kCommand; }, 5000));
   remote.set_remote_state(fri::RemoteState::kRunning, trial);
 }
 
 TEST(SimProcess, APegOverTheHoleInsertsAndOneTenMillimetresOffDoesNot) {
   const std::string dir = testing::scratch_directory("SimProcess.Inserts");
   FriTestRemote remote;
-  SimProcess sim({"--remote", "127.0.0.1:" + std::to_string(remote.port()), "--trials", "2", "--start-centre",
-                  "0.0015,0", "--start-radius", "0", "-o", dir, "-q"});
+  SimProcess sim({"--remote", "127.0.0.1:" + std::to_string(remote.port()), "--trials", "2",
+                  "--start-centre", "0.0015,0", "--start-radius", "0", "-o", dir, "-q"});
 
   // Trial 1: press down where it stands, over the hole.
   enter_command_mode(remote, 1);
   const double depth = 0.005;
-  const bool inserted = remote.until([&](const fri::Measurement& m) { return measured(m)[2] < -depth; }, 3000,
-                                     [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[2] = -10; });
+  const bool inserted =
+      remote.until([&](const fri::Measurement& m) { return measured(m)[2] < -depth; }, 3000,
+                   [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[2] = -10; });
   EXPECT_TRUE(inserted);
   int held = 0;  // stay in a moment: inserted means past the depth for 50 ms
   remote.until([&](const fri::Measurement&) { return ++held > 100; }, 200,
                [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[2] = -10; });
   remote.set_remote_state(fri::RemoteState::kDone, 1, fri::TrialOutcome::kSuccess);
-  ASSERT_TRUE(remote.until([](const fri::Measurement& m) { return m.interface.state == fri::State::kMonitor; }, 1000));
+  ASSERT_TRUE(remote.until(
+      [](const fri::Measurement& m) { return m.interface.state == fri::State::kMonitor; }, 1000));
 
   // Trial 2: first 10 mm away (held up), then press.
   enter_command_mode(remote, 2);
@@ -86,8 +94,11 @@ TEST(SimProcess, APegOverTheHoleInsertsAndOneTenMillimetresOffDoesNot) {
                });
   EXPECT_GT(measured(remote.last())[2], -0.001);  // on the surface, not in the hole
   remote.set_remote_state(fri::RemoteState::kDone, 2, fri::TrialOutcome::kPlanExhausted);
-  remote.until([](const fri::Measurement& m) { return FriTestRemote::program_state(m) == fri::ProgramState::kStopped; },
-               2000);
+  remote.until(
+      [](const fri::Measurement& m) {
+        return FriTestRemote::program_state(m) == fri::ProgramState::kStopped;
+      },
+      2000);
   // The campaign is over; seek-sim exits by itself.
   while (remote.cycle({}, true, std::chrono::milliseconds(500))) {
   }
@@ -104,8 +115,9 @@ TEST(SimProcess, APegOverTheHoleInsertsAndOneTenMillimetresOffDoesNot) {
 TEST(SimProcess, AnUnansweringRemoteDropsTheControllerToMonitorModeWhereItHolds) {
   const std::string dir = testing::scratch_directory("SimProcess.Drop");
   FriTestRemote remote;
-  SimProcess sim({"--remote", "127.0.0.1:" + std::to_string(remote.port()), "--trials", "1", "--start-centre",
-                  "0.02,0", "--start-radius", "0", "--answer-timeout", "0.002", "-o", dir, "-q"});
+  SimProcess sim({"--remote", "127.0.0.1:" + std::to_string(remote.port()), "--trials", "1",
+                  "--start-centre", "0.02,0", "--start-radius", "0", "--answer-timeout", "0.002",
+                  "-o", dir, "-q"});
   enter_command_mode(remote, 1);
   remote.until([](const fri::Measurement&) { return false; }, 200);  // a while in command mode
   // Silence: measurements keep coming, unanswered.

@@ -57,13 +57,15 @@ class BackgroundProcess {
   }
   // The first group of `pattern` once it appears in the log. Throws, with the log, when it has
   // not appeared within `timeout` (the test fails there, saying what it waited for).
-  std::string await_log(const std::string& pattern, std::chrono::milliseconds timeout = std::chrono::seconds(10)) const {
+  std::string await_log(const std::string& pattern,
+                        std::chrono::milliseconds timeout = std::chrono::seconds(10)) const {
     std::optional<std::string> found;
-    if (eventually([&] { return (found = find_in_log(pattern)).has_value(); }, timeout, pattern, std::chrono::milliseconds(20))) {
+    if (eventually([&] { return (found = find_in_log(pattern)).has_value(); }, timeout, pattern,
+                   std::chrono::milliseconds(20))) {
       return *found;
     }
-    throw std::runtime_error("timed out after " + std::to_string(timeout.count()) + " ms waiting for /" + pattern +
-                             "/ in " + log_ + ":\n" + log());
+    throw std::runtime_error("timed out after " + std::to_string(timeout.count()) +
+                             " ms waiting for /" + pattern + "/ in " + log_ + ":\n" + log());
   }
 
  private:
@@ -80,7 +82,8 @@ class BackgroundProcess {
 // address and metrics address as its log announces them.
 class ServiceProcess : public BackgroundProcess {
  public:
-  ServiceProcess(const std::vector<std::string>& args, const std::string& log) : BackgroundProcess(args, log) {
+  ServiceProcess(const std::vector<std::string>& args, const std::string& log)
+      : BackgroundProcess(args, log) {
     address_ = await_log("listening on (127\\.0\\.0\\.1:[0-9]+)");
     metrics_ = find_in_log("metrics on http://(127\\.0\\.0\\.1:[0-9]+)/metrics").value_or("");
   }

@@ -23,7 +23,8 @@ class FixedIo : public control::TrialIo {
   bool planner_gave_up(int) override { return gave_up; }
   void retire_plan(control::ExecutablePlan*) override { ++retired; }
   void event(const control::TrialEvent& e) override {
-    if (event_count < static_cast<int>(events.size())) events[static_cast<size_t>(event_count++)] = e;
+    if (event_count < static_cast<int>(events.size()))
+      events[static_cast<size_t>(event_count++)] = e;
   }
   void record(const control::RecordingSample& sample) override {
     ++samples;
@@ -33,7 +34,8 @@ class FixedIo : public control::TrialIo {
   void offer(control::ExecutablePlan* plan) { plans[static_cast<size_t>(count++)] = plan; }
   const control::TrialEvent* outcome() const {
     for (int i = event_count - 1; i >= 0; --i) {
-      if (events[static_cast<size_t>(i)].kind == control::TrialEvent::Kind::kOutcome) return &events[static_cast<size_t>(i)];
+      if (events[static_cast<size_t>(i)].kind == control::TrialEvent::Kind::kOutcome)
+        return &events[static_cast<size_t>(i)];
     }
     return nullptr;
   }
@@ -47,8 +49,9 @@ class FixedIo : public control::TrialIo {
 };
 
 // A straight plan from the search-frame origin to `to` in `duration`, waypoints every 10 ms.
-inline std::unique_ptr<control::ExecutablePlan> straight_plan(const control::ToolVector& to, double duration,
-                                                              const control::ToolVector& from = control::ToolVector::Zero()) {
+inline std::unique_ptr<control::ExecutablePlan> straight_plan(
+    const control::ToolVector& to, double duration,
+    const control::ToolVector& from = control::ToolVector::Zero()) {
   const auto n = static_cast<Eigen::Index>(duration / 0.01) + 1;
   Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0, duration);
   control::ExecutablePlan::Matrix pose(n, 4);
@@ -56,7 +59,8 @@ inline std::unique_ptr<control::ExecutablePlan> straight_plan(const control::Too
     const double s = static_cast<double>(i) / static_cast<double>(n - 1);
     pose.row(i) = ((1 - s) * from + s * to).transpose();
   }
-  auto plan = std::make_unique<control::ExecutablePlan>(t, pose, control::ExecutablePlan::Matrix::Zero(n, 4), false);
+  auto plan = std::make_unique<control::ExecutablePlan>(
+      t, pose, control::ExecutablePlan::Matrix::Zero(n, 4), false);
   plan->seed = 7;
   return plan;
 }
@@ -80,7 +84,8 @@ struct ControlLoop {
     // Jumps matter in command mode (in monitor mode the controller ignores the setpoint).
     const control::ToolVector setpoint = control::tool_pose_of(c.cartesian_pose);
     if (state.fri_state == fri::State::kCommand && was_commanding) {
-      max_setpoint_step = std::max(max_setpoint_step, (setpoint.head<3>() - last_setpoint.head<3>()).norm());
+      max_setpoint_step =
+          std::max(max_setpoint_step, (setpoint.head<3>() - last_setpoint.head<3>()).norm());
     }
     was_commanding = state.fri_state == fri::State::kCommand;
     last_setpoint = setpoint;
@@ -100,7 +105,8 @@ struct ControlLoop {
   }
   int outcomes() const {
     int n = 0;
-    for (int i = 0; i < io.event_count; ++i) n += io.events[static_cast<size_t>(i)].kind == control::TrialEvent::Kind::kOutcome;
+    for (int i = 0; i < io.event_count; ++i)
+      n += io.events[static_cast<size_t>(i)].kind == control::TrialEvent::Kind::kOutcome;
     return n;
   }
 

@@ -14,9 +14,9 @@
 namespace seek::testing {
 
 template <class Condition>
-::testing::AssertionResult eventually(Condition&& condition, std::chrono::milliseconds timeout,
-                                      const std::string& what,
-                                      std::chrono::milliseconds poll = std::chrono::milliseconds(10)) {
+::testing::AssertionResult eventually(
+    Condition&& condition, std::chrono::milliseconds timeout, const std::string& what,
+    std::chrono::milliseconds poll = std::chrono::milliseconds(10)) {
   const auto start = std::chrono::steady_clock::now();
   const auto deadline = start + timeout;
   while (true) {
@@ -24,7 +24,8 @@ template <class Condition>
     if (std::chrono::steady_clock::now() >= deadline) break;
     std::this_thread::sleep_for(poll);
   }
-  return ::testing::AssertionFailure() << "timed out after " << timeout.count() << " ms waiting for: " << what;
+  return ::testing::AssertionFailure()
+         << "timed out after " << timeout.count() << " ms waiting for: " << what;
 }
 
 }  // namespace seek::testing

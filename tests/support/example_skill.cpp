@@ -7,7 +7,9 @@
 
 namespace seek::testing {
 
-std::string example_skill_path() { return std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json"; }
+std::string example_skill_path() {
+  return std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json";
+}
 
 const learn::Skill& example_skill() {
   static const learn::Skill skill = [] {

@@ -39,7 +39,8 @@ class FriTestRemote {
   }
 
   // Cycles until `done` holds for the last measurement (true) or `limit` cycles pass (false).
-  bool until(const std::function<bool(const fri::Measurement&)>& done, int limit, const Respond& respond = {}) {
+  bool until(const std::function<bool(const fri::Measurement&)>& done, int limit,
+             const Respond& respond = {}) {
     for (int i = 0; i < limit; ++i) {
       if (!cycle(respond)) return false;
       if (done(last_)) return true;
@@ -47,7 +48,8 @@ class FriTestRemote {
     return false;
   }
 
-  void set_remote_state(fri::RemoteState state, int trial, fri::TrialOutcome outcome = fri::TrialOutcome::kNone) {
+  void set_remote_state(fri::RemoteState state, int trial,
+                        fri::TrialOutcome outcome = fri::TrialOutcome::kNone) {
     krl_.ints[fri::krl::kRemoteState] = static_cast<std::int32_t>(state);
     krl_.ints[fri::krl::kRemoteTrial] = trial;
     krl_.ints[fri::krl::kOutcome] = static_cast<std::int32_t>(outcome);

@@ -1,7 +1,5 @@
 #include "tests/support/process.h"
 
-#include <fstream>
-
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
@@ -9,6 +7,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 extern char** environ;
@@ -68,7 +67,9 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   return result;
 }
 
-std::string binary(const std::string& name) { return std::string(SEEK_BINARY_DIR) + "/bin/" + name; }
+std::string binary(const std::string& name) {
+  return std::string(SEEK_BINARY_DIR) + "/bin/" + name;
+}
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
@@ -76,7 +77,8 @@ std::string read_file(const std::string& path) {
 }
 
 std::string scratch_directory(const std::string& test_name) {
-  const std::filesystem::path path = std::filesystem::path(SEEK_BINARY_DIR) / "test-scratch" / test_name;
+  const std::filesystem::path path =
+      std::filesystem::path(SEEK_BINARY_DIR) / "test-scratch" / test_name;
   std::filesystem::remove_all(path);
   std::filesystem::create_directories(path);
   return path.string();

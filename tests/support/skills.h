@@ -20,7 +20,8 @@ inline learn::Skill planar_skill() {
   const Eigen::Matrix2d s_vv = Eigen::Matrix2d::Identity() * 1e-4;
   const Eigen::Matrix2d gain = Eigen::Matrix2d::Identity() * 200.0;
   Eigen::MatrixXd joint(4, 4);
-  joint << s_vv, s_vv * gain.transpose(), gain * s_vv, gain * s_vv * gain.transpose() + Eigen::Matrix2d::Identity() * 0.25;
+  joint << s_vv, s_vv * gain.transpose(), gain * s_vv,
+      gain * s_vv * gain.transpose() + Eigen::Matrix2d::Identity() * 0.25;
   Eigen::VectorXd mean(4);
   mean << 0, 0, 0.1, 0.1;
   skill.dynamics.joint.components.push_back({1.0, mean, joint});

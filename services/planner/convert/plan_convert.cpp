@@ -20,24 +20,33 @@ v1::SamplingTarget sampling_to_proto(plan::SamplingTarget target) {
 
 plan::SmoothingEdge edge_from_proto(v1::SmoothingEdge edge) {
   switch (edge) {
-    case v1::SMOOTHING_EDGE_MIRROR: return plan::SmoothingEdge::kMirror;
-    case v1::SMOOTHING_EDGE_NEAREST: return plan::SmoothingEdge::kNearest;
-    case v1::SMOOTHING_EDGE_CONSTANT: return plan::SmoothingEdge::kConstant;
-    default: return plan::SmoothingEdge::kInterp;
+    case v1::SMOOTHING_EDGE_MIRROR:
+      return plan::SmoothingEdge::kMirror;
+    case v1::SMOOTHING_EDGE_NEAREST:
+      return plan::SmoothingEdge::kNearest;
+    case v1::SMOOTHING_EDGE_CONSTANT:
+      return plan::SmoothingEdge::kConstant;
+    default:
+      return plan::SmoothingEdge::kInterp;
   }
 }
 
 v1::SmoothingEdge edge_to_proto(plan::SmoothingEdge edge) {
   switch (edge) {
-    case plan::SmoothingEdge::kMirror: return v1::SMOOTHING_EDGE_MIRROR;
-    case plan::SmoothingEdge::kNearest: return v1::SMOOTHING_EDGE_NEAREST;
-    case plan::SmoothingEdge::kConstant: return v1::SMOOTHING_EDGE_CONSTANT;
-    default: return v1::SMOOTHING_EDGE_INTERP;
+    case plan::SmoothingEdge::kMirror:
+      return v1::SMOOTHING_EDGE_MIRROR;
+    case plan::SmoothingEdge::kNearest:
+      return v1::SMOOTHING_EDGE_NEAREST;
+    case plan::SmoothingEdge::kConstant:
+      return v1::SMOOTHING_EDGE_CONSTANT;
+    default:
+      return v1::SMOOTHING_EDGE_INTERP;
   }
 }
 
 int checked_count(std::uint32_t value, const std::string& where) {
-  if (value > 100000000u) throw LimitError(where, std::to_string(value) + " is far above any limit");
+  if (value > 100000000u)
+    throw LimitError(where, std::to_string(value) + " is far above any limit");
   return static_cast<int>(value);
 }
 
@@ -46,14 +55,16 @@ Eigen::MatrixXd matrix_from(const Field& values, Eigen::Index rows, Eigen::Index
                             const std::string& where) {
   if (values.size() != rows * cols) {
     throw InputError(where, "has " + std::to_string(values.size()) + " values; expected " +
-                                std::to_string(rows) + " x " + std::to_string(cols) + ", row-major");
+                                std::to_string(rows) + " x " + std::to_string(cols) +
+                                ", row-major");
   }
   Eigen::MatrixXd out(rows, cols);
   for (Eigen::Index r = 0; r < rows; ++r) {
     for (Eigen::Index c = 0; c < cols; ++c) {
       const double v = values[static_cast<int>(r * cols + c)];
       if (!std::isfinite(v)) {
-        throw InputError(where + "[" + std::to_string(r * cols + c) + "]", "must be a finite number");
+        throw InputError(where + "[" + std::to_string(r * cols + c) + "]",
+                         "must be a finite number");
       }
       out(r, c) = v;
     }
@@ -84,15 +95,19 @@ plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& 
       const v1::ErgodicOptions& m = message.ergodic();
       const std::string at = path + ".ergodic";
       plan::ErgodicOptions o;
-      o.algorithm = m.algorithm() == v1::ERGODIC_ALGORITHM_SMC      ? plan::ErgodicAlgorithm::kSmc
-                    : m.algorithm() == v1::ERGODIC_ALGORITHM_DIRECT ? plan::ErgodicAlgorithm::kDirect
-                                                                     : plan::ErgodicAlgorithm::kPto;
-      o.initialisation = m.initialisation() == v1::ERGODIC_INITIALISATION_TSHIX ? plan::ErgodicInitialisation::kTshix
-                                                                                : plan::ErgodicInitialisation::kSmc;
-      o.integrator = m.integrator() == v1::INTEGRATOR_DOUBLE ? plan::Integrator::kDouble : plan::Integrator::kSingle;
+      o.algorithm = m.algorithm() == v1::ERGODIC_ALGORITHM_SMC ? plan::ErgodicAlgorithm::kSmc
+                    : m.algorithm() == v1::ERGODIC_ALGORITHM_DIRECT
+                        ? plan::ErgodicAlgorithm::kDirect
+                        : plan::ErgodicAlgorithm::kPto;
+      o.initialisation = m.initialisation() == v1::ERGODIC_INITIALISATION_TSHIX
+                             ? plan::ErgodicInitialisation::kTshix
+                             : plan::ErgodicInitialisation::kSmc;
+      o.integrator = m.integrator() == v1::INTEGRATOR_DOUBLE ? plan::Integrator::kDouble
+                                                             : plan::Integrator::kSingle;
       o.coefficients = checked_count(m.coefficients(), at + ".coefficients");
       o.length = m.length();
-      if (m.match_samples() != 0) o.match_samples = checked_count(m.match_samples(), at + ".match_samples");
+      if (m.match_samples() != 0)
+        o.match_samples = checked_count(m.match_samples(), at + ".match_samples");
       o.steps = checked_count(m.steps(), at + ".steps");
       if (m.iterations() != 0) o.iterations = checked_count(m.iterations(), at + ".iterations");
       if (m.has_control_weight()) o.weights.control = m.control_weight();
@@ -114,7 +129,8 @@ plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& 
       o.length = message.random_walk().length();
       if (message.random_walk().turn_std() != 0) o.turn_std = message.random_walk().turn_std();
       if (message.random_walk().match_samples() != 0) {
-        o.match_samples = checked_count(message.random_walk().match_samples(), path + ".random_walk.match_samples");
+        o.match_samples = checked_count(message.random_walk().match_samples(),
+                                        path + ".random_walk.match_samples");
       }
       request.planner = o;
       break;
@@ -125,8 +141,10 @@ plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& 
       plan::TshixOptions o;
       if (m.samples() != 0) o.samples = checked_count(m.samples(), at + ".samples");
       o.sampling = sampling_from_proto(m.sampling());
-      if (m.smoothing_window() != 0) o.smoothing_window = checked_count(m.smoothing_window(), at + ".smoothing_window");
-      if (m.has_smoothing_order()) o.smoothing_order = checked_count(m.smoothing_order(), at + ".smoothing_order");
+      if (m.smoothing_window() != 0)
+        o.smoothing_window = checked_count(m.smoothing_window(), at + ".smoothing_window");
+      if (m.has_smoothing_order())
+        o.smoothing_order = checked_count(m.smoothing_order(), at + ".smoothing_order");
       o.smoothing_edge = edge_from_proto(m.smoothing_edge());
       o.resample_by_arc_length = m.resample_by_arc_length();
       o.solver_kicks = checked_count(m.solver_kicks(), at + ".solver_kicks");
@@ -158,12 +176,15 @@ v1::PlanOptions to_proto(const plan::PlanRequest& request) {
     m->set_solver_kicks(static_cast<std::uint32_t>(o->solver_kicks));
   } else if (const auto* e = std::get_if<plan::ErgodicOptions>(&request.planner)) {
     v1::ErgodicOptions* m = out.mutable_ergodic();
-    m->set_algorithm(e->algorithm == plan::ErgodicAlgorithm::kSmc      ? v1::ERGODIC_ALGORITHM_SMC
-                     : e->algorithm == plan::ErgodicAlgorithm::kDirect ? v1::ERGODIC_ALGORITHM_DIRECT
-                                                                        : v1::ERGODIC_ALGORITHM_PTO);
-    m->set_initialisation(e->initialisation == plan::ErgodicInitialisation::kTshix ? v1::ERGODIC_INITIALISATION_TSHIX
-                                                                                   : v1::ERGODIC_INITIALISATION_SMC);
-    m->set_integrator(e->integrator == plan::Integrator::kDouble ? v1::INTEGRATOR_DOUBLE : v1::INTEGRATOR_SINGLE);
+    m->set_algorithm(e->algorithm == plan::ErgodicAlgorithm::kSmc ? v1::ERGODIC_ALGORITHM_SMC
+                     : e->algorithm == plan::ErgodicAlgorithm::kDirect
+                         ? v1::ERGODIC_ALGORITHM_DIRECT
+                         : v1::ERGODIC_ALGORITHM_PTO);
+    m->set_initialisation(e->initialisation == plan::ErgodicInitialisation::kTshix
+                              ? v1::ERGODIC_INITIALISATION_TSHIX
+                              : v1::ERGODIC_INITIALISATION_SMC);
+    m->set_integrator(e->integrator == plan::Integrator::kDouble ? v1::INTEGRATOR_DOUBLE
+                                                                 : v1::INTEGRATOR_SINGLE);
     m->set_coefficients(static_cast<std::uint32_t>(e->coefficients));
     m->set_length(e->length);
     m->set_match_samples(static_cast<std::uint32_t>(e->match_samples));
@@ -218,7 +239,8 @@ v1::SearchPlan to_proto(const plan::SearchPlan& plan) {
   s->set_waypoint_count(static_cast<std::uint32_t>(plan.t.size()));
   if (plan.itinerary_points.rows() > 0) {
     append_row_major(plan.itinerary_points, out.mutable_itinerary()->mutable_points());
-    for (int index : plan.itinerary_order) out.mutable_itinerary()->add_order(static_cast<std::uint32_t>(index));
+    for (int index : plan.itinerary_order)
+      out.mutable_itinerary()->add_order(static_cast<std::uint32_t>(index));
   }
   out.set_id(plan_content_id(out));
   return out;
@@ -228,35 +250,44 @@ plan::SearchPlan from_proto(const v1::SearchPlan& message, const std::string& pa
   plan::SearchPlan plan;
   plan.skill_id = message.skill_id();
   plan.request = from_proto(message.options(), path + ".options");
-  plan.motion = parse_channel_names({message.motion().begin(), message.motion().end()}, true, path + ".motion");
-  plan.wrench = parse_channel_names({message.wrench().begin(), message.wrench().end()}, false, path + ".wrench");
-  if (plan.motion.empty()) throw InputError(path + ".motion", "a plan needs at least one motion coordinate");
+  plan.motion = parse_channel_names({message.motion().begin(), message.motion().end()}, true,
+                                    path + ".motion");
+  plan.wrench = parse_channel_names({message.wrench().begin(), message.wrench().end()}, false,
+                                    path + ".wrench");
+  if (plan.motion.empty())
+    throw InputError(path + ".motion", "a plan needs at least one motion coordinate");
   const Eigen::Index n = message.t_size();
   if (n == 0) throw InputError(path + ".t", "a plan needs at least one waypoint");
   plan.t = matrix_from(message.t(), n, 1, path + ".t");
   if (plan.t[0] != 0) throw InputError(path + ".t[0]", "the first waypoint must be at t = 0");
   for (Eigen::Index i = 1; i < n; ++i) {
     if (!(plan.t[i] > plan.t[i - 1])) {
-      throw InputError(path + ".t[" + std::to_string(i) + "]", "must be greater than the previous time");
+      throw InputError(path + ".t[" + std::to_string(i) + "]",
+                       "must be greater than the previous time");
     }
   }
-  plan.pose = matrix_from(message.pose(), n, static_cast<Eigen::Index>(plan.motion.size()), path + ".pose");
+  plan.pose =
+      matrix_from(message.pose(), n, static_cast<Eigen::Index>(plan.motion.size()), path + ".pose");
   plan.feed_forward =
-      matrix_from(message.feed_forward(), n, static_cast<Eigen::Index>(plan.wrench.size()), path + ".feed_forward");
+      matrix_from(message.feed_forward(), n, static_cast<Eigen::Index>(plan.wrench.size()),
+                  path + ".feed_forward");
   const v1::PlanStatistics& s = message.statistics();
   plan.statistics = {s.itinerary_length(), s.path_length(), s.duration(), s.ergodic_metric()};
   if (message.has_itinerary() && message.itinerary().points_size() > 0) {
     const auto d = static_cast<Eigen::Index>(plan.motion.size());
     const Eigen::Index count = message.itinerary().points_size() / d;
-    plan.itinerary_points = matrix_from(message.itinerary().points(), count, d, path + ".itinerary.points");
+    plan.itinerary_points =
+        matrix_from(message.itinerary().points(), count, d, path + ".itinerary.points");
     for (std::uint32_t index : message.itinerary().order()) {
-      if (index >= count) throw InputError(path + ".itinerary.order", "indexes a point that does not exist");
+      if (index >= count)
+        throw InputError(path + ".itinerary.order", "indexes a point that does not exist");
       plan.itinerary_order.push_back(static_cast<int>(index));
     }
   }
   const std::string content_id = plan_content_id(message);
   if (!message.id().empty() && message.id() != content_id) {
-    throw InputError(path + ".id", "'" + message.id() + "' does not match the content hash '" + content_id +
+    throw InputError(path + ".id", "'" + message.id() + "' does not match the content hash '" +
+                                       content_id +
                                        "': the plan was edited. Clear the id to accept the edit");
   }
   plan.id = content_id;
@@ -265,10 +296,18 @@ plan::SearchPlan from_proto(const v1::SearchPlan& message, const std::string& pa
 
 void select_planner(PlannerKind kind, v1::PlanOptions* options) {
   switch (kind) {
-    case PlannerKind::kTshix: options->mutable_tshix(); return;
-    case PlannerKind::kErgodic: options->mutable_ergodic(); return;
-    case PlannerKind::kSpiral: options->mutable_spiral(); return;
-    case PlannerKind::kRandomWalk: options->mutable_random_walk(); return;
+    case PlannerKind::kTshix:
+      options->mutable_tshix();
+      return;
+    case PlannerKind::kErgodic:
+      options->mutable_ergodic();
+      return;
+    case PlannerKind::kSpiral:
+      options->mutable_spiral();
+      return;
+    case PlannerKind::kRandomWalk:
+      options->mutable_random_walk();
+      return;
   }
 }
 

@@ -58,8 +58,8 @@ learn::GaussianMixture mixture_from_proto(const v1::GaussianMixture& message, in
     }
     weight_sum += component.weight;
     if (c.mean_size() != dimension) {
-      throw InputError(at + ".mean", "has " + std::to_string(c.mean_size()) +
-                                         " values; expected " + std::to_string(dimension));
+      throw InputError(at + ".mean", "has " + std::to_string(c.mean_size()) + " values; expected " +
+                                         std::to_string(dimension));
     }
     if (c.covariance_size() != dimension * dimension) {
       throw InputError(at + ".covariance", "has " + std::to_string(c.covariance_size()) +
@@ -91,8 +91,8 @@ learn::GaussianMixture mixture_from_proto(const v1::GaussianMixture& message, in
     mixture.components.push_back(std::move(component));
   }
   if (std::fabs(weight_sum - 1) > 1e-6) {
-    throw InputError(path + ".components", "weights sum to " + std::to_string(weight_sum) +
-                                               "; expected 1");
+    throw InputError(path + ".components",
+                     "weights sum to " + std::to_string(weight_sum) + "; expected 1");
   }
   return mixture;
 }
@@ -189,11 +189,13 @@ v1::Skill to_proto(const learn::Skill& skill) {
 
   v1::ExplorationDistribution* exploration = out.mutable_exploration();
   mixture_to_proto(skill.exploration.mixture, exploration->mutable_mixture());
-  for (Channel c : skill.exploration.degenerate) exploration->add_degenerate(std::string(channel_name(c)));
+  for (Channel c : skill.exploration.degenerate)
+    exploration->add_degenerate(std::string(channel_name(c)));
   exploration->set_components_selected_by_bic(skill.exploration.selected_by_bic);
   for (double b : skill.exploration.bic) exploration->add_bic(b);
   exploration->set_effective_samples(skill.exploration.effective_samples);
-  if (!skill.dynamics.empty()) mixture_to_proto(skill.dynamics.joint, out.mutable_dynamics()->mutable_joint());
+  if (!skill.dynamics.empty())
+    mixture_to_proto(skill.dynamics.joint, out.mutable_dynamics()->mutable_joint());
 
   const learn::TimingStatistics& t = skill.timing;
   v1::TimingStatistics* timing = out.mutable_timing();
@@ -235,7 +237,8 @@ learn::Skill from_proto(const v1::Skill& message, const std::string& path) {
   learn::Skill skill;
   skill.motion = channels_with_units(message.motion(), message.motion_units(), true,
                                      path + ".motion", path + ".motion_units");
-  if (skill.motion.empty()) throw InputError(path + ".motion", "a skill needs at least one motion coordinate");
+  if (skill.motion.empty())
+    throw InputError(path + ".motion", "a skill needs at least one motion coordinate");
   skill.wrench = channels_with_units(message.wrench(), message.wrench_units(), false,
                                      path + ".wrench", path + ".wrench_units");
   skill.rotation_length_scale =
@@ -258,7 +261,8 @@ learn::Skill from_proto(const v1::Skill& message, const std::string& path) {
     const Channel c = skill.exploration.degenerate[i];
     const auto at = std::find(skill.motion.begin(), skill.motion.end(), c);
     const std::string where = exploration_path + ".degenerate[" + std::to_string(i) + "]";
-    if (at == skill.motion.end()) throw InputError(where, "is not a motion coordinate of the skill");
+    if (at == skill.motion.end())
+      throw InputError(where, "is not a motion coordinate of the skill");
     const auto j = static_cast<Eigen::Index>(at - skill.motion.begin());
     for (const learn::GaussianComponent& component : skill.exploration.mixture.components) {
       if (component.covariance.row(j).cwiseAbs().maxCoeff() != 0 || component.mean[j] != 0) {
@@ -274,7 +278,8 @@ learn::Skill from_proto(const v1::Skill& message, const std::string& path) {
   // Dynamics: over [velocities, action wrench]; absent when the skill has no wrench.
   const std::string dynamics_path = path + ".dynamics.joint";
   if (m > 0) {
-    if (!message.has_dynamics()) throw InputError(path + ".dynamics", "is missing (the skill has wrench components)");
+    if (!message.has_dynamics())
+      throw InputError(path + ".dynamics", "is missing (the skill has wrench components)");
     skill.dynamics.joint = mixture_from_proto(message.dynamics().joint(), d + m, dynamics_path);
   } else if (message.has_dynamics() && message.dynamics().joint().components_size() > 0) {
     throw InputError(dynamics_path, "must be empty: the skill has no wrench components");
@@ -288,7 +293,8 @@ learn::Skill from_proto(const v1::Skill& message, const std::string& path) {
     return value;
   };
   skill.timing.sample_period = non_negative(t.sample_period(), "sample_period");
-  if (!(skill.timing.sample_period > 0)) throw InputError(timing_path + ".sample_period", "must be positive (s)");
+  if (!(skill.timing.sample_period > 0))
+    throw InputError(timing_path + ".sample_period", "must be positive (s)");
   skill.timing.speed_mean = non_negative(t.speed_mean(), "speed_mean");
   skill.timing.speed_std = non_negative(t.speed_std(), "speed_std");
   skill.timing.speed_median = non_negative(t.speed_median(), "speed_median");

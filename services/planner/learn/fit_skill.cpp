@@ -18,10 +18,12 @@ void validate_options(const FitOptions& options, size_t demonstration_count) {
     throw InputError("motion", "at least one motion coordinate is needed, e.g. x,y");
   }
   for (Channel c : options.motion) {
-    if (!is_pose(c)) throw InputError("motion", std::string(channel_name(c)) + " is not a pose coordinate");
+    if (!is_pose(c))
+      throw InputError("motion", std::string(channel_name(c)) + " is not a pose coordinate");
   }
   for (Channel c : options.wrench) {
-    if (!is_wrench(c)) throw InputError("wrench", std::string(channel_name(c)) + " is not a wrench component");
+    if (!is_wrench(c))
+      throw InputError("wrench", std::string(channel_name(c)) + " is not a wrench component");
   }
   if (!(options.rotation_length_scale > 0) || !std::isfinite(options.rotation_length_scale)) {
     throw InputError("rotation_length_scale", "must be a positive number of metres per radian");
@@ -31,12 +33,14 @@ void validate_options(const FitOptions& options, size_t demonstration_count) {
     throw InputError("resample_period", "must be 0 (automatic) or a positive period in seconds");
   }
   if (!(s.regularisation >= 0) || !std::isfinite(s.regularisation) || s.regularisation > 1) {
-    throw InputError("regularisation", "must be in [0, 1] (relative to each coordinate's variance)");
+    throw InputError("regularisation",
+                     "must be in [0, 1] (relative to each coordinate's variance)");
   }
   if (s.dynamics_components < 1 || s.dynamics_components > 20) {
     throw InputError("dynamics_components", "must be in 1..20");
   }
-  if (s.em_restarts < 1 || s.em_restarts > 100) throw InputError("em_restarts", "must be in 1..100");
+  if (s.em_restarts < 1 || s.em_restarts > 100)
+    throw InputError("em_restarts", "must be in 1..100");
   if (s.components.max_count < 1 || s.components.max_count > 20) {
     throw InputError("max_components", "must be in 1..20");
   }
@@ -94,7 +98,8 @@ TimingStatistics timing_statistics(const std::vector<Demonstration>& prepared,
     for (Eigen::Index i = 0; i + 1 < demo.samples(); ++i) {
       const double dt = demo.t[i + 1] - demo.t[i];
       const double step =
-          ((motion[d].row(i + 1) - motion[d].row(i)).transpose().cwiseProduct(length_scales)).norm();
+          ((motion[d].row(i + 1) - motion[d].row(i)).transpose().cwiseProduct(length_scales))
+              .norm();
       path += step;
       speeds.push_back(step / dt);
       periods.push_back(dt);
@@ -149,7 +154,8 @@ double effective_sample_count(const std::vector<Eigen::MatrixXd>& motion_blocks)
   double total = 0;
   for (const Eigen::MatrixXd& block : motion_blocks) {
     double tau = 1;
-    for (Eigen::Index c = 0; c < block.cols(); ++c) tau = std::max(tau, autocorrelation_time(block.col(c)));
+    for (Eigen::Index c = 0; c < block.cols(); ++c)
+      tau = std::max(tau, autocorrelation_time(block.col(c)));
     total += static_cast<double>(block.rows()) / tau;
   }
   return std::max(total, 2.0);
@@ -208,7 +214,8 @@ Skill fit_skill(const std::vector<Demonstration>& demonstrations, const FitOptio
       const Eigen::Index steps = p.samples() - 1;
       Eigen::MatrixXd joint(steps, motion.cols() + wrench.cols());
       for (Eigen::Index s = 0; s < steps; ++s) {
-        joint.row(s).head(motion.cols()) = (motion.row(s + 1) - motion.row(s)) / (p.t[s + 1] - p.t[s]);
+        joint.row(s).head(motion.cols()) =
+            (motion.row(s + 1) - motion.row(s)) / (p.t[s + 1] - p.t[s]);
         joint.row(s).tail(wrench.cols()) = -wrench.row(s);  // the action wrench, paper eq. 2
       }
       dynamics_blocks.push_back(std::move(joint));
@@ -237,8 +244,8 @@ Skill fit_skill(const std::vector<Demonstration>& demonstrations, const FitOptio
     skill.exploration.selected_by_bic = true;
     skill.exploration.bic = std::move(selection.bic);
   } else {
-    exploration = fit_gaussian_mixture(motion_samples, options.settings.components.count,
-                                       mixture_options);
+    exploration =
+        fit_gaussian_mixture(motion_samples, options.settings.components.count, mixture_options);
   }
   skill.exploration.mixture = std::move(exploration.mixture);
   skill.exploration.effective_samples = mixture_options.effective_samples;
@@ -258,10 +265,10 @@ Skill fit_skill(const std::vector<Demonstration>& demonstrations, const FitOptio
     for (Eigen::Index j : exploration.degenerate) {
       dynamics_options.degenerate_std[j] = std::numeric_limits<double>::infinity();
     }
-    skill.dynamics.joint = fit_gaussian_mixture(stack(dynamics_blocks),
-                                                options.settings.dynamics_components,
-                                                dynamics_options)
-                               .mixture;
+    skill.dynamics.joint =
+        fit_gaussian_mixture(stack(dynamics_blocks), options.settings.dynamics_components,
+                             dynamics_options)
+            .mixture;
   }
 
   skill.timing = timing_statistics(prepared, motion_blocks, skill.length_scales());

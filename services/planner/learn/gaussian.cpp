@@ -30,8 +30,8 @@ GaussianMixture GaussianMixture::marginal(Eigen::Index first, Eigen::Index count
   SEEK_CHECK(first >= 0 && count >= 0 && first + count <= dimension());
   GaussianMixture out;
   for (const GaussianComponent& c : components) {
-    out.components.push_back({c.weight, c.mean.segment(first, count),
-                              c.covariance.block(first, first, count, count)});
+    out.components.push_back(
+        {c.weight, c.mean.segment(first, count), c.covariance.block(first, first, count, count)});
   }
   return out;
 }
@@ -59,7 +59,8 @@ PreparedGaussian::PreparedGaussian(const Eigen::VectorXd& mean, const Eigen::Mat
   for (Eigen::Index a = 0; a < n; ++a) scale[a] = std::sqrt(covariance(active[a], active[a]));
   for (Eigen::Index a = 0; a < n; ++a) {
     for (Eigen::Index b = 0; b < n; ++b) {
-      correlation(a, b) = 0.5 * (covariance(active[a], active[b]) + covariance(active[b], active[a])) /
+      correlation(a, b) = 0.5 *
+                          (covariance(active[a], active[b]) + covariance(active[b], active[a])) /
                           (scale[a] * scale[b]);
     }
   }
@@ -85,13 +86,14 @@ PreparedGaussian::PreparedGaussian(const Eigen::VectorXd& mean, const Eigen::Mat
     root_active = scale.asDiagonal() * vectors * values.cwiseSqrt().asDiagonal();
   }
   const Eigen::MatrixXd inverse_active = scale.cwiseInverse().asDiagonal() * vectors *
-                                         values.cwiseInverse().asDiagonal() *
-                                         vectors.transpose() * scale.cwiseInverse().asDiagonal();
+                                         values.cwiseInverse().asDiagonal() * vectors.transpose() *
+                                         scale.cwiseInverse().asDiagonal();
 
   root_ = Eigen::MatrixXd::Zero(d, kept);
   for (Eigen::Index a = 0; a < n; ++a) {
     root_.row(active[a]) = root_active.row(a);
-    for (Eigen::Index b = 0; b < n; ++b) pseudo_inverse_(active[a], active[b]) = inverse_active(a, b);
+    for (Eigen::Index b = 0; b < n; ++b)
+      pseudo_inverse_(active[a], active[b]) = inverse_active(a, b);
   }
 
   // log pdet(Sigma) = log det(root^T root): the product of the non-zero eigenvalues.

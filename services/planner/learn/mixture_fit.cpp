@@ -31,8 +31,8 @@ void column_moments(const Eigen::MatrixXd& data, Eigen::VectorXd& mean, Eigen::V
 
 // The data reduced to its non-degenerate coordinates and centred on their mean.
 struct ActiveData {
-  Eigen::MatrixXd centred;          // n x d_active
-  std::vector<Eigen::Index> active; // full-space index of each active column
+  Eigen::MatrixXd centred;           // n x d_active
+  std::vector<Eigen::Index> active;  // full-space index of each active column
   std::vector<Eigen::Index> degenerate;
   Eigen::VectorXd full_mean;        // d
   Eigen::VectorXd active_variance;  // d_active
@@ -124,10 +124,10 @@ std::vector<ComponentKernel> prepare_kernels(const GaussianMixture& mixture) {
 }
 
 struct SufficientStatistics {
-  Eigen::VectorXd count;                // sum_i r_ik
-  Eigen::MatrixXd sum;                  // d x K: sum_i r_ik x_i
-  std::vector<Eigen::MatrixXd> scatter; // d x d per k: sum_i r_ik x_i x_i^T (lower half)
-  double log_likelihood = 0;            // sum_i log p(x_i)
+  Eigen::VectorXd count;                 // sum_i r_ik
+  Eigen::MatrixXd sum;                   // d x K: sum_i r_ik x_i
+  std::vector<Eigen::MatrixXd> scatter;  // d x d per k: sum_i r_ik x_i x_i^T (lower half)
+  double log_likelihood = 0;             // sum_i log p(x_i)
 
   SufficientStatistics(Eigen::Index d, Eigen::Index k)
       : count(Eigen::VectorXd::Zero(k)),
@@ -185,15 +185,24 @@ void squared_projection_fixed(const Eigen::MatrixXd& x, Eigen::Index first, Eige
 void squared_projection(const Eigen::MatrixXd& x, Eigen::Index first, Eigen::Index rows,
                         const ComponentKernel& kernel, double* out, Eigen::ArrayXd& scratch) {
   switch (x.cols()) {
-    case 1: return squared_projection_fixed<1>(x, first, rows, kernel, out);
-    case 2: return squared_projection_fixed<2>(x, first, rows, kernel, out);
-    case 3: return squared_projection_fixed<3>(x, first, rows, kernel, out);
-    case 4: return squared_projection_fixed<4>(x, first, rows, kernel, out);
-    case 5: return squared_projection_fixed<5>(x, first, rows, kernel, out);
-    case 6: return squared_projection_fixed<6>(x, first, rows, kernel, out);
-    case 7: return squared_projection_fixed<7>(x, first, rows, kernel, out);
-    case 8: return squared_projection_fixed<8>(x, first, rows, kernel, out);
-    default: break;
+    case 1:
+      return squared_projection_fixed<1>(x, first, rows, kernel, out);
+    case 2:
+      return squared_projection_fixed<2>(x, first, rows, kernel, out);
+    case 3:
+      return squared_projection_fixed<3>(x, first, rows, kernel, out);
+    case 4:
+      return squared_projection_fixed<4>(x, first, rows, kernel, out);
+    case 5:
+      return squared_projection_fixed<5>(x, first, rows, kernel, out);
+    case 6:
+      return squared_projection_fixed<6>(x, first, rows, kernel, out);
+    case 7:
+      return squared_projection_fixed<7>(x, first, rows, kernel, out);
+    case 8:
+      return squared_projection_fixed<8>(x, first, rows, kernel, out);
+    default:
+      break;
   }
   Eigen::Map<Eigen::ArrayXd> result(out, rows);
   result.setZero();
@@ -209,8 +218,8 @@ void squared_projection(const Eigen::MatrixXd& x, Eigen::Index first, Eigen::Ind
 
 // E-step over all rows under `kernels`; also accumulates the M-step's statistics if asked.
 // Everything runs on contiguous columns of a chunk (vectorised, in a fixed order).
-SufficientStatistics expectation(const Eigen::MatrixXd& x, const std::vector<ComponentKernel>& kernels,
-                                 bool accumulate) {
+SufficientStatistics expectation(const Eigen::MatrixXd& x,
+                                 const std::vector<ComponentKernel>& kernels, bool accumulate) {
   const Eigen::Index n = x.rows();
   const Eigen::Index d = x.cols();
   const auto k_count = static_cast<Eigen::Index>(kernels.size());
@@ -343,7 +352,8 @@ Eigen::MatrixXd kmeans_plus_plus(const Eigen::MatrixXd& z, const Eigen::VectorXd
       counts[labels[static_cast<size_t>(i)]] += 1;
     }
     for (int c = 0; c < k_count; ++c) {
-      if (counts[c] > 0) centres.row(c) = sums.row(c) / counts[c];  // an empty cluster keeps its centre
+      if (counts[c] > 0)
+        centres.row(c) = sums.row(c) / counts[c];  // an empty cluster keeps its centre
     }
   }
   return centres;
@@ -403,8 +413,8 @@ struct EmRun {
 // EM from `mixture` until the mean log-likelihood gains less than the tolerance. Each pass
 // evaluates the likelihood of the current parameters and gathers the next M-step's statistics,
 // so the final likelihood costs no extra pass.
-EmRun run_em(const Eigen::MatrixXd& x, GaussianMixture mixture, const Eigen::VectorXd& regularisation,
-             const MixtureFitOptions& options) {
+EmRun run_em(const Eigen::MatrixXd& x, GaussianMixture mixture,
+             const Eigen::VectorXd& regularisation, const MixtureFitOptions& options) {
   const auto n = static_cast<double>(x.rows());
   EmRun run{std::move(mixture), 0, 0, false};
   SufficientStatistics stats = expectation(x, prepare_kernels(run.mixture), true);
@@ -426,7 +436,8 @@ EmRun run_em(const Eigen::MatrixXd& x, GaussianMixture mixture, const Eigen::Vec
 }
 
 double bic_samples(const Eigen::MatrixXd& data, const MixtureFitOptions& options) {
-  return options.effective_samples > 0 ? options.effective_samples : static_cast<double>(data.rows());
+  return options.effective_samples > 0 ? options.effective_samples
+                                       : static_cast<double>(data.rows());
 }
 
 void require_samples(Eigen::Index n, int components) {
@@ -529,7 +540,8 @@ MixtureSelection select_gaussian_mixture(const Eigen::MatrixXd& data, int max_co
 GaussianMixture em_step(const Eigen::MatrixXd& data, const GaussianMixture& start,
                         const Eigen::VectorXd& regularisation, double* mean_log_likelihood) {
   const SufficientStatistics stats = expectation(data, prepare_kernels(start), true);
-  if (mean_log_likelihood) *mean_log_likelihood = stats.log_likelihood / static_cast<double>(data.rows());
+  if (mean_log_likelihood)
+    *mean_log_likelihood = stats.log_likelihood / static_cast<double>(data.rows());
   return maximisation(stats, data.rows(), regularisation);
 }
 

@@ -40,7 +40,7 @@ struct MixtureFit {
   GaussianMixture mixture;
   double mean_log_likelihood = 0;  // per sample, under `mixture`, over non-degenerate coordinates
   double bic = 0;
-  int iterations = 0;              // EM iterations of the kept restart (0 for one Gaussian)
+  int iterations = 0;  // EM iterations of the kept restart (0 for one Gaussian)
   bool converged = true;
   std::vector<Eigen::Index> degenerate;
 };

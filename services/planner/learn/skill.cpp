@@ -21,9 +21,7 @@ ComponentCount ComponentCount::parse(const std::string& text, const std::string&
   return out;
 }
 
-std::string ComponentCount::to_string() const {
-  return automatic ? "auto" : std::to_string(count);
-}
+std::string ComponentCount::to_string() const { return automatic ? "auto" : std::to_string(count); }
 
 Eigen::VectorXd Skill::length_scales() const {
   Eigen::VectorXd scales(static_cast<Eigen::Index>(motion.size()));

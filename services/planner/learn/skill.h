@@ -16,8 +16,8 @@ struct ExplorationDistribution {
   GaussianMixture mixture;
   std::vector<Channel> degenerate;  // never moved: zero variance, plans keep them at 0
   bool selected_by_bic = false;
-  std::vector<double> bic;          // of K = 1, 2, ... when selected by BIC
-  double effective_samples = 0;     // independent samples the BIC counted (autocorrelation)
+  std::vector<double> bic;       // of K = 1, 2, ... when selected by BIC
+  double effective_samples = 0;  // independent samples the BIC counted (autocorrelation)
 };
 
 // Joint mixture over [velocity of each motion coordinate (per s), action wrench a = -measured].
@@ -64,7 +64,7 @@ struct FitSettings {
   double regularisation = 1e-6;  // relative to each coordinate's variance
   int em_restarts = 3;
   std::uint64_t seed = 0;
-  double resample_period = 0;    // s; 0: resample only irregular demonstrations, at their median
+  double resample_period = 0;  // s; 0: resample only irregular demonstrations, at their median
 };
 
 // Bumped whenever fitting changes what it computes from the same demonstrations.

@@ -29,18 +29,19 @@ ErgodicProblem::ErgodicProblem(const learn::Skill& skill, const Eigen::VectorXd&
     : start_(start),
       scales_(skill.length_scales()),
       basis_(skill.exploration.mixture,
-             setup.coefficients > 0
-                 ? setup.coefficients
-                 : default_coefficients_per_dimension(std::max(1, moving_dimension(skill.exploration.mixture))),
+             setup.coefficients > 0 ? setup.coefficients
+                                    : default_coefficients_per_dimension(
+                                          std::max(1, moving_dimension(skill.exploration.mixture))),
              4.0, start.transpose()),
       weights_(setup.weights) {
   if (basis_.dimension() == 0) {
     throw InputError("ergodic", "the skill has no coordinate the demonstrator moved");
   }
   if (basis_.dimension() > kMaxErgodicDimensions) {
-    throw InputError("ergodic", "ergodic planning serves up to " + std::to_string(kMaxErgodicDimensions) +
-                                    " moving coordinates (the basis grows as K^d); this skill has " +
-                                    std::to_string(basis_.dimension()));
+    throw InputError("ergodic",
+                     "ergodic planning serves up to " + std::to_string(kMaxErgodicDimensions) +
+                         " moving coordinates (the basis grows as K^d); this skill has " +
+                         std::to_string(basis_.dimension()));
   }
   SEEK_CHECK(setup.length > 0);
   phi_ = basis_.distribution_coefficients(skill.exploration.mixture);
@@ -53,7 +54,8 @@ ErgodicProblem::ErgodicProblem(const learn::Skill& skill, const Eigen::VectorXd&
   } else {
     // A step of at most 1/(4K) of the narrowest box side resolves every basis function.
     const double resolution = metres_per_unit_.minCoeff() / (4.0 * basis_.per_dimension());
-    steps_ = std::clamp(static_cast<int>(std::ceil(setup.length / resolution)), kMinSteps, kMaxSteps);
+    steps_ =
+        std::clamp(static_cast<int>(std::ceil(setup.length / resolution)), kMinSteps, kMaxSteps);
   }
   step_bound_ = setup.length / steps_;
 }
@@ -100,7 +102,8 @@ double ErgodicProblem::cost_and_gradients(const Eigen::MatrixXd& y, Eigen::Matri
       Eigen::VectorXd g = (2 * weights_.control * inverse_n / (step_bound_ * step_bound_)) *
                           dx.cwiseProduct(metres_per_unit_);
       if (length > 0) {
-        g += (2 * weights_.speed * inverse_n * excess / (step_bound_ * length)) * dx.cwiseProduct(metres_per_unit_);
+        g += (2 * weights_.speed * inverse_n * excess / (step_bound_ * length)) *
+             dx.cwiseProduct(metres_per_unit_);
       }
       step->row(i) = g.transpose();
     }
@@ -118,9 +121,12 @@ double ErgodicProblem::cost_and_gradients(const Eigen::MatrixXd& y, Eigen::Matri
   return cost;
 }
 
-double ErgodicProblem::cost(const Eigen::MatrixXd& y) const { return cost_and_gradients(y, nullptr, nullptr); }
+double ErgodicProblem::cost(const Eigen::MatrixXd& y) const {
+  return cost_and_gradients(y, nullptr, nullptr);
+}
 
-double ErgodicProblem::cost_and_gradient(const Eigen::MatrixXd& y, Eigen::MatrixXd* gradient) const {
+double ErgodicProblem::cost_and_gradient(const Eigen::MatrixXd& y,
+                                         Eigen::MatrixXd* gradient) const {
   Eigen::MatrixXd state, step;
   const double cost = cost_and_gradients(y, &state, &step);
   gradient->resize(y.rows(), y.cols());
@@ -140,15 +146,18 @@ Eigen::MatrixXd ErgodicProblem::smc() const {
   basis_.evaluate(y.row(0).transpose(), values);
   error += values;
   // Until B says otherwise: head for the middle of the box.
-  Eigen::VectorXd heading = (Eigen::VectorXd::Constant(d, 0.5) - y.row(0).transpose()).cwiseProduct(metres_per_unit_);
+  Eigen::VectorXd heading =
+      (Eigen::VectorXd::Constant(d, 0.5) - y.row(0).transpose()).cwiseProduct(metres_per_unit_);
   if (heading.norm() == 0) heading = Eigen::VectorXd::Unit(d, 0);
   heading.normalize();
   for (int i = 1; i <= steps_; ++i) {
-    const Eigen::VectorXd b = basis_.weighted_gradient(basis_.weights().cwiseProduct(error), y.row(i - 1).transpose());
+    const Eigen::VectorXd b =
+        basis_.weighted_gradient(basis_.weights().cwiseProduct(error), y.row(i - 1).transpose());
     // Steepest descent of the metric in scaled metres: grad_x = grad_u / m.
     const Eigen::VectorXd direction = -b.cwiseQuotient(metres_per_unit_);
     if (direction.norm() > 1e-300) heading = direction.normalized();  // a zero B keeps the heading
-    Eigen::VectorXd next = y.row(i - 1).transpose() + step_bound_ * heading.cwiseQuotient(metres_per_unit_);
+    Eigen::VectorXd next =
+        y.row(i - 1).transpose() + step_bound_ * heading.cwiseQuotient(metres_per_unit_);
     // Reflect off the box: at its walls every basis gradient vanishes, so clamping would stall.
     for (int a = 0; a < d; ++a) {
       if (next[a] < 0) {
@@ -182,7 +191,8 @@ Eigen::MatrixXd ErgodicProblem::to_path(const Eigen::MatrixXd& y) const {
   Eigen::MatrixXd path = start_.transpose().replicate(y.rows(), 1);
   for (Eigen::Index i = 0; i < y.rows(); ++i) {
     for (int a = 0; a < dimension(); ++a) {
-      path(i, basis_.coordinates()[static_cast<size_t>(a)]) = basis_.lower()[a] + y(i, a) * basis_.width()[a];
+      path(i, basis_.coordinates()[static_cast<size_t>(a)]) =
+          basis_.lower()[a] + y(i, a) * basis_.width()[a];
     }
   }
   path.row(0) = start_.transpose();
@@ -193,16 +203,19 @@ namespace {
 
 // The LQ descent direction of PTO for a linear, time-invariant integrator that acts on every
 // coordinate alike: state dimension s (1: position; 2: position and velocity), one control.
-//   min sum_i tr(a_i^T z_i) + b_i . v_i + q/2 |z_i|^2 + rho/2 |v_i|^2,  z_{i+1} = A z_i + B v_i, z_0 = 0.
+//   min sum_i tr(a_i^T z_i) + b_i . v_i + q/2 |z_i|^2 + rho/2 |v_i|^2,  z_{i+1} = A z_i + B v_i,
+//   z_0 = 0.
 // a[i]: s x d linear state terms; b: n x d linear control terms. Returns z (per i, s x d).
-std::vector<Eigen::MatrixXd> lq_descent(const Eigen::MatrixXd& a_matrix, const Eigen::VectorXd& b_vector,
-                                        const std::vector<Eigen::MatrixXd>& a, const Eigen::MatrixXd& b,
+std::vector<Eigen::MatrixXd> lq_descent(const Eigen::MatrixXd& a_matrix,
+                                        const Eigen::VectorXd& b_vector,
+                                        const std::vector<Eigen::MatrixXd>& a,
+                                        const Eigen::MatrixXd& b,
                                         std::vector<Eigen::RowVectorXd>* controls) {
   const auto n = static_cast<int>(b.rows());
   const Eigen::Index s = a_matrix.rows();
   const Eigen::MatrixXd q = kDescentStateWeight * Eigen::MatrixXd::Identity(s, s);
-  std::vector<Eigen::RowVectorXd> gain(static_cast<size_t>(n));       // K_i (1 x s)
-  std::vector<Eigen::RowVectorXd> feedforward(static_cast<size_t>(n)); // k_i (1 x d)
+  std::vector<Eigen::RowVectorXd> gain(static_cast<size_t>(n));         // K_i (1 x s)
+  std::vector<Eigen::RowVectorXd> feedforward(static_cast<size_t>(n));  // k_i (1 x d)
   Eigen::MatrixXd p = q;
   Eigen::MatrixXd r = a[static_cast<size_t>(n)];
   for (int i = n - 1; i >= 0; --i) {
@@ -212,13 +225,15 @@ std::vector<Eigen::MatrixXd> lq_descent(const Eigen::MatrixXd& a_matrix, const E
     gain[static_cast<size_t>(i)] = btpa / m;
     feedforward[static_cast<size_t>(i)] = g / m;
     const Eigen::MatrixXd atpb = a_matrix.transpose() * p * b_vector;
-    r = a[static_cast<size_t>(i)] + a_matrix.transpose() * r - atpb * feedforward[static_cast<size_t>(i)];
+    r = a[static_cast<size_t>(i)] + a_matrix.transpose() * r -
+        atpb * feedforward[static_cast<size_t>(i)];
     p = q + a_matrix.transpose() * p * a_matrix - atpb * btpa / m;
   }
   std::vector<Eigen::MatrixXd> z(static_cast<size_t>(n + 1), Eigen::MatrixXd::Zero(s, b.cols()));
   controls->assign(static_cast<size_t>(n), Eigen::RowVectorXd());
   for (int i = 0; i < n; ++i) {
-    const Eigen::RowVectorXd v = -(gain[static_cast<size_t>(i)] * z[static_cast<size_t>(i)] + feedforward[static_cast<size_t>(i)]);
+    const Eigen::RowVectorXd v = -(gain[static_cast<size_t>(i)] * z[static_cast<size_t>(i)] +
+                                   feedforward[static_cast<size_t>(i)]);
     (*controls)[static_cast<size_t>(i)] = v;
     z[static_cast<size_t>(i + 1)] = a_matrix * z[static_cast<size_t>(i)] + b_vector * v;
   }
@@ -227,8 +242,9 @@ std::vector<Eigen::MatrixXd> lq_descent(const Eigen::MatrixXd& a_matrix, const E
 
 }  // namespace
 
-OptimisationResult optimise_pto(const ErgodicProblem& problem, const Eigen::MatrixXd& initial, int iterations,
-                                Integrator integrator, const CancellationCheck& cancelled) {
+OptimisationResult optimise_pto(const ErgodicProblem& problem, const Eigen::MatrixXd& initial,
+                                int iterations, Integrator integrator,
+                                const CancellationCheck& cancelled) {
   const int n = problem.steps();
   const int d = problem.dimension();
   SEEK_CHECK(initial.rows() == n + 1 && initial.cols() == d);
@@ -240,7 +256,7 @@ OptimisationResult optimise_pto(const ErgodicProblem& problem, const Eigen::Matr
     a_matrix(0, 1) = 1;  // y_{i+1} = y_i + w_i, w_{i+1} = w_i + acceleration_i
     b_vector[1] = 1;
   } else {
-    b_vector[0] = 1;     // y_{i+1} = y_i + v_i
+    b_vector[0] = 1;  // y_{i+1} = y_i + v_i
   }
 
   OptimisationResult result;
@@ -257,7 +273,8 @@ OptimisationResult optimise_pto(const ErgodicProblem& problem, const Eigen::Matr
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, d);
     for (int i = 0; i <= n; ++i) {
       a[static_cast<size_t>(i)].row(0) = state.row(i);
-      if (second_order && i < n) a[static_cast<size_t>(i)].row(1) = step.row(i);  // the step is the velocity
+      if (second_order && i < n)
+        a[static_cast<size_t>(i)].row(1) = step.row(i);  // the step is the velocity
     }
     if (!second_order) b = step;
     std::vector<Eigen::RowVectorXd> controls;
@@ -277,7 +294,9 @@ OptimisationResult optimise_pto(const ErgodicProblem& problem, const Eigen::Matr
     }
     // Scale the first trial so that no point moves more than one step bound.
     double largest = 0;
-    for (int i = 1; i <= n; ++i) largest = std::max(largest, dy.row(i).transpose().cwiseProduct(problem.metres_per_unit()).norm());
+    for (int i = 1; i <= n; ++i)
+      largest =
+          std::max(largest, dy.row(i).transpose().cwiseProduct(problem.metres_per_unit()).norm());
     double gamma = largest > 0 ? problem.step_bound() / largest : 1.0;
 
     // Armijo backtracking; projection through the linear dynamics is y + gamma z itself.
@@ -309,8 +328,8 @@ OptimisationResult optimise_pto(const ErgodicProblem& problem, const Eigen::Matr
   return result;
 }
 
-OptimisationResult optimise_direct(const ErgodicProblem& problem, const Eigen::MatrixXd& initial, int iterations,
-                                   const CancellationCheck& cancelled) {
+OptimisationResult optimise_direct(const ErgodicProblem& problem, const Eigen::MatrixXd& initial,
+                                   int iterations, const CancellationCheck& cancelled) {
   const int n = problem.steps();
   const int d = problem.dimension();
   SEEK_CHECK(initial.rows() == n + 1 && initial.cols() == d);
@@ -327,7 +346,8 @@ OptimisationResult optimise_direct(const ErgodicProblem& problem, const Eigen::M
   result.initial_cost = context.best_cost;
 
   // Variables: rows 1..n of y, row-major.
-  const auto objective = [](const std::vector<double>& x, std::vector<double>& grad, void* data) -> double {
+  const auto objective = [](const std::vector<double>& x, std::vector<double>& grad,
+                            void* data) -> double {
     auto* ctx = static_cast<Context*>(data);
     if (ctx->cancelled && ctx->cancelled()) {
       ctx->was_cancelled = true;
@@ -384,19 +404,22 @@ OptimisationResult optimise_direct(const ErgodicProblem& problem, const Eigen::M
 
 namespace seek::plan {
 
-GeometricPath ergodic_path(const learn::Skill& skill, const ErgodicOptions& options, const Eigen::VectorXd& start,
-                           std::uint64_t seed, const CancellationCheck& cancelled) {
+GeometricPath ergodic_path(const learn::Skill& skill, const ErgodicOptions& options,
+                           const Eigen::VectorXd& start, std::uint64_t seed,
+                           const CancellationCheck& cancelled) {
   ErgodicProblemSetup setup;
   setup.coefficients = options.coefficients;
   setup.steps = options.steps;
   setup.weights = options.weights;
-  setup.length = options.length > 0 ? options.length
-                                     : reference_tshix_length(skill, options.match_samples, start, seed, cancelled);
+  setup.length = options.length > 0
+                     ? options.length
+                     : reference_tshix_length(skill, options.match_samples, start, seed, cancelled);
   if (!(setup.length > 0)) throw InputError("ergodic.length", "the path would have no length");
   const ErgodicProblem problem(skill, start, setup);
 
   Eigen::MatrixXd initial;
-  if (options.algorithm == ErgodicAlgorithm::kSmc || options.initialisation == ErgodicInitialisation::kSmc) {
+  if (options.algorithm == ErgodicAlgorithm::kSmc ||
+      options.initialisation == ErgodicInitialisation::kSmc) {
     initial = problem.smc();
   } else {
     TshixOptions tshix;

@@ -42,7 +42,8 @@ struct ErgodicProblemSetup {
 // The discretised problem for one skill and start.
 class ErgodicProblem {
  public:
-  ErgodicProblem(const learn::Skill& skill, const Eigen::VectorXd& start, const ErgodicProblemSetup& setup);
+  ErgodicProblem(const learn::Skill& skill, const Eigen::VectorXd& start,
+                 const ErgodicProblemSetup& setup);
 
   int steps() const { return steps_; }
   int dimension() const { return basis_.dimension(); }
@@ -54,7 +55,8 @@ class ErgodicProblem {
   double cost(const Eigen::MatrixXd& y) const;
   // The cost and its parts' gradients: `state` (steps+1 x d) of the metric and the barrier by
   // y_i, `step` (steps x d) of effort and speed bound by the step y_{i+1} - y_i.
-  double cost_and_gradients(const Eigen::MatrixXd& y, Eigen::MatrixXd* state, Eigen::MatrixXd* step) const;
+  double cost_and_gradients(const Eigen::MatrixXd& y, Eigen::MatrixXd* state,
+                            Eigen::MatrixXd* step) const;
   // dJ/dy for rows 1..steps (row 0 is fixed and gets 0).
   double cost_and_gradient(const Eigen::MatrixXd& y, Eigen::MatrixXd* gradient) const;
 
@@ -67,8 +69,8 @@ class ErgodicProblem {
   const Eigen::VectorXd& metres_per_unit() const { return metres_per_unit_; }
 
  private:
-  Eigen::VectorXd start_;       // natural units, all motion coordinates
-  Eigen::VectorXd scales_;      // Skill::length_scales
+  Eigen::VectorXd start_;   // natural units, all motion coordinates
+  Eigen::VectorXd scales_;  // Skill::length_scales
   ErgodicBasis basis_;
   Eigen::VectorXd phi_;
   Eigen::VectorXd metres_per_unit_;
@@ -85,15 +87,16 @@ struct OptimisationResult {
   bool converged = false;
 };
 
-OptimisationResult optimise_pto(const ErgodicProblem& problem, const Eigen::MatrixXd& initial, int iterations,
-                                Integrator integrator = Integrator::kSingle,
+OptimisationResult optimise_pto(const ErgodicProblem& problem, const Eigen::MatrixXd& initial,
+                                int iterations, Integrator integrator = Integrator::kSingle,
                                 const CancellationCheck& cancelled = {});
-OptimisationResult optimise_direct(const ErgodicProblem& problem, const Eigen::MatrixXd& initial, int iterations,
-                                   const CancellationCheck& cancelled = {});
+OptimisationResult optimise_direct(const ErgodicProblem& problem, const Eigen::MatrixXd& initial,
+                                   int iterations, const CancellationCheck& cancelled = {});
 
 // The ergodic search path from `start` for the chosen algorithm and initialisation; the length
 // defaults to that of a TSHIX plan of options.match_samples points with this seed.
-GeometricPath ergodic_path(const learn::Skill& skill, const ErgodicOptions& options, const Eigen::VectorXd& start,
-                           std::uint64_t seed, const CancellationCheck& cancelled = {});
+GeometricPath ergodic_path(const learn::Skill& skill, const ErgodicOptions& options,
+                           const Eigen::VectorXd& start, std::uint64_t seed,
+                           const CancellationCheck& cancelled = {});
 
 }  // namespace seek::plan

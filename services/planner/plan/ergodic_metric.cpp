@@ -16,16 +16,22 @@ int moving_dimension(const learn::GaussianMixture& distribution) {
 
 int default_coefficients_per_dimension(int dimension) {
   switch (dimension) {
-    case 1: return 20;
-    case 2: return 10;
-    case 3: return 8;
-    case 4: return 6;
-    default: return 5;
+    case 1:
+      return 20;
+    case 2:
+      return 10;
+    case 3:
+      return 8;
+    case 4:
+      return 6;
+    default:
+      return 5;
   }
 }
 
-ErgodicBasis::ErgodicBasis(const learn::GaussianMixture& distribution, int coefficients_per_dimension,
-                           double margin_std, const Eigen::MatrixXd& must_contain)
+ErgodicBasis::ErgodicBasis(const learn::GaussianMixture& distribution,
+                           int coefficients_per_dimension, double margin_std,
+                           const Eigen::MatrixXd& must_contain)
     : per_dimension_(coefficients_per_dimension) {
   SEEK_CHECK(per_dimension_ >= 1 && margin_std > 0);
   const Eigen::VectorXd mean = distribution.mean();
@@ -141,7 +147,8 @@ void ErgodicBasis::evaluate_with_gradient(const Eigen::VectorXd& u, Eigen::Vecto
   }
 }
 
-Eigen::VectorXd ErgodicBasis::weighted_gradient(const Eigen::VectorXd& weights, const Eigen::VectorXd& u) const {
+Eigen::VectorXd ErgodicBasis::weighted_gradient(const Eigen::VectorXd& weights,
+                                                const Eigen::VectorXd& u) const {
   Eigen::MatrixXd cos_table, sin_table;
   cosines(u, cos_table, &sin_table);
   const int d = dimension();
@@ -170,7 +177,8 @@ Eigen::VectorXd ErgodicBasis::weighted_gradient(const Eigen::VectorXd& weights, 
   return gradient;
 }
 
-Eigen::VectorXd ErgodicBasis::distribution_coefficients(const learn::GaussianMixture& distribution) const {
+Eigen::VectorXd ErgodicBasis::distribution_coefficients(
+    const learn::GaussianMixture& distribution) const {
   const int d = dimension();
   SEEK_CHECK(d <= 16);
   // Each component in box coordinates.
@@ -186,7 +194,8 @@ Eigen::VectorXd ErgodicBasis::distribution_coefficients(const learn::GaussianMix
       const Eigen::Index i = coordinates_[static_cast<size_t>(a)];
       n.mean[a] = (c.mean[i] - lower_[a]) / width_[a];
       for (int b = 0; b < d; ++b) {
-        n.covariance(a, b) = c.covariance(i, coordinates_[static_cast<size_t>(b)]) / (width_[a] * width_[b]);
+        n.covariance(a, b) =
+            c.covariance(i, coordinates_[static_cast<size_t>(b)]) / (width_[a] * width_[b]);
       }
     }
     components.push_back(std::move(n));
@@ -228,7 +237,8 @@ Eigen::VectorXd ErgodicBasis::trajectory_coefficients(const Eigen::MatrixXd& poi
   return sum / total;
 }
 
-double ErgodicBasis::metric(const Eigen::VectorXd& trajectory, const Eigen::VectorXd& distribution) const {
+double ErgodicBasis::metric(const Eigen::VectorXd& trajectory,
+                            const Eigen::VectorXd& distribution) const {
   return (weights_.array() * (trajectory - distribution).array().square()).sum();
 }
 
@@ -265,7 +275,8 @@ double ergodic_metric(const learn::GaussianMixture& distribution, const Eigen::V
     const double duration = t[t.size() - 1] - t[0];
     Eigen::Index segment = 0;
     for (Eigen::Index r = 0; r < max_samples; ++r) {
-      const double at = t[0] + duration * (static_cast<double>(r) + 0.5) / static_cast<double>(max_samples);
+      const double at =
+          t[0] + duration * (static_cast<double>(r) + 0.5) / static_cast<double>(max_samples);
       while (segment + 2 < t.size() && t[segment + 1] < at) ++segment;
       const double alpha = std::clamp((at - t[segment]) / (t[segment + 1] - t[segment]), 0.0, 1.0);
       samples.row(r) = (1 - alpha) * points.row(segment) + alpha * points.row(segment + 1);

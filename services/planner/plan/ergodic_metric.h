@@ -63,7 +63,8 @@ class ErgodicBasis {
   double metric(const Eigen::VectorXd& trajectory, const Eigen::VectorXd& distribution) const;
 
  private:
-  void cosines(const Eigen::VectorXd& u, Eigen::MatrixXd& cos_table, Eigen::MatrixXd* sin_table) const;
+  void cosines(const Eigen::VectorXd& u, Eigen::MatrixXd& cos_table,
+               Eigen::MatrixXd* sin_table) const;
 
   int per_dimension_;
   std::vector<Eigen::Index> coordinates_;

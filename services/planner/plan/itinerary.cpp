@@ -117,7 +117,8 @@ class OpenPathSolver {
       local_search();
       if (length_ < accepted_length - kMinimumGain) {
         accepted_length = length_;
-        for (int i = dirty_low_; i <= dirty_high_; ++i) accepted_[static_cast<size_t>(i)] = path_[static_cast<size_t>(i)];
+        for (int i = dirty_low_; i <= dirty_high_; ++i)
+          accepted_[static_cast<size_t>(i)] = path_[static_cast<size_t>(i)];
       } else {
         for (int i = dirty_low_; i <= dirty_high_; ++i) {
           path_[static_cast<size_t>(i)] = accepted_[static_cast<size_t>(i)];
@@ -290,7 +291,8 @@ class OpenPathSolver {
             const int other_end = side == 0 ? end_node : first;
             double cost;
             if (a_meets_u) {
-              cost = candidate_distance[r] + (has_v ? distance(other_end, v) - distance(u, v) : 0.0);
+              cost =
+                  candidate_distance[r] + (has_v ? distance(other_end, v) - distance(u, v) : 0.0);
             } else {
               cost = distance(u, other_end) + candidate_distance[r] - distance(u, c);
             }
@@ -373,7 +375,8 @@ double itinerary_length(const Eigen::MatrixXd& points, const Eigen::VectorXd& st
 }
 
 Itinerary shortest_open_itinerary(const Eigen::MatrixXd& points, const Eigen::VectorXd& start,
-                                  const ItineraryOptions& options, const CancellationCheck& cancelled) {
+                                  const ItineraryOptions& options,
+                                  const CancellationCheck& cancelled) {
   SEEK_CHECK(start.size() == points.cols());
   if (points.rows() == 0) return {};
   OpenPathSolver solver(points, start, options.neighbours);

@@ -17,9 +17,9 @@
 namespace seek::plan {
 
 struct ItineraryOptions {
-  int neighbours = 10;    // candidate list length
-  int kicks = 0;          // iterated local search kicks; 0 = local search only
-  int kick_window = 30;   // longest segment a kick moves, in path positions
+  int neighbours = 10;   // candidate list length
+  int kicks = 0;         // iterated local search kicks; 0 = local search only
+  int kick_window = 30;  // longest segment a kick moves, in path positions
   std::uint64_t seed = 0;
 };
 

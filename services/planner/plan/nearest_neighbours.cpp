@@ -12,7 +12,8 @@ NeighbourLists nearest_neighbours(const Eigen::MatrixXd& points, int k) {
   lists.neighbours.resize(static_cast<size_t>(n) * static_cast<size_t>(lists.k));
   if (lists.k == 0) return lists;
 
-  using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd, -1, nanoflann::metric_L2_Simple>;
+  using Tree =
+      nanoflann::KDTreeEigenMatrixAdaptor<Eigen::MatrixXd, -1, nanoflann::metric_L2_Simple>;
   const Tree tree(static_cast<Tree::Dimension>(points.cols()), std::cref(points), 10);
   const auto wanted = static_cast<size_t>(lists.k + 1);  // the point itself comes back too
   std::vector<Eigen::Index> indices(wanted);
@@ -28,8 +29,8 @@ NeighbourLists nearest_neighbours(const Eigen::MatrixXd& points, int k) {
     }
     std::sort(found.begin(), found.end());
     for (int r = 0; r < lists.k; ++r) {
-      lists.neighbours[static_cast<size_t>(i) * static_cast<size_t>(lists.k) + static_cast<size_t>(r)] =
-          found[static_cast<size_t>(r)].second;
+      lists.neighbours[static_cast<size_t>(i) * static_cast<size_t>(lists.k) +
+                       static_cast<size_t>(r)] = found[static_cast<size_t>(r)].second;
     }
   }
   return lists;

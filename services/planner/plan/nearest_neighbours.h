@@ -11,7 +11,9 @@ namespace seek::plan {
 struct NeighbourLists {
   int k = 0;
   std::vector<int> neighbours;
-  const int* of(int i) const { return neighbours.data() + static_cast<size_t>(i) * static_cast<size_t>(k); }
+  const int* of(int i) const {
+    return neighbours.data() + static_cast<size_t>(i) * static_cast<size_t>(k);
+  }
 };
 
 NeighbourLists nearest_neighbours(const Eigen::MatrixXd& points, int k);

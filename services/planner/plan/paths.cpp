@@ -23,7 +23,8 @@ void pin_start(Eigen::MatrixXd& path, const Eigen::VectorXd& start, int span) {
   const Eigen::RowVectorXd offset = path.row(0) - start.transpose();
   const Eigen::Index n = std::min<Eigen::Index>(span, path.rows());
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double weight = 0.5 * (1 + std::cos(std::numbers::pi * static_cast<double>(i) / static_cast<double>(n)));
+    const double weight =
+        0.5 * (1 + std::cos(std::numbers::pi * static_cast<double>(i) / static_cast<double>(n)));
     path.row(i) -= weight * offset;
   }
   path.row(0) = start.transpose();
@@ -66,7 +67,8 @@ GeometricPath tshix_path(const learn::Skill& skill, const TshixOptions& options,
   }
   if (options.resample_by_arc_length) path = resample_by_arc_length(path, scales, path.rows());
   if (options.smoothing_window > 1) {
-    path = savitzky_golay(path, options.smoothing_window, options.smoothing_order, options.smoothing_edge);
+    path = savitzky_golay(path, options.smoothing_window, options.smoothing_order,
+                          options.smoothing_edge);
     pin_start(path, start, options.smoothing_window);
   }
   out.path = std::move(path);
@@ -81,14 +83,17 @@ GeometricPath spiral_path(const learn::Skill& skill, const SpiralOptions& option
     if (!is_rotation(skill.motion[static_cast<size_t>(i)])) plane.push_back(i);
   }
   if (plane.size() < 2) {
-    throw InputError("spiral", "a spiral needs two translation coordinates that the demonstrator "
-                               "moved; this skill has " + std::to_string(plane.size()));
+    throw InputError("spiral",
+                     "a spiral needs two translation coordinates that the demonstrator "
+                     "moved; this skill has " +
+                         std::to_string(plane.size()));
   }
   const Eigen::MatrixXd covariance = skill.exploration.mixture.covariance();
   const double sigma_a = std::sqrt(covariance(plane[0], plane[0]));
   const double sigma_b = std::sqrt(covariance(plane[1], plane[1]));
   const double pitch = options.pitch > 0 ? options.pitch : 0.25 * std::min(sigma_a, sigma_b);
-  const double radius = options.max_radius > 0 ? options.max_radius : 2.5 * std::max(sigma_a, sigma_b);
+  const double radius =
+      options.max_radius > 0 ? options.max_radius : 2.5 * std::max(sigma_a, sigma_b);
   if (!(pitch < radius)) {
     throw InputError("spiral.pitch", "the pitch must be smaller than the maximum radius");
   }
@@ -110,7 +115,8 @@ GeometricPath spiral_path(const learn::Skill& skill, const SpiralOptions& option
   }
   GeometricPath out;
   out.path.resize(static_cast<Eigen::Index>(vertices.size()), start.size());
-  for (size_t i = 0; i < vertices.size(); ++i) out.path.row(static_cast<Eigen::Index>(i)) = vertices[i].transpose();
+  for (size_t i = 0; i < vertices.size(); ++i)
+    out.path.row(static_cast<Eigen::Index>(i)) = vertices[i].transpose();
   return out;
 }
 
@@ -130,22 +136,28 @@ GeometricPath random_walk_path(const learn::Skill& skill, const RandomWalkOption
   for (Eigen::Index a = 0; a < d; ++a) {
     mean[a] = mean_full[moving[static_cast<size_t>(a)]] * scales[moving[static_cast<size_t>(a)]];
     for (Eigen::Index b = 0; b < d; ++b) {
-      covariance(a, b) = covariance_full(moving[static_cast<size_t>(a)], moving[static_cast<size_t>(b)]) *
-                         scales[moving[static_cast<size_t>(a)]] * scales[moving[static_cast<size_t>(b)]];
+      covariance(a, b) =
+          covariance_full(moving[static_cast<size_t>(a)], moving[static_cast<size_t>(b)]) *
+          scales[moving[static_cast<size_t>(a)]] * scales[moving[static_cast<size_t>(b)]];
     }
   }
   const learn::PreparedGaussian region(mean, covariance);
 
-  const double step = options.step_length > 0 ? options.step_length : 0.1 * skill.timing.moving_speed_median;
-  if (!(step > 0)) throw InputError("random_walk.step_length", "the skill has no speed statistics; give a step length");
+  const double step =
+      options.step_length > 0 ? options.step_length : 0.1 * skill.timing.moving_speed_median;
+  if (!(step > 0))
+    throw InputError("random_walk.step_length",
+                     "the skill has no speed statistics; give a step length");
   const double length = options.length > 0 ? options.length
-                                           : reference_tshix_length(skill, options.match_samples, start, seed, cancelled);
+                                           : reference_tshix_length(skill, options.match_samples,
+                                                                    start, seed, cancelled);
   const auto steps = static_cast<Eigen::Index>(std::ceil(length / step));
   if (steps > 2000000) throw LimitError("random_walk.length", "would take more than 2000000 steps");
 
   Random random(seed ^ kWalkStream);
   Eigen::VectorXd position(d), heading(d);
-  for (Eigen::Index a = 0; a < d; ++a) position[a] = start[moving[static_cast<size_t>(a)]] * scales[moving[static_cast<size_t>(a)]];
+  for (Eigen::Index a = 0; a < d; ++a)
+    position[a] = start[moving[static_cast<size_t>(a)]] * scales[moving[static_cast<size_t>(a)]];
   for (Eigen::Index a = 0; a < d; ++a) heading[a] = random.normal();
   heading.normalize();
 

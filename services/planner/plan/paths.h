@@ -13,10 +13,10 @@
 namespace seek::plan {
 
 struct GeometricPath {
-  Eigen::MatrixXd path;            // one point per row, natural units, the first is the start
-  double itinerary_length = 0;     // TSHIX: scaled length through the sampled points
-  Eigen::MatrixXd points;          // TSHIX: the sampled points
-  std::vector<int> order;          // TSHIX: their visit order
+  Eigen::MatrixXd path;         // one point per row, natural units, the first is the start
+  double itinerary_length = 0;  // TSHIX: scaled length through the sampled points
+  Eigen::MatrixXd points;       // TSHIX: the sampled points
+  std::vector<int> order;       // TSHIX: their visit order
 };
 
 // Largest sample count TSHIX accepts.

@@ -37,16 +37,19 @@ void validate_tshix(const TshixOptions& o) {
   require(o.solver_kicks >= 0 && o.solver_kicks <= 10000000, "tshix.solver_kicks",
           "must be in 0..10000000 (0 = the default for the sample count)");
   // The itinerary has the start plus one point per sample.
-  validate_savitzky_golay(o.smoothing_window, o.smoothing_order, o.samples + 1, "tshix.smoothing_window");
+  validate_savitzky_golay(o.smoothing_window, o.smoothing_order, o.samples + 1,
+                          "tshix.smoothing_window");
 }
 
 void validate_ergodic(const learn::Skill& skill, const ErgodicOptions& o) {
   require(o.coefficients >= 0 && o.coefficients <= 40, "ergodic.coefficients",
           "must be in 1..40 per dimension (0 = the default)");
-  require(finite_non_negative(o.length), "ergodic.length", "must be >= 0 m (0 = a TSHIX plan's length)");
+  require(finite_non_negative(o.length), "ergodic.length",
+          "must be >= 0 m (0 = a TSHIX plan's length)");
   require(o.match_samples >= 2 && o.match_samples <= kMaxTshixSamples, "ergodic.match_samples",
           "must be in 2..20000");
-  require(o.steps >= 0 && o.steps <= 20000, "ergodic.steps", "must be in 0..20000 (0 = from the basis)");
+  require(o.steps >= 0 && o.steps <= 20000, "ergodic.steps",
+          "must be in 0..20000 (0 = from the basis)");
   if (o.iterations > 100000) throw LimitError("ergodic.iterations", "must be at most 100000");
   require(o.iterations >= 1, "ergodic.iterations", "must be at least 1");
   require(finite_non_negative(o.weights.control) && finite_non_negative(o.weights.speed) &&
@@ -78,23 +81,29 @@ void validate_plan_request(const learn::Skill& skill, const PlanRequest& request
   std::visit(Overloaded{[](const TshixOptions& o) { validate_tshix(o); },
                         [&skill](const ErgodicOptions& o) { validate_ergodic(skill, o); },
                         [](const SpiralOptions& o) {
-                          require(finite_non_negative(o.pitch), "spiral.pitch", "must be >= 0 m (0 = from the skill)");
+                          require(finite_non_negative(o.pitch), "spiral.pitch",
+                                  "must be >= 0 m (0 = from the skill)");
                           require(finite_non_negative(o.max_radius), "spiral.max_radius",
                                   "must be >= 0 m (0 = from the skill)");
                         },
                         [](const RandomWalkOptions& o) {
-                          require(finite_non_negative(o.step_length), "random_walk.step_length", "must be >= 0 m");
-                          require(finite_non_negative(o.length), "random_walk.length", "must be >= 0 m");
-                          require(finite_non_negative(o.turn_std), "random_walk.turn_std", "must be >= 0 rad");
+                          require(finite_non_negative(o.step_length), "random_walk.step_length",
+                                  "must be >= 0 m");
+                          require(finite_non_negative(o.length), "random_walk.length",
+                                  "must be >= 0 m");
+                          require(finite_non_negative(o.turn_std), "random_walk.turn_std",
+                                  "must be >= 0 rad");
                           require(o.match_samples >= 2 && o.match_samples <= kMaxTshixSamples,
                                   "random_walk.match_samples", "must be in 2..20000");
                         }},
              request.planner);
 
   const TimingOptions& t = request.timing;
-  require(finite_non_negative(t.speed), "timing.speed", "must be a positive speed in m/s (0 = the skill's)");
+  require(finite_non_negative(t.speed), "timing.speed",
+          "must be a positive speed in m/s (0 = the skill's)");
   require(finite_non_negative(t.duration), "timing.duration", "must be a positive duration in s");
-  require(!(t.speed > 0 && t.duration > 0), "timing.duration", "give a speed or a duration, not both");
+  require(!(t.speed > 0 && t.duration > 0), "timing.duration",
+          "give a speed or a duration, not both");
   require(finite_non_negative(t.period) && (t.period == 0 || (t.period >= 1e-4 && t.period <= 1.0)),
           "timing.period", "must be between 0.0001 and 1 s (0 = the skill's sample period)");
   require(std::isfinite(t.max_acceleration) && t.max_acceleration > 0, "timing.max_acceleration",
@@ -105,8 +114,8 @@ void validate_plan_request(const learn::Skill& skill, const PlanRequest& request
   }
   if (request.start.size() != 0) {
     require(request.start.size() == d, "start",
-            "has " + std::to_string(request.start.size()) + " values; expected " + std::to_string(d) +
-                " (one per motion coordinate)");
+            "has " + std::to_string(request.start.size()) + " values; expected " +
+                std::to_string(d) + " (one per motion coordinate)");
     require(request.start.allFinite(), "start", "must be finite");
   }
 }
@@ -118,14 +127,18 @@ SearchPlan make_plan(const learn::Skill& skill, const PlanRequest& request,
   const Eigen::VectorXd start = request.start.size() ? request.start : Eigen::VectorXd::Zero(d);
   const Eigen::VectorXd scales = skill.length_scales();
 
-  const GeometricPath geometry = std::visit(
-      Overloaded{[&](const TshixOptions& o) { return tshix_path(skill, o, start, request.seed, cancelled); },
-                 [&](const ErgodicOptions& o) { return ergodic_path(skill, o, start, request.seed, cancelled); },
-                 [&](const SpiralOptions& o) { return spiral_path(skill, o, start); },
-                 [&](const RandomWalkOptions& o) {
-                   return random_walk_path(skill, o, start, request.seed, cancelled);
-                 }},
-      request.planner);
+  const GeometricPath geometry =
+      std::visit(Overloaded{[&](const TshixOptions& o) {
+                              return tshix_path(skill, o, start, request.seed, cancelled);
+                            },
+                            [&](const ErgodicOptions& o) {
+                              return ergodic_path(skill, o, start, request.seed, cancelled);
+                            },
+                            [&](const SpiralOptions& o) { return spiral_path(skill, o, start); },
+                            [&](const RandomWalkOptions& o) {
+                              return random_walk_path(skill, o, start, request.seed, cancelled);
+                            }},
+                 request.planner);
   throw_if_cancelled(cancelled);
 
   // Timing: the speed, or the speed that takes the requested duration.
@@ -133,14 +146,18 @@ SearchPlan make_plan(const learn::Skill& skill, const PlanRequest& request,
   const double length = polyline_length(geometry.path, scales);
   const double period = timing.period > 0 ? timing.period : skill.timing.sample_period;
   double speed = timing.speed > 0 ? timing.speed : default_speed(skill);
-  if (timing.duration > 0) speed = speed_for_duration(length, timing.duration, timing.max_acceleration);
+  if (timing.duration > 0)
+    speed = speed_for_duration(length, timing.duration, timing.max_acceleration);
   const double expected_duration = length / speed + speed / timing.max_acceleration;
   if (expected_duration / period > static_cast<double>(kMaxWaypoints)) {
-    throw LimitError("timing.period", "the plan would have about " + format_double(std::round(expected_duration / period)) +
-                                          " waypoints, above the limit of " + std::to_string(kMaxWaypoints) +
+    throw LimitError("timing.period", "the plan would have about " +
+                                          format_double(std::round(expected_duration / period)) +
+                                          " waypoints, above the limit of " +
+                                          std::to_string(kMaxWaypoints) +
                                           "; use a longer period or fewer samples");
   }
-  const TimedPath timed = time_parameterise(geometry.path, scales, speed, timing.max_acceleration, period);
+  const TimedPath timed =
+      time_parameterise(geometry.path, scales, speed, timing.max_acceleration, period);
 
   SearchPlan plan;
   plan.skill_id = skill.id;
@@ -151,7 +168,8 @@ SearchPlan make_plan(const learn::Skill& skill, const PlanRequest& request,
   plan.pose = timed.pose;
   plan.feed_forward = request.feed_forward
                           ? feed_forward_wrench(skill, timed.t, timed.pose)
-                          : Eigen::MatrixXd::Zero(timed.pose.rows(), static_cast<Eigen::Index>(skill.wrench.size()));
+                          : Eigen::MatrixXd::Zero(timed.pose.rows(),
+                                                  static_cast<Eigen::Index>(skill.wrench.size()));
   if (request.include_itinerary) {
     plan.itinerary_points = geometry.points;
     plan.itinerary_order = geometry.order;

@@ -73,7 +73,8 @@ learn::GaussianMixture squared_mixture(const learn::GaussianMixture& mixture) {
       const Eigen::VectorXd mu_b = select(b.mean, active);
       const Eigen::MatrixXd s_ab = regular_inverse(inverses[k] + inverses[l]);
       const Eigen::VectorXd mu_ab = s_ab * (inverses[k] * mu_a + inverses[l] * mu_b);
-      const learn::PreparedGaussian overlap(mu_b, select(a.covariance, active) + select(b.covariance, active));
+      const learn::PreparedGaussian overlap(
+          mu_b, select(a.covariance, active) + select(b.covariance, active));
       const double weight = a.weight * b.weight * std::exp(overlap.log_density(mu_a));
       learn::GaussianComponent product{weight, a.mean, Eigen::MatrixXd::Zero(d, d)};
       for (size_t i = 0; i < active.size(); ++i) {

@@ -26,9 +26,9 @@ Eigen::MatrixXd edge_projection(int window, int order, const Eigen::VectorXd& at
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(fit);
   // pinv(fit) = R^-1 Q^T (fit has full column rank: order < window).
   const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(window, order + 1);
-  const Eigen::MatrixXd r = qr.matrixQR().topLeftCorner(order + 1, order + 1).triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd pseudo_inverse =
-      r.triangularView<Eigen::Upper>().solve(q.transpose());
+  const Eigen::MatrixXd r =
+      qr.matrixQR().topLeftCorner(order + 1, order + 1).triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd pseudo_inverse = r.triangularView<Eigen::Upper>().solve(q.transpose());
   return vandermonde(at, order) * pseudo_inverse;
 }
 
@@ -92,7 +92,8 @@ Eigen::MatrixXd savitzky_golay(const Eigen::MatrixXd& samples, int window, int o
     }
   }
   if (edge == SmoothingEdge::kInterp) {
-    const Eigen::MatrixXd head = edge_projection(window, order, Eigen::VectorXd::LinSpaced(half, 0, half - 1));
+    const Eigen::MatrixXd head =
+        edge_projection(window, order, Eigen::VectorXd::LinSpaced(half, 0, half - 1));
     const Eigen::MatrixXd tail =
         edge_projection(window, order, Eigen::VectorXd::LinSpaced(half, window - half, window - 1));
     out.topRows(half) = head * samples.topRows(window);

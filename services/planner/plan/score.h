@@ -10,14 +10,14 @@ namespace seek::plan {
 
 struct TrajectoryScore {
   double ergodic_metric = 0;
-  int coefficients = 0;   // per dimension
-  double duration = 0;    // s
-  double path_length = 0; // m (scaled)
+  int coefficients = 0;    // per dimension
+  double duration = 0;     // s
+  double path_length = 0;  // m (scaled)
 };
 
 // t from 0, pose in the skill's motion coordinates (search frame).
-TrajectoryScore score_trajectory(const learn::Skill& skill, const Eigen::VectorXd& t, const Eigen::MatrixXd& pose,
-                                 int coefficients = 0);
+TrajectoryScore score_trajectory(const learn::Skill& skill, const Eigen::VectorXd& t,
+                                 const Eigen::MatrixXd& pose, int coefficients = 0);
 
 struct TimedTrajectory {
   Eigen::VectorXd t;

@@ -16,7 +16,8 @@ namespace seek::plan {
 // Where TSHIX draws its points from.
 enum class SamplingTarget {
   kDistribution,     // rho itself: the paper's TSHIX
-  kCoverageMatched,  // rho^2 normalised: a constant-speed tour then spends time in proportion to rho
+  kCoverageMatched,  // rho^2 normalised: a constant-speed tour then spends time in proportion to
+                     // rho
 };
 
 // How Savitzky-Golay smoothing treats the first and last half-window (scipy's modes).
@@ -62,56 +63,65 @@ struct ErgodicOptions {
   ErgodicAlgorithm algorithm = ErgodicAlgorithm::kPto;
   ErgodicInitialisation initialisation = ErgodicInitialisation::kSmc;
   Integrator integrator = Integrator::kSingle;  // PTO's dynamics
-  int coefficients = 0;     // per dimension; 0 = 10 in 2-D, 8 in 3-D
-  double length = 0;        // m (scaled); 0 = that of a TSHIX plan of match_samples points
+  int coefficients = 0;                         // per dimension; 0 = 10 in 2-D, 8 in 3-D
+  double length = 0;  // m (scaled); 0 = that of a TSHIX plan of match_samples points
   int match_samples = 300;
-  int steps = 0;            // path discretisation; 0 = enough for the basis
-  int iterations = 100;     // PTO descent iterations / direct objective evaluations
+  int steps = 0;         // path discretisation; 0 = enough for the basis
+  int iterations = 100;  // PTO descent iterations / direct objective evaluations
   ErgodicWeights weights;
 };
 
 // How a path becomes waypoints in time.
 struct TimingOptions {
-  double speed = 0;              // m/s (scaled); 0 = the demonstrators' moving median speed
-  double duration = 0;           // s; if set, the speed is chosen to take this long (speed must be 0)
-  double period = 0;             // s between waypoints; 0 = the skill's sample period
-  double max_acceleration = 0.1; // m/s^2 (scaled) at start and end
+  double speed = 0;     // m/s (scaled); 0 = the demonstrators' moving median speed
+  double duration = 0;  // s; if set, the speed is chosen to take this long (speed must be 0)
+  double period = 0;    // s between waypoints; 0 = the skill's sample period
+  double max_acceleration = 0.1;  // m/s^2 (scaled) at start and end
 };
 
 using PlannerOptions = std::variant<TshixOptions, ErgodicOptions, SpiralOptions, RandomWalkOptions>;
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kTshix), PlannerOptions>, TshixOptions> &&
-              std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kErgodic), PlannerOptions>, ErgodicOptions> &&
-              std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kSpiral), PlannerOptions>, SpiralOptions> &&
-              std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kRandomWalk), PlannerOptions>, RandomWalkOptions>,
-              "PlannerOptions holds its alternatives in PlannerKind's order");
+static_assert(
+    std::is_same_v<
+        std::variant_alternative_t<static_cast<size_t>(PlannerKind::kTshix), PlannerOptions>,
+        TshixOptions> &&
+        std::is_same_v<
+            std::variant_alternative_t<static_cast<size_t>(PlannerKind::kErgodic), PlannerOptions>,
+            ErgodicOptions> &&
+        std::is_same_v<
+            std::variant_alternative_t<static_cast<size_t>(PlannerKind::kSpiral), PlannerOptions>,
+            SpiralOptions> &&
+        std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kRandomWalk),
+                                                  PlannerOptions>,
+                       RandomWalkOptions>,
+    "PlannerOptions holds its alternatives in PlannerKind's order");
 
 std::string_view planner_name(const PlannerOptions& options);
 
 struct PlanRequest {
   PlannerOptions planner = TshixOptions{};
   TimingOptions timing;
-  bool feed_forward = true;       // false: zero wrench (the paper's controller analysis)
-  bool include_itinerary = false; // keep TSHIX's sampled points and visit order in the plan
+  bool feed_forward = true;        // false: zero wrench (the paper's controller analysis)
+  bool include_itinerary = false;  // keep TSHIX's sampled points and visit order in the plan
   std::uint64_t seed = 0;
-  Eigen::VectorXd start;          // search-frame start; empty = the origin (continuations set it)
+  Eigen::VectorXd start;  // search-frame start; empty = the origin (continuations set it)
 };
 
 struct PlanStatistics {
   double itinerary_length = 0;  // m (scaled) through the sampled points, before smoothing
   double path_length = 0;       // m (scaled) of the waypoints
   double duration = 0;          // s
-  double ergodic_metric = 0;    // coverage of the skill's exploration distribution (lower is better)
+  double ergodic_metric = 0;  // coverage of the skill's exploration distribution (lower is better)
 };
 
 struct SearchPlan {
-  std::string id;        // content hash, assigned where the plan is serialised
+  std::string id;  // content hash, assigned where the plan is serialised
   std::string skill_id;
   PlanRequest request;
   std::vector<Channel> motion;
   std::vector<Channel> wrench;
-  Eigen::VectorXd t;             // s from the start of the plan, strictly increasing
-  Eigen::MatrixXd pose;          // one row per waypoint, Skill::motion order, search frame
-  Eigen::MatrixXd feed_forward;  // one row per waypoint, Skill::wrench order (N, Nm)
+  Eigen::VectorXd t;                 // s from the start of the plan, strictly increasing
+  Eigen::MatrixXd pose;              // one row per waypoint, Skill::motion order, search frame
+  Eigen::MatrixXd feed_forward;      // one row per waypoint, Skill::wrench order (N, Nm)
   Eigen::MatrixXd itinerary_points;  // TSHIX with include_itinerary: sampled points, one per row
   std::vector<int> itinerary_order;  // visit order: indices into itinerary_points
   PlanStatistics statistics;

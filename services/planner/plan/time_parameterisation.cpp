@@ -58,17 +58,17 @@ double speed_for_duration(double length, double duration, double max_acceleratio
   const double discriminant = duration * duration - 4 * length / max_acceleration;
   if (!(duration > 0) || discriminant < 0) {
     const double shortest = 2 * std::sqrt(length / max_acceleration);
-    throw InputError("timing.duration",
-                     format_double(duration) + " s is too short for a path of " +
-                         format_double(length) + " m at an acceleration of " +
-                         format_double(max_acceleration) + " m/s^2; it needs at least " +
-                         format_double(shortest) + " s");
+    throw InputError("timing.duration", format_double(duration) + " s is too short for a path of " +
+                                            format_double(length) + " m at an acceleration of " +
+                                            format_double(max_acceleration) +
+                                            " m/s^2; it needs at least " + format_double(shortest) +
+                                            " s");
   }
   return 0.5 * max_acceleration * (duration - std::sqrt(discriminant));
 }
 
-TimedPath time_parameterise(const Eigen::MatrixXd& path, const Eigen::VectorXd& scales, double speed,
-                            double max_acceleration, double period) {
+TimedPath time_parameterise(const Eigen::MatrixXd& path, const Eigen::VectorXd& scales,
+                            double speed, double max_acceleration, double period) {
   SEEK_CHECK(path.rows() >= 1 && speed > 0 && max_acceleration > 0 && period > 0);
   TimedPath out;
   const Eigen::VectorXd s = cumulative_length(path, scales);

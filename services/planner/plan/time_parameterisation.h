@@ -9,10 +9,10 @@
 namespace seek::plan {
 
 struct TimedPath {
-  Eigen::VectorXd t;      // s, 0 first, strictly increasing, the last exactly the duration
-  Eigen::MatrixXd pose;   // one row per waypoint, natural units
-  double path_length = 0; // m (scaled)
-  double duration = 0;    // s
+  Eigen::VectorXd t;       // s, 0 first, strictly increasing, the last exactly the duration
+  Eigen::MatrixXd pose;    // one row per waypoint, natural units
+  double path_length = 0;  // m (scaled)
+  double duration = 0;     // s
 };
 
 // Length of a polyline (one point per row) in the metric diag(scales).
@@ -27,7 +27,7 @@ Eigen::MatrixXd resample_by_arc_length(const Eigen::MatrixXd& path, const Eigen:
 double speed_for_duration(double length, double duration, double max_acceleration);
 
 // Waypoints along `path` (at least one point): v = speed, |a| <= max_acceleration, every period.
-TimedPath time_parameterise(const Eigen::MatrixXd& path, const Eigen::VectorXd& scales, double speed,
-                            double max_acceleration, double period);
+TimedPath time_parameterise(const Eigen::MatrixXd& path, const Eigen::VectorXd& scales,
+                            double speed, double max_acceleration, double period);
 
 }  // namespace seek::plan

@@ -6,9 +6,9 @@
 #include <memory>
 #include <string>
 
+#include "services/planner/server/planner_service.h"
 #include "services/rpc/call_metrics.h"
 #include "services/rpc/grpc_host.h"
-#include "services/planner/server/planner_service.h"
 
 namespace seek::server {
 

@@ -18,13 +18,18 @@ struct ServiceLimits {
 
 class PlannerService final : public v1::Planner::Service {
  public:
-  PlannerService(rpc::CallMetrics* metrics, ServiceLimits limits) : metrics_(metrics), limits_(limits) {}
+  PlannerService(rpc::CallMetrics* metrics, ServiceLimits limits)
+      : metrics_(metrics), limits_(limits) {}
 
-  grpc::Status FitSkill(grpc::ServerContext* context, const v1::FitSkillRequest* request, v1::Skill* reply) override;
-  grpc::Status UploadDemonstrations(grpc::ServerContext* context, grpc::ServerReader<v1::DemonstrationChunk>* reader,
+  grpc::Status FitSkill(grpc::ServerContext* context, const v1::FitSkillRequest* request,
+                        v1::Skill* reply) override;
+  grpc::Status UploadDemonstrations(grpc::ServerContext* context,
+                                    grpc::ServerReader<v1::DemonstrationChunk>* reader,
                                     v1::Skill* reply) override;
-  grpc::Status PlanSearch(grpc::ServerContext* context, const v1::PlanRequest* request, v1::SearchPlan* reply) override;
-  grpc::Status ScorePlan(grpc::ServerContext* context, const v1::ScoreRequest* request, v1::ScoreReply* reply) override;
+  grpc::Status PlanSearch(grpc::ServerContext* context, const v1::PlanRequest* request,
+                          v1::SearchPlan* reply) override;
+  grpc::Status ScorePlan(grpc::ServerContext* context, const v1::ScoreRequest* request,
+                         v1::ScoreReply* reply) override;
 
  private:
   rpc::CallMetrics* metrics_;

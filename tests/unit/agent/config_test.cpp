@@ -1,9 +1,10 @@
 // seek-agent's configuration: the shipped example settles as written, and a bad telemetry
 // field is an InputError naming it.
 
+#include "robot_agent/agent/config.h"
+
 #include <gtest/gtest.h>
 
-#include "robot_agent/agent/config.h"
 #include "services/base/error.h"
 
 namespace seek::agent {

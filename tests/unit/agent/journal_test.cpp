@@ -47,7 +47,8 @@ TEST(Journal, ATornLastLineIsCutOff) {
     journal.append(begin("r/1/1"));
     journal.append(outcome("r/1/1", true));
   }
-  std::ofstream(path, std::ios::app) << "{\"outcome\": {\"trial_id\": \"r/1/2\", \"succ";  // killed mid-write
+  std::ofstream(path, std::ios::app)
+      << "{\"outcome\": {\"trial_id\": \"r/1/2\", \"succ";  // killed mid-write
   Journal reopened(path);
   EXPECT_GT(reopened.torn_bytes_dropped(), 0u);
   reopened.append(outcome("r/1/2", false));

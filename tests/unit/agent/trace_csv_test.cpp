@@ -15,7 +15,8 @@ namespace {
 using ::testing::HasSubstr;
 
 const char* kHeader =
-    "t,x,y,z,rz,setpoint_x,setpoint_y,setpoint_z,setpoint_rz,fx,fy,fz,tz,command_fx,command_fy,command_fz,command_tz,"
+    "t,x,y,z,rz,setpoint_x,setpoint_y,setpoint_z,setpoint_rz,fx,fy,fz,tz,command_fx,command_fy,"
+    "command_fz,command_tz,"
     "phase,fri_state,quality\n";
 
 std::string trace_text(int rows) {
@@ -49,14 +50,18 @@ TEST(TraceCsv, ReadsEveryBlock) {
 TEST(TraceCsv, BadInputNamesTheFieldAndWhatWasExpected) {
   std::string text = trace_text(4);
   EXPECT_THAT(error_of("t,x\n0,1\n"), HasSubstr("trace.csv:1: no column 'y'"));
-  EXPECT_THAT(error_of("t,x,bogus\n0,1,2\n"), HasSubstr("trace.csv:1: column 3 ('bogus'): unknown column"));
-  EXPECT_THAT(error_of(std::string(kHeader) + "0,1\n"), HasSubstr("trace.csv:2: has 2 values; the header has 20"));
+  EXPECT_THAT(error_of("t,x,bogus\n0,1,2\n"),
+              HasSubstr("trace.csv:1: column 3 ('bogus'): unknown column"));
+  EXPECT_THAT(error_of(std::string(kHeader) + "0,1\n"),
+              HasSubstr("trace.csv:2: has 2 values; the header has 20"));
   std::string bad = text;
   bad.replace(bad.find("0.010000,"), 9, "0.000000,");  // the second row goes back in time
-  EXPECT_THAT(error_of(bad), HasSubstr("trace.csv:3: column 1 (t): must be greater than the previous time"));
+  EXPECT_THAT(error_of(bad),
+              HasSubstr("trace.csv:3: column 1 (t): must be greater than the previous time"));
   bad = text;
   bad.replace(bad.find(",9,"), 3, ",nan,");
-  EXPECT_THAT(error_of(bad), HasSubstr("trace.csv:2: column 12 (fz): 'nan' is not a finite number"));
+  EXPECT_THAT(error_of(bad),
+              HasSubstr("trace.csv:2: column 12 (fz): 'nan' is not a finite number"));
   EXPECT_THAT(error_of(kHeader), HasSubstr("has 0 rows; a trace needs at least 2"));
 }
 
@@ -92,10 +97,14 @@ TEST(TraceCsv, FloatsWrittenReadBackAsTheSameFloats) {
     EXPECT_EQ(static_cast<float>(trace.t[i]), static_cast<float>(rows[static_cast<size_t>(i)].t));
     for (int k = 0; k < 4; ++k) {
       const TraceRow& row = rows[static_cast<size_t>(i)];
-      EXPECT_EQ(static_cast<float>(trace.pose(i, k)), static_cast<float>(row.pose[static_cast<size_t>(k)]));
-      EXPECT_EQ(static_cast<float>(trace.setpoint(i, k)), static_cast<float>(row.setpoint[static_cast<size_t>(k)]));
-      EXPECT_EQ(static_cast<float>(trace.wrench(i, k)), static_cast<float>(row.wrench[static_cast<size_t>(k)]));
-      EXPECT_EQ(static_cast<float>(trace.command(i, k)), static_cast<float>(row.command[static_cast<size_t>(k)]));
+      EXPECT_EQ(static_cast<float>(trace.pose(i, k)),
+                static_cast<float>(row.pose[static_cast<size_t>(k)]));
+      EXPECT_EQ(static_cast<float>(trace.setpoint(i, k)),
+                static_cast<float>(row.setpoint[static_cast<size_t>(k)]));
+      EXPECT_EQ(static_cast<float>(trace.wrench(i, k)),
+                static_cast<float>(row.wrench[static_cast<size_t>(k)]));
+      EXPECT_EQ(static_cast<float>(trace.command(i, k)),
+                static_cast<float>(row.command[static_cast<size_t>(k)]));
     }
   }
 }

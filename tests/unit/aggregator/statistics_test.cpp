@@ -19,8 +19,10 @@ TEST(Statistics, WilsonIntervalsMatchScipy) {
     unsigned k, n;
     double low, high;
   };
-  for (const Case& c : {Case{17, 20, 0.6395811352592431, 0.9476312541037835}, Case{0, 10, 0.0, 0.27753279986288926},
-                        Case{10, 10, 0.7224672001371109, 1.0}, Case{1, 3, 0.06149194472039626, 0.7923403991979523}}) {
+  for (const Case& c :
+       {Case{17, 20, 0.6395811352592431, 0.9476312541037835}, Case{0, 10, 0.0, 0.27753279986288926},
+        Case{10, 10, 0.7224672001371109, 1.0},
+        Case{1, 3, 0.06149194472039626, 0.7923403991979523}}) {
     const Interval ci = wilson_interval(c.k, c.n);
     EXPECT_NEAR(ci.low, c.low, 1e-12) << c.k << "/" << c.n;
     EXPECT_NEAR(ci.high, c.high, 1e-12) << c.k << "/" << c.n;
@@ -39,8 +41,8 @@ TEST(Statistics, QuantilesMatchNumpy) {
   EXPECT_EQ(quantile({7}, 0.9), 7);
 }
 
-v1::TrialRecord record(const std::string& robot, int trial, const std::string& planner, unsigned samples, bool success,
-                       double tts, double finished) {
+v1::TrialRecord record(const std::string& robot, int trial, const std::string& planner,
+                       unsigned samples, bool success, double tts, double finished) {
   v1::TrialRecord r;
   r.set_trial_id(robot + "/1/" + std::to_string(trial));
   r.set_robot_id(robot);
@@ -62,7 +64,8 @@ TEST(Statistics, GroupsSortNumbersAsNumbersAndCountEveryOutcome) {
   std::vector<v1::TrialRecord> records;
   int trial = 0;
   for (unsigned samples : {500u, 100u, 0u}) {  // 0: the default, 300
-    for (int i = 0; i < 4; ++i) records.push_back(record("r1", ++trial, "tshix", samples, i < 3, 2.0 * i + 1, 100));
+    for (int i = 0; i < 4; ++i)
+      records.push_back(record("r1", ++trial, "tshix", samples, i < 3, 2.0 * i + 1, 100));
   }
   records.push_back(record("r2", ++trial, "ergodic", 0, false, 0, 100));
   v1::StatsRequest request;
@@ -116,7 +119,9 @@ TEST(Statistics, UnknownOrRepeatedKeysAreNamed) {
     validate(request);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("group_by[1]: unknown key 'colour'; expected one of label, skill, planner"));
+    EXPECT_THAT(
+        std::string(e.what()),
+        HasSubstr("group_by[1]: unknown key 'colour'; expected one of label, skill, planner"));
   }
   request.set_group_by(1, "planner");
   EXPECT_THROW(validate(request), InputError);

@@ -1,20 +1,21 @@
 // The aggregator's SQLite store on a real file: idempotent on the trial id, durable across
 // reopening, filtered in SQL as StatsRequest filters, and refusing a schema it does not know.
 
+#include "services/aggregator/trial_store.h"
+
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
 #include <filesystem>
 
 #include "services/aggregator/statistics.h"
-#include "services/aggregator/trial_store.h"
 #include "tests/support/process.h"
 
 namespace seek::aggregate {
 namespace {
 
-v1::TrialRecord record(const std::string& robot, int trial, const std::string& planner, std::uint32_t samples,
-                       bool success, double finished_at) {
+v1::TrialRecord record(const std::string& robot, int trial, const std::string& planner,
+                       std::uint32_t samples, bool success, double finished_at) {
   v1::TrialRecord r;
   r.set_trial_id(robot + "/1/" + std::to_string(trial));
   r.set_robot_id(robot);
@@ -35,7 +36,10 @@ TEST(TrialStore, StoresEachTrialOnceAndKeepsItAcrossReopening) {
   const std::string path = testing::scratch_directory("TrialStore.Once") + "/trials.db";
   {
     TrialStore store(path);
-    EXPECT_EQ(store.insert({record("a", 1, "tshix", 300, true, 10), record("a", 2, "tshix", 300, false, 11)}, 100), 2);
+    EXPECT_EQ(
+        store.insert(
+            {record("a", 1, "tshix", 300, true, 10), record("a", 2, "tshix", 300, false, 11)}, 100),
+        2);
     // The republished outcome changes nothing, even with different contents.
     v1::TrialRecord again = record("a", 1, "tshix", 300, false, 99);
     EXPECT_EQ(store.insert({again, record("a", 3, "ergodic", 0, true, 12)}, 101), 1);
@@ -54,7 +58,8 @@ TEST(TrialStore, FiltersLikeTheStatistics) {
   TrialStore store(path);
   std::vector<v1::TrialRecord> records;
   for (int i = 1; i <= 40; ++i) {
-    records.push_back(record(i % 2 ? "a" : "b", i, i % 4 < 2 ? "tshix" : "ergodic", i % 3 ? 300 : 100, i % 5 != 0, i));
+    records.push_back(record(i % 2 ? "a" : "b", i, i % 4 < 2 ? "tshix" : "ergodic",
+                             i % 3 ? 300 : 100, i % 5 != 0, i));
   }
   store.insert(records, 1);
   std::vector<v1::TrialFilter> filters(8);
@@ -72,7 +77,8 @@ TEST(TrialStore, FiltersLikeTheStatistics) {
     for (const auto& r : records) expected += matches(r, filters[f]);
     const auto selected = store.select(filters[f]);
     EXPECT_EQ(selected.size(), expected) << "filter " << f;
-    for (const auto& r : selected) EXPECT_TRUE(matches(r, filters[f])) << "filter " << f << ": " << r.trial_id();
+    for (const auto& r : selected)
+      EXPECT_TRUE(matches(r, filters[f])) << "filter " << f << ": " << r.trial_id();
   }
 }
 
@@ -108,7 +114,8 @@ TEST(TrialStore, AnUnwritableFolderIsAClearError) {
     TrialStore store("/nonexistent/folder/trials.db");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/folder/trials.db"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/folder/trials.db"), std::string::npos)
+        << e.what();
   }
 }
 

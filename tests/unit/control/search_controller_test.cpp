@@ -16,7 +16,8 @@ TEST(SearchController, MapsTheSearchFrameToTheRobotAndAddsTheWrenches) {
   SearchController controller(settings);
   const double quarter = std::numbers::pi / 2;
   controller.set_origin(ToolVector(0.1, 0.2, 0.05, quarter));
-  ExecutablePlan::Sample sample{ToolVector(0.01, 0.002, 0, 0.1), ToolVector::Zero(), ToolVector(2, 0, 0, 0.05)};
+  ExecutablePlan::Sample sample{ToolVector(0.01, 0.002, 0, 0.1), ToolVector::Zero(),
+                                ToolVector(2, 0, 0, 0.05)};
   const ImpedanceCommand c = controller.command(sample, false);
   // Search x is base y when the tool started turned a quarter: (0.1 - 0.002, 0.2 + 0.01).
   EXPECT_NEAR(c.setpoint[0], 0.098, 1e-15);
@@ -50,7 +51,8 @@ TEST(SearchController, StiffAlongTheMotionCompliantAcrossIt) {
   ImpedanceCommand c = controller.command(along_x, false);
   EXPECT_NEAR(c.stiffness[0], 2000, 1e-9);
   EXPECT_NEAR(c.stiffness[1], 200, 1e-9);
-  ExecutablePlan::Sample diagonal{ToolVector::Zero(), ToolVector(0.01, 0.01, 0, 0), ToolVector::Zero()};
+  ExecutablePlan::Sample diagonal{ToolVector::Zero(), ToolVector(0.01, 0.01, 0, 0),
+                                  ToolVector::Zero()};
   c = controller.command(diagonal, false);
   EXPECT_NEAR(c.stiffness[0], 1100, 1e-9);  // 200 + 1800 / 2
   EXPECT_NEAR(c.stiffness[1], 1100, 1e-9);

@@ -59,7 +59,8 @@ TEST(TrialRunner, ATrialTheJournalClosedAsInterruptedIsEndedNotRunAgain) {
   EXPECT_TRUE(io.events.empty());
   EXPECT_EQ(remote_state(out), fri::RemoteState::kDone);
   EXPECT_EQ(out.krl.ints[fri::krl::kRemoteTrial], 2);
-  EXPECT_EQ(static_cast<fri::TrialOutcome>(out.krl.ints[fri::krl::kOutcome]), fri::TrialOutcome::kInterrupted);
+  EXPECT_EQ(static_cast<fri::TrialOutcome>(out.krl.ints[fri::krl::kOutcome]),
+            fri::TrialOutcome::kInterrupted);
   // The next trial, or the same number in another campaign, runs as usual.
   runner.cycle(offering(3, 7), 0.001, &out);
   EXPECT_EQ(io.plan_requests, 1);

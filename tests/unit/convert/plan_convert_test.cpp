@@ -10,7 +10,8 @@ namespace seek::convert {
 namespace {
 
 TEST(PlannerNames, AreTheFieldNamesOfThePlanOptionsOneof) {
-  const google::protobuf::OneofDescriptor* oneof = v1::PlanOptions::descriptor()->FindOneofByName("planner");
+  const google::protobuf::OneofDescriptor* oneof =
+      v1::PlanOptions::descriptor()->FindOneofByName("planner");
   ASSERT_NE(oneof, nullptr);
   ASSERT_EQ(static_cast<std::size_t>(oneof->field_count()), kPlannerNames.size());
   for (int i = 0; i < oneof->field_count(); ++i) {

@@ -82,14 +82,22 @@ TEST(SkillConvert, ValidationNamesTheField) {
     std::string detail;
   };
   const std::vector<Case> cases = {
-      {[](v1::Skill& s) { s.set_motion(1, "q"); }, "skill.motion[1]", "'q' is not a pose coordinate"},
-      {[](v1::Skill& s) { s.set_motion_units(0, "mm"); }, "skill.motion_units[0]", "'mm' is not the unit of x"},
-      {[](v1::Skill& s) { s.clear_motion_units(); }, "skill.motion_units", "expected 2, one per coordinate"},
-      {[](v1::Skill& s) { s.set_rotation_length_scale(-1); }, "skill.rotation_length_scale", "must be positive"},
+      {[](v1::Skill& s) { s.set_motion(1, "q"); }, "skill.motion[1]",
+       "'q' is not a pose coordinate"},
+      {[](v1::Skill& s) { s.set_motion_units(0, "mm"); }, "skill.motion_units[0]",
+       "'mm' is not the unit of x"},
+      {[](v1::Skill& s) { s.clear_motion_units(); }, "skill.motion_units",
+       "expected 2, one per coordinate"},
+      {[](v1::Skill& s) { s.set_rotation_length_scale(-1); }, "skill.rotation_length_scale",
+       "must be positive"},
       {[](v1::Skill& s) { s.clear_exploration(); }, "skill.exploration", "is missing"},
-      {[](v1::Skill& s) { s.mutable_exploration()->mutable_mixture()->mutable_components(0)->add_mean(1); },
+      {[](v1::Skill& s) {
+         s.mutable_exploration()->mutable_mixture()->mutable_components(0)->add_mean(1);
+       },
        "skill.exploration.mixture.components[0].mean", "has 3 values; expected 2"},
-      {[](v1::Skill& s) { s.mutable_exploration()->mutable_mixture()->mutable_components(0)->set_covariance(1, 5); },
+      {[](v1::Skill& s) {
+         s.mutable_exploration()->mutable_mixture()->mutable_components(0)->set_covariance(1, 5);
+       },
        "skill.exploration.mixture.components[0].covariance", "is not symmetric"},
       {[](v1::Skill& s) {
          auto* c = s.mutable_exploration()->mutable_mixture()->mutable_components(0);
@@ -97,17 +105,22 @@ TEST(SkillConvert, ValidationNamesTheField) {
          c->set_covariance(2, 1);
        },
        "skill.exploration.mixture.components[0].covariance", "is not positive semi-definite"},
-      {[](v1::Skill& s) { s.mutable_exploration()->mutable_mixture()->mutable_components(0)->set_weight(0.5); },
+      {[](v1::Skill& s) {
+         s.mutable_exploration()->mutable_mixture()->mutable_components(0)->set_weight(0.5);
+       },
        "skill.exploration.mixture.components", "weights sum to 0.5"},
       {[](v1::Skill& s) {
-         s.mutable_exploration()->mutable_mixture()->mutable_components(0)->set_mean(0, std::nan(""));
+         s.mutable_exploration()->mutable_mixture()->mutable_components(0)->set_mean(0,
+                                                                                     std::nan(""));
        },
        "skill.exploration.mixture.components[0].mean[0]", "must be a finite number"},
-      {[](v1::Skill& s) { s.mutable_exploration()->add_degenerate("z"); }, "skill.exploration.degenerate[0]",
-       "is not a motion coordinate"},
-      {[](v1::Skill& s) { s.mutable_exploration()->add_degenerate("x"); }, "skill.exploration.degenerate[0]",
-       "must have mean 0 and zero covariance"},
-      {[](v1::Skill& s) { s.mutable_dynamics()->mutable_joint()->mutable_components(0)->clear_covariance(); },
+      {[](v1::Skill& s) { s.mutable_exploration()->add_degenerate("z"); },
+       "skill.exploration.degenerate[0]", "is not a motion coordinate"},
+      {[](v1::Skill& s) { s.mutable_exploration()->add_degenerate("x"); },
+       "skill.exploration.degenerate[0]", "must have mean 0 and zero covariance"},
+      {[](v1::Skill& s) {
+         s.mutable_dynamics()->mutable_joint()->mutable_components(0)->clear_covariance();
+       },
        "skill.dynamics.joint.components[0].covariance", "has 0 values; expected 4 x 4"},
       {[](v1::Skill& s) { s.mutable_timing()->set_sample_period(0); }, "skill.timing.sample_period",
        "must be positive"},

@@ -12,13 +12,15 @@ namespace {
 
 float float_at(const std::array<std::uint8_t, kMeasurementSize>& b, size_t offset) {
   std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(b[offset + static_cast<size_t>(i)]) << (8 * i);
+  for (int i = 0; i < 4; ++i)
+    v |= static_cast<std::uint32_t>(b[offset + static_cast<size_t>(i)]) << (8 * i);
   return std::bit_cast<float>(v);
 }
 template <size_t N>
 std::uint32_t u32_at(const std::array<std::uint8_t, N>& b, size_t offset) {
   std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(b[offset + static_cast<size_t>(i)]) << (8 * i);
+  for (int i = 0; i < 4; ++i)
+    v |= static_cast<std::uint32_t>(b[offset + static_cast<size_t>(i)]) << (8 * i);
   return v;
 }
 template <size_t N>
@@ -35,7 +37,8 @@ Measurement distinct_measurement() {
     m.krl.ints[static_cast<size_t>(i)] = -1000 - i;
   }
   m.krl.bools = 0xA5C3;
-  m.interface = {1.5f, State::kCommand, Quality::kOk, 0.001f, 0.002f, 0.5f, 0.99f, 0.0001f, 0.00002f, 0.01f, 77};
+  m.interface = {1.5f,  State::kCommand, Quality::kOk, 0.001f, 0.002f, 0.5f,
+                 0.99f, 0.0001f,         0.00002f,     0.01f,  77};
   m.robot.power = 0x7F;
   m.robot.control = ControlStrategy::kCartesianImpedance;
   m.robot.error = 3;
@@ -66,15 +69,15 @@ TEST(FriPackets, MeasurementFieldsSitAtTheirOffsets) {
   EXPECT_EQ(u16_at(b, 2), 0x5678);
   EXPECT_EQ(u16_at(b, 4), 916);
   EXPECT_EQ(u16_at(b, 6), 0x2006);
-  EXPECT_EQ(float_at(b, 8), 100.0f);     // realData[0]
-  EXPECT_EQ(float_at(b, 68), 115.0f);    // realData[15]
+  EXPECT_EQ(float_at(b, 8), 100.0f);                            // realData[0]
+  EXPECT_EQ(float_at(b, 68), 115.0f);                           // realData[15]
   EXPECT_EQ(static_cast<std::int32_t>(u32_at(b, 72)), -1000);   // intData[0]
   EXPECT_EQ(static_cast<std::int32_t>(u32_at(b, 132)), -1015);  // intData[15]
   EXPECT_EQ(u16_at(b, 136), 0xA5C3);
-  EXPECT_EQ(u16_at(b, 138), 0);          // fill
-  EXPECT_EQ(float_at(b, 140), 1.5f);     // timestamp
-  EXPECT_EQ(u16_at(b, 144), 2);          // COMMAND
-  EXPECT_EQ(u16_at(b, 146), 2);          // OK
+  EXPECT_EQ(u16_at(b, 138), 0);       // fill
+  EXPECT_EQ(float_at(b, 140), 1.5f);  // timestamp
+  EXPECT_EQ(u16_at(b, 144), 2);       // COMMAND
+  EXPECT_EQ(u16_at(b, 146), 2);       // OK
   EXPECT_EQ(float_at(b, 148), 0.001f);
   EXPECT_EQ(float_at(b, 152), 0.002f);
   EXPECT_EQ(float_at(b, 156), 0.5f);

@@ -64,7 +64,8 @@ TEST(FriUdp, SetupErrorsSayWhatToDo) {
     EXPECT_NE(std::string(e.what()).find("another process has it"), std::string::npos);
   }
   EXPECT_THROW(split_address("nowhere"), std::runtime_error);
-  EXPECT_EQ(split_address("127.0.0.1:49938"), (std::pair<std::string, std::uint16_t>{"127.0.0.1", 49938}));
+  EXPECT_EQ(split_address("127.0.0.1:49938"),
+            (std::pair<std::string, std::uint16_t>{"127.0.0.1", 49938}));
 }
 
 }  // namespace

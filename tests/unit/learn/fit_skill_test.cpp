@@ -19,9 +19,11 @@ using ::testing::HasSubstr;
 
 std::vector<Demonstration> example_demonstrations() {
   std::vector<Demonstration> demos;
-  const std::filesystem::path folder = std::filesystem::path(SEEK_SOURCE_DIR) / "clients/data/demos/peg2d";
+  const std::filesystem::path folder =
+      std::filesystem::path(SEEK_SOURCE_DIR) / "clients/data/demos/peg2d";
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) files.push_back(entry.path());
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+    files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   for (const auto& path : files) {
     std::ifstream in(path);
@@ -50,7 +52,8 @@ Demonstration linear_dynamics_demo(Random& random, double gain) {
   Eigen::Vector2d p(0.3, 0.1), v(0, 0);
   for (int i = 0; i < n; ++i) {
     if (i % 50 == 0) v = Eigen::Vector2d(random.normal(), random.normal()) * 0.01;
-    demo.values.row(i) << p.x(), p.y(), -(gain * v.x() + 0.01 * random.normal()), -(gain * v.y() + 0.01 * random.normal());
+    demo.values.row(i) << p.x(), p.y(), -(gain * v.x() + 0.01 * random.normal()),
+        -(gain * v.y() + 0.01 * random.normal());
     p += v * 0.01;
   }
   return demo;
@@ -130,7 +133,8 @@ TEST(FitSkill, IsDeterministic) {
   const Skill b = fit_skill(example_demonstrations(), options);
   for (size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(a.exploration.mixture.components[k].mean, b.exploration.mixture.components[k].mean);
-    EXPECT_EQ(a.exploration.mixture.components[k].covariance, b.exploration.mixture.components[k].covariance);
+    EXPECT_EQ(a.exploration.mixture.components[k].covariance,
+              b.exploration.mixture.components[k].covariance);
   }
 }
 

@@ -31,7 +31,8 @@ Eigen::Matrix2d covariance_2d(double sx, double sy, double rho) {
 }
 
 TEST(Gaussian, DensityIn1D) {
-  const PreparedGaussian g(Eigen::VectorXd::Constant(1, 0.2), Eigen::MatrixXd::Constant(1, 1, 0.09));
+  const PreparedGaussian g(Eigen::VectorXd::Constant(1, 0.2),
+                           Eigen::MatrixXd::Constant(1, 1, 0.09));
   for (double x : {-1.0, 0.0, 0.2, 0.5, 3.0}) {
     EXPECT_NEAR(g.log_density(Eigen::VectorXd::Constant(1, x)), log_normal_1d(x, 0.2, 0.3), 1e-12);
   }
@@ -147,7 +148,8 @@ TEST(Gaussian, ConditionalIn2DMatchesTheClosedForm) {
   GaussianComponent joint{1.0, Eigen::Vector2d(mx, my), covariance_2d(sx, sy, rho)};
   const GaussianConditional conditional(joint, 1);
   const double x = 0.05;
-  EXPECT_NEAR(conditional.mean(Eigen::VectorXd::Constant(1, x))[0], my + rho * sy / sx * (x - mx), 1e-12);
+  EXPECT_NEAR(conditional.mean(Eigen::VectorXd::Constant(1, x))[0], my + rho * sy / sx * (x - mx),
+              1e-12);
   EXPECT_NEAR(conditional.covariance()(0, 0), sy * sy * (1 - rho * rho), 1e-12);
 }
 
@@ -174,8 +176,8 @@ TEST(Gaussian, ConditionalOnASingularBlockIgnoresTheDegenerateInput) {
   Eigen::Matrix2d s_uu;
   s_uu << 0.01, 0, 0, 0;
   const GaussianConditional conditional(
-      linear_gaussian_joint(a, Eigen::VectorXd::Constant(1, 1.0), Eigen::MatrixXd::Constant(1, 1, 0.2),
-                            Eigen::Vector2d::Zero(), s_uu),
+      linear_gaussian_joint(a, Eigen::VectorXd::Constant(1, 1.0),
+                            Eigen::MatrixXd::Constant(1, 1, 0.2), Eigen::Vector2d::Zero(), s_uu),
       2);
   EXPECT_NEAR(conditional.gain()(0, 0), 4.0, 1e-12);
   EXPECT_EQ(conditional.gain()(0, 1), 0.0);

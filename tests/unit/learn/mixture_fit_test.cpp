@@ -27,8 +27,10 @@ Eigen::MatrixXd sample_gaussian(Random& random, Eigen::Index n, const Eigen::Vec
 }
 
 Eigen::MatrixXd separated_mixture(Random& random) {
-  Eigen::MatrixXd a = sample_gaussian(random, 3000, Eigen::Vector2d(0, 0), Eigen::Matrix2d::Identity() * 0.01);
-  Eigen::MatrixXd b = sample_gaussian(random, 2000, Eigen::Vector2d(1, 0), Eigen::Matrix2d::Identity() * 0.02);
+  Eigen::MatrixXd a =
+      sample_gaussian(random, 3000, Eigen::Vector2d(0, 0), Eigen::Matrix2d::Identity() * 0.01);
+  Eigen::MatrixXd b =
+      sample_gaussian(random, 2000, Eigen::Vector2d(1, 0), Eigen::Matrix2d::Identity() * 0.02);
   Eigen::Matrix2d s;
   s << 0.02, 0.01, 0.01, 0.02;
   Eigen::MatrixXd c = sample_gaussian(random, 1000, Eigen::Vector2d(0.5, 1), s);
@@ -78,7 +80,8 @@ TEST(MixtureFit, RecoversKnownParametersFromLargeSamples) {
     for (int i = 0; i < d; ++i) {
       EXPECT_NEAR(c.mean[i], mean[i], 5 * std::sqrt(s(i, i) / n)) << "d=" << d;
       for (int j = 0; j < d; ++j) {
-        EXPECT_NEAR(c.covariance(i, j), s(i, j), 5 * std::sqrt((s(i, i) * s(j, j) + s(i, j) * s(i, j)) / n));
+        EXPECT_NEAR(c.covariance(i, j), s(i, j),
+                    5 * std::sqrt((s(i, i) * s(j, j) + s(i, j) * s(i, j)) / n));
       }
     }
   }
@@ -104,7 +107,8 @@ TEST(MixtureFit, BicPicksTheTrueNumberOfComponents) {
   const MixtureSelection selection = select_gaussian_mixture(separated_mixture(random), 5);
   EXPECT_EQ(selection.best.mixture.components.size(), 3u);
   ASSERT_EQ(selection.bic.size(), 5u);
-  EXPECT_EQ(std::min_element(selection.bic.begin(), selection.bic.end()) - selection.bic.begin(), 2);
+  EXPECT_EQ(std::min_element(selection.bic.begin(), selection.bic.end()) - selection.bic.begin(),
+            2);
 }
 
 TEST(MixtureFit, BicPicksOneForASingleBlob) {
@@ -124,7 +128,8 @@ TEST(MixtureFit, EffectiveSampleCountScalesTheBicEvidence) {
 
 TEST(MixtureFit, DegenerateAxisStaysExactlyDegenerate) {
   Random random(9);
-  Eigen::MatrixXd data = sample_gaussian(random, 400, Eigen::Vector2d(0, 0), Eigen::Matrix2d::Identity() * 1e-4);
+  Eigen::MatrixXd data =
+      sample_gaussian(random, 400, Eigen::Vector2d(0, 0), Eigen::Matrix2d::Identity() * 1e-4);
   Eigen::MatrixXd with_constant(400, 3);
   with_constant << data.col(0), Eigen::VectorXd::Constant(400, 0.25), data.col(1);
   for (int k : {1, 2}) {
@@ -142,7 +147,8 @@ TEST(MixtureFit, DegenerateAxisStaysExactlyDegenerate) {
 
 TEST(MixtureFit, NearConstantCoordinateBelowItsThresholdIsDegenerate) {
   Random random(10);
-  Eigen::MatrixXd data = sample_gaussian(random, 300, Eigen::Vector2d(0, 0), Eigen::Vector2d(1e-4, 1e-16).asDiagonal());
+  Eigen::MatrixXd data = sample_gaussian(random, 300, Eigen::Vector2d(0, 0),
+                                         Eigen::Vector2d(1e-4, 1e-16).asDiagonal());
   MixtureFitOptions options;
   options.degenerate_std = Eigen::Vector2d(1e-6, 1e-6);
   const MixtureFit fit = fit_gaussian(data, options);
@@ -152,7 +158,8 @@ TEST(MixtureFit, NearConstantCoordinateBelowItsThresholdIsDegenerate) {
 TEST(MixtureFit, SurvivesDuplicatedAndTooFewSamples) {
   // Two points repeated: each cluster has zero scatter; the floor keeps EM finite.
   Eigen::MatrixXd data(40, 2);
-  for (int i = 0; i < 40; ++i) data.row(i) = i % 2 ? Eigen::RowVector2d(0, 0) : Eigen::RowVector2d(0.01, 0.02);
+  for (int i = 0; i < 40; ++i)
+    data.row(i) = i % 2 ? Eigen::RowVector2d(0, 0) : Eigen::RowVector2d(0.01, 0.02);
   const MixtureFit fit = fit_gaussian_mixture(data, 2);
   EXPECT_TRUE(std::isfinite(fit.mean_log_likelihood));
   for (const GaussianComponent& c : fit.mixture.components) EXPECT_TRUE(c.covariance.allFinite());
@@ -199,15 +206,18 @@ GaussianMixture mixture_from_fixture(const Eigen::MatrixXd& weights, const Eigen
   return m;
 }
 
-void expect_mixtures_near(const GaussianMixture& actual, const GaussianMixture& expected, double tolerance) {
+void expect_mixtures_near(const GaussianMixture& actual, const GaussianMixture& expected,
+                          double tolerance) {
   ASSERT_EQ(actual.components.size(), expected.components.size());
   for (size_t k = 0; k < expected.components.size(); ++k) {
     const GaussianComponent& e = expected.components[k];
     const GaussianComponent& a = actual.components[k];
     EXPECT_NEAR(a.weight, e.weight, tolerance) << "component " << k;
-    EXPECT_LT((a.mean - e.mean).cwiseAbs().maxCoeff(), tolerance * (1 + e.mean.cwiseAbs().maxCoeff()))
+    EXPECT_LT((a.mean - e.mean).cwiseAbs().maxCoeff(),
+              tolerance * (1 + e.mean.cwiseAbs().maxCoeff()))
         << "component " << k;
-    EXPECT_LT((a.covariance - e.covariance).cwiseAbs().maxCoeff(), tolerance * e.covariance.cwiseAbs().maxCoeff())
+    EXPECT_LT((a.covariance - e.covariance).cwiseAbs().maxCoeff(),
+              tolerance * e.covariance.cwiseAbs().maxCoeff())
         << "component " << k;
   }
 }
@@ -216,11 +226,14 @@ class EmStepAgainstScikitLearn : public ::testing::TestWithParam<const char*> {}
 
 TEST_P(EmStepAgainstScikitLearn, OneIterationMatches) {
   auto f = testing::read_matrix_fixture(std::string("gmm/") + GetParam());
-  const GaussianMixture start = mixture_from_fixture(f["start_weights"], f["start_means"], f["start_covariances"]);
+  const GaussianMixture start =
+      mixture_from_fixture(f["start_weights"], f["start_means"], f["start_covariances"]);
   double start_log_likelihood = 0;
-  const GaussianMixture next = em_step(f["data"], start, f["regularisation"].row(0).transpose(), &start_log_likelihood);
+  const GaussianMixture next =
+      em_step(f["data"], start, f["regularisation"].row(0).transpose(), &start_log_likelihood);
   EXPECT_NEAR(start_log_likelihood, f["start_mean_log_likelihood"](0, 0), 1e-10);
-  expect_mixtures_near(next, mixture_from_fixture(f["weights"], f["means"], f["covariances"]), 1e-9);
+  expect_mixtures_near(next, mixture_from_fixture(f["weights"], f["means"], f["covariances"]),
+                       1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, EmStepAgainstScikitLearn,
@@ -241,14 +254,16 @@ TEST(MixtureFitAgainstScikitLearn, ConvergedFitsAndBicAgree) {
     // Beyond it, extra components split clusters arbitrarily and the optima differ.
     if (k <= 3) {
       EXPECT_GT(fit.mean_log_likelihood, reference(k - 1, 1) - 2e-3) << "K=" << k;
-      EXPECT_LT(fit.bic, reference(k - 1, 2) + 2e-3 * 2 * static_cast<double>(data.rows())) << "K=" << k;
+      EXPECT_LT(fit.bic, reference(k - 1, 2) + 2e-3 * 2 * static_cast<double>(data.rows()))
+          << "K=" << k;
     }
     if (k == 1 || fit.bic < best_bic) {
       best_bic = fit.bic;
       best_k = k;
     }
     if (k == 3) {
-      const GaussianMixture expected = mixture_from_fixture(f["weights_3"], f["means_3"], f["covariances_3"]);
+      const GaussianMixture expected =
+          mixture_from_fixture(f["weights_3"], f["means_3"], f["covariances_3"]);
       for (const GaussianComponent& e : expected.components) {
         const GaussianComponent& a = fit.mixture.components[nearest_component(fit.mixture, e.mean)];
         EXPECT_NEAR(a.weight, e.weight, 2e-3);

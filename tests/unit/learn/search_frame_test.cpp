@@ -28,7 +28,8 @@ TEST(SearchFrame, TranslatesToTheFirstPose) {
 }
 
 TEST(SearchFrame, RotatesIntoTheStartOrientationAboutZ) {
-  Demonstration demo = make_demo({Channel::kX, Channel::kY, Channel::kRz, Channel::kFx, Channel::kFy}, 10);
+  Demonstration demo =
+      make_demo({Channel::kX, Channel::kY, Channel::kRz, Channel::kFx, Channel::kFy}, 10);
   const double rz0 = std::numbers::pi / 2;  // tool x axis along world y
   for (int i = 0; i < 10; ++i) demo.values.row(i) << 1.0, 2.0 + 0.01 * i, rz0 + 0.1, 0.0, 5.0;
   demo.values(0, 2) = rz0;
@@ -55,7 +56,8 @@ TEST(SearchFrame, DetectsAndResamplesIrregularPeriods) {
   Demonstration demo = make_demo({Channel::kX}, 11);
   EXPECT_FALSE(has_irregular_period(demo));
   demo.t << 0, 0.01, 0.021, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09, 0.1;
-  for (int i = 0; i < 11; ++i) demo.values(i, 0) = 2 * demo.t[i];  // linear: exact under interpolation
+  for (int i = 0; i < 11; ++i)
+    demo.values(i, 0) = 2 * demo.t[i];  // linear: exact under interpolation
   EXPECT_TRUE(has_irregular_period(demo));
   EXPECT_DOUBLE_EQ(median_period(demo), 0.01 - 0.0 + (0.04 - 0.03) - 0.01);
   const Demonstration uniform = resample_uniform(demo, 0.01);

@@ -34,8 +34,8 @@ learn::GaussianMixture correlated_3d() {
 
 // phi_k by brute-force quadrature of rho * F_k (midpoint rule) over the box widened by `extend`
 // box widths on every side; F_k continues beyond the box as its cosines do.
-Eigen::VectorXd numerical_coefficients(const ErgodicBasis& basis, const learn::GaussianMixture& rho, int cells,
-                                       double extend = 0.25) {
+Eigen::VectorXd numerical_coefficients(const ErgodicBasis& basis, const learn::GaussianMixture& rho,
+                                       int cells, double extend = 0.25) {
   const learn::MixtureDensity density(rho);
   const int d = basis.dimension();
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(basis.count());
@@ -72,7 +72,10 @@ TEST(ErgodicMetric, ClosedFormCoefficientsMatchQuadratureIn2D) {
 TEST(ErgodicMetric, ClosedFormCoefficientsMatchQuadratureIn3D) {
   const learn::GaussianMixture rho = correlated_3d();
   const ErgodicBasis basis(rho, 6);
-  EXPECT_LT((basis.distribution_coefficients(rho) - numerical_coefficients(basis, rho, 120)).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_LT((basis.distribution_coefficients(rho) - numerical_coefficients(basis, rho, 120))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-5);
 }
 
 TEST(ErgodicMetric, SampleCoefficientsConvergeToTheDistributions) {
@@ -82,7 +85,8 @@ TEST(ErgodicMetric, SampleCoefficientsConvergeToTheDistributions) {
   Random random(1);
   double previous = 1e9;
   for (int n : {1000, 10000, 100000}) {
-    const double e = basis.metric(basis.trajectory_coefficients(sample_mixture(rho, n, random)), phi);
+    const double e =
+        basis.metric(basis.trajectory_coefficients(sample_mixture(rho, n, random)), phi);
     EXPECT_LT(e, previous);
     previous = e;
   }

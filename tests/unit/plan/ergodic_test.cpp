@@ -13,7 +13,8 @@ ErgodicProblem problem_for(const learn::Skill& skill, double length, int steps =
   ErgodicProblemSetup setup;
   setup.length = length;
   setup.steps = steps;
-  return ErgodicProblem(skill, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(skill.motion.size())), setup);
+  return ErgodicProblem(
+      skill, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(skill.motion.size())), setup);
 }
 
 double path_length(const ErgodicProblem& problem, const Eigen::MatrixXd& y) {
@@ -36,7 +37,8 @@ TEST(Ergodic, GradientMatchesFiniteDifferences) {
       up(i, a) += 1e-6;
       down(i, a) -= 1e-6;
       const double numeric = (problem.cost(up) - problem.cost(down)) / 2e-6;
-      EXPECT_NEAR(gradient(i, a), numeric, 1e-6 * std::max(1.0, std::fabs(numeric))) << i << "," << a;
+      EXPECT_NEAR(gradient(i, a), numeric, 1e-6 * std::max(1.0, std::fabs(numeric)))
+          << i << "," << a;
     }
   }
 }
@@ -46,7 +48,8 @@ TEST(Ergodic, SmcMovesAtConstantSpeedAndBeatsTshixOfTheSameLength) {
   const ErgodicProblem problem = problem_for(skill, 0.4);
   const Eigen::MatrixXd y = problem.smc();
   for (Eigen::Index i = 1; i < y.rows(); ++i) {
-    const double step = (y.row(i) - y.row(i - 1)).transpose().cwiseProduct(problem.metres_per_unit()).norm();
+    const double step =
+        (y.row(i) - y.row(i - 1)).transpose().cwiseProduct(problem.metres_per_unit()).norm();
     ASSERT_LE(step, problem.step_bound() * (1 + 1e-9));
   }
   PlanRequest tshix;
@@ -70,12 +73,16 @@ TEST(Ergodic, SmcSurvivesAZeroGradient) {
 
 class Optimisers : public ::testing::TestWithParam<int> {};
 
-OptimisationResult optimise(int which, const ErgodicProblem& problem, const Eigen::MatrixXd& initial, int iterations,
+OptimisationResult optimise(int which, const ErgodicProblem& problem,
+                            const Eigen::MatrixXd& initial, int iterations,
                             const CancellationCheck& cancelled = {}) {
   switch (which) {
-    case 0: return optimise_pto(problem, initial, iterations, Integrator::kSingle, cancelled);
-    case 1: return optimise_pto(problem, initial, iterations, Integrator::kDouble, cancelled);
-    default: return optimise_direct(problem, initial, iterations, cancelled);
+    case 0:
+      return optimise_pto(problem, initial, iterations, Integrator::kSingle, cancelled);
+    case 1:
+      return optimise_pto(problem, initial, iterations, Integrator::kDouble, cancelled);
+    default:
+      return optimise_direct(problem, initial, iterations, cancelled);
   }
 }
 
@@ -125,8 +132,10 @@ TEST(Ergodic, ThreeDimensionalPlansHaveTheRequestedLengthAndBeatSmc) {
 
 TEST(Ergodic, PlansThroughThePlanner) {
   const learn::Skill skill = testing::planar_skill();
-  for (ErgodicAlgorithm algorithm : {ErgodicAlgorithm::kSmc, ErgodicAlgorithm::kPto, ErgodicAlgorithm::kDirect}) {
-    for (ErgodicInitialisation start : {ErgodicInitialisation::kSmc, ErgodicInitialisation::kTshix}) {
+  for (ErgodicAlgorithm algorithm :
+       {ErgodicAlgorithm::kSmc, ErgodicAlgorithm::kPto, ErgodicAlgorithm::kDirect}) {
+    for (ErgodicInitialisation start :
+         {ErgodicInitialisation::kSmc, ErgodicInitialisation::kTshix}) {
       PlanRequest request;
       ErgodicOptions options;
       options.algorithm = algorithm;

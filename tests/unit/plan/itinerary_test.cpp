@@ -143,7 +143,8 @@ TEST(Itinerary, TinyInstances) {
   EXPECT_EQ(it2.length, 2.0);
   Eigen::MatrixXd three(3, 2);
   three << 0, 1, 0, 3, 0, 2;
-  EXPECT_EQ(shortest_open_itinerary(three, start, {.kicks = 10}).order, (std::vector<int>{0, 2, 1}));
+  EXPECT_EQ(shortest_open_itinerary(three, start, {.kicks = 10}).order,
+            (std::vector<int>{0, 2, 1}));
 }
 
 TEST(Itinerary, CancellationStopsTheSearch) {
@@ -151,8 +152,9 @@ TEST(Itinerary, CancellationStopsTheSearch) {
   const Eigen::MatrixXd points = uniform_points(random, 200, 2);
   int calls = 0;
   const CancellationCheck cancel_soon = [&calls] { return ++calls > 2; };
-  EXPECT_THROW(shortest_open_itinerary(points, Eigen::Vector2d::Zero(), {.kicks = 100000}, cancel_soon),
-               CancelledError);
+  EXPECT_THROW(
+      shortest_open_itinerary(points, Eigen::Vector2d::Zero(), {.kicks = 100000}, cancel_soon),
+      CancelledError);
 }
 
 }  // namespace

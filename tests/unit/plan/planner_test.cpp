@@ -54,9 +54,14 @@ TEST(Planner, EveryWaypointCarriesTheConditionalMeanWrench) {
   const learn::GaussianConditional conditional(skill.dynamics.joint.components[0], 2);
   for (Eigen::Index i : {Eigen::Index{0}, Eigen::Index{50}, plan.t.size() - 2, plan.t.size() - 1}) {
     const Eigen::VectorXd velocity =
-        i + 1 < plan.t.size() ? Eigen::VectorXd((plan.pose.row(i + 1) - plan.pose.row(i)).transpose() / (plan.t[i + 1] - plan.t[i]))
-                              : Eigen::VectorXd::Zero(2);
-    EXPECT_LT((plan.feed_forward.row(i).transpose() - conditional.mean(velocity)).cwiseAbs().maxCoeff(), 1e-9) << i;
+        i + 1 < plan.t.size()
+            ? Eigen::VectorXd((plan.pose.row(i + 1) - plan.pose.row(i)).transpose() /
+                              (plan.t[i + 1] - plan.t[i]))
+            : Eigen::VectorXd::Zero(2);
+    EXPECT_LT(
+        (plan.feed_forward.row(i).transpose() - conditional.mean(velocity)).cwiseAbs().maxCoeff(),
+        1e-9)
+        << i;
   }
   // Friction-like: the wrench points along the motion.
   const Eigen::Index mid = plan.t.size() / 2;
@@ -90,7 +95,8 @@ TEST(Planner, ThreeDimensionalSearchScalesRotations) {
   // Speed is measured with rotations as arcs of 1 cm radius.
   const Eigen::Vector3d scale(1, 1, skill.rotation_length_scale);
   for (Eigen::Index i = 1; i < plan.t.size(); ++i) {
-    const double step = (plan.pose.row(i) - plan.pose.row(i - 1)).transpose().cwiseProduct(scale).norm();
+    const double step =
+        (plan.pose.row(i) - plan.pose.row(i - 1)).transpose().cwiseProduct(scale).norm();
     ASSERT_LE(step / (plan.t[i] - plan.t[i - 1]), skill.timing.moving_speed_median * (1 + 1e-9));
   }
   EXPECT_GT(plan.pose.col(2).cwiseAbs().maxCoeff(), 0.1);  // it does rotate
@@ -105,8 +111,9 @@ TEST(Planner, DegenerateCoordinatesNeverMove) {
     c.mean[2] = 0;
   }
   skill.exploration.degenerate = {Channel::kRz};
-  for (const PlannerOptions& planner : {PlannerOptions{TshixOptions{}}, PlannerOptions{SpiralOptions{}},
-                                        PlannerOptions{RandomWalkOptions{}}}) {
+  for (const PlannerOptions& planner :
+       {PlannerOptions{TshixOptions{}}, PlannerOptions{SpiralOptions{}},
+        PlannerOptions{RandomWalkOptions{}}}) {
     PlanRequest request;
     request.planner = planner;
     const SearchPlan plan = make_plan(skill, request);
@@ -130,7 +137,8 @@ TEST(Planner, RequestedDurationIsMet) {
 
 TEST(Planner, BaselinesMakeValidPlans) {
   const learn::Skill skill = testing::planar_skill();
-  for (const PlannerOptions& planner : {PlannerOptions{SpiralOptions{}}, PlannerOptions{RandomWalkOptions{}}}) {
+  for (const PlannerOptions& planner :
+       {PlannerOptions{SpiralOptions{}}, PlannerOptions{RandomWalkOptions{}}}) {
     PlanRequest request;
     request.planner = planner;
     const SearchPlan plan = make_plan(skill, request);

@@ -33,7 +33,8 @@ TEST_P(SavitzkyGolayAgainstScipy, EveryModeWindowAndOrder) {
   EXPECT_EQ(cases, 24);
 }
 
-INSTANTIATE_TEST_SUITE_P(Fixtures, SavitzkyGolayAgainstScipy, ::testing::Values("walk2d.txt", "walk3d.txt"));
+INSTANTIATE_TEST_SUITE_P(Fixtures, SavitzkyGolayAgainstScipy,
+                         ::testing::Values("walk2d.txt", "walk3d.txt"));
 
 TEST(SavitzkyGolay, WeightsSumToOneAndPreservePolynomials) {
   const Eigen::VectorXd w = savitzky_golay_weights(7, 3);
@@ -41,7 +42,8 @@ TEST(SavitzkyGolay, WeightsSumToOneAndPreservePolynomials) {
   // A cubic is reproduced exactly, also at the ends in interp mode.
   Eigen::MatrixXd cubic(20, 1);
   for (int i = 0; i < 20; ++i) cubic(i, 0) = 0.5 * i * i * i - 2.0 * i + 1;
-  EXPECT_LT((savitzky_golay(cubic, 7, 3, SmoothingEdge::kInterp) - cubic).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((savitzky_golay(cubic, 7, 3, SmoothingEdge::kInterp) - cubic).cwiseAbs().maxCoeff(),
+            1e-9);
 }
 
 TEST(SavitzkyGolay, WindowOneIsTheIdentity) {

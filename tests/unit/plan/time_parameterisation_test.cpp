@@ -16,7 +16,8 @@ Eigen::MatrixXd square_path() {
 
 TEST(TimeParameterisation, ConstantSpeedWithBoundedRamps) {
   const double speed = 0.01, acceleration = 0.05, period = 0.01;
-  const TimedPath timed = time_parameterise(square_path(), Eigen::Vector2d::Ones(), speed, acceleration, period);
+  const TimedPath timed =
+      time_parameterise(square_path(), Eigen::Vector2d::Ones(), speed, acceleration, period);
   EXPECT_NEAR(timed.path_length, 0.04, 1e-15);
   // T = L / v + v / a
   EXPECT_NEAR(timed.duration, 0.04 / speed + speed / acceleration, 1e-12);
@@ -55,7 +56,8 @@ TEST(TimeParameterisation, ResampleByArcLengthSpacesPointsEvenly) {
   Eigen::MatrixXd uneven(4, 2);
   uneven << 0, 0, 0.001, 0, 0.009, 0, 0.01, 0;
   const Eigen::MatrixXd r = resample_by_arc_length(uneven, Eigen::Vector2d::Ones(), 11);
-  for (Eigen::Index i = 1; i < r.rows(); ++i) EXPECT_NEAR((r.row(i) - r.row(i - 1)).norm(), 0.001, 1e-15);
+  for (Eigen::Index i = 1; i < r.rows(); ++i)
+    EXPECT_NEAR((r.row(i) - r.row(i - 1)).norm(), 0.001, 1e-15);
   // Corners are cut by chords but every point lies on the path at its arc length.
   const Eigen::MatrixXd square = resample_by_arc_length(square_path(), Eigen::Vector2d::Ones(), 5);
   EXPECT_LT((square - square_path()).cwiseAbs().maxCoeff(), 1e-15);

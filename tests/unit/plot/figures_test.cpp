@@ -7,8 +7,8 @@
 
 #include <sstream>
 
-#include "services/base/error.h"
 #include "robot_agent/agent/trace_csv.h"
+#include "services/base/error.h"
 #include "services/planner/learn/fit_skill.h"
 #include "services/planner/plan/planner.h"
 
@@ -120,7 +120,8 @@ TEST(Figures, AOneCoordinateSkillIsAClearError) {
     skill_figure(skill, {}, {});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("skill.motion: has 1 coordinate(s); a figure needs at least two"));
+    EXPECT_THAT(std::string(e.what()),
+                HasSubstr("skill.motion: has 1 coordinate(s); a figure needs at least two"));
   }
 }
 

@@ -41,7 +41,8 @@ grpc::Status check_health(const std::string& address, const ClientTls& tls) {
 }
 
 std::unique_ptr<GrpcHost> start_host(const HostOptions& options) {
-  return std::make_unique<GrpcHost>(options, std::vector<grpc::Service*>{}, "seek.test", nullptr, "rpc_tests");
+  return std::make_unique<GrpcHost>(options, std::vector<grpc::Service*>{}, "seek.test", nullptr,
+                                    "rpc_tests");
 }
 
 TEST(ClientChannel, IncompleteTlsSettingsAreRefusedByName) {
@@ -51,7 +52,8 @@ TEST(ClientChannel, IncompleteTlsSettingsAreRefusedByName) {
 }
 
 TEST(ClientChannel, AnUnreadableCertificateNamesTheFile) {
-  EXPECT_THAT(error_of({"/nonexistent/ca.pem", "", ""}), HasSubstr("/nonexistent/ca.pem: cannot open"));
+  EXPECT_THAT(error_of({"/nonexistent/ca.pem", "", ""}),
+              HasSubstr("/nonexistent/ca.pem: cannot open"));
 }
 
 TEST(ClientChannel, PlaintextReachesAPlaintextHost) {
@@ -74,12 +76,14 @@ TEST(ClientChannel, TlsAndMtlsReachASecuredHostAndAClientWithoutACertificateIsRe
     const auto host = start_host(options);
     const grpc::Status status = check_health(host->address(), {dir + "/ca.pem", "", ""});
     EXPECT_TRUE(status.ok()) << status.error_message();
-    EXPECT_FALSE(check_health(host->address(), {}).ok()) << "plaintext must not reach a TLS listener";
+    EXPECT_FALSE(check_health(host->address(), {}).ok())
+        << "plaintext must not reach a TLS listener";
   }
   {  // mTLS: the host asks for a client certificate signed by the CA.
     options.tls_client_ca_pem = read_text_file(dir + "/ca.pem");
     const auto host = start_host(options);
-    const grpc::Status with = check_health(host->address(), {dir + "/ca.pem", dir + "/client.pem", dir + "/client.key"});
+    const grpc::Status with =
+        check_health(host->address(), {dir + "/ca.pem", dir + "/client.pem", dir + "/client.key"});
     EXPECT_TRUE(with.ok()) << with.error_message();
     EXPECT_FALSE(check_health(host->address(), {dir + "/ca.pem", "", ""}).ok());
   }

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "services/sim/demonstrator.h"
 #include "services/planner/learn/fit_skill.h"
+#include "services/sim/demonstrator.h"
 
 namespace seek::sim {
 namespace {
@@ -113,7 +113,8 @@ TEST_F(CellTest, TheDemonstratorsRecordingsFitASkill) {
   teacher.max_time = 60;
   std::vector<Demonstration> demos;
   for (int i = 0; i < 2; ++i) {
-    DemonstrationResult r = demonstrate(cell, ToolVector(0.02 * (i ? -1 : 1), 0.008, 0.0005, 0), false, teacher, 5 + i);
+    DemonstrationResult r =
+        demonstrate(cell, ToolVector(0.02 * (i ? -1 : 1), 0.008, 0.0005, 0), false, teacher, 5 + i);
     EXPECT_TRUE(r.inserted);
     r.demonstration.name = "teacher" + std::to_string(i);
     demos.push_back(std::move(r.demonstration));

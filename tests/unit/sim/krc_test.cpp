@@ -15,7 +15,8 @@ class KrcTest : public ::testing::Test {
   void TearDown() override { EXPECT_EQ(cell_.warnings(), 0); }
 
   // One period: measure, then the remote's answer (mirroring unless told), then physics.
-  void cycle(const std::function<void(const fri::Measurement&, fri::Command&)>& remote, bool answer = true) {
+  void cycle(const std::function<void(const fri::Measurement&, fri::Command&)>& remote,
+             bool answer = true) {
     fri::Measurement m;
     krc_.measure(&m, ++sequence_, time_);
     last_ = m;
@@ -29,7 +30,8 @@ class KrcTest : public ::testing::Test {
     time_ += 0.001;
     krc_.advance(answer ? &c : nullptr, time_ - 0.00097);
   }
-  void run(int cycles, const std::function<void(const fri::Measurement&, fri::Command&)>& remote = {}) {
+  void run(int cycles,
+           const std::function<void(const fri::Measurement&, fri::Command&)>& remote = {}) {
     for (int i = 0; i < cycles; ++i) cycle(remote);
   }
 
@@ -59,7 +61,8 @@ TEST_F(KrcTest, CommandsMoveThePegOverTheHoleAndItInserts) {
   // Walk the setpoint to the hole at 10 mm/s, pressing down with 10 N.
   run(2000, [&](const fri::Measurement&, fri::Command& c) {
     const ToolVector setpoint = tool_pose_of(c.cartesian_pose);
-    c.cartesian_pose = frame_of(ToolVector(std::max(0.0, setpoint[0] - 0.00001), 0, setpoint[2], 0));
+    c.cartesian_pose =
+        frame_of(ToolVector(std::max(0.0, setpoint[0] - 0.00001), 0, setpoint[2], 0));
     c.additional_wrench = {0, 0, -10, 0, 0, 0};
   });
   EXPECT_EQ(krc_.state(), fri::State::kCommand);
@@ -80,14 +83,22 @@ TEST_F(KrcTest, MissedAnswersDegradeTheLinkAndTheControllerHolds) {
 }
 
 TEST_F(KrcTest, EveryBadCommandEndsCommandMode) {
-  const std::vector<std::pair<KrcFault, std::function<void(const fri::Measurement&, fri::Command&)>>> cases = {
-      {KrcFault::kFlagsChanged, [](const fri::Measurement&, fri::Command& c) { c.flags = fri::flags::kJointPosition; }},
-      {KrcFault::kUninitialisedSetpoint, [](const fri::Measurement&, fri::Command& c) { c.cartesian_pose = {}; }},
-      {KrcFault::kSetpointJump, [](const fri::Measurement&, fri::Command& c) { c.cartesian_pose[3] += 0.01f; }},
-      {KrcFault::kLimitsExceeded, [](const fri::Measurement&, fri::Command& c) { c.cartesian_stiffness[0] = 6000; }},
-      {KrcFault::kLimitsExceeded, [](const fri::Measurement&, fri::Command& c) { c.cartesian_damping[1] = 0.05f; }},
-      {KrcFault::kLimitsExceeded, [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[2] = -200; }},
-  };
+  const std::vector<
+      std::pair<KrcFault, std::function<void(const fri::Measurement&, fri::Command&)>>>
+      cases = {
+          {KrcFault::kFlagsChanged,
+           [](const fri::Measurement&, fri::Command& c) { c.flags = fri::flags::kJointPosition; }},
+          {KrcFault::kUninitialisedSetpoint,
+           [](const fri::Measurement&, fri::Command& c) { c.cartesian_pose = {}; }},
+          {KrcFault::kSetpointJump,
+           [](const fri::Measurement&, fri::Command& c) { c.cartesian_pose[3] += 0.01f; }},
+          {KrcFault::kLimitsExceeded,
+           [](const fri::Measurement&, fri::Command& c) { c.cartesian_stiffness[0] = 6000; }},
+          {KrcFault::kLimitsExceeded,
+           [](const fri::Measurement&, fri::Command& c) { c.cartesian_damping[1] = 0.05f; }},
+          {KrcFault::kLimitsExceeded,
+           [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[2] = -200; }},
+      };
   for (const auto& [fault, bad] : cases) {
     krc_.hold_at(ToolVector(0.02, 0, 0.0005, 0));
     run(300);
@@ -108,7 +119,8 @@ TEST_F(KrcTest, TheRobotProgramSequencesTrialsThroughTheKrlHandshake) {
   options.start_centre = {0.0015, 0};
   options.start_radius = 0;
   RobotProgram program(cell_.scene(), options);
-  auto remote = [&](fri::RemoteState state, int trial, fri::TrialOutcome outcome = fri::TrialOutcome::kNone) {
+  auto remote = [&](fri::RemoteState state, int trial,
+                    fri::TrialOutcome outcome = fri::TrialOutcome::kNone) {
     return [=](const fri::Measurement&, fri::Command& c) {
       c.krl.ints[fri::krl::kRemoteState] = static_cast<std::int32_t>(state);
       c.krl.ints[fri::krl::kRemoteTrial] = trial;
@@ -121,9 +133,11 @@ TEST_F(KrcTest, TheRobotProgramSequencesTrialsThroughTheKrlHandshake) {
     program.tick(krc_);
   };
   for (int i = 0; i < 100; ++i) step(remote(fri::RemoteState::kIdle, 0));
-  EXPECT_EQ(last_.krl.ints[fri::krl::kProgramState], static_cast<int>(fri::ProgramState::kTrialReady));
+  EXPECT_EQ(last_.krl.ints[fri::krl::kProgramState],
+            static_cast<int>(fri::ProgramState::kTrialReady));
   EXPECT_EQ(last_.krl.ints[fri::krl::kTrial], 1);
-  for (int i = 0; i < 300 && krc_.state() != fri::State::kCommand; ++i) step(remote(fri::RemoteState::kReady, 1));
+  for (int i = 0; i < 300 && krc_.state() != fri::State::kCommand; ++i)
+    step(remote(fri::RemoteState::kReady, 1));
   ASSERT_EQ(krc_.state(), fri::State::kCommand);
   for (int i = 0; i < 1000; ++i) step(remote(fri::RemoteState::kRunning, 1));
   step(remote(fri::RemoteState::kDone, 1, fri::TrialOutcome::kSuccess));
@@ -134,7 +148,8 @@ TEST_F(KrcTest, TheRobotProgramSequencesTrialsThroughTheKrlHandshake) {
   EXPECT_EQ(done[0].reason, "inserted");
   EXPECT_EQ(done[0].agent_outcome, fri::TrialOutcome::kSuccess);
   EXPECT_GT(done[0].time_to_insertion, 0);
-  for (int i = 0; i < 200; ++i) step(remote(fri::RemoteState::kDone, 1, fri::TrialOutcome::kSuccess));
+  for (int i = 0; i < 200; ++i)
+    step(remote(fri::RemoteState::kDone, 1, fri::TrialOutcome::kSuccess));
   EXPECT_EQ(last_.krl.ints[fri::krl::kTrial], 2);
   step(remote(fri::RemoteState::kStop, 1));
   EXPECT_TRUE(program.finished());

@@ -39,7 +39,8 @@ FleetSettings fleet(const std::string& config, const std::string& name = "test")
 
 // Polls `reader` until `want` samples arrived or 5 s passed.
 template <class T, class Visit>
-int take_until(Reader<T>& reader, int want, Visit&& visit, std::chrono::milliseconds patience = 5000ms) {
+int take_until(Reader<T>& reader, int want, Visit&& visit,
+               std::chrono::milliseconds patience = 5000ms) {
   int got = 0;
   const auto end = std::chrono::steady_clock::now() + patience;
   while (got < want && std::chrono::steady_clock::now() < end) {
@@ -51,7 +52,8 @@ int take_until(Reader<T>& reader, int want, Visit&& visit, std::chrono::millisec
 
 template <class E>
 ::testing::AssertionResult await_match(const E& entity) {
-  return testing::eventually([&] { return entity.matched() > 0; }, 5s, "a matching reader or writer", 5ms);
+  return testing::eventually([&] { return entity.matched() > 0; }, 5s,
+                             "a matching reader or writer", 5ms);
 }
 
 v1::TrialRecord full_record(int trial) {
@@ -99,10 +101,11 @@ TEST(Telemetry, AnOutcomeSurvivesTheRoundTripFieldForField) {
   writer.write(sample.sample());
   v1::TrialRecord received;
   double published_at = 0;
-  ASSERT_EQ(take_until(reader, 1, [&](const seek_telemetry_TrialOutcome& s) {
-              received = to_record(s);
-              published_at = s.published_at;
-            }),
+  ASSERT_EQ(take_until(reader, 1,
+                       [&](const seek_telemetry_TrialOutcome& s) {
+                         received = to_record(s);
+                         published_at = s.published_at;
+                       }),
             1);
   std::string diff;
   google::protobuf::util::MessageDifferencer differ;
@@ -185,10 +188,11 @@ TEST(Telemetry, StateAckAndStatusSurviveTheRoundTrip) {
   ack.trial_id = trial;
   ack.aggregator_id = aggregator;
   ack_writer.write(ack);
-  EXPECT_EQ(take_until(ack_reader, 1, [](const seek_telemetry_OutcomeAck& s) {
-              EXPECT_STREQ(s.trial_id, "robot-7/42/3");
-              EXPECT_STREQ(s.aggregator_id, "agg-1");
-            }),
+  EXPECT_EQ(take_until(ack_reader, 1,
+                       [](const seek_telemetry_OutcomeAck& s) {
+                         EXPECT_STREQ(s.trial_id, "robot-7/42/3");
+                         EXPECT_STREQ(s.aggregator_id, "agg-1");
+                       }),
             1);
 
   seek_telemetry_AgentStatus status{};
@@ -201,16 +205,17 @@ TEST(Telemetry, StateAckAndStatusSurviveTheRoundTrip) {
   status.trials_done = 4;
   status.outcomes_unacknowledged = 1;
   status_writer.write(status);
-  EXPECT_EQ(take_until(status_reader, 1, [](const seek_telemetry_AgentStatus& s) {
-              EXPECT_STREQ(s.robot_id, "robot-7");
-              EXPECT_STREQ(s.agent_version, "0.1.0");
-              EXPECT_STREQ(s.fleet, "test");
-              EXPECT_EQ(s.started_at, 1.0);
-              EXPECT_EQ(s.time, 2.0);
-              EXPECT_STREQ(s.current_trial, "robot-7/42/3");
-              EXPECT_EQ(s.trials_done, 4u);
-              EXPECT_EQ(s.outcomes_unacknowledged, 1u);
-            }),
+  EXPECT_EQ(take_until(status_reader, 1,
+                       [](const seek_telemetry_AgentStatus& s) {
+                         EXPECT_STREQ(s.robot_id, "robot-7");
+                         EXPECT_STREQ(s.agent_version, "0.1.0");
+                         EXPECT_STREQ(s.fleet, "test");
+                         EXPECT_EQ(s.started_at, 1.0);
+                         EXPECT_EQ(s.time, 2.0);
+                         EXPECT_STREQ(s.current_trial, "robot-7/42/3");
+                         EXPECT_EQ(s.trials_done, 4u);
+                         EXPECT_EQ(s.outcomes_unacknowledged, 1u);
+                       }),
             1);
 }
 
@@ -262,7 +267,8 @@ TEST(Telemetry, StateKeepsOnlyTheNewestSamplePerRobot) {
 
 TEST(Telemetry, FleetsInOneDomainDoNotSeeEachOther) {
   const std::string config = testing::dds_test_config();
-  Participant lab_a(fleet(config, "lab-a")), lab_b(fleet(config, "lab-b")), also_a(fleet(config, "lab-a"));
+  Participant lab_a(fleet(config, "lab-a")), lab_b(fleet(config, "lab-b")),
+      also_a(fleet(config, "lab-a"));
   Writer<seek_telemetry_TrialOutcome> writer(lab_a);
   Reader<seek_telemetry_TrialOutcome> other_fleet(lab_b);
   Reader<seek_telemetry_TrialOutcome> same_fleet(also_a);
@@ -270,12 +276,15 @@ TEST(Telemetry, FleetsInOneDomainDoNotSeeEachOther) {
   ASSERT_TRUE(await_match(writer));
   writer.write(sample.sample());
   EXPECT_EQ(take_until(same_fleet, 1, [](const seek_telemetry_TrialOutcome&) {}), 1);
-  EXPECT_EQ(take_until(other_fleet, 1, [](const seek_telemetry_TrialOutcome&) {}, 300ms), 0);
+  EXPECT_EQ(take_until(
+                other_fleet, 1, [](const seek_telemetry_TrialOutcome&) {}, 300ms),
+            0);
   EXPECT_EQ(other_fleet.matched(), 0u);
 }
 
 TEST(Telemetry, ABadConfigurationIsAnInputErrorNamingIt) {
-  FleetSettings f = fleet("<CycloneDDS><Domain><General><NoSuchElement/></General></Domain></CycloneDDS>");
+  FleetSettings f =
+      fleet("<CycloneDDS><Domain><General><NoSuchElement/></General></Domain></CycloneDDS>");
   f.domain = 9;
   EXPECT_THROW(Participant p(f), InputError);
   f.config = "/nonexistent/cyclonedds.xml";
@@ -283,7 +292,8 @@ TEST(Telemetry, ABadConfigurationIsAnInputErrorNamingIt) {
     Participant p(f);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/cyclonedds.xml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/cyclonedds.xml"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -359,7 +369,8 @@ TEST(TelemetryPublisher, RepublishesUntilAcknowledgedAndRemembersAcknowledgement
     ASSERT_TRUE(testing::eventually(
         [&] {
           outcomes.take([&](const seek_telemetry_TrialOutcome& s) { ++seen[s.trial_id]; });
-          return seen.size() == 3 && std::all_of(seen.begin(), seen.end(), [](auto& kv) { return kv.second >= 2; });
+          return seen.size() == 3 &&
+                 std::all_of(seen.begin(), seen.end(), [](auto& kv) { return kv.second >= 2; });
         },
         5s, "each of three outcomes published twice"));
     ASSERT_EQ(seen.size(), 3u);
@@ -371,7 +382,8 @@ TEST(TelemetryPublisher, RepublishesUntilAcknowledgedAndRemembersAcknowledgement
     ack.trial_id = id;
     ack.aggregator_id = name;
     acks.write(ack);
-    EXPECT_TRUE(testing::eventually([&] { return publisher.unacknowledged() == 2; }, 5s, "the acknowledgement applied"));
+    EXPECT_TRUE(testing::eventually([&] { return publisher.unacknowledged() == 2; }, 5s,
+                                    "the acknowledgement applied"));
   }
   {
     std::lock_guard lock(mutex);

@@ -1,5 +1,7 @@
 #include "services/aggregator/trial_store.h"
 
+#include <SQLiteCpp/SQLiteCpp.h>
+
 #include <stdexcept>
 
 #include "services/aggregator/statistics.h"
@@ -25,96 +27,56 @@ CREATE TABLE IF NOT EXISTS trials (
 CREATE INDEX IF NOT EXISTS trials_by_finish ON trials (finished_at);
 )sql";
 
-class Statement {
- public:
-  Statement(sqlite3* db, const char* sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql, -1, &statement_, nullptr) != SQLITE_OK) {
-      throw std::runtime_error(std::string("SQLite: cannot prepare: ") + sqlite3_errmsg(db));
-    }
-  }
-  ~Statement() { sqlite3_finalize(statement_); }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-  void bind(int i, const std::string& v) {
-    sqlite3_bind_text(statement_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-  }
-  void bind(int i, std::int64_t v) { sqlite3_bind_int64(statement_, i, v); }
-  void bind(int i, double v) { sqlite3_bind_double(statement_, i, v); }
-  void bind_blob(int i, const std::string& v) {
-    sqlite3_bind_blob(statement_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-  }
-  // SQLITE_ROW or SQLITE_DONE; anything else throws.
-  int step() {
-    const int rc = sqlite3_step(statement_);
-    if (rc != SQLITE_ROW && rc != SQLITE_DONE)
-      throw std::runtime_error(std::string("SQLite: ") + sqlite3_errmsg(db_));
-    return rc;
-  }
-  void reset() {
-    sqlite3_reset(statement_);
-    sqlite3_clear_bindings(statement_);
-  }
-  sqlite3_stmt* get() { return statement_; }
-
- private:
-  sqlite3* db_;
-  sqlite3_stmt* statement_ = nullptr;
-};
+// SQLite::Exception carries SQLite's own message; the store adds which file.
+[[noreturn]] void rethrow(const std::string& path, const std::exception& e) {
+  throw std::runtime_error("trial store " + path + ": SQLite: " + e.what());
+}
 
 }  // namespace
 
 TrialStore::TrialStore(const std::string& path) : path_(path) {
-  if (sqlite3_open_v2(path.c_str(), &db_,
-                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
-                      nullptr) != SQLITE_OK) {
-    const std::string reason = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    throw std::runtime_error("cannot open the trial store " + path + ": " + reason +
+  try {
+    db_ = std::make_unique<SQLite::Database>(
+        path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE | SQLite::OPEN_FULLMUTEX, 5000);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot open the trial store " + path + ": " + e.what() +
                              " (check that its folder exists and is writable)");
   }
-  sqlite3_busy_timeout(db_, 5000);
   try {
-    execute("PRAGMA journal_mode=WAL");
-    execute("PRAGMA synchronous=FULL");
-    Statement version(db_, "PRAGMA user_version");
-    version.step();
-    const int found = sqlite3_column_int(version.get(), 0);
+    db_->exec("PRAGMA journal_mode=WAL");
+    db_->exec("PRAGMA synchronous=FULL");
+    const int found = db_->execAndGet("PRAGMA user_version").getInt();
     if (found > kSchemaVersion) {
       throw std::runtime_error("schema version " + std::to_string(found) +
                                " is newer than this seek-aggregator's (" +
                                std::to_string(kSchemaVersion) + "); run a newer seek-aggregator");
     }
-    execute("BEGIN IMMEDIATE");
-    execute(kSchema);
-    execute(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
-    execute("COMMIT");
+    SQLite::Transaction migration(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+    db_->exec(kSchema);
+    db_->exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
+    migration.commit();
+  } catch (const SQLite::Exception& e) {
+    rethrow(path, e);
   } catch (const std::exception& e) {
-    sqlite3_close(db_);
     throw std::runtime_error("trial store " + path + ": " + e.what());
   }
 }
 
-TrialStore::~TrialStore() { sqlite3_close(db_); }
-
-void TrialStore::execute(const char* sql) const {
-  char* error = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
-    const std::string reason = error ? error : sqlite3_errmsg(db_);
-    sqlite3_free(error);
-    throw std::runtime_error("SQLite: " + reason);
-  }
-}
+TrialStore::~TrialStore() = default;
 
 int TrialStore::insert(const std::vector<v1::TrialRecord>& records, double received_at) {
   std::lock_guard lock(mutex_);
-  execute("BEGIN IMMEDIATE");
-  int added = 0;
   try {
-    Statement insert(db_,
-                     "INSERT OR IGNORE INTO trials (trial_id, robot_id, campaign, skill_id, "
-                     "planner, samples, label, "
-                     "success, finished_at, received_at, record) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+    // Rolled back by the destructor unless committed.
+    SQLite::Transaction transaction(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement insert(
+        *db_,
+        "INSERT OR IGNORE INTO trials (trial_id, robot_id, campaign, skill_id, "
+        "planner, samples, label, success, finished_at, received_at, record) "
+        "VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+    int added = 0;
     for (const v1::TrialRecord& r : records) {
+      const std::string bytes = r.SerializeAsString();
       insert.bind(1, r.trial_id());
       insert.bind(2, r.robot_id());
       insert.bind(3, static_cast<std::int64_t>(r.campaign()));
@@ -125,17 +87,16 @@ int TrialStore::insert(const std::vector<v1::TrialRecord>& records, double recei
       insert.bind(8, static_cast<std::int64_t>(r.success()));
       insert.bind(9, r.finished_at());
       insert.bind(10, received_at);
-      insert.bind_blob(11, r.SerializeAsString());
-      insert.step();
-      added += sqlite3_changes(db_);
+      insert.bind(11, bytes.data(), static_cast<int>(bytes.size()));
+      added += insert.exec();
       insert.reset();
+      insert.clearBindings();
     }
-    execute("COMMIT");
-  } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
+    transaction.commit();
+    return added;
+  } catch (const SQLite::Exception& e) {
+    rethrow(path_, e);
   }
-  return added;
 }
 
 std::vector<v1::TrialRecord> TrialStore::select(const v1::TrialFilter& f,
@@ -151,36 +112,42 @@ std::vector<v1::TrialRecord> TrialStore::select(const v1::TrialFilter& f,
   if (f.until() > 0) sql += " AND finished_at < :until";
   sql += limit > 0 ? " ORDER BY finished_at DESC, trial_id LIMIT :limit" : " ORDER BY trial_id";
   std::lock_guard lock(mutex_);
-  Statement query(db_, sql.c_str());
-  auto bind = [&](const char* name, auto value) {
-    const int i = sqlite3_bind_parameter_index(query.get(), name);
-    if (i > 0) query.bind(i, value);
-  };
-  bind(":skill", f.skill_id());
-  bind(":planner", f.planner());
-  bind(":robot", f.robot_id());
-  bind(":samples", static_cast<std::int64_t>(f.samples()));
-  bind(":campaign", static_cast<std::int64_t>(f.campaign()));
-  bind(":label", f.label());
-  bind(":since", f.since());
-  bind(":until", f.until());
-  bind(":limit", static_cast<std::int64_t>(limit));
-  std::vector<v1::TrialRecord> records;
-  while (query.step() == SQLITE_ROW) {
-    const void* blob = sqlite3_column_blob(query.get(), 0);
-    const int bytes = sqlite3_column_bytes(query.get(), 0);
-    v1::TrialRecord& r = records.emplace_back();
-    if (!r.ParseFromArray(blob, bytes))
-      throw std::runtime_error("trial store " + path_ + ": a stored record is corrupt");
+  try {
+    SQLite::Statement query(*db_, sql);
+    // Only the parameters the query names are bound.
+    auto bind = [&](const char* name, auto value) {
+      if (const int index = query.getIndex(name); index > 0) query.bind(index, value);
+    };
+    bind(":skill", f.skill_id());
+    bind(":planner", f.planner());
+    bind(":robot", f.robot_id());
+    bind(":samples", static_cast<std::int64_t>(f.samples()));
+    bind(":campaign", static_cast<std::int64_t>(f.campaign()));
+    bind(":label", f.label());
+    bind(":since", f.since());
+    bind(":until", f.until());
+    bind(":limit", static_cast<std::int64_t>(limit));
+    std::vector<v1::TrialRecord> records;
+    while (query.executeStep()) {
+      const SQLite::Column record = query.getColumn(0);
+      v1::TrialRecord& r = records.emplace_back();
+      if (!r.ParseFromArray(record.getBlob(), record.getBytes())) {
+        throw std::runtime_error("trial store " + path_ + ": a stored record is corrupt");
+      }
+    }
+    return records;
+  } catch (const SQLite::Exception& e) {
+    rethrow(path_, e);
   }
-  return records;
 }
 
 std::int64_t TrialStore::count() const {
   std::lock_guard lock(mutex_);
-  Statement query(db_, "SELECT count(*) FROM trials");
-  query.step();
-  return sqlite3_column_int64(query.get(), 0);
+  try {
+    return db_->execAndGet("SELECT count(*) FROM trials").getInt64();
+  } catch (const SQLite::Exception& e) {
+    rethrow(path_, e);
+  }
 }
 
 }  // namespace seek::aggregate

@@ -7,14 +7,17 @@
 // Schema: PRAGMA user_version (kSchemaVersion); an older file is migrated, a newer one refused.
 // Thread-safe: one connection behind a mutex (writes come from one thread, in batches).
 
-#include <sqlite3.h>
-
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "seek/v1/aggregator.pb.h"
+
+namespace SQLite {
+class Database;
+}
 
 namespace seek::aggregate {
 
@@ -39,9 +42,8 @@ class TrialStore {
   const std::string& path() const { return path_; }
 
  private:
-  void execute(const char* sql) const;
   std::string path_;
-  sqlite3* db_ = nullptr;
+  std::unique_ptr<SQLite::Database> db_;  // SQLiteCpp: RAII statements and transactions
   mutable std::mutex mutex_;
 };
 

@@ -51,7 +51,11 @@ target_compile_options(seek_build_flags INTERFACE
   # GCC 12 reports false -Wrestrict positives inside std::string at -O3 (GCC bug 105329).
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${SEEK_WARNINGS_AS_ERRORS}>:-Werror>)
-target_compile_definitions(seek_build_flags INTERFACE SEEK_VERSION="${PROJECT_VERSION}")
+# EIGEN_RUNTIME_NO_MALLOC: Eigen checks each heap allocation against
+# Eigen::internal::set_is_malloc_allowed() (where NDEBUG is not defined: debug and asan), which
+# the real-time allocation test turns off around the control cycle. Defined for all of seek's
+# code, so that every translation unit sees the same Eigen allocation functions.
+target_compile_definitions(seek_build_flags INTERFACE SEEK_VERSION="${PROJECT_VERSION}" EIGEN_RUNTIME_NO_MALLOC)
 
 # The layers are enforced by the build, as Bazel's `hdrs` do: a library names its HEADERS, and
 # only those are visible, at their repository paths ("services/base/error.h"), to the targets

@@ -18,6 +18,24 @@
 namespace seek::agent {
 namespace {
 
+// An outcome's record as far as its trial's begin says: the one place both a finished and an
+// interrupted trial's record start from.
+v1::TrialRecord record_of(const v1::TrialBegin& begin) {
+  v1::TrialRecord r;
+  r.set_trial_id(begin.trial_id());
+  r.set_robot_id(begin.robot_id());
+  r.set_campaign(begin.campaign());
+  r.set_trial(begin.trial());
+  *r.mutable_start_pose() = begin.start_pose();
+  r.set_skill_id(begin.skill_id());
+  r.set_planner(begin.planner());
+  *r.mutable_options() = begin.options();
+  r.set_started_at(begin.started_at());
+  r.set_agent_version(begin.agent_version());
+  r.set_label(begin.label());
+  return r;
+}
+
 using Clock = std::chrono::steady_clock;
 
 bool aborted(fri::TrialOutcome o) {
@@ -106,20 +124,10 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
     interrupted = begin;
     v1::JournalEntry entry;
     v1::TrialRecord* r = entry.mutable_outcome();
-    r->set_trial_id(begin.trial_id());
-    r->set_robot_id(begin.robot_id());
-    r->set_campaign(begin.campaign());
-    r->set_trial(begin.trial());
-    *r->mutable_start_pose() = begin.start_pose();
+    *r = record_of(begin);
     r->set_success(false);
     r->set_outcome("interrupted (agent restarted)");
-    r->set_skill_id(begin.skill_id());
-    r->set_planner(begin.planner());
-    *r->mutable_options() = begin.options();
-    r->set_started_at(begin.started_at());
     r->set_finished_at(unix_seconds());
-    r->set_agent_version(begin.agent_version());
-    r->set_label(begin.label());
     journal_->append(entry);
     spdlog::warn("trial {} was interrupted by a restart; recorded as such", begin.trial_id());
   }
@@ -303,6 +311,23 @@ void Agent::event_loop() {
   }
 }
 
+v1::TrialBegin Agent::begin_of(const control::TrialEvent& e, const std::string& id) const {
+  const v1::AgentConfig& c = settings_.config;
+  v1::TrialBegin b;
+  b.set_trial_id(id);
+  b.set_robot_id(c.robot_id());
+  b.set_campaign(e.campaign);
+  b.set_trial(static_cast<std::uint32_t>(e.trial));
+  for (int i = 0; i < 4; ++i) b.add_start_pose(e.start_pose[i]);
+  b.set_started_at(unix_seconds());
+  b.set_skill_id(settings_.skill_id);
+  b.set_planner(settings_.planner_name);
+  *b.mutable_options() = c.plan();
+  b.set_agent_version(SEEK_VERSION);
+  b.set_label(c.label());
+  return b;
+}
+
 void Agent::handle(const AgentEvent& event) {
   const v1::AgentConfig& c = settings_.config;
   const control::TrialEvent& e = event.trial;
@@ -311,41 +336,21 @@ void Agent::handle(const AgentEvent& event) {
     return;
   }
   const std::string id = trial_id(c.robot_id(), e.campaign, e.trial);
-  if (begin_time_.size() <= static_cast<size_t>(e.trial))
-    begin_time_.resize(static_cast<size_t>(e.trial) + 1, 0);
   v1::JournalEntry entry;
   if (e.kind == control::TrialEvent::Kind::kBegin) {
-    begin_time_[static_cast<size_t>(e.trial)] = unix_seconds();
-    v1::TrialBegin* b = entry.mutable_begin();
-    b->set_trial_id(id);
-    b->set_robot_id(c.robot_id());
-    b->set_campaign(e.campaign);
-    b->set_trial(static_cast<std::uint32_t>(e.trial));
-    for (int i = 0; i < 4; ++i) b->add_start_pose(e.start_pose[i]);
-    b->set_started_at(begin_time_[static_cast<size_t>(e.trial)]);
-    b->set_skill_id(settings_.skill_id);
-    b->set_planner(settings_.planner_name);
-    *b->mutable_options() = c.plan();
-    b->set_agent_version(SEEK_VERSION);
-    b->set_label(c.label());
+    *entry.mutable_begin() = open_trial_ = begin_of(e, id);
     journal_->append(entry);
     spdlog::info("trial {}: started at ({:.1f}, {:.1f}) mm", id, 1000 * e.start_pose[0],
                  1000 * e.start_pose[1]);
     return;
   }
+  // The outcome repeats what its begin said (a trial given up before it began has none yet).
   v1::TrialRecord* r = entry.mutable_outcome();
-  r->set_trial_id(id);
-  r->set_robot_id(c.robot_id());
-  r->set_campaign(e.campaign);
-  r->set_trial(static_cast<std::uint32_t>(e.trial));
-  r->set_skill_id(settings_.skill_id);
+  *r = record_of(open_trial_.trial_id() == id ? open_trial_ : begin_of(e, id));
   if (e.first_plan_id[0]) r->add_plan_ids(e.first_plan_id.data());
   if (e.plans > 1 && e.last_plan_id[0]) r->add_plan_ids(e.last_plan_id.data());
-  r->set_planner(settings_.planner_name);
-  *r->mutable_options() = c.plan();
   r->mutable_options()->set_seed(e.seed);
   r->set_seed(e.seed);
-  for (int i = 0; i < 4; ++i) r->add_start_pose(e.start_pose[i]);
   r->set_success(e.outcome == fri::TrialOutcome::kSuccess);
   r->set_outcome(fri::to_string(e.outcome));
   r->set_time_to_success(e.time_to_success);
@@ -360,10 +365,7 @@ void Agent::handle(const AgentEvent& event) {
   timing->set_latency_p99_us(event.timing.p99_us);
   timing->set_latency_p999_us(event.timing.p999_us);
   timing->set_latency_max_us(event.timing.max_us);
-  r->set_started_at(begin_time_[static_cast<size_t>(e.trial)]);
   r->set_finished_at(unix_seconds());
-  r->set_agent_version(SEEK_VERSION);
-  r->set_label(c.label());
   journal_->append(entry);
   ++trials_finished_;
   if (telemetry_) {

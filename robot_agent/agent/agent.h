@@ -85,6 +85,7 @@ class Agent {
                     const fri::Command& command);
   void event_loop();
   void handle(const AgentEvent& event);
+  v1::TrialBegin begin_of(const control::TrialEvent& event, const std::string& id) const;
   void write_flight_record(const std::string& trial_id);
   void write_trace(const std::string& trial_id, int trial);
   void write_recording(int trial, std::int32_t campaign);
@@ -110,7 +111,7 @@ class Agent {
   double window_max_us_ = 0;  // worst answer latency of the current 100 cycles
   int window_cycles_ = 0;
   std::vector<control::RecordingSample> recorded_;
-  std::vector<double> begin_time_;  // per trial: unix time of its begin (event thread only)
+  v1::TrialBegin open_trial_;  // the begin of the trial under way (event thread only)
 };
 
 }  // namespace seek::agent

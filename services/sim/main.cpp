@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0001, 10.0))
       ->capture_default_str();
   app.add_option("--duration", duration,
-                 "Stop after this many simulated seconds (0: when the campaign ends)");
+                 "Stop after this many simulated seconds (0: when the campaign ends)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("-o,--output", output, "Folder for truth.jsonl, scene.xml and demonstrations");
   app.add_flag("--realtime-priority", realtime_priority,
                "SCHED_FIFO and locked memory (needs privileges)");
@@ -153,6 +154,7 @@ int main(int argc, char** argv) {
 
   const std::string campaign_group = "Campaign";
   app.add_option("--trials", campaign.trials, "Trials (0: until the remote sends stop)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str()
       ->group(campaign_group);
   app.add_option("--seed", campaign.seed, "Seed of the start offsets")
@@ -174,6 +176,7 @@ int main(int argc, char** argv) {
       ->group(campaign_group);
   app.add_option("--trial-time-limit", campaign.trial_time_limit,
                  "Simulated s before the program ends a trial")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->group(campaign_group);
 

@@ -11,6 +11,7 @@
 #include "services/base/error.h"
 #include "services/base/random.h"
 #include "services/demonstration/demonstration_csv.h"
+#include "tests/support/example_skill.h"
 
 namespace seek::learn {
 namespace {
@@ -39,6 +40,26 @@ FitOptions planar_options() {
   options.motion = {Channel::kX, Channel::kY};
   options.wrench = {Channel::kFx, Channel::kFy};
   return options;
+}
+
+// The shared fixture the benchmarks and several tests read is what a fit of the bundled
+// demonstrations gives today, to the last bits that JSON's 17 digits keep.
+TEST(FitSkill, TheExampleSkillFixtureIsTheFitOfTheBundledDemonstrations) {
+  const Skill fitted = fit_skill(example_demonstrations(), planar_options());
+  const Skill& fixture = testing::example_skill();
+  ASSERT_EQ(fitted.motion, fixture.motion);
+  ASSERT_EQ(fitted.wrench, fixture.wrench);
+  const auto same = [](const GaussianMixture& a, const GaussianMixture& b, const char* what) {
+    ASSERT_EQ(a.components.size(), b.components.size()) << what;
+    for (std::size_t k = 0; k < a.components.size(); ++k) {
+      EXPECT_NEAR(a.components[k].weight, b.components[k].weight, 1e-12) << what;
+      EXPECT_TRUE(a.components[k].mean.isApprox(b.components[k].mean, 1e-12)) << what;
+      EXPECT_TRUE(a.components[k].covariance.isApprox(b.components[k].covariance, 1e-12)) << what;
+    }
+  };
+  same(fitted.exploration.mixture, fixture.exploration.mixture, "exploration");
+  same(fitted.dynamics.joint, fixture.dynamics.joint, "dynamics");
+  EXPECT_NEAR(fitted.timing.moving_speed_median, fixture.timing.moving_speed_median, 1e-15);
 }
 
 // A demonstration moving at constant velocity v with action wrench a = gain * v + noise.

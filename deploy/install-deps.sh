@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  g++ cmake ninja-build pkg-config clang libclang-rt-14-dev
+  g++ cmake ninja-build pkg-config clang libclang-rt-14-dev clang-format git
   # RPC and serialisation
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   # maths and optimisation
@@ -15,7 +15,7 @@ packages=(
   # simulation (MuJoCo's CMake target names libqhull's headers)
   libmujoco-dev libqhull-dev
   # command lines, logs, storage, metrics, hashing
-  libcli11-dev libspdlog-dev libsqlite3-dev prometheus-cpp-dev libssl-dev
+  libcli11-dev libspdlog-dev libsqlite3-dev libsqlitecpp-dev prometheus-cpp-dev libssl-dev
   # tests: TLS certificates made at test time, the metrics endpoint read over HTTP
   openssl curl
   # nearest-neighbour search (itinerary candidate lists)

@@ -51,6 +51,11 @@ target_compile_options(seek_build_flags INTERFACE
   # GCC 12 reports false -Wrestrict positives inside std::string at -O3 (GCC bug 105329).
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${SEEK_WARNINGS_AS_ERRORS}>:-Werror>)
+# Under the sanitizers GCC 12 reports -Wmaybe-uninitialized inside libstdc++ (<regex>'s
+# std::function) where nothing is uninitialised; GCC's manual warns of such false positives.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  target_compile_options(seek_build_flags INTERFACE -Wno-maybe-uninitialized)
+endif()
 # EIGEN_RUNTIME_NO_MALLOC: Eigen checks each heap allocation against
 # Eigen::internal::set_is_malloc_allowed() (where NDEBUG is not defined: debug and asan), which
 # the real-time allocation test turns off around the control cycle. Defined for all of seek's

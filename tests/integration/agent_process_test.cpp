@@ -26,6 +26,7 @@ using testing::read_file;
 using Process = testing::BackgroundProcess;
 using testing::AgentProcess;
 using testing::eventually;
+using testing::sim_args;
 using namespace std::chrono_literals;
 
 // A seek-planner on a port of the system's choosing.
@@ -57,21 +58,6 @@ Outcomes read_outcomes(const std::string& journal) {
     }
   }
   return o;
-}
-
-std::vector<std::string> sim_args(int port, int trials, double cx, double cy, double radius,
-                                  const std::string& out) {
-  return {testing::binary("seek-sim"),
-          "--remote",
-          "127.0.0.1:" + std::to_string(port),
-          "--trials",
-          std::to_string(trials),
-          "--start-centre",
-          std::to_string(cx) + "," + std::to_string(cy),
-          "--start-radius",
-          std::to_string(radius),
-          "-o",
-          out};
 }
 
 std::size_t outcome_count(const std::string& journal) {

@@ -139,20 +139,6 @@ TEST(FleetProcess, ManyAgentProcessesAndALateAggregatorCountEveryOutcomeOnce) {
   for (const auto& r : heard) EXPECT_EQ(r.agent_version(), SEEK_VERSION) << r.robot_id();
 }
 
-std::vector<std::string> sim_args(int port, int trials, const std::string& out) {
-  return {testing::binary("seek-sim"),
-          "--remote",
-          "127.0.0.1:" + std::to_string(port),
-          "--trials",
-          std::to_string(trials),
-          "--start-centre",
-          "0.03,0",
-          "--start-radius",
-          "0",
-          "-o",
-          out};
-}
-
 TEST(FleetProcess, KillingTheAggregatorAndAnAgentLosesAndDuplicatesNothing) {
   const std::string dir = testing::scratch_directory("FleetProcess.Kills");
   const std::string config = testing::dds_test_config();
@@ -173,7 +159,8 @@ TEST(FleetProcess, KillingTheAggregatorAndAnAgentLosesAndDuplicatesNothing) {
     agent_args.insert(agent_args.end(),
                       {"--fri-listen", "127.0.0.1:" + std::to_string(agent.fri_port())});
     // A second per unanswered measurement: the link holds while the agent restarts.
-    std::vector<std::string> args = sim_args(agent.fri_port(), 4, dir + "/sim");
+    std::vector<std::string> args =
+        testing::sim_args(agent.fri_port(), 4, 0.03, 0, 0, dir + "/sim");
     args.insert(args.end(), {"--answer-timeout", "1"});
     sim = std::make_unique<BackgroundProcess>(args, dir + "/sim.log");
     // kill -9 the agent in the middle of its second trial, once the aggregator has stored (and

@@ -96,7 +96,7 @@ TEST(PlannerProcess, SigtermLetsACallInFlightFinish) {
   std::thread client([&] {
     const auto r = testing::run_process({testing::binary("seekctl"), "plan", skill, "--server",
                                          planner.address(), "--planner", "ergodic", "--iterations",
-                                         "1500", "-q", "-o", dir + "/plan.json"});
+                                         "300", "-q", "-o", dir + "/plan.json"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
   });
   // SIGTERM once the call is in flight, as the planner's metrics say.

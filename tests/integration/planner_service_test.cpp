@@ -323,7 +323,9 @@ TEST_F(PlannerServiceTest, HealthGoesNotServingOnShutdownWhileInFlightCallsFinis
   // A call in flight, then shutdown with a grace period.
   v1::PlanRequest slow;
   *slow.mutable_skill() = skill;
-  slow.mutable_options()->mutable_ergodic()->set_iterations(1500);
+  // Long enough to be in flight when shutdown begins (the test waits for it to start), short
+  // enough to finish within the grace period under AddressSanitizer too.
+  slow.mutable_options()->mutable_ergodic()->set_iterations(300);
   const double started = server_->metrics().started("PlanSearch");
   auto in_flight = std::async(std::launch::async, [&] {
     v1::SearchPlan reply;
@@ -332,7 +334,7 @@ TEST_F(PlannerServiceTest, HealthGoesNotServingOnShutdownWhileInFlightCallsFinis
   ASSERT_TRUE(
       testing::eventually([&] { return server_->metrics().started("PlanSearch") > started; },
                           std::chrono::seconds(10), "the slow call in flight"));
-  std::thread stopper([&] { server_->shutdown(std::chrono::seconds(20)); });
+  std::thread stopper([&] { server_->shutdown(std::chrono::seconds(60)); });
   ASSERT_TRUE(watch->Read(&response));
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
   watch_context.TryCancel();  // the watch is a call in flight too

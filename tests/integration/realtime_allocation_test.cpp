@@ -72,6 +72,10 @@ void* realloc(void* p, std::size_t size) {
 }
 #endif
 
+// Replacement allocation functions over malloc and free, as the standard allows; GCC's
+// -Wmismatched-new-delete cannot see that the pair is replaced together.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
 #if defined(__SANITIZE_ADDRESS__)
   count();  // otherwise malloc counts it
@@ -84,6 +88,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace seek::control {
 namespace {

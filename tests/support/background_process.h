@@ -115,4 +115,21 @@ class AgentProcess : public BackgroundProcess {
   int fri_port_ = 0;
 };
 
+// seek-sim's command line: a campaign of `trials` towards the FRI remote at 127.0.0.1:`port`,
+// from starts uniform in a disc (centre, radius in m), its ground truth into `out`.
+inline std::vector<std::string> sim_args(int port, int trials, double centre_x, double centre_y,
+                                         double radius, const std::string& out) {
+  return {binary("seek-sim"),
+          "--remote",
+          "127.0.0.1:" + std::to_string(port),
+          "--trials",
+          std::to_string(trials),
+          "--start-centre",
+          std::to_string(centre_x) + "," + std::to_string(centre_y),
+          "--start-radius",
+          std::to_string(radius),
+          "-o",
+          out};
+}
+
 }  // namespace seek::testing

@@ -12,13 +12,14 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  Demonstration demo;
+  seek::Demonstration demo;
   try {
-    demo = parse_demonstration_csv(text, "fuzz.csv");
+    demo = seek::parse_demonstration_csv(text, "fuzz.csv");
   } catch (const seek::InputError&) {
     return 0;
   }
-  const Demonstration again = parse_demonstration_csv(format_demonstration_csv(demo), "again.csv");
+  const seek::Demonstration again =
+      seek::parse_demonstration_csv(seek::format_demonstration_csv(demo), "again.csv");
   if (again.t != demo.t || again.values != demo.values || again.channels != demo.channels)
     std::abort();
   return 0;

@@ -16,6 +16,7 @@
 #include "tests/support/background_process.h"
 #include "tests/support/eventually.h"
 #include "tests/support/process.h"
+#include "tests/support/tls_certificates.h"
 
 namespace seek {
 namespace {
@@ -94,6 +95,39 @@ TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
   }
   EXPECT_GE(successes, 1) << read_file(dir + "/agent.log");
   EXPECT_THAT(read_file(dir + "/planner.log"), HasSubstr("method=PlanSearch status=OK"));
+}
+
+// seek-agent asks an mTLS seek-planner for its plans: with its client certificate the trial
+// runs on the planner's plans; without one the planner refuses it and no plan comes.
+TEST(AgentProcess, TheAgentTalksMtlsToThePlanner) {
+  const std::string dir = testing::scratch_directory("AgentProcess.Mtls");
+  ASSERT_EQ(testing::make_tls_certificates(dir), "");
+  testing::ServiceProcess planner(
+      {testing::binary("seek-planner"), "--listen", "127.0.0.1:0", "--metrics", "off", "--tls-cert",
+       dir + "/server.pem", "--tls-key", dir + "/server.key", "--tls-client-ca", dir + "/ca.pem"},
+      dir + "/planner.log");
+  AgentProcess agent(
+      {"--planner", planner.address(), "--planner-tls-ca", dir + "/ca.pem", "--planner-tls-cert",
+       dir + "/client.pem", "--planner-tls-key", dir + "/client.key", "--skill", skill_file(),
+       "--journal", dir + "/journal.jsonl", "--samples", "200"},
+      dir + "/agent.log");
+  Process sim(sim_args(agent.fri_port(), 1, 0.0, 0.004, 0.0, dir + "/sim"), dir + "/sim.log");
+  EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
+  sim.wait();
+  const Outcomes o = read_outcomes(dir + "/journal.jsonl");
+  ASSERT_EQ(o.records.size(), 1u) << read_file(dir + "/agent.log");
+  EXPECT_GE(o.records[0].plan_ids_size(), 1);
+  EXPECT_THAT(read_file(dir + "/planner.log"), HasSubstr("method=PlanSearch status=OK"));
+
+  // A client certificate is required: TLS alone does not get a plan.
+  AgentProcess refused(
+      {"--planner", planner.address(), "--planner-tls-ca", dir + "/ca.pem", "--skill", skill_file(),
+       "--journal", dir + "/refused.jsonl", "--samples", "200", "--max-trials", "1"},
+      dir + "/refused.log");
+  Process sim2(sim_args(refused.fri_port(), 1, 0.0, 0.004, 0.0, dir + "/sim2"), dir + "/sim2.log");
+  EXPECT_TRUE(eventually([&] { return refused.find_in_log("planner unavailable").has_value(); },
+                         30s, "the planner refusing a client without a certificate"))
+      << read_file(dir + "/refused.log");
 }
 
 TEST(AgentProcess, AStartFarOutsideTheDistributionFails) {

@@ -18,3 +18,4 @@ seek_add_executable(fri_echo_remote NO_INSTALL SOURCES fri_echo_remote.cpp DEPS 
 seek_add_executable(fleet_load NO_INSTALL SOURCES fleet_load.cpp
                     DEPS seek_agent seek_telemetry seek_journal seek_base seek_proto CLI11::CLI11 gRPC::grpc++)
 seek_add_benchmark(aggregator_bench SOURCES aggregator_bench.cpp DEPS seek_aggregator seek_statistics seek_base)
+seek_add_benchmark(sim_bench SOURCES sim_bench.cpp DEPS seek_sim)

@@ -8,9 +8,18 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "services/sim/contact.h"
+
 namespace seek::sim {
 
+namespace {
+constexpr int kJoints = 6;  // x, y, z, rz, rx, ry
+constexpr double kStribeckLever =
+    0.05;  // m: the angular Stribeck velocity is the linear one / this
+}  // namespace
+
 SimulationCell::SimulationCell(const Scene& scene) : scene_(scene) {
+  contact::install_contact();
   // Load from memory through MuJoCo's virtual file system: no file on disk.
   mjVFS vfs;
   mj_defaultVFS(&vfs);
@@ -25,11 +34,12 @@ SimulationCell::SimulationCell(const Scene& scene) : scene_(scene) {
   if (!model_) throw std::runtime_error(std::string("MuJoCo could not load the scene: ") + error);
   data_ = mj_makeData(model_);
   tool_body_ = mj_name2id(model_, mjOBJ_BODY, "tool");
-  if (tool_body_ < 0 || model_->nq != 4 || model_->nv != 4) {
-    throw std::runtime_error("scene has no four-joint tool body");
+  if (tool_body_ < 0 || model_->nq != kJoints || model_->nv != kJoints) {
+    throw std::runtime_error("scene has no six-joint tool body");
   }
   scene_mass_ = model_->body_mass[tool_body_];
   inertia_z_ = model_->body_inertia[3 * tool_body_ + 2];
+  inertia_tilt_ = model_->body_inertia[3 * tool_body_];
   mj_forward(model_, data_);
 }
 
@@ -38,9 +48,9 @@ SimulationCell::~SimulationCell() {
   if (model_) mj_deleteModel(model_);
 }
 
-void SimulationCell::reset(const ToolVector& pose) {
-  for (int i = 0; i < 4; ++i) {
-    data_->qpos[i] = pose[i];
+void SimulationCell::reset(const ToolVector& pose, const Eigen::Vector2d& tilt) {
+  for (int i = 0; i < kJoints; ++i) {
+    data_->qpos[i] = i < 4 ? pose[i] : tilt[i - 4];
     data_->qvel[i] = 0;
     data_->qfrc_applied[i] = 0;
   }
@@ -49,14 +59,30 @@ void SimulationCell::reset(const ToolVector& pose) {
 
 double SimulationCell::timestep() const { return model_->opt.timestep; }
 
-void SimulationCell::apply(const ToolVector& force) {
-  for (int i = 0; i < 4; ++i) data_->qfrc_applied[i] = force[i];
+void SimulationCell::update_friction() {
+  // The Stribeck curve as the friction constraint's bound: the constraint can only ever
+  // dissipate, so a falling friction cannot feed an oscillation.
+  const ToolParameters& tool = scene_.tool;
+  for (int joint = 0; joint < kJoints; ++joint) {
+    const bool translation = joint < 3;
+    const double sliding = translation ? tool.sliding_friction : tool.sliding_friction_rz;
+    const double breakaway = translation ? tool.static_friction : tool.static_friction_rz;
+    const double speed =
+        translation ? tool.stribeck_velocity : tool.stribeck_velocity / kStribeckLever;
+    const double v = data_->qvel[joint] / speed;
+    model_->dof_frictionloss[joint] = sliding + (breakaway - sliding) * std::exp(-v * v);
+  }
+}
+
+void SimulationCell::apply(const ToolVector& force, const Eigen::Vector2d& tilt_torque) {
+  for (int i = 0; i < kJoints; ++i) data_->qfrc_applied[i] = i < 4 ? force[i] : tilt_torque[i - 4];
 }
 
 void SimulationCell::step(const ImpedanceTarget& target, double duration) {
   const int steps = std::max(1, static_cast<int>(std::lround(duration / model_->opt.timestep)));
   const ToolVector mass(scene_mass_, scene_mass_, scene_mass_, inertia_z_);
   for (int s = 0; s < steps; ++s) {
+    update_friction();
     mj_step1(model_, data_);
     ToolVector force;
     for (int i = 0; i < 4; ++i) {
@@ -66,19 +92,35 @@ void SimulationCell::step(const ImpedanceTarget& target, double duration) {
           2 * target.damping_ratio[i] * std::sqrt(std::max(target.stiffness[i], 0.0) * mass[i]);
       force[i] = target.stiffness[i] * error - damping * data_->qvel[i] + target.added_wrench[i];
     }
-    apply(force);
+    Eigen::Vector2d tilt_torque;
+    const double tilt_damping = 2 * target.tilt_damping_ratio *
+                                std::sqrt(std::max(target.tilt_stiffness, 0.0) * inertia_tilt_);
+    for (int i = 0; i < 2; ++i) {
+      tilt_torque[i] = target.tilt_stiffness * (target.tilt_setpoint[i] - data_->qpos[4 + i]) -
+                       tilt_damping * data_->qvel[4 + i];
+    }
+    apply(force, tilt_torque);
     mj_step2(model_, data_);
   }
 }
 
-void SimulationCell::step_with_force(const ToolVector& force, double duration) {
+void SimulationCell::step_with_force(const ToolVector& force, double duration,
+                                     double tilt_stiffness) {
   const int steps = std::max(1, static_cast<int>(std::lround(duration / model_->opt.timestep)));
+  const double tilt_damping = 2 * 0.7 * std::sqrt(tilt_stiffness * inertia_tilt_);
   for (int s = 0; s < steps; ++s) {
+    update_friction();
     mj_step1(model_, data_);
-    apply(force);
+    Eigen::Vector2d tilt_torque;
+    for (int i = 0; i < 2; ++i) {
+      tilt_torque[i] = -tilt_stiffness * data_->qpos[4 + i] - tilt_damping * data_->qvel[4 + i];
+    }
+    apply(force, tilt_torque);
     mj_step2(model_, data_);
   }
 }
+
+Eigen::Vector2d SimulationCell::tilt() const { return {data_->qpos[4], data_->qpos[5]}; }
 
 ToolVector SimulationCell::pose() const {
   return {data_->qpos[0], data_->qpos[1], data_->qpos[2], data_->qpos[3]};

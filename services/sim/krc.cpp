@@ -12,6 +12,8 @@ ImpedanceTarget hold_target(const ToolVector& pose) {
   t.setpoint = pose;
   t.stiffness = {4000, 4000, 4000, 200};
   t.damping_ratio = {0.8, 0.8, 0.8, 0.8};
+  t.tilt_stiffness = 200;
+  t.tilt_damping_ratio = 0.8;
   return t;
 }
 
@@ -107,6 +109,9 @@ void KrcController::measure(fri::Measurement* m, std::uint16_t sequence, double 
   tool << c * world[0] + sn * world[1], -sn * world[0] + c * world[1], world[2],
       c * world[3] + sn * world[4], -sn * world[3] + c * world[4], world[5];
   m->estimated_external_wrench = fri::to_wrench(tool);
+  const auto& sent = m->estimated_external_wrench;
+  measured_force_ = std::hypot(static_cast<double>(sent[0]), static_cast<double>(sent[1]),
+                               static_cast<double>(sent[2]));
   m->measured_joint_torque = {};
   m->estimated_external_joint_torque = {};
   m->jacobian = {};
@@ -133,9 +138,11 @@ KrcFault KrcController::check(const fri::Command& command) const {
     if (outside(k[static_cast<size_t>(i)], limits_.min_stiffness, limits_.max_stiffness))
       return KrcFault::kLimitsExceeded;
   }
-  if (outside(k[3], limits_.min_stiffness_rz, limits_.max_stiffness_rz))
-    return KrcFault::kLimitsExceeded;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 3; i < 6; ++i) {
+    if (outside(k[static_cast<size_t>(i)], limits_.min_stiffness_rz, limits_.max_stiffness_rz))
+      return KrcFault::kLimitsExceeded;
+  }
+  for (int i = 0; i < 6; ++i) {
     if (outside(d[static_cast<size_t>(i)], limits_.min_damping, limits_.max_damping))
       return KrcFault::kLimitsExceeded;
   }
@@ -172,6 +179,9 @@ void KrcController::advance(const fri::Command* command, double now) {
         target_.setpoint = setpoint;
         target_.stiffness = {k[0], k[1], k[2], k[3]};
         target_.damping_ratio = {d[0], d[1], d[2], d[3]};
+        // KUKA's A, B, C are about z, y, x; the tilt is held by the B and C stiffness.
+        target_.tilt_stiffness = std::min(k[4], k[5]);
+        target_.tilt_damping_ratio = std::min(d[4], d[5]);
         target_.added_wrench = {c * w[0] - s * w[1], s * w[0] + c * w[1], w[2], w[3]};
       }
     }

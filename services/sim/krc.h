@@ -68,6 +68,8 @@ class KrcController {
   // Seconds the link has been at least OK without a break.
   double good_link_time() const { return good_link_time_; }
   const fri::LinkSummary& link() const { return link_summary_; }
+  // |force| of the last measurement sent, as the remote received it (float32).
+  double measured_force() const { return measured_force_; }
   SimulationCell& cell() { return cell_; }
   double period() const { return period_; }
 
@@ -91,6 +93,7 @@ class KrcController {
   std::uint32_t command_flags_ = 0;            // latched at friStart
   fri::KrlData remote_krl_{};                  // $FRI_FRM_* of the last command
   fri::KrlData program_krl_{};                 // $FRI_TO_* the program sends
+  double measured_force_ = 0;
 };
 
 using fri::frame_of;

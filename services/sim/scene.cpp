@@ -1,114 +1,78 @@
 #include "services/sim/scene.h"
 
 #include <cmath>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
+
+#include "services/sim/contact.h"
 
 namespace seek::sim {
 namespace {
 
-// Collects static geoms of the fixture in MJCF.
-class Fixture {
- public:
-  // A box with half sizes (hx, hy, hz), centred at (x, y, z), rotated by yaw about z and then
-  // by pitch about its own y axis.
-  void box(double x, double y, double z, double hx, double hy, double hz, double yaw = 0,
-           double pitch = 0) {
-    // Quaternion of Rz(yaw) * Ry(pitch).
-    const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2), cp = std::cos(pitch / 2),
-                 sp = std::sin(pitch / 2);
-    out_ << "      <geom type=\"box\" pos=\"" << x << ' ' << y << ' ' << z << "\" size=\"" << hx
-         << ' ' << hy << ' ' << hz << "\" quat=\"" << cy * cp << ' ' << -sy * sp << ' ' << cy * sp
-         << ' ' << sy * cp << "\"/>\n";
-    ++count_;
-  }
-
-  // A polygonal hole of apothem `radius` at (cx, cy), through a plate from z = 0 to -depth, its
-  // ring reaching out to `reach` (so that it covers a square cell of half-side reach / sqrt 2),
-  // with a conical edge of radial `width` and vertical `drop` (0: a sharp edge).
-  void hole(double cx, double cy, double radius, double depth, double reach, double width,
-            double drop, int segments) {
-    const double half_angle = std::numbers::pi / segments;
-    for (int i = 0; i < segments; ++i) {
-      const double yaw = 2 * std::numbers::pi * i / segments;
-      const double ux = std::cos(yaw), uy = std::sin(yaw);
-      // Lower ring: from the hole's wall out, below the cone.
-      const double top = drop > 0 ? -drop : 0.0;
-      const double lower_half = (reach - radius) / 2;
-      const double tangential = reach * std::tan(half_angle) * 1.05;
-      const double lower_mid = radius + lower_half;
-      box(cx + ux * lower_mid, cy + uy * lower_mid, (top - depth) / 2, lower_half, tangential,
-          (top + depth) / 2, yaw);
-      if (drop <= 0) continue;
-      // Upper ring: outside the cone, up to the surface.
-      const double upper_half = (reach - radius - width) / 2;
-      const double upper_mid = radius + width + upper_half;
-      box(cx + ux * upper_mid, cy + uy * upper_mid, -drop / 2, upper_half, tangential, drop / 2,
-          yaw);
-      // The cone: a box tilted so that its top face runs from (radius, -drop) to (radius + width,
-      // 0).
-      const double slope = std::atan2(drop, width);
-      const double half_length = 0.5 * std::hypot(width, drop) * 1.1;
-      const double thickness = 0.5 * std::min(width, drop);
-      // Midpoint of the bevel, moved into the material along the face normal (-sin, cos).
-      const double mid_r = radius + width / 2 + thickness * std::sin(slope);
-      const double mid_z = -drop / 2 - thickness * std::cos(slope);
-      const double edge_tangential = (radius + width) * std::tan(half_angle) * 1.05;
-      box(cx + ux * mid_r, cy + uy * mid_r, mid_z, half_length, edge_tangential, thickness, yaw,
-          -slope);
-    }
-    // The bottom of the hole.
-    box(cx, cy, -depth - 0.0025, reach, reach, 0.0025);
-  }
-
-  // A plate from z = -thickness to 0 over [-outer, outer]^2 except square cells of half-side
-  // `cell` centred at (x, 0) for each x in `centres` (ascending), where the holes' rings are.
-  // Small cells keep every box's bounding sphere small, and MuJoCo tests a tool only against
-  // the boxes whose spheres it touches: collision time grows with their overlap, not their count.
-  void plate(std::initializer_list<double> centres, double cell, double outer, double thickness) {
-    const double z = -thickness / 2, hz = thickness / 2;
-    const double band = (outer - cell) / 2;
-    box(0, cell + band, z, outer, band, hz);   // beyond the cells in +y
-    box(0, -cell - band, z, outer, band, hz);  // and in -y
-    double left = -outer;
-    for (double x : centres) {
-      const double gap = (x - cell - left) / 2;
-      if (gap > 0) box(left + gap, 0, z, gap, cell, hz);
-      left = x + cell;
-    }
-    const double gap = (outer - left) / 2;
-    if (gap > 0) box(left + gap, 0, z, gap, cell, hz);
-  }
-
-  std::string xml() const { return out_.str(); }
-  int count() const { return count_; }
-
- private:
-  std::ostringstream out_;
-  int count_ = 0;
-};
+// Contact groups: pins meet only the plate, the plug's body only the recess walls.
+constexpr const char* kPinGroup = "contype=\"2\" conaffinity=\"2\"";
+constexpr const char* kWallGroup = "contype=\"1\" conaffinity=\"1\"";
 
 // MuJoCo's friction loss is a soft constraint; stiff parameters make it stick below the friction
 // force instead of creeping (static friction is what makes a weak spring stall, as on the LWR).
 constexpr const char* kCrispFriction =
-    "\" solreffriction=\"0.002 1\" solimpfriction=\"0.99 0.999 0.0001\"";
+    "solreffriction=\"0.001 1\" solimpfriction=\"0.99 0.999 0.0001\"";
+
+std::string user_values(const std::vector<double>& values) {
+  std::ostringstream out;
+  out.precision(12);
+  for (int i = 0; i < contact::kUserValues; ++i) {
+    if (i) out << ' ';
+    out << (i < static_cast<int>(values.size()) ? values[static_cast<std::size_t>(i)] : 0.0);
+  }
+  return out.str();
+}
+
+// The plate: one geom whose shape is its holes (contact.h). Its size only bounds it for
+// MuJoCo's broad phase; it is not drawn.
+std::string plate(const std::vector<contact::Hole>& holes) {
+  std::vector<double> user{contact::kPlateTag, static_cast<double>(holes.size())};
+  for (const contact::Hole& h : holes) {
+    user.insert(user.end(), {h.x, h.y, h.radius, h.width, h.drop, h.depth});
+  }
+  return "      <geom name=\"plate\" type=\"ellipsoid\" size=\"0.3 0.3 0.3\" rgba=\"0 0 0 0\" " +
+         std::string(kPinGroup) + " user=\"" + user_values(user) + "\"/>\n";
+}
+
+std::string pin(const char* name, double x, double radius, double chamfer, double length) {
+  std::ostringstream out;
+  out.precision(12);
+  out << "      <geom name=\"" << name << "\" type=\"cylinder\" pos=\"" << x << " 0 " << length / 2
+      << "\" size=\"" << radius << ' ' << length / 2 << "\" " << kPinGroup << " user=\""
+      << user_values({contact::kPinTag, chamfer}) << "\"/>\n";
+  return out.str();
+}
+
+std::string box(double x, double y, double z, double hx, double hy, double hz) {
+  std::ostringstream out;
+  out.precision(12);
+  out << "      <geom type=\"box\" pos=\"" << x << ' ' << y << ' ' << z << "\" size=\"" << hx << ' '
+      << hy << ' ' << hz << "\" " << kWallGroup << "/>\n";
+  return out.str();
+}
 
 std::string tool_joints(const ToolParameters& tool) {
   std::ostringstream out;
-  for (const char* axis : {"x", "y", "z"}) {
-    out << "      <joint name=\"" << axis << "\" type=\"slide\" axis=\""
-        << (axis[0] == 'x'   ? "1 0 0"
-            : axis[0] == 'y' ? "0 1 0"
-                             : "0 0 1")
-        << "\" frictionloss=\"" << tool.joint_friction << "\" damping=\"" << tool.joint_damping
+  out.precision(12);
+  const char* axes[6][3] = {{"x", "slide", "1 0 0"},  {"y", "slide", "0 1 0"},
+                            {"z", "slide", "0 0 1"},  {"rz", "hinge", "0 0 1"},
+                            {"rx", "hinge", "1 0 0"}, {"ry", "hinge", "0 1 0"}};
+  for (int i = 0; i < 6; ++i) {
+    const bool translation = i < 3;
+    out << "      <joint name=\"" << axes[i][0] << "\" type=\"" << axes[i][1] << "\" axis=\""
+        << axes[i][2] << "\" frictionloss=\""
+        << (translation ? tool.static_friction : tool.static_friction_rz) << "\" damping=\""
+        << (translation ? tool.viscous_friction : 0.01 * tool.viscous_friction) << "\" "
         << kCrispFriction << "/>\n";
   }
-  out << "      <joint name=\"rz\" type=\"hinge\" axis=\"0 0 1\" frictionloss=\""
-      << tool.joint_friction_rz << "\" damping=\"" << 0.01 * tool.joint_damping << kCrispFriction
-      << "/>\n";
-  out << "      <inertial pos=\"0 0 0.01\" mass=\"" << tool.mass << "\" diaginertia=\""
-      << tool.inertia_z << ' ' << tool.inertia_z << ' ' << tool.inertia_z << "\"/>\n";
+  out << "      <inertial pos=\"0 0 0\" mass=\"" << tool.mass << "\" diaginertia=\""
+      << tool.inertia_tilt << ' ' << tool.inertia_tilt << ' ' << tool.inertia_z << "\"/>\n";
   return out.str();
 }
 
@@ -116,17 +80,18 @@ std::string document(const SceneParameters& p, const std::string& fixture,
                      const std::string& tool) {
   // The fixture is built around its own origin and placed at the hole, turned by its angle.
   const double half_angle = p.hole_angle / 2;
+  const SolverParameters& s = p.solver;
   std::ostringstream out;
-  out.precision(9);
+  out.precision(12);
   out << "<mujoco model=\"seek-" << (p.kind == SceneKind::kPeg ? "peg" : "socket") << "\">\n"
       << "  <compiler angle=\"radian\"/>\n"
-      << "  <option timestep=\"" << p.timestep
-      << "\" gravity=\"0 0 0\" cone=\"elliptic\" noslip_iterations=\"0\"/>\n"
-      << "  <size njmax=\"2000\" nconmax=\"500\"/>\n"
+      << "  <option timestep=\"" << s.timestep << "\" iterations=\"" << s.iterations
+      << "\" gravity=\"0 0 0\" cone=\"elliptic\" solver=\"Newton\"/>\n"
+      << "  <size njmax=\"500\" nconmax=\"100\" nuser_geom=\"" << contact::kUserValues << "\"/>\n"
       << "  <default>\n"
-      << "    <geom friction=\"" << p.friction
-      << " 0.005 0.0001\" solref=\"0.002 1\" solimp=\"0.95 0.99 0.0005\" "
-         "condim=\"3\" margin=\"0\"/>\n"
+      << "    <geom friction=\"" << p.friction << " 0.005 0.0001\" solref=\"" << s.time_constant
+      << " 1\" solimp=\"" << s.impedance_low << ' ' << s.impedance_high << ' ' << s.impedance_width
+      << "\" condim=\"3\" margin=\"0\"/>\n"
       << "  </default>\n"
       << "  <worldbody>\n"
       << "    <body name=\"fixture\" pos=\"" << p.hole_position.x() << ' ' << p.hole_position.y()
@@ -139,6 +104,10 @@ std::string document(const SceneParameters& p, const std::string& fixture,
   return out.str();
 }
 
+void require(bool condition, const char* what) {
+  if (!condition) throw std::invalid_argument(what);
+}
+
 }  // namespace
 
 SceneKind parse_scene_kind(const std::string& name) {
@@ -148,62 +117,66 @@ SceneKind parse_scene_kind(const std::string& name) {
 }
 
 Scene build_scene(const SceneParameters& p) {
+  require(p.tool.static_friction >= p.tool.sliding_friction && p.tool.sliding_friction >= 0,
+          "tool friction: static friction must be at least the sliding friction, both >= 0");
+  require(p.tool.mass > 0 && p.tool.stribeck_velocity > 0,
+          "tool: mass and Stribeck velocity must be positive");
+  require(p.solver.timestep > 0 && p.solver.time_constant >= 2 * p.solver.timestep,
+          "solver: the contact time constant must be at least two timesteps");
   Scene scene;
   scene.hole = {p.hole_position.x(), p.hole_position.y(), p.hole_angle};
-  std::ostringstream tool;
-  tool.precision(9);
-  tool << tool_joints(p.tool);
-  Fixture fixture;
+  scene.tool = p.tool;
+  std::string fixture, tool = tool_joints(p.tool);
 
   if (p.kind == SceneKind::kPeg) {
     const PegParameters& g = p.peg;
-    if (!(g.clearance > 0 && g.clearance < g.hole_radius))
-      throw std::invalid_argument("peg clearance must be in (0, hole radius)");
-    const double cell =
-        g.hole_radius + g.chamfer + 0.003;  // half-side of the square the hole's ring covers
-    fixture.hole(0, 0, g.hole_radius, g.hole_depth, cell * std::numbers::sqrt2, g.chamfer,
-                 g.chamfer, g.segments);
-    fixture.plate({0.0}, cell, 0.15, g.hole_depth);
-    const double r = g.hole_radius - g.clearance;
-    tool << "      <geom name=\"peg\" type=\"capsule\" fromto=\"0 0 " << r << " 0 0 "
-         << g.peg_length << "\" size=\"" << r << "\"/>\n";
-    scene.insertion_depth = g.insertion_depth;
+    require(g.peg_radius > 0 && g.hole_radius > g.peg_radius,
+            "peg: the hole radius must exceed the peg radius (a clearance)");
+    require(g.peg_chamfer >= 0 && g.peg_chamfer < g.peg_radius && g.hole_chamfer >= 0,
+            "peg: chamfers must be >= 0 and the peg's smaller than its radius");
+    require(g.engagement_depth > 0 && g.engagement_depth < g.hole_depth &&
+                g.engagement_depth < g.peg_length,
+            "peg: the engagement depth must be positive and less than hole depth and peg length");
+    fixture = plate({{0, 0, g.hole_radius, g.hole_chamfer, g.hole_chamfer, g.hole_depth}});
+    tool += pin("peg", 0, g.peg_radius, g.peg_chamfer, g.peg_length);
+    scene.engagement_depth = g.engagement_depth;
     scene.hole_radius = g.hole_radius;
+    scene.catch_radius = g.hole_radius + g.hole_chamfer - (g.peg_radius - g.peg_chamfer);
+    scene.entry_depth = g.hole_chamfer + g.peg_chamfer;
   } else {
     const SocketParameters& g = p.socket;
+    require(g.hole_radius_small > g.pin_radius && g.hole_radius_large >= g.hole_radius_small,
+            "socket: the holes must be larger than the pins, the second no smaller");
+    require(
+        g.engagement_depth > 0 && g.engagement_depth < g.hole_depth && g.hole_depth < g.pin_length,
+        "socket: engagement depth < hole depth < pin length");
     const double half = g.pin_spacing / 2;
-    const double radii[2] = {g.hole_radius_small, g.hole_radius_large};
-    const double cell = std::min(half, g.hole_radius_large + g.valley_width + 0.003);
-    for (int side = 0; side < 2; ++side) {
-      fixture.hole(side == 0 ? -half : half, 0, radii[side], g.hole_depth,
-                   cell * std::numbers::sqrt2, g.valley_width, g.valley_depth, g.segments);
-    }
-    fixture.plate({-half, half}, cell, 0.15, g.hole_depth);
+    fixture = plate({{-half, 0, g.hole_radius_small, g.valley_width, g.valley_depth, g.hole_depth},
+                     {half, 0, g.hole_radius_large, g.valley_width, g.valley_depth, g.hole_depth}});
     // The recess walls.
     const double wall = 0.01, z = g.recess_depth / 2;
-    fixture.box(g.recess_half_x + wall, 0, z, wall, g.recess_half_y + 2 * wall, z);
-    fixture.box(-g.recess_half_x - wall, 0, z, wall, g.recess_half_y + 2 * wall, z);
-    fixture.box(0, g.recess_half_y + wall, z, g.recess_half_x, wall, z);
-    fixture.box(0, -g.recess_half_y - wall, z, g.recess_half_x, wall, z);
-    for (int side = 0; side < 2; ++side) {
-      const double x = side == 0 ? -half : half;
-      tool << "      <geom name=\"pin" << side << "\" type=\"capsule\" fromto=\"" << x << " 0 "
-           << g.pin_radius << ' ' << x << " 0 " << g.pin_length << "\" size=\"" << g.pin_radius
-           << "\"/>\n";
-    }
-    // The plug's body: a capsule across the pins (box-box contacts of a large flat face on the
-    // coplanar boxes of the socket are unstable in MuJoCo; a capsule rests and slides cleanly).
+    fixture += box(g.recess_half_x + wall, 0, z, wall, g.recess_half_y + 2 * wall, z);
+    fixture += box(-g.recess_half_x - wall, 0, z, wall, g.recess_half_y + 2 * wall, z);
+    fixture += box(0, g.recess_half_y + wall, z, g.recess_half_x, wall, z);
+    fixture += box(0, -g.recess_half_y - wall, z, g.recess_half_x, wall, z);
+    tool += pin("pin0", -half, g.pin_radius, g.pin_chamfer, g.pin_length);
+    tool += pin("pin1", half, g.pin_radius, g.pin_chamfer, g.pin_length);
+    // The plug's body: a capsule across the pins, which meets the recess walls.
     const double r = g.plug_half_z;
-    tool << "      <geom name=\"body\" type=\"capsule\" fromto=\"" << -(g.plug_half_x - r) << " 0 "
+    std::ostringstream body;
+    body.precision(12);
+    body << "      <geom name=\"body\" type=\"capsule\" fromto=\"" << -(g.plug_half_x - r) << " 0 "
          << g.pin_length + r << ' ' << g.plug_half_x - r << " 0 " << g.pin_length + r
-         << "\" size=\"" << r << "\"/>\n";
-    scene.insertion_depth = g.insertion_depth;
+         << "\" size=\"" << r << "\" " << kWallGroup << "/>\n";
+    tool += body.str();
+    scene.engagement_depth = g.engagement_depth;
     scene.hole_radius = g.hole_radius_large;
+    scene.catch_radius = g.hole_radius_small + g.valley_width - (g.pin_radius - g.pin_chamfer);
+    scene.entry_depth = g.valley_depth + g.pin_chamfer;
     scene.pins = 2;
   }
-  tool << "      <site name=\"tcp\" pos=\"0 0 0\" size=\"0.001\"/>\n";
-  scene.mjcf = document(p, fixture.xml(), tool.str());
-  scene.geoms = fixture.count();
+  tool += "      <site name=\"tcp\" pos=\"0 0 0\" size=\"0.001\"/>\n";
+  scene.mjcf = document(p, fixture, tool);
   return scene;
 }
 

@@ -1,13 +1,14 @@
 #pragma once
 // The simulated cells, generated as MJCF from parameters: the paper's 2-D peg-in-hole and 3-D
 // Europlug-in-socket. World frame: z up, the contact surface at z = 0. The tool is one body on
-// four joints (slides x, y, z and a hinge about z) whose positions are the tool centre point
-// (TCP) and its angle: the TCP is the peg's tip, or the midpoint of the plug's pin tips.
-// Rotations about x and y are fixed, as in the paper. Gravity is off: the KRC compensates it.
+// six joints: slides x, y, z and a hinge about z, whose positions are the tool centre point
+// (TCP) and its angle, then hinges about the tool's x and y through the TCP (the tilt the
+// wrist's rotational compliance allows). The TCP is the peg's tip face, or the midpoint of the
+// plug's pin tips. Gravity is off: the KRC compensates it.
 //
-// A round hole is a ring of box segments around a regular polygon whose apothem is the hole
-// radius; a chamfer (peg) or a valley-shaped indentation (socket) is a second ring of tilted
-// boxes forming a cone at the hole's edge.
+// Round pins and chamfered round holes are exact solids of revolution (contact.h); the socket's
+// recess walls are boxes. Every dimension and robot parameter names its source in
+// services/sim/README.md.
 
 #include <Eigen/Core>
 #include <string>
@@ -16,60 +17,84 @@ namespace seek::sim {
 
 enum class SceneKind { kPeg, kSocket };
 
+// The LWR4+ under Cartesian impedance control, as the tool feels it.
 struct ToolParameters {
-  double mass = 0.5;                // kg (the effective mass the impedance law moves)
-  double inertia_z = 2e-4;          // kg m^2 about the tool axis
-  double joint_friction = 1.0;      // N: Coulomb friction of each translation (the paper's slip)
-  double joint_friction_rz = 0.01;  // Nm about z
-  double joint_damping = 0.5;       // N s/m of each translation
+  double mass = 2.5;            // kg: apparent Cartesian mass at the tool
+  double inertia_z = 0.002;     // kg m^2 about the tool axis
+  double inertia_tilt = 0.005;  // kg m^2 about the tilt axes through the TCP
+  // Cartesian friction of the arm (joint friction seen at the tool), per translation:
+  // static friction above sliding friction, falling from one to the other over the Stribeck
+  // velocity (a friction the wrist's F/T sensor does not see).
+  double static_friction = 3.0;       // N
+  double sliding_friction = 1.5;      // N
+  double stribeck_velocity = 0.002;   // m/s
+  double viscous_friction = 30.0;     // N s/m
+  double static_friction_rz = 0.05;   // Nm, about z and each tilt axis
+  double sliding_friction_rz = 0.03;  // Nm
 };
 
 struct PegParameters {
-  double hole_radius = 0.005;      // m
-  double clearance = 0.0003;       // m: the peg radius is hole_radius - clearance
-  double hole_depth = 0.02;        // m
-  double chamfer = 0.0005;         // m, 45 degree bevel at the hole's edge; 0 = sharp
-  double insertion_depth = 0.005;  // m the tip must sink below the surface for success
-  double peg_length = 0.025;       // m
-  int segments = 16;
+  double peg_radius = 0.005;        // m: a 10 mm peg
+  double hole_radius = 0.00505;     // m: 0.1 mm diametral clearance
+  double peg_chamfer = 0.0003;      // m, 45-degree chamfer of the peg's tip edge
+  double hole_chamfer = 0.0005;     // m, 45-degree chamfer of the hole's edge
+  double hole_depth = 0.025;        // m
+  double engagement_depth = 0.010;  // m below the surface that counts as seated
+  double peg_length = 0.040;        // m
 };
 
 struct SocketParameters {
-  double pin_radius = 0.002;   // m (Europlug: 4 mm pins)
-  double pin_spacing = 0.019;  // m between pin axes
-  double pin_length = 0.019;   // m
-  double hole_radius_small = 0.0024;
-  double hole_radius_large = 0.0028;  // one hole is slightly larger, as in the paper's socket
+  double pin_radius = 0.002;          // m (Europlug: 4 mm pins)
+  double pin_chamfer = 0.0005;        // m, the pins' tip edge
+  double pin_spacing = 0.019;         // m between pin axes
+  double pin_length = 0.019;          // m
+  double hole_radius_small = 0.0024;  // m
+  double hole_radius_large = 0.0026;  // one hole is slightly larger, as in the paper's socket
   double valley_width = 0.003;        // m: radial extent of the indentation around each hole
   double valley_depth = 0.0015;       // m
-  double hole_depth = 0.025;          // deeper than the pins: the plug's face rests on the socket
-  double recess_half_x = 0.026;  // m: inner half-size of the recess whose walls bound the search
+  double hole_depth = 0.018;          // m: the pins bottom out 1 mm before the plug's body lands
+  double engagement_depth = 0.010;    // m: the Europlug's insulating sleeves are inside
+  double recess_half_x = 0.026;       // m: inner half-size of the recess bounding the search
   double recess_half_y = 0.019;
-  double recess_depth = 0.012;
+  double recess_depth = 0.025;
   double plug_half_x = 0.0165;  // m: the plug body above the pins (a capsule of radius plug_half_z)
   double plug_half_z = 0.004;
-  double insertion_depth = 0.005;
-  int segments = 16;
+};
+
+// MuJoCo's contact solver (http://mujoco.org/book/modeling.html#Solver): stiff enough that
+// penetration stays far below the clearance, damped critically so that an impact does not ring.
+struct SolverParameters {
+  double timestep = 0.001;       // s: one physics step per 1 ms FRI period
+  double time_constant = 0.002;  // s, solref[0] (at least two timesteps)
+  double impedance_low = 0.99;   // solimp[0..2]: constraint impedance
+  double impedance_high = 0.999;
+  double impedance_width = 0.0001;  // m
+  int iterations = 50;
 };
 
 struct SceneParameters {
   SceneKind kind = SceneKind::kPeg;
   Eigen::Vector2d hole_position{0.0, 0.0};  // m, world x-y of the hole (socket: its centre)
   double hole_angle = 0.0;                  // rad, the socket's orientation about z
-  double friction = 0.3;                    // sliding friction between tool and fixture
-  double timestep = 0.001;                  // s, physics
+  double friction = 0.3;                    // Coulomb friction between tool and fixture
   ToolParameters tool;
+  SolverParameters solver;
   PegParameters peg;
   SocketParameters socket;
 };
 
 struct Scene {
   std::string mjcf;
-  double insertion_depth = 0;     // m below the surface that counts as inserted
-  double hole_radius = 0;         // m (socket: the larger hole)
+  double engagement_depth = 0;  // m below the surface that counts as seated
+  double hole_radius = 0;       // m (socket: the larger hole)
+  // m: a start whose axis lies this close to the hole's drops straight in (the pin's tip face
+  // inside the chamfer's rim; socket: the larger hole's).
+  double catch_radius = 0;
+  // m below the surface at which the tip is past the chamfers and inside the bore.
+  double entry_depth = 0;
   Eigen::Vector3d hole{0, 0, 0};  // x, y, angle of the target
   int pins = 0;                   // 0: a peg; 2: the Europlug's pins
-  int geoms = 0;
+  ToolParameters tool;
 };
 
 Scene build_scene(const SceneParameters& parameters);

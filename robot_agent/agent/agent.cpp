@@ -357,6 +357,7 @@ void Agent::handle(const AgentEvent& event) {
   r->set_duration(e.duration);
   r->set_path_covered(e.path_covered);
   r->set_max_force(e.max_force);
+  r->set_contact_height(e.contact_height);
   r->set_plans(static_cast<std::uint32_t>(e.plans));
   v1::LoopTiming* timing = r->mutable_timing();
   timing->set_cycles(event.timing.cycles);

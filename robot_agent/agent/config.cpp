@@ -125,6 +125,9 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
   s.controller.stiffness_rz =
       or_default(k.stiffness_rz(), kd.stiffness_rz, limits.min_stiffness_rz,
                  limits.max_stiffness_rz, "controller.stiffness_rz", "Nm/rad");
+  s.controller.stiffness_tilt =
+      or_default(k.stiffness_tilt(), kd.stiffness_tilt, limits.min_stiffness_rz,
+                 limits.max_stiffness_rz, "controller.stiffness_tilt", "Nm/rad");
   s.controller.damping = or_default(k.damping(), kd.damping, limits.min_damping, limits.max_damping,
                                     "controller.damping", "(normalised)");
   s.controller.pressing_force =
@@ -148,6 +151,12 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
   if (s.trial.max_continuations > 100)
     throw InputError("trial.max_continuations", "must be at most 100");
   s.trial.ramp_time = or_default(t.ramp_time(), td.ramp_time, 0.01, 10, "trial.ramp_time", "s");
+  s.trial.touch_speed =
+      or_default(t.touch_speed(), td.touch_speed, 0.0001, 0.05, "trial.touch_speed", "m/s");
+  s.trial.touch_force =
+      or_default(t.touch_force(), td.touch_force, 0.1, 30, "trial.touch_force", "N");
+  s.trial.touch_travel =
+      or_default(t.touch_travel(), td.touch_travel, 0.0005, 0.1, "trial.touch_travel", "m");
   s.trial.recording = !c.record_demonstrations().empty();
   s.trial.recording_period =
       or_default(c.recording_period(), td.recording_period, 0.001, 1, "recording_period", "s");

@@ -50,20 +50,22 @@ ImpedanceCommand SearchController::command(const ExecutablePlan::Sample& sample,
   }
   c.stiffness[2] = settings_.stiffness_z;
   c.stiffness[3] = settings_.stiffness_rz;
+  c.stiffness_tilt = settings_.stiffness_tilt;
 
-  // Superposed wrench: the plan's feed-forward in base axes, and the pressing force.
+  // The press: a setpoint below the surface.
+  const double press = plan_presses ? std::abs(sample.wrench[2]) : settings_.pressing_force;
+  c.setpoint[2] = contact_[2] - press / settings_.stiffness_z;
+  // Superposed wrench: the plan's feed-forward in base axes.
   if (settings_.feed_forward) {
     c.wrench.head<2>() = rotate(sample.wrench.head<2>(), origin_[3]);
-    c.wrench[2] = plan_presses ? sample.wrench[2] : 0.0;
     c.wrench[3] = sample.wrench[3];
   }
-  if (!plan_presses || !settings_.feed_forward) c.wrench[2] = -settings_.pressing_force;
   return c;
 }
 
 bool CommandFilter::apply(ImpedanceCommand& c) {
   bool clean = c.setpoint.allFinite() && c.stiffness.allFinite() && c.damping.allFinite() &&
-               c.wrench.allFinite();
+               c.wrench.allFinite() && std::isfinite(c.stiffness_tilt);
   if (!clean) {
     c.setpoint = last_setpoint_;
     c.wrench.setZero();
@@ -71,10 +73,13 @@ bool CommandFilter::apply(ImpedanceCommand& c) {
                              limits_.max_stiffness_rz) *
                   0.2;
     c.damping = ToolVector::Constant(0.7);
+    c.stiffness_tilt = 0.2 * limits_.max_stiffness_rz;
   }
   for (int i = 0; i < 3; ++i)
     c.stiffness[i] = std::clamp(c.stiffness[i], limits_.min_stiffness, limits_.max_stiffness);
   c.stiffness[3] = std::clamp(c.stiffness[3], limits_.min_stiffness_rz, limits_.max_stiffness_rz);
+  c.stiffness_tilt =
+      std::clamp(c.stiffness_tilt, limits_.min_stiffness_rz, limits_.max_stiffness_rz);
   for (int i = 0; i < 4; ++i)
     c.damping[i] = std::clamp(c.damping[i], limits_.min_damping, limits_.max_damping);
   const double force = c.wrench.head<3>().norm();
@@ -97,6 +102,7 @@ ImpedanceCommand hold_command(const ToolVector& at, const ControllerSettings& se
   c.setpoint = at;
   c.stiffness = {settings.stiffness_along, settings.stiffness_along, settings.stiffness_along,
                  settings.stiffness_rz};
+  c.stiffness_tilt = settings.stiffness_tilt;
   c.damping = ToolVector::Constant(settings.damping);
   return c;
 }

@@ -2,13 +2,16 @@
 // The search law of the 1 kHz loop (paper Sec. III-D, eqs. 9-10): each cycle the plan's
 // search-frame waypoint becomes a base-frame impedance setpoint, and its feed-forward wrench
 // the superposed wrench:
-//   setpoint = origin + Rz(rz0) s(t)   (translations; rz = rz0 + s_rz(t))
-//   wrench   = Rz(rz0) a*(t)            (+ the pressing force along -z if the plan has no Fz)
-// with origin and rz0 the tool's pose when the trial started. Stiffness: the paper's policy
-// (stiff along the motion, compliant across it, so the peg can find the hole's slope) projected
-// onto the axes FRI's diagonal Cartesian stiffness has:
+//   setpoint = origin + Rz(rz0) s(t)   (in the plane; rz = rz0 + s_rz(t))
+//   setpoint_z = z_contact - F_press / K_z
+//   wrench   = Rz(rz0) a*(t)            (in the plane and about z)
+// with origin and rz0 the tool's pose when the trial started and z_contact the surface found
+// then. The press is a setpoint below the surface through the z stiffness, as a KRC user
+// presses: the force eases as the tool sinks. F_press is the plan's |Fz| if it carries one.
+// Stiffness: the paper's policy (stiff along the motion, compliant across it, so the peg can find
+// the hole's slope) projected onto the axes FRI's diagonal Cartesian stiffness has:
 //   K_x = K_perp + (K_along - K_perp) d_x^2,  K_y likewise, with d the unit planar velocity;
-// or a constant planar stiffness. z is compliant (the tool presses; it may sink into the hole).
+// or a constant planar stiffness. z is compliant (the tool may sink into the hole).
 //
 // Every command then passes CommandFilter: finite, within documented limits, and the setpoint
 // moves at most a step per cycle (never a jump). Real-time safe: fixed-size maths only.
@@ -24,8 +27,9 @@ struct ControllerSettings {
   double stiffness_perpendicular = 300;  // N/m
   double stiffness_z = 100;              // N/m
   double stiffness_rz = 20;              // Nm/rad
+  double stiffness_tilt = 100;           // Nm/rad about x and y: upright, yet able to tilt
   double damping = 0.7;                  // normalised
-  double pressing_force = 10;            // N along -z, when the plan carries none
+  double pressing_force = 10;            // N onto the surface, when the plan carries none
   bool feed_forward = true;              // superpose the plan's wrench (paper: yes)
 };
 
@@ -43,8 +47,10 @@ class SearchController {
   explicit SearchController(const ControllerSettings& settings) : settings_(settings) {}
 
   // The trial's search frame: the tool's pose when command mode began.
-  void set_origin(const ToolVector& origin) { origin_ = origin; }
+  void set_origin(const ToolVector& origin) { origin_ = contact_ = origin; }
   const ToolVector& origin() const { return origin_; }
+  // The surface's height, found by touching it at the start.
+  void set_contact_height(double z) { contact_[2] = z; }
 
   // The command for a plan sample.
   ImpedanceCommand command(const ExecutablePlan::Sample& sample, bool plan_presses);
@@ -56,6 +62,7 @@ class SearchController {
  private:
   ControllerSettings settings_;
   ToolVector origin_ = ToolVector::Zero();
+  ToolVector contact_ = ToolVector::Zero();  // the origin on the surface
   Eigen::Vector2d last_direction_ = Eigen::Vector2d::UnitX();
 };
 

@@ -25,6 +25,8 @@ const char* to_string(Phase phase) {
       return "awaiting plan";
     case Phase::kReady:
       return "ready";
+    case Phase::kTouching:
+      return "touching";
     case Phase::kRunning:
       return "running";
     case Phase::kContinuing:
@@ -103,10 +105,8 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
   last_pose_ = state.pose;
   // The force as the limit sees it: low-passed, so that a contact's 1 ms impact spike counts
   // for what it transmits, not for its peak.
-  const double force = state.wrench.head<3>().norm();
-  const double alpha = dt / (dt + 1.0 / (2 * std::numbers::pi * settings_.force_filter_hz));
-  filtered_force_ += alpha * (force - filtered_force_);
-  record_.max_force = std::max(record_.max_force, filtered_force_);
+  force_.add(state.wrench.head<3>().norm(), dt);
+  record_.max_force = force_.peak();
 
   if (state.fri_state != fri::State::kCommand) {
     finish(state.quality < fri::Quality::kOk ? fri::TrialOutcome::kLinkQuality
@@ -114,14 +114,16 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
            false);
     return true;
   }
-  // Success: sunk past the depth along the insertion axis and stayed there.
-  deep_time_ = start_z_ - state.pose[2] >= settings_.success_depth ? deep_time_ + dt : 0;
+  // Success: seated to the depth below the surface found at the start, and stayed there.
+  const bool seated =
+      phase_ != Phase::kTouching && contact_z_ - state.pose[2] >= settings_.success_depth;
+  deep_time_ = seated ? deep_time_ + dt : 0;
   if (deep_time_ >= settings_.success_hold) {
     record_.time_to_success = trial_time_;
     finish(fri::TrialOutcome::kSuccess, true);
     return true;
   }
-  if (filtered_force_ > settings_.force_limit) {
+  if (force_.filtered() > settings_.force_limit) {
     finish(fri::TrialOutcome::kForceLimit, true);
     return true;
   }
@@ -153,6 +155,23 @@ ImpedanceCommand TrialRunner::running_command(double dt) {
   return controller_.command(sample, plan_->pressing());
 }
 
+ImpedanceCommand TrialRunner::touching_command(const RobotState& state) {
+  // Straight down from the start, stiff along z, held in the plane.
+  ImpedanceCommand c = hold_command(controller_.origin(), controller_.settings());
+  c.setpoint[2] = start_z_ - settings_.touch_speed * phase_time_;
+  c.stiffness[2] = settings_.touch_stiffness;
+  if (state.wrench[2] >= settings_.touch_force) {
+    contact_z_ = state.pose[2];
+    record_.contact_height = contact_z_;
+    controller_.set_contact_height(contact_z_);
+    phase_ = Phase::kRunning;
+    phase_time_ = 0;
+  } else if (start_z_ - state.pose[2] > settings_.touch_travel) {
+    finish(fri::TrialOutcome::kNoContact, true);
+  }
+  return c;
+}
+
 void TrialRunner::connection_lost() {
   if (phase_ == Phase::kIdle) return;
   if (outcome_pending_) {
@@ -169,8 +188,22 @@ void TrialRunner::connection_lost() {
   phase_ = Phase::kIdle;
 }
 
+ToolVector TrialRunner::recorded_wrench(const RobotState& state) {
+  // The mean over the recording period: decimation with its anti-aliasing, so that a sample is
+  // not one cycle's reading of a contact's chatter.
+  const ToolVector mean =
+      wrench_count_ > 0 ? ToolVector(wrench_sum_ / wrench_count_) : state.wrench;
+  wrench_sum_.setZero();
+  wrench_count_ = 0;
+  return mean;
+}
+
 void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
   phase_time_ += dt;
+  if (state.fri_state == fri::State::kCommand) {
+    wrench_sum_ += state.wrench;
+    ++wrench_count_;
+  }
   ImpedanceCommand command = hold_command(state.commanded, controller_.settings());
   fri::RemoteState remote = fri::RemoteState::kIdle;
   const bool commanding = state.fri_state == fri::State::kCommand;
@@ -208,13 +241,13 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       if (commanding) {
         // The search frame is where the tool is now; the first command is what it holds.
         controller_.set_origin(state.pose);
-        start_z_ = state.pose[2];
+        start_z_ = contact_z_ = state.pose[2];
         last_pose_ = state.pose;
         trial_time_ = 0;
         deep_time_ = deviation_time_ = bad_link_time_ = 0;
-        filtered_force_ = 0;
+        force_.reset();
         next_recording_ = 0;
-        phase_ = settings_.recording ? Phase::kRecording : Phase::kRunning;
+        phase_ = settings_.recording ? Phase::kRecording : Phase::kTouching;
         phase_time_ = 0;
       } else if (stop_requested_) {
         outcome_ = fri::TrialOutcome::kStopped;
@@ -222,6 +255,7 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       }
       break;
 
+    case Phase::kTouching:
     case Phase::kRunning:
     case Phase::kContinuing:
       remote = fri::RemoteState::kRunning;
@@ -229,6 +263,10 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       if (watch(state, dt)) {
         command = last_command_;
         if (!commanding) command = hold_command(state.commanded, controller_.settings());
+        break;
+      }
+      if (phase_ == Phase::kTouching) {
+        command = touching_command(state);
         break;
       }
       if (phase_ == Phase::kContinuing) {
@@ -291,7 +329,7 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       remote = fri::RemoteState::kRunning;
       trial_time_ += dt;
       if (!commanding) {
-        io_.record({trial_, trial_time_, state.pose, state.wrench, true});
+        io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), true});
         outcome_ = fri::TrialOutcome::kSuccess;
         phase_ = Phase::kFinishing;
         break;
@@ -302,21 +340,20 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       command.stiffness = ToolVector::Constant(0.01);
       command.wrench.setZero();
       if (trial_time_ >= next_recording_) {
-        io_.record({trial_, trial_time_, state.pose, state.wrench, false});
+        io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), false});
         next_recording_ += settings_.recording_period;
       }
       break;
     }
   }
 
-  if (!filter_.apply(command) && (phase_ == Phase::kRunning || phase_ == Phase::kContinuing)) {
-    finish(fri::TrialOutcome::kControllerFault, true);
-  }
-  if (phase_ == Phase::kRunning || phase_ == Phase::kContinuing) last_command_ = command;
-  if (settings_.trace && commanding &&
-      (phase_ == Phase::kRunning || phase_ == Phase::kContinuing || phase_ == Phase::kRampDown)) {
+  const bool searching =
+      phase_ == Phase::kTouching || phase_ == Phase::kRunning || phase_ == Phase::kContinuing;
+  if (!filter_.apply(command) && searching) finish(fri::TrialOutcome::kControllerFault, true);
+  if (searching) last_command_ = command;
+  if (settings_.trace && commanding && (searching || phase_ == Phase::kRampDown)) {
     if (trial_time_ >= next_recording_) {
-      io_.record({trial_, trial_time_, state.pose, state.wrench, false, command.setpoint,
+      io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), false, command.setpoint,
                   command.wrench, phase_, state.quality});
       next_recording_ += settings_.recording_period;
     }

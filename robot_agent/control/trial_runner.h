@@ -5,8 +5,12 @@
 //                record the start, ask for a plan               -> awaiting plan
 //   awaiting     the robot holds; the plan arrives (or the planner gives up)    -> ready
 //   ready        remote kReady(n); mirroring until the controller enters command mode
+//   touching     the setpoint descends until the surface pushes back: the contact height, from
+//                which the press (a setpoint below it) and success are measured; no surface
+//                within the touch travel ends the trial (kNoContact)
 //   running      the plan, through SearchController and CommandFilter; monitors:
-//                success (sunk past the depth for the hold time), force (low-passed),
+//                success (seated to the engagement depth below the contact height for the hold
+//                time), force (fri::PeakForce's low-pass),
 //                deviation from the setpoint, link quality, timeout; at the plan's end a
 //                continuation plan from where it ended, or the end    -> ramp down
 //   continuing   holding (still pressing, still watching for success) until the next plan
@@ -24,14 +28,19 @@
 #include "robot_agent/control/search_controller.h"
 #include "robot_agent/control/trajectory.h"
 #include "robot_agent/fri/handshake.h"
+#include "robot_agent/fri/peak_force.h"
 
 namespace seek::control {
 
 struct TrialSettings {
-  double success_depth = 0.005;  // m along the insertion axis (-z) below the start
-  double success_hold = 0.05;    // s
-  double force_limit = 80;       // N, on the force low-passed at force_filter_hz
-  double force_filter_hz = 30;
+  // m along the insertion axis (-z) below the contact height: seated (the engagement depth)
+  double success_depth = 0.010;
+  double success_hold = 0.05;      // s
+  double force_limit = 80;         // N, on the force low-passed as fri::PeakForce does
+  double touch_speed = 0.005;      // m/s the setpoint descends to find the surface
+  double touch_stiffness = 1000;   // N/m along z while touching
+  double touch_force = 2;          // N pushing back that marks the surface
+  double touch_travel = 0.01;      // m below the start without a surface: no contact
   double deviation_limit = 0.025;  // m between setpoint and tool in the plane
   double deviation_time = 0.1;     // s it may last
   double link_grace = 0.02;        // s of link quality below OK tolerated
@@ -48,6 +57,7 @@ enum class Phase {
   kIdle,
   kAwaitingPlan,
   kReady,
+  kTouching,
   kRunning,
   kContinuing,
   kRampDown,
@@ -71,8 +81,9 @@ struct TrialEvent {
   fri::TrialOutcome outcome = fri::TrialOutcome::kNone;
   double time_to_success = 0;
   double duration = 0;
-  double path_covered = 0;  // m (rotations as arcs of 1 cm)
-  double max_force = 0;     // N, peak of the low-passed force (what force_limit watches)
+  double path_covered = 0;    // m (rotations as arcs of 1 cm)
+  double max_force = 0;       // N, fri::PeakForce over the trial (what force_limit watches)
+  double contact_height = 0;  // m, base z of the surface found at the start
   int plans = 0;
   std::array<char, 40> first_plan_id{};
   std::array<char, 40> last_plan_id{};
@@ -138,6 +149,8 @@ class TrialRunner {
   bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
   void emit_outcome(const RobotState& state);
   ImpedanceCommand running_command(double dt);
+  ImpedanceCommand touching_command(const RobotState& state);
+  ToolVector recorded_wrench(const RobotState& state);  // the mean since the last sample
 
   SearchController controller_;
   CommandFilter filter_;
@@ -162,12 +175,15 @@ class TrialRunner {
   bool outcome_pending_ = false;
   ToolVector last_pose_ = ToolVector::Zero();
   double start_z_ = 0;
+  double contact_z_ = 0;  // the surface found while touching
   double deep_time_ = 0;
   double deviation_time_ = 0;
   double bad_link_time_ = 0;
-  double filtered_force_ = 0;
+  fri::PeakForce force_;
   ImpedanceCommand last_command_;
   double next_recording_ = 0;
+  ToolVector wrench_sum_ = ToolVector::Zero();
+  int wrench_count_ = 0;
 };
 
 }  // namespace seek::control

@@ -28,9 +28,9 @@ void fill_command(const ImpedanceCommand& command, double measured_rz, fri::Comm
   out->flags = fri::flags::kCartesianImpedance;
   out->cartesian_pose = frame_of(command.setpoint);
   out->cartesian_stiffness = {
-      static_cast<float>(command.stiffness[0]), static_cast<float>(command.stiffness[1]),
-      static_cast<float>(command.stiffness[2]), static_cast<float>(command.stiffness[3]),
-      static_cast<float>(command.stiffness[3]), static_cast<float>(command.stiffness[3])};
+      static_cast<float>(command.stiffness[0]),   static_cast<float>(command.stiffness[1]),
+      static_cast<float>(command.stiffness[2]),   static_cast<float>(command.stiffness[3]),
+      static_cast<float>(command.stiffness_tilt), static_cast<float>(command.stiffness_tilt)};
   out->cartesian_damping = {
       static_cast<float>(command.damping[0]), static_cast<float>(command.damping[1]),
       static_cast<float>(command.damping[2]), static_cast<float>(command.damping[3]),

@@ -1,7 +1,8 @@
 #pragma once
 // The value types of seek's robot side, in the base frame of the robot. The tool moves in
-// x, y, z (m) and rotates about z (rad): rotations about x and y are held fixed, as in the paper.
-// Wrenches are [Fx Fy Fz Tz] (N, Nm) in base axes.
+// x, y, z (m) and rotates about z (rad); about x and y the impedance holds it upright with its own
+// tilt stiffness (the paper held those rotations fixed). Wrenches are [Fx Fy Fz Tz] (N, Nm) in base
+// axes.
 
 #include <Eigen/Core>
 
@@ -35,6 +36,7 @@ struct ImpedanceCommand {
   ToolVector stiffness = ToolVector::Zero();       // N/m x3, Nm/rad
   ToolVector damping = ToolVector::Constant(0.7);  // normalised
   ToolVector wrench = ToolVector::Zero();          // superposed, base axes
+  double stiffness_tilt = 100;                     // Nm/rad about the tool's x and y
 };
 
 // Decodes a measurement's fields. Real-time safe.

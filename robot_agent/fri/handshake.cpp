@@ -58,6 +58,8 @@ const char* to_string(TrialOutcome outcome) {
       return "controller fault";
     case TrialOutcome::kInterrupted:
       return "interrupted";
+    case TrialOutcome::kNoContact:
+      return "no contact";
   }
   return "unknown";
 }

@@ -58,6 +58,7 @@ enum class TrialOutcome : std::int32_t {
   kStopped = 8,          // stopped by the operator
   kControllerFault = 9,  // the controller left command mode on its own
   kInterrupted = 10,     // the remote restarted during the trial and ended it on return
+  kNoContact = 11,       // no surface within the touch travel below the start
 };
 
 const char* to_string(ProgramState state);

@@ -29,9 +29,10 @@ void expect_clean(const ControlLoop& loop) {
   EXPECT_EQ(loop.cell.warnings(), 0);
 }
 
-TEST(TrialRunner, AStraightPlanToTheHoleSucceeds) {
+TEST(TrialRunner, AStraightPlanOverTheHoleSucceeds) {
+  // Over the hole and past it: the tool lags the setpoint by its friction over the stiffness.
   ControlLoop loop(campaign_from(-0.006), {});
-  auto plan = straight_plan(ToolVector(0.006, 0, 0, 0), 2.0);
+  auto plan = straight_plan(ToolVector(0.012, 0, 0, 0), 4.0);
   loop.io.offer(plan.get());
   ASSERT_TRUE(loop.run_trial(10000));
   const TrialEvent* outcome = loop.io.outcome();
@@ -70,7 +71,7 @@ TEST(TrialRunner, AContinuationStartsWhereThePlanEnded) {
   ASSERT_EQ(loop.io.requests, 2);
   EXPECT_EQ(loop.io.last_request.continuation, 1);
   EXPECT_NEAR(loop.io.last_request.start[0], 0.004, 1e-3);  // where it ended, search frame
-  auto second = straight_plan(ToolVector(0.012, 0, 0, 0), 1.0, loop.io.last_request.start);
+  auto second = straight_plan(ToolVector(0.02, 0, 0, 0), 2.0, loop.io.last_request.start);
   loop.io.offer(second.get());
   ASSERT_TRUE(loop.run_trial(10000));
   EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kSuccess);

@@ -16,29 +16,33 @@ TEST(SearchController, MapsTheSearchFrameToTheRobotAndAddsTheWrenches) {
   SearchController controller(settings);
   const double quarter = std::numbers::pi / 2;
   controller.set_origin(ToolVector(0.1, 0.2, 0.05, quarter));
+  controller.set_contact_height(0.049);  // touched 1 mm below the start
   ExecutablePlan::Sample sample{ToolVector(0.01, 0.002, 0, 0.1), ToolVector::Zero(),
                                 ToolVector(2, 0, 0, 0.05)};
   const ImpedanceCommand c = controller.command(sample, false);
   // Search x is base y when the tool started turned a quarter: (0.1 - 0.002, 0.2 + 0.01).
   EXPECT_NEAR(c.setpoint[0], 0.098, 1e-15);
   EXPECT_NEAR(c.setpoint[1], 0.21, 1e-15);
-  EXPECT_EQ(c.setpoint[2], 0.05);
+  // The press: a setpoint the pressing force over the z stiffness below the surface.
+  EXPECT_NEAR(c.setpoint[2], 0.049 - 12.0 / 100, 1e-15);
   EXPECT_NEAR(c.setpoint[3], quarter + 0.1, 1e-15);
   EXPECT_NEAR(c.wrench[0], 0.0, 1e-15);
   EXPECT_NEAR(c.wrench[1], 2.0, 1e-15);
-  EXPECT_EQ(c.wrench[2], -12.0);  // the configured pressing force
+  EXPECT_EQ(c.wrench[2], 0.0);  // no ideal force along z
   EXPECT_EQ(c.wrench[3], 0.05);
   EXPECT_EQ(c.stiffness, ToolVector(1500, 1500, 100, 20));
+  EXPECT_EQ(c.stiffness_tilt, settings.stiffness_tilt);
   EXPECT_TRUE(controller.to_search(controller.to_base(sample.pose)).isApprox(sample.pose, 1e-12));
 
-  // A plan that carries Fz presses with it instead.
+  // A plan that carries Fz presses with its magnitude instead.
   sample.wrench[2] = -7;
-  EXPECT_EQ(controller.command(sample, true).wrench[2], -7.0);
-  // Without feed-forward: only the pressing force.
+  EXPECT_NEAR(controller.command(sample, true).setpoint[2], 0.049 - 7.0 / 100, 1e-15);
+  // Without feed-forward: no superposed wrench at all.
   settings.feed_forward = false;
   SearchController bare(settings);
+  bare.set_origin(ToolVector(0.1, 0.2, 0.05, quarter));
   const ImpedanceCommand plain = bare.command(sample, true);
-  EXPECT_EQ(plain.wrench, ToolVector(0, 0, -12, 0));
+  EXPECT_EQ(plain.wrench, ToolVector::Zero());
 }
 
 TEST(SearchController, StiffAlongTheMotionCompliantAcrossIt) {

@@ -39,8 +39,11 @@ void RobotProgram::offer_next_trial(KrcController& krc) {
   krc.hold_at(start);
   current_ = TrialTruth{};
   current_.trial = trial_;
+  current_.campaign = options_.campaign_id;
   current_.start_offset = {start[0] - scene_.hole[0], start[1] - scene_.hole[1],
                            start[3] - scene_.hole[2]};
+  current_.started_within_catch = current_.start_offset.head<2>().norm() <= scene_.catch_radius;
+  force_.reset();
   trial_time_ = 0;
   deep_time_ = 0;
   state_ = fri::ProgramState::kIdle;  // settling; offered once still
@@ -54,8 +57,9 @@ void RobotProgram::track(KrcController& krc) {
   current_.max_depth = std::max(current_.max_depth, depth);
   current_.min_distance = std::min(current_.min_distance,
                                    std::hypot(pose[0] - scene_.hole[0], pose[1] - scene_.hole[1]));
-  current_.max_force = std::max(current_.max_force, cell.contact_wrench().head<3>().norm());
-  if (depth >= scene_.insertion_depth) {
+  force_.add(krc.measured_force(), krc.period());
+  current_.max_force = force_.peak();
+  if (depth >= scene_.engagement_depth) {
     if (deep_time_ == 0) deep_since_ = trial_time_;
     deep_time_ += krc.period();
     if (!current_.inserted && deep_time_ >= 0.05) {
@@ -74,17 +78,25 @@ void RobotProgram::finish_trial(KrcController& krc, const std::string& override_
   current_.agent_outcome =
       static_cast<fri::TrialOutcome>(krc.remote_krl().ints[fri::krl::kOutcome]);
   current_.controller_fault = krc.fault();
-  const double radius = scene_.hole_radius;
+  // The failure classes, most specific first (README "Failure classes").
+  using fri::TrialOutcome;
+  const TrialOutcome agent = current_.agent_outcome;
   if (current_.inserted) {
     current_.reason = "inserted";
   } else if (!override_reason.empty()) {
     current_.reason = override_reason;
-  } else if (current_.max_depth >= 0.001) {
-    current_.reason = "jammed";
-  } else if (current_.min_distance <= radius) {
+  } else if (agent == TrialOutcome::kLinkQuality || agent == TrialOutcome::kControllerFault) {
+    current_.reason = "link fault";
+  } else if (agent == TrialOutcome::kForceLimit) {
+    current_.reason = "over force";
+  } else if (agent == TrialOutcome::kTimeout) {
+    current_.reason = "timeout";
+  } else if (current_.max_depth >= scene_.entry_depth) {
+    current_.reason = "jammed or partial";
+  } else if (current_.min_distance <= scene_.catch_radius) {
     current_.reason = "slid past";
-  } else if (current_.min_distance <= 2 * radius) {
-    current_.reason = "near miss";
+  } else if (current_.min_distance <= scene_.hole_radius) {
+    current_.reason = "passed near";
   } else {
     current_.reason = "never reached";
   }
@@ -133,11 +145,11 @@ void RobotProgram::tick(KrcController& krc) {
         }
       }
       if (krc.state() != fri::State::kCommand) {
-        finish_trial(krc, "controller fault");
+        finish_trial(krc, "link fault");
       } else if (remote_state == fri::RemoteState::kDone && remote_trial == trial_) {
         finish_trial(krc, "");
       } else if (trial_time_ > options_.trial_time_limit) {
-        finish_trial(krc, "program timeout");
+        finish_trial(krc, "timeout");
       }
       break;
     case fri::ProgramState::kTrialDone:

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "robot_agent/fri/handshake.h"
+#include "robot_agent/fri/peak_force.h"
 #include "services/base/random.h"
 #include "services/sim/demonstrator.h"
 #include "services/sim/krc.h"
@@ -39,13 +40,16 @@ struct CampaignOptions {
   std::vector<Eigen::Vector2d> teacher_starts;
 };
 
+// Why a trial ended as it did, from what only the simulator knows (campaign.proto TrialTruth).
 struct TrialTruth {
   int trial = 0;
+  std::int32_t campaign = 0;
   Eigen::Vector3d start_offset = Eigen::Vector3d::Zero();
-  bool inserted = false;
+  bool started_within_catch = false;  // the start's axis within the scene's catch radius
+  bool inserted = false;              // seated to the engagement depth for 50 ms
   double time_to_insertion = 0;
   double duration = 0;
-  double max_force = 0;
+  double max_force = 0;  // fri::PeakForce of the measured force, as the agent computes it
   double min_distance = 1e9;
   double max_depth = 0;
   std::string reason;
@@ -80,6 +84,7 @@ class RobotProgram {
   double deep_time_ = 0;   // s continuously past the insertion depth
   double deep_since_ = 0;
   TrialTruth current_;
+  fri::PeakForce force_;
   std::unique_ptr<Teacher> teacher_;
   std::vector<TrialTruth> completed_;
 };

@@ -21,6 +21,7 @@
 #include "seek/v1/campaign.pb.h"
 #include "services/demonstration/demonstration_csv.h"
 #include "services/sim/campaign.h"
+#include "services/sim/catch_map.h"
 #include "services/sim/demonstrator.h"
 
 namespace {
@@ -38,6 +39,9 @@ std::string truth_line(const seek::sim::TrialTruth& t, const seek::sim::Scene& s
                        const std::string& kind, std::uint64_t seed) {
   seek::v1::TrialTruth m;
   m.set_trial(static_cast<std::uint32_t>(t.trial));
+  m.set_campaign(t.campaign);
+  m.set_started_within_catch(t.started_within_catch);
+  m.set_engagement_depth(scene.engagement_depth);
   m.set_scene(kind);
   m.set_campaign_seed(seed);
   for (int i = 0; i < 3; ++i) m.add_hole(scene.hole[i]);
@@ -122,33 +126,63 @@ int main(int argc, char** argv) {
       ->group(scene_group);
   app.add_option("--hole-angle", scene_parameters.hole_angle, "Socket orientation about z, rad")
       ->group(scene_group);
-  app.add_option("--friction", scene_parameters.friction, "Sliding friction tool-fixture")
+  app.add_option("--friction", scene_parameters.friction, "Coulomb friction tool-fixture")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str()
       ->group(scene_group);
-  app.add_option("--joint-friction", scene_parameters.tool.joint_friction,
-                 "Coulomb friction of each translation, N")
+  seek::sim::ToolParameters& tool = scene_parameters.tool;
+  app.add_option("--tool-mass", tool.mass, "Apparent Cartesian mass at the tool, kg")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->group(scene_group);
-  app.add_option("--tool-mass", scene_parameters.tool.mass, "kg")
+  app.add_option("--static-friction", tool.static_friction,
+                 "The arm's static friction per translation at the tool, N")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str()
       ->group(scene_group);
-  app.add_option("--hole-radius", scene_parameters.peg.hole_radius, "peg: m")
+  app.add_option("--sliding-friction", tool.sliding_friction,
+                 "The arm's sliding friction, N (at most the static)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str()
       ->group(scene_group);
-  app.add_option("--clearance", scene_parameters.peg.clearance, "peg: m between peg and hole")
+  app.add_option("--stribeck-velocity", tool.stribeck_velocity,
+                 "Speed over which static friction falls to sliding, m/s")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->group(scene_group);
-  app.add_option("--chamfer", scene_parameters.peg.chamfer, "peg: m, 45-degree bevel of the hole")
+  seek::sim::PegParameters& peg = scene_parameters.peg;
+  app.add_option("--peg-radius", peg.peg_radius, "peg: m")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->group(scene_group);
-  app.add_option("--insertion-depth", scene_parameters.peg.insertion_depth,
-                 "m below the surface that counts as in")
+  app.add_option("--hole-radius", peg.hole_radius, "peg: m (above the peg radius)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--peg-chamfer", peg.peg_chamfer, "peg: m, 45-degree chamfer of its tip edge")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--hole-chamfer", peg.hole_chamfer, "peg: m, 45-degree chamfer of the hole")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(scene_group);
+  double engagement_depth = 0;
+  app.add_option("--engagement-depth", engagement_depth,
+                 "m below the surface that counts as seated (default: the scene's, 0.010)")
+      ->check(CLI::PositiveNumber)
       ->group(scene_group);
   app.add_option("--valley-width", scene_parameters.socket.valley_width, "socket: m")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str()
       ->group(scene_group);
   app.add_option("--valley-depth", scene_parameters.socket.valley_depth, "socket: m")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(scene_group);
+  app.add_option("--timestep", scene_parameters.solver.timestep,
+                 "Physics timestep, s (the contact time constant follows at two steps)")
+      ->check(CLI::Range(0.0001, 0.001))
       ->capture_default_str()
       ->group(scene_group);
 
@@ -179,6 +213,22 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->group(campaign_group);
+
+  const std::string calibration_group = "Calibration";
+  std::string catch_map_output;
+  seek::sim::CatchMapOptions catch_map;
+  app.add_option("--catch-map", catch_map_output,
+                 "Measure P(caught | offset, speed, force, stiffness) of passes over the hole, "
+                 "print it and write it to this CSV, then exit (seekctl plot catch-map draws it)")
+      ->group(calibration_group);
+  app.add_option("--catch-passes", catch_map.passes, "Passes per catch-map cell")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str()
+      ->group(calibration_group);
+  app.add_option("--threads", catch_map.threads, "Threads measuring the catch map")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str()
+      ->group(calibration_group);
 
   const std::string teacher_group = "Demonstrator";
   app.add_option("--demonstrate", demonstrations,
@@ -216,6 +266,11 @@ int main(int argc, char** argv) {
   }
 
   scene_parameters.kind = seek::sim::parse_scene_kind(scene_name);
+  scene_parameters.solver.time_constant = 2 * scene_parameters.solver.timestep;
+  if (engagement_depth > 0) {
+    scene_parameters.peg.engagement_depth = engagement_depth;
+    scene_parameters.socket.engagement_depth = engagement_depth;
+  }
   if (hole_xy.size() == 2) scene_parameters.hole_position = {hole_xy[0], hole_xy[1]};
   if (start_centre.size() == 2) {
     campaign.start_centre = {start_centre[0], start_centre[1]};
@@ -236,6 +291,35 @@ int main(int argc, char** argv) {
   if (!output.empty()) {
     std::filesystem::create_directories(output);
     std::ofstream(output + "/scene.xml") << scene.mjcf;
+  }
+
+  // ---- the catch map ----
+  if (!catch_map_output.empty()) {
+    if (scene_parameters.kind != seek::sim::SceneKind::kPeg) {
+      std::fprintf(stderr,
+                   "seek-sim: error: --catch-map measures the peg scene; use --scene peg\n");
+      return 2;
+    }
+    const auto started = Clock::now();
+    catch_map.friction = scene_parameters.friction;
+    const std::vector<seek::sim::CatchCell> cells =
+        seek::sim::measure_catch_map(scene_parameters, catch_map, [&](int done, int total) {
+          if (!quiet && (done % 12 == 0 || done == total)) {
+            std::printf("  catch map: %d/%d cells (%.0f s)\n", done, total, seconds_since(started));
+            std::fflush(stdout);
+          }
+        });
+    const std::string csv = seek::sim::catch_map_csv(cells);
+    std::ofstream out(catch_map_output);
+    out << csv;
+    if (!out) {
+      std::fprintf(stderr, "seek-sim: error: could not write %s\n", catch_map_output.c_str());
+      return 1;
+    }
+    std::printf("%s", csv.c_str());
+    std::printf("seek-sim: catch map of %zu cells x %d passes in %.0f s -> %s\n", cells.size(),
+                catch_map.passes, seconds_since(started), catch_map_output.c_str());
+    return 0;
   }
 
   // ---- demonstrations ----
@@ -298,10 +382,13 @@ int main(int argc, char** argv) {
   std::ofstream truth;
   if (!output.empty()) truth.open(output + "/truth.jsonl", std::ios::app);
   if (!quiet) {
-    std::printf("seek-sim: %s scene (%d geoms), streaming FRI to %s every %.1f ms in %s mode; %s\n",
-                scene_name.c_str(), scene.geoms, remote.c_str(), period * 1000, mode.c_str(),
-                campaign.trials > 0 ? (std::to_string(campaign.trials) + " trials").c_str()
-                                    : "trials until stopped");
+    std::printf(
+        "seek-sim: %s scene (seated at %.0f mm), streaming FRI to %s every %.1f ms in %s mode; "
+        "%s\n",
+        scene_name.c_str(), scene.engagement_depth * 1000, remote.c_str(), period * 1000,
+        mode.c_str(),
+        campaign.trials > 0 ? (std::to_string(campaign.trials) + " trials").c_str()
+                            : "trials until stopped");
     std::fflush(stdout);
   }
 
@@ -357,10 +444,10 @@ int main(int argc, char** argv) {
       if (truth.is_open()) truth << truth_line(t, scene, scene_name, campaign.seed) << std::endl;
       if (!quiet) {
         std::printf(
-            "trial %d%s: %s%s, agent: %s, %.1f s simulated, peak contact force %.0f N (%d/%d "
+            "trial %d%s: %s%s%s, agent: %s, %.1f s simulated, peak force %.1f N (%d/%d "
             "inserted; %.1fx real time)\n",
             t.trial, campaign.trials > 0 ? ("/" + std::to_string(campaign.trials)).c_str() : "",
-            t.reason.c_str(),
+            t.reason.c_str(), t.started_within_catch ? " (started within the catch radius)" : "",
             t.inserted
                 ? (" after " + std::to_string(t.time_to_insertion).substr(0, 5) + " s").c_str()
                 : "",

@@ -29,14 +29,11 @@ void drag_across(benchmark::State& state, SceneKind kind) {
     }
     simulated += 3.0;
   }
-  state.counters["real_time_factor"] =
-      benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
 void BM_PegDragAcrossTheHole(benchmark::State& state) { drag_across(state, SceneKind::kPeg); }
-void BM_SocketDragAcrossThePins(benchmark::State& state) {
-  drag_across(state, SceneKind::kSocket);
-}
+void BM_SocketDragAcrossThePins(benchmark::State& state) { drag_across(state, SceneKind::kSocket); }
 BENCHMARK(BM_PegDragAcrossTheHole)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SocketDragAcrossThePins)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -57,15 +57,15 @@ void enter_command_mode(FriTestRemote& remote, int trial) {
   remote.set_remote_state(fri::RemoteState::kRunning, trial);
 }
 
-TEST(SimProcess, APegOverTheHoleInsertsAndOneTenMillimetresOffDoesNot) {
+TEST(SimProcess, APegOverTheHoleSeatsAndOneTenMillimetresOffDoesNot) {
   const std::string dir = testing::scratch_directory("SimProcess.Inserts");
   FriTestRemote remote;
   SimProcess sim({"--remote", "127.0.0.1:" + std::to_string(remote.port()), "--trials", "2",
-                  "--start-centre", "0.0015,0", "--start-radius", "0", "-o", dir, "-q"});
+                  "--start-centre", "0.0004,0", "--start-radius", "0", "-o", dir, "-q"});
 
-  // Trial 1: press down where it stands, over the hole.
+  // Trial 1: press down where it stands, over the hole (inside the catch radius).
   enter_command_mode(remote, 1);
-  const double depth = 0.005;
+  const double depth = 0.010;  // the engagement depth
   const bool inserted =
       remote.until([&](const fri::Measurement& m) { return measured(m)[2] < -depth; }, 3000,
                    [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[2] = -10; });
@@ -107,6 +107,7 @@ TEST(SimProcess, APegOverTheHoleInsertsAndOneTenMillimetresOffDoesNot) {
   const std::vector<std::string> truth = read_lines(dir + "/truth.jsonl");
   ASSERT_EQ(truth.size(), 2u);
   EXPECT_THAT(truth[0], HasSubstr("\"inserted\":true"));
+  EXPECT_THAT(truth[0], HasSubstr("\"started_within_catch\":true"));
   EXPECT_THAT(truth[0], HasSubstr("\"agent_outcome\":\"success\""));
   EXPECT_THAT(truth[1], HasSubstr("\"inserted\":false"));
   EXPECT_THAT(truth[1], HasSubstr("\"agent_outcome\":\"plan exhausted\""));
@@ -136,7 +137,7 @@ TEST(SimProcess, AnUnansweringRemoteDropsTheControllerToMonitorModeWhereItHolds)
   EXPECT_EQ(sim.wait(), 0);
   const std::vector<std::string> truth = read_lines(dir + "/truth.jsonl");
   ASSERT_EQ(truth.size(), 1u);
-  EXPECT_THAT(truth[0], HasSubstr("\"reason\":\"controller fault\""));
+  EXPECT_THAT(truth[0], HasSubstr("\"reason\":\"link fault\""));
   EXPECT_THAT(truth[0], HasSubstr("link quality below OK"));
 }
 

@@ -55,18 +55,20 @@ TEST_F(KrcTest, MonitorModeUntilTheLinkIsGoodAndTheProgramStarts) {
 }
 
 TEST_F(KrcTest, CommandsMoveThePegOverTheHoleAndItInserts) {
-  krc_.hold_at(ToolVector(0.006, 0.0, 0.0005, 0));
+  krc_.hold_at(ToolVector(0.0025, 0.0, 0.0005, 0));
   run(300);
   ASSERT_TRUE(krc_.fri_start());
-  // Walk the setpoint to the hole at 10 mm/s, pressing down with 10 N.
+  // Walk the setpoint past the hole at 10 mm/s, stiff along x (the tool lags the setpoint by
+  // the friction over the stiffness), pressing down with 10 N.
   run(2000, [&](const fri::Measurement&, fri::Command& c) {
     const ToolVector setpoint = tool_pose_of(c.cartesian_pose);
     c.cartesian_pose =
-        frame_of(ToolVector(std::max(0.0, setpoint[0] - 0.00001), 0, setpoint[2], 0));
+        frame_of(ToolVector(std::max(-0.0015, setpoint[0] - 0.00001), 0, setpoint[2], 0));
+    c.cartesian_stiffness[0] = 5000;
     c.additional_wrench = {0, 0, -10, 0, 0, 0};
   });
   EXPECT_EQ(krc_.state(), fri::State::kCommand);
-  EXPECT_LT(cell_.pose()[2], -cell_.scene().insertion_depth);
+  EXPECT_LT(cell_.pose()[2], -cell_.scene().engagement_depth);
   EXPECT_GT(last_.estimated_external_wrench[2], 1.0);  // the hole's bottom pushes back
 }
 
@@ -116,7 +118,7 @@ TEST_F(KrcTest, EveryBadCommandEndsCommandMode) {
 TEST_F(KrcTest, TheRobotProgramSequencesTrialsThroughTheKrlHandshake) {
   CampaignOptions options;
   options.trials = 2;
-  options.start_centre = {0.0015, 0};
+  options.start_centre = {0.0004, 0};  // inside the catch radius: the chamfers centre it
   options.start_radius = 0;
   RobotProgram program(cell_.scene(), options);
   auto remote = [&](fri::RemoteState state, int trial,
@@ -145,6 +147,7 @@ TEST_F(KrcTest, TheRobotProgramSequencesTrialsThroughTheKrlHandshake) {
   const std::vector<TrialTruth> done = program.take_completed();
   ASSERT_EQ(done.size(), 1u);
   EXPECT_TRUE(done[0].inserted);
+  EXPECT_TRUE(done[0].started_within_catch);
   EXPECT_EQ(done[0].reason, "inserted");
   EXPECT_EQ(done[0].agent_outcome, fri::TrialOutcome::kSuccess);
   EXPECT_GT(done[0].time_to_insertion, 0);

@@ -86,6 +86,26 @@ seek_teach() {
   ls "$folder"/*.csv >/dev/null 2>&1 || seek_fail "no demonstration was recorded for $name"
 }
 
+# seek_verify JOURNAL TRUTH... [-- VERIFY_ARGS]: the two witnesses of every trial agree
+# (seekctl verify), or the run fails naming the trials that do not; prints the table.
+seek_verify() {
+  local journal="$1"
+  shift
+  local truths=() extra=()
+  while [[ $# -gt 0 && "$1" != "--" ]]; do truths+=(--truth "$1"); shift; done
+  [[ $# -gt 0 ]] && shift
+  extra=("$@")
+  "$seek_bin/seekctl" verify --journal "$journal" "${truths[@]}" "${extra[@]}" \
+    || seek_fail "the journal $journal and the simulator's truth disagree (above); nothing from this run is a result"
+}
+
+# seek_demonstrations_seated SIM_OUTPUT: how many of a teaching campaign's demonstrations
+# ended seated (the paper discarded those that did not); prints "seated of total".
+seek_demonstrations_seated() {
+  local truth="$1/truth.jsonl"
+  echo "$(grep -c '"inserted":true' "$truth" || true) $(grep -c '"trial"' "$truth" || true)"
+}
+
 # seek_campaign NAME SIM_ARGS... -- AGENT_ARGS...: a campaign, seek-sim against seek-agent with
 # plans from seek-planner; the simulator's line per trial is the progress.
 seek_campaign() {

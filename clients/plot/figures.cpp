@@ -350,4 +350,96 @@ std::string success_figure(const std::vector<SuccessGroup>& groups, const std::s
   return figure.svg();
 }
 
+std::string success_time_figure(const std::vector<TimedGroup>& groups, const std::string& title) {
+  double longest = 1;
+  for (const TimedGroup& g : groups) {
+    for (double t : g.times_to_success) longest = std::max(longest, t);
+  }
+  const Range time{0, longest * 1.05};
+  Figure figure(figure_width(1), kFigureHeight, title);
+  Panel& panel = figure.add_panel(panel_left(0), kTop, kPanelWidth, kPanelHeight, time,
+                                  {0, 1.0 + 0.07 * static_cast<double>(groups.size())}, "",
+                                  "time from the trial's start (s)", "fraction seated");
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const TimedGroup& g = groups[i];
+    std::vector<double> times = g.times_to_success;
+    std::sort(times.begin(), times.end());
+    const double n = std::max(1u, g.trials);
+    // A step per success, from 0 at the start to the final rate at the end.
+    const auto steps = static_cast<Eigen::Index>(times.size());
+    Eigen::VectorXd x(2 * steps + 2), y(2 * steps + 2);
+    x[0] = 0;
+    y[0] = 0;
+    for (Eigen::Index k = 0; k < steps; ++k) {
+      x[2 * k + 1] = x[2 * k + 2] = times[static_cast<std::size_t>(k)];
+      y[2 * k + 1] = static_cast<double>(k) / n;
+      y[2 * k + 2] = static_cast<double>(k + 1) / n;
+    }
+    x[2 * steps + 1] = time.hi;
+    y[2 * steps + 1] = static_cast<double>(steps) / n;
+    panel.line(x, y, {palette(static_cast<int>(i)), 2},
+               g.label + ": " + std::to_string(times.size()) + "/" + std::to_string(g.trials));
+  }
+  return figure.svg();
+}
+
+std::string catch_map_figure(const std::vector<CatchCell>& cells) {
+  // Panels: force x feed-forward across, stiffness down; curves: speeds.
+  std::vector<std::pair<double, bool>> columns;
+  std::vector<double> rows, speeds;
+  double widest = 0.5;
+  for (const CatchCell& c : cells) {
+    if (std::find(columns.begin(), columns.end(), std::pair{c.force_n, c.feed_forward}) ==
+        columns.end())
+      columns.emplace_back(c.force_n, c.feed_forward);
+    if (std::find(rows.begin(), rows.end(), c.stiffness_n_m) == rows.end())
+      rows.push_back(c.stiffness_n_m);
+    if (std::find(speeds.begin(), speeds.end(), c.speed_mm_s) == speeds.end())
+      speeds.push_back(c.speed_mm_s);
+    widest = std::max(widest, c.offset_mm);
+  }
+  std::sort(columns.begin(), columns.end());
+  std::sort(rows.begin(), rows.end());
+  std::sort(speeds.begin(), speeds.end());
+  const double width = 230, height = 190, gap_x = 60, gap_y = 80;
+  Figure figure(kLeft + static_cast<double>(columns.size()) * (width + gap_x),
+                kTop + static_cast<double>(rows.size()) * (height + gap_y) + 20,
+                "Catch map: P(seated) of a pass over the hole");
+  const double headroom = 1.0 + 0.09 * static_cast<double>(speeds.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      char title[96];
+      std::snprintf(title, sizeof title, "%.0f N, %s, %.0f N/m across", columns[c].first,
+                    columns[c].second ? "feed-forward" : "no feed-forward", rows[r]);
+      Panel& panel = figure.add_panel(kLeft + static_cast<double>(c) * (width + gap_x),
+                                      kTop + static_cast<double>(r) * (height + gap_y), width,
+                                      height, {0, widest}, {0, headroom}, title,
+                                      "offset from the axis (mm)", "P(seated)");
+      for (std::size_t v = 0; v < speeds.size(); ++v) {
+        std::vector<const CatchCell*> line;
+        for (const CatchCell& cell : cells) {
+          if (cell.force_n == columns[c].first && cell.feed_forward == columns[c].second &&
+              cell.stiffness_n_m == rows[r] && cell.speed_mm_s == speeds[v])
+            line.push_back(&cell);
+        }
+        std::sort(line.begin(), line.end(), [](const CatchCell* a, const CatchCell* b) {
+          return a->offset_mm < b->offset_mm;
+        });
+        Eigen::VectorXd x(static_cast<Eigen::Index>(line.size())), y(x.size());
+        for (std::size_t i = 0; i < line.size(); ++i) {
+          x[static_cast<Eigen::Index>(i)] = line[i]->offset_mm;
+          y[static_cast<Eigen::Index>(i)] =
+              line[i]->passes ? static_cast<double>(line[i]->caught) / line[i]->passes : 0;
+        }
+        char label[32];
+        std::snprintf(label, sizeof label, "%.0f mm/s", speeds[v]);
+        const Style style{palette(static_cast<int>(v)), 1.8};
+        panel.line(x, y, style, r == 0 && c == 0 ? label : "");
+        panel.markers(x, y, style, 2.5);
+      }
+    }
+  }
+  return figure.svg();
+}
+
 }  // namespace seek::plot

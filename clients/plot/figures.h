@@ -44,4 +44,23 @@ struct SuccessGroup {
 // group; the groups in the order given, a colour each.
 std::string success_figure(const std::vector<SuccessGroup>& groups, const std::string& title);
 
+// One campaign's trials for a success-against-time curve.
+struct TimedGroup {
+  std::string label;
+  unsigned trials = 0;
+  std::vector<double> times_to_success;  // s, one per success
+};
+// The fraction of each group's trials seated by each time, as step curves.
+std::string success_time_figure(const std::vector<TimedGroup>& groups, const std::string& title);
+
+// One cell of seek-sim's catch map.
+struct CatchCell {
+  double offset_mm = 0, speed_mm_s = 0, force_n = 0, stiffness_n_m = 0;
+  bool feed_forward = false;
+  int passes = 0, caught = 0;
+};
+// P(caught) against the pass's offset from the hole's axis, a curve per speed, a panel per
+// pressing force, stiffness across the motion and feed-forward.
+std::string catch_map_figure(const std::vector<CatchCell>& cells);
+
 }  // namespace seek::plot

@@ -30,5 +30,6 @@ void add_stats_command(CLI::App& app, Action& run);
 void add_health_command(CLI::App& app, Action& run);
 void add_robots_command(CLI::App& app, Action& run);
 void add_trials_command(CLI::App& app, Action& run);
+void add_verify_command(CLI::App& app, Action& run);
 
 }  // namespace seek::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   seek::cli::add_robots_command(app, run);
   seek::cli::add_trials_command(app, run);
   seek::cli::add_health_command(app, run);
+  seek::cli::add_verify_command(app, run);
 
   try {
     app.parse(argc, argv);

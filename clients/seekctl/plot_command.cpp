@@ -1,4 +1,4 @@
-// seekctl plot: SVG figures of a skill, a plan or a traced trial.
+// seekctl plot: SVG figures of a skill, a plan, a traced trial or seek-sim's catch map.
 
 #include <cstdio>
 #include <memory>
@@ -6,6 +6,7 @@
 #include "clients/plot/figures.h"
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/documents.h"
+#include "services/base/csv_table.h"
 #include "services/base/error.h"
 #include "services/base/files.h"
 #include "services/demonstration/demonstration_csv.h"
@@ -57,6 +58,40 @@ void plot_plan(const PlotArguments& args) {
                "plan figure");
 }
 
+void plot_catch_map(const PlotArguments& args) {
+  const std::string text = read_text_file(args.input);
+  const CsvTable table(text, args.input, "seek-sim --catch-map's columns");
+  const char* names[] = {"offset_mm",    "speed_mm_s", "force_n", "stiffness_n_m",
+                         "feed_forward", "passes",     "caught"};
+  int columns[7];
+  for (int i = 0; i < 7; ++i) {
+    columns[i] = table.find(names[i]);
+    if (columns[i] < 0) {
+      throw InputError(args.input + ":1", std::string("has no column ") + names[i] +
+                                              "; expected the CSV seek-sim --catch-map writes");
+    }
+  }
+  std::vector<plot::CatchCell> cells;
+  for (std::size_t row = 0; row < table.rows(); ++row) {
+    auto number = [&](int i) { return table.number(row, static_cast<std::size_t>(columns[i])); };
+    plot::CatchCell c{number(0),
+                      number(1),
+                      number(2),
+                      number(3),
+                      number(4) != 0,
+                      static_cast<int>(number(5)),
+                      static_cast<int>(number(6))};
+    if (c.passes < 0 || c.caught < 0 || c.caught > c.passes) {
+      throw InputError(
+          table.where(static_cast<std::ptrdiff_t>(row), static_cast<std::size_t>(columns[6])),
+          "caught must lie in 0..passes");
+    }
+    cells.push_back(c);
+  }
+  if (cells.empty()) throw InputError(args.input, "has no rows; expected a catch map");
+  write_figure(args.output, plot::catch_map_figure(cells), "catch map figure");
+}
+
 void plot_trace(const PlotArguments& args) {
   write_figure(args.output,
                plot::trace_figure(agent::parse_trace_csv(read_text_file(args.input), args.input)),
@@ -105,6 +140,15 @@ void add_plot_command(CLI::App& app, Action& run) {
       ->check(CLI::ExistingFile);
   trace->add_option("-o,--output", trace_args->output, "SVG file to write")->required();
   trace->callback([&run, trace_args] { run = [trace_args] { plot_trace(*trace_args); }; });
+
+  auto catch_args = std::make_shared<PlotArguments>();
+  CLI::App* catch_map = plot->add_subcommand(
+      "catch-map", "P(seated) of passes over the hole, from seek-sim --catch-map's CSV.");
+  catch_map->add_option("csv", catch_args->input, "The catch map CSV")
+      ->required()
+      ->check(CLI::ExistingFile);
+  catch_map->add_option("-o,--output", catch_args->output, "SVG file to write")->required();
+  catch_map->callback([&run, catch_args] { run = [catch_args] { plot_catch_map(*catch_args); }; });
 }
 
 }  // namespace seek::cli

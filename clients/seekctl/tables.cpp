@@ -49,4 +49,23 @@ std::string Table::csv() const {
   return out;
 }
 
+std::string Table::markdown() const {
+  std::string out;
+  auto line = [&](const std::vector<std::string>& cells) {
+    out += "|";
+    for (const std::string& cell : cells) {
+      std::string escaped;
+      for (char c : cell) escaped += c == '|' ? std::string("\\|") : std::string(1, c);
+      out += " " + escaped + " |";
+    }
+    out += "\n";
+  };
+  line(header_);
+  out += "|";
+  for (std::size_t c = 0; c < header_.size(); ++c) out += " --- |";
+  out += "\n";
+  for (const auto& row : rows_) line(row);
+  return out;
+}
+
 }  // namespace seek::cli

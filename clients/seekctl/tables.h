@@ -14,6 +14,8 @@ class Table {
   std::string text() const;
   // RFC 4180: fields with a comma, quote or line break are quoted.
   std::string csv() const;
+  // A GitHub-flavoured markdown table ('|' in a cell escaped).
+  std::string markdown() const;
 
  private:
   std::vector<std::string> header_;

@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
       trace, plan_folder, label;
   int samples = 0, match_samples = 0, max_trials = -1, max_continuations = -1;
   long long seed = -1;
-  bool no_feed_forward = false, realtime = false, constant_stiffness = false;
+  bool no_feed_forward = false, realtime = false, constant_stiffness = false,
+       walk_unconfined = false;
   app.add_option("-c,--config", config_path,
                  "Configuration file (JSON of seek.v1.AgentConfig, proto/seek/v1/agent.proto)");
   app.add_option("--robot-id", robot_id, "Names this robot in every record");
@@ -59,6 +60,9 @@ int main(int argc, char** argv) {
   app.add_option(
       "--match-samples", match_samples,
       "Ergodic and random-walk plans as long as a TSHIX plan of this many samples (default 300)");
+  app.add_flag("--walk-unconfined", walk_unconfined,
+               "Random-walk plans not held inside the skill's region (a searcher without "
+               "demonstrations)");
   app.add_option("--seed", seed, "Base of the per-trial seeds");
   app.add_flag("--no-feed-forward", no_feed_forward,
                "No superposed wrench (the paper's controller analysis)");
@@ -147,6 +151,12 @@ int main(int argc, char** argv) {
       if (plan->has_random_walk()) {
         plan->mutable_random_walk()->set_match_samples(static_cast<std::uint32_t>(match_samples));
       }
+    }
+    if (walk_unconfined) {
+      if (!config.plan().has_random_walk()) {
+        throw seek::InputError("--walk-unconfined", "applies to random-walk plans only");
+      }
+      config.mutable_plan()->mutable_random_walk()->set_unconfined(true);
     }
 
     seek::learn::Skill loaded;

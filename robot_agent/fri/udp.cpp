@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -84,11 +85,19 @@ std::uint16_t UdpSocket::local_port() const {
 }
 
 long UdpSocket::receive_newest(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout,
-                               sockaddr_in* from) {
+                               sockaddr_in* from, std::chrono::microseconds spin) {
   pollfd descriptor{fd_, POLLIN, 0};
-  const timespec wait{static_cast<time_t>(timeout.count() / 1000000),
-                      static_cast<long>((timeout.count() % 1000000) * 1000)};
-  const int ready = ppoll(&descriptor, 1, &wait, nullptr);
+  const auto spin_until = std::chrono::steady_clock::now() + std::min(spin, timeout);
+  int ready = 0;
+  while (spin.count() > 0 && (ready = poll(&descriptor, 1, 0)) == 0 &&
+         std::chrono::steady_clock::now() < spin_until) {
+  }
+  if (ready == 0) {
+    const auto left = timeout - std::min(spin, timeout);
+    const timespec wait{static_cast<time_t>(left.count() / 1000000),
+                        static_cast<long>((left.count() % 1000000) * 1000)};
+    ready = ppoll(&descriptor, 1, &wait, nullptr);
+  }
   if (ready <= 0) return ready == 0 ? 0 : -1;
   long newest = -1;
   for (;;) {
@@ -141,9 +150,10 @@ bool FriControllerSocket::send(const Measurement& measurement) {
   return socket_.send_to(out_, remote_);
 }
 
-bool FriControllerSocket::receive(Command* out, std::chrono::microseconds timeout) {
+bool FriControllerSocket::receive(Command* out, std::chrono::microseconds timeout,
+                                  std::chrono::microseconds spin) {
   sockaddr_in from{};
-  const long n = socket_.receive_newest(buffer_, timeout, &from);
+  const long n = socket_.receive_newest(buffer_, timeout, &from, spin);
   if (n <= 0) return false;
   const auto size = static_cast<std::size_t>(n);
   if (size > buffer_.size() ||

@@ -33,9 +33,11 @@ class UdpSocket {
 
   std::uint16_t local_port() const;
   // Waits up to `timeout` for a datagram, then drains the socket keeping the newest one.
-  // Returns its size, 0 on timeout, -1 on an error.
+  // Polls without sleeping for the first `spin` of the wait: a reply due within microseconds
+  // is then not delayed by a wake-up. Returns its size, 0 on timeout, -1 on an error.
   long receive_newest(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout,
-                      sockaddr_in* from);
+                      sockaddr_in* from,
+                      std::chrono::microseconds spin = std::chrono::microseconds(0));
   bool send_to(std::span<const std::uint8_t> bytes, const sockaddr_in& to);
   int descriptor() const { return fd_; }
 
@@ -77,7 +79,8 @@ class FriControllerSocket {
   FriControllerSocket(const std::string& remote_host, std::uint16_t remote_port);
 
   bool send(const Measurement& measurement);
-  bool receive(Command* out, std::chrono::microseconds timeout);
+  bool receive(Command* out, std::chrono::microseconds timeout,
+               std::chrono::microseconds spin = std::chrono::microseconds(0));
   std::uint64_t dropped() const { return dropped_; }
 
  private:

@@ -69,9 +69,8 @@ std::vector<CatchCell> measure_catch_map(const SceneParameters& scene_parameters
       for (int d = 0; d < o.passes; ++d) {
         const double direction = std::numbers::pi / 2 * (d % 4);
         const double run_up = 0.00037 * d;
-        c.caught +=
-            catch_pass(cell, o, c.offset, c.speed, c.force, c.stiffness, c.feed_forward,
-                       direction, run_up);
+        c.caught += catch_pass(cell, o, c.offset, c.speed, c.force, c.stiffness, c.feed_forward,
+                               direction, run_up);
         ++c.passes;
       }
       const int finished = ++done;
@@ -94,8 +93,8 @@ std::string catch_map_csv(const std::vector<CatchCell>& cells) {
   char line[160];
   for (const CatchCell& c : cells) {
     std::snprintf(line, sizeof line, "%.3f,%.1f,%.1f,%.0f,%d,%d,%d,%.4f\n", c.offset * 1000,
-                  c.speed * 1000, c.force, c.stiffness, c.feed_forward ? 1 : 0, c.passes,
-                  c.caught, c.probability());
+                  c.speed * 1000, c.force, c.stiffness, c.feed_forward ? 1 : 0, c.passes, c.caught,
+                  c.probability());
     out += line;
   }
   return out;

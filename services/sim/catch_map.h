@@ -23,12 +23,12 @@ struct CatchMapOptions {
   std::vector<double> forces{10, 20};                                              // N
   std::vector<double> stiffnesses{300, 1500};  // N/m across the motion
   std::vector<bool> feed_forward{false, true};
-  double friction = 0.3;                       // the scene's, for the feed-forward
-  int passes = 8;                              // per cell
-  double stiffness_along = 1500;               // N/m
-  double stiffness_z = 100;                    // N/m (the agent's)
-  double chord = 0.02;                         // m, centred on the hole
-  double dwell = 0.5;                          // s held at the chord's end
+  double friction = 0.3;          // the scene's, for the feed-forward
+  int passes = 8;                 // per cell
+  double stiffness_along = 1500;  // N/m
+  double stiffness_z = 100;       // N/m (the agent's)
+  double chord = 0.02;            // m, centred on the hole
+  double dwell = 0.5;             // s held at the chord's end
   int threads = 2;
 };
 

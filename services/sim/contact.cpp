@@ -51,8 +51,8 @@ std::pair<double, Point2> polyline_distance(const Point2& p, const std::array<Po
 Point2 radial(const Eigen::Vector3d& point, double x, double y, Eigen::Vector3d& radial_unit) {
   const Eigen::Vector2d planar(point.x() - x, point.y() - y);
   const double r = planar.norm();
-  radial_unit = r > 1e-12 ? Eigen::Vector3d(planar.x() / r, planar.y() / r, 0)
-                          : Eigen::Vector3d::UnitX();
+  radial_unit =
+      r > 1e-12 ? Eigen::Vector3d(planar.x() / r, planar.y() / r, 0) : Eigen::Vector3d::UnitX();
   return {r, point.z()};
 }
 
@@ -66,10 +66,9 @@ Distance hole_distance(const Hole& h, const Eigen::Vector3d& point) {
   const std::array<Point2, 5> line{Point2(1.0, 0), Point2(top_radius, 0), Point2(h.radius, lip),
                                    Point2(h.radius, -h.depth), Point2(0, -h.depth)};
   const double slope = chamfered ? std::hypot(h.width, h.drop) : 1.0;
-  const std::array<Point2, 4> normals{Point2(0, 1),
-                                      chamfered ? Point2(-h.drop / slope, h.width / slope)
-                                                : Point2(-1, 0),
-                                      Point2(-1, 0), Point2(0, 1)};
+  const std::array<Point2, 4> normals{
+      Point2(0, 1), chamfered ? Point2(-h.drop / slope, h.width / slope) : Point2(-1, 0),
+      Point2(-1, 0), Point2(0, 1)};
   double bore = h.radius;
   if (chamfered && p.y() > -h.drop) bore += h.width * (p.y() + h.drop) / h.drop;
   const bool in_bore = p.y() > -h.depth && p.x() < bore;
@@ -108,7 +107,7 @@ int reduce(Candidate* candidates, int count) {
     if (candidates[i].distance < candidates[deepest].distance) deepest = i;
   }
   std::swap(candidates[0], candidates[deepest]);
-  std::array<double, 4 * kCirclePoints * (1 + kMaxHoles)> nearest{};
+  std::array<double, 4 * kCirclePoints*(1 + kMaxHoles)> nearest{};
   for (int i = 1; i < count; ++i) nearest[static_cast<std::size_t>(i)] = 1e300;
   for (int kept = 1; kept < kMaxContacts; ++kept) {
     const Candidate& last = candidates[kept - 1];
@@ -166,7 +165,7 @@ int collide_plate_pin(const mjModel* m, const mjData* d, mjContact* con, int pla
   const Rotation pin_rotation(d->geom_xmat + 9 * pin);
   const Translation pin_origin(d->geom_xpos + 3 * pin);
 
-  std::array<Candidate, 4 * kCirclePoints * (1 + kMaxHoles)> candidates;
+  std::array<Candidate, 4 * kCirclePoints*(1 + kMaxHoles)> candidates;
   int count = 0;
   const double tip = -shape.length / 2;
 
@@ -184,8 +183,8 @@ int collide_plate_pin(const mjModel* m, const mjData* d, mjContact* con, int pla
       const Distance distance = plate_distance(holes.data(), hole_count, local);
       if (distance.value >= margin) continue;
       const Eigen::Vector3d normal = plate_rotation * distance.normal;
-      candidates[static_cast<std::size_t>(count++)] = {world - normal * distance.value / 2,
-                                                       normal, distance.value};
+      candidates[static_cast<std::size_t>(count++)] = {world - normal * distance.value / 2, normal,
+                                                       distance.value};
     }
   }
 

@@ -19,6 +19,8 @@ Teacher::Teacher(const Scene& scene, const ToolVector& start, bool rotate,
   belief_ += Eigen::Vector2d(random_.normal(), random_.normal()) * options.belief_error;
   angle_ = 2 * std::numbers::pi * random_.uniform();
   approach_ = last_target_ = start.head<2>();
+  // A person searches about twice as far from their guess as they started from it.
+  restart_radius_ = 2 * (belief_ - start.head<2>()).norm() + 0.002;
 }
 
 ToolVector Teacher::hand_force(const ToolVector& pose, const ToolVector& velocity, double time) {
@@ -42,8 +44,16 @@ ToolVector Teacher::hand_force(const ToolVector& pose, const ToolVector& velocit
       const double turn = step / std::max(radius_, 0.002);
       angle_ += turn;
       radius_ += o.pitch * turn / (2 * std::numbers::pi);
-      belief_ += Eigen::Vector2d(random_.normal(), random_.normal()) * 0.00003;
+      belief_ += Eigen::Vector2d(random_.normal(), random_.normal()) * 0.00001;
       approach_ = belief_;
+      if (radius_ > restart_radius_) {
+        // Back past where they started: start over from the middle, the spiral shifted by half
+        // a pitch so that its loops pass where the last ones did not.
+        approach_ = belief_ + radius_ * Eigen::Vector2d(std::cos(angle_), std::sin(angle_));
+        const double shift = 2 * std::numbers::pi * random_.uniform();
+        belief_ += 0.5 * o.pitch * Eigen::Vector2d(std::cos(shift), std::sin(shift));
+        radius_ = 0.001;
+      }
     }
     jitter_ = 0.8 * jitter_ + Eigen::Vector2d(random_.normal(), random_.normal()) * o.tremor * 0.6;
     next_update_ += o.sample_period;

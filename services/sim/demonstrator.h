@@ -27,14 +27,14 @@ struct TeacherOptions {
   double felt_hold = 1.0;       // s the hand holds still and presses before sweeping on
   double hand_stiffness = 500;  // N/m: a human arm's endpoint stiffness (Mussa-Ivaldi 1985)
   double hand_damping_ratio = 0.9;
-  double hand_effort = 4.5;       // N pushed along the sweep: about the sliding friction it meets
-  double belief_fraction = 0.35;  // how far from the start towards the hole the teacher guesses
-  double belief_error = 0.003;    // m, std of the guess
-  double tremor = 0.0002;         // m, std of the hand's jitter around its target
-  double turn_amplitude = 0.12;   // rad (socket): back-and-forth about z
-  double turn_period = 4.0;       // s
-  double sample_period = 0.01;    // s between recorded samples
-  double max_time = 240;          // s: give up
+  double hand_effort = 4.5;      // N pushed along the sweep: about the sliding friction it meets
+  double belief_fraction = 0.5;  // how far from the start towards the hole the teacher guesses
+  double belief_error = 0.003;   // m, std of the guess
+  double tremor = 0.0002;        // m, std of the hand's jitter around its target
+  double turn_amplitude = 0.12;  // rad (socket): back-and-forth about z
+  double turn_period = 4.0;      // s
+  double sample_period = 0.01;   // s between recorded samples
+  double max_time = 400;         // s: give up
 };
 
 // The teacher's hand, step by step: the force it puts on the tool.
@@ -61,6 +61,7 @@ class Teacher {
   Eigen::Vector2d jitter_ = Eigen::Vector2d::Zero();
   static constexpr double kTurnLever = 0.05;  // m: the hand's grip about the tool axis
   Eigen::Vector2d approach_;                  // where the straight approach has got to
+  double restart_radius_ = 0;                 // m: a spiral wider than this starts over
   Eigen::Vector2d last_target_;
   Eigen::Vector2d direction_ = Eigen::Vector2d::UnitX();  // of the sweep
   double felt_since_ = -1;  // s when the hand felt the hole and stopped; < 0: sweeping

@@ -427,7 +427,10 @@ int main(int argc, char** argv) {
       const auto left =
           std::chrono::duration_cast<std::chrono::microseconds>(wait_until - Clock::now());
       if (left.count() <= 0) break;
-      if (socket->receive(&command, left) && command.header.reflected_sequence == sequence)
+      // Lockstep: the answer is usually due within tens of microseconds, less than waking up
+      // from a sleep costs; spin for it a while first.
+      const auto spin = realtime ? std::chrono::microseconds(0) : std::chrono::microseconds(300);
+      if (socket->receive(&command, left, spin) && command.header.reflected_sequence == sequence)
         answered = true;
     }
     krc.advance(answered ? &command : nullptr, seconds_since(start));

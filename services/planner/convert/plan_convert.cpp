@@ -128,6 +128,7 @@ plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& 
       o.step_length = message.random_walk().step_length();
       o.length = message.random_walk().length();
       if (message.random_walk().turn_std() != 0) o.turn_std = message.random_walk().turn_std();
+      o.confined = !message.random_walk().unconfined();
       if (message.random_walk().match_samples() != 0) {
         o.match_samples = checked_count(message.random_walk().match_samples(),
                                         path + ".random_walk.match_samples");
@@ -201,6 +202,7 @@ v1::PlanOptions to_proto(const plan::PlanRequest& request) {
     out.mutable_random_walk()->set_length(w->length);
     out.mutable_random_walk()->set_turn_std(w->turn_std);
     out.mutable_random_walk()->set_match_samples(static_cast<std::uint32_t>(w->match_samples));
+    out.mutable_random_walk()->set_unconfined(!w->confined);
   }
   v1::TimingOptions* t = out.mutable_timing();
   t->set_speed(request.timing.speed);

@@ -169,7 +169,7 @@ GeometricPath random_walk_path(const learn::Skill& skill, const RandomWalkOption
     for (Eigen::Index a = 0; a < d; ++a) noise[a] = random.normal();
     heading = (heading + options.turn_std * noise).normalized();
     // Outside the 3-sigma region: turn back towards the mean.
-    if (region.mahalanobis_squared(position + step * heading) > 9.0) {
+    if (options.confined && region.mahalanobis_squared(position + step * heading) > 9.0) {
       heading = ((mean - position).normalized() + 0.3 * noise).normalized();
     }
     position += step * heading;

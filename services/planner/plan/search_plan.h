@@ -40,12 +40,14 @@ struct SpiralOptions {
   double max_radius = 0;  // m; 0 = from the skill's spread
 };
 
-// Correlated random walk confined to the skill's exploration region (Abu-Dakka et al. 2014).
+// Correlated random walk (Abu-Dakka et al. 2014), confined to the skill's exploration region
+// or, unconfined, knowing only where to start (a searcher without demonstrations).
 struct RandomWalkOptions {
   double step_length = 0;  // m (scaled); 0 = the demonstrators' speed times 0.1 s
   double length = 0;       // m (scaled); 0 = the length of a TSHIX plan of match_samples points
   double turn_std = 0.6;   // rad: heading change per step
   int match_samples = kDefaultTshixSamples;
+  bool confined = true;
 };
 
 // Ergodic planning (paper Sec. III-B-2; ergodic.h has the maths).

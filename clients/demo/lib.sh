@@ -122,7 +122,7 @@ seek_campaign() {
     | grep --line-buffered '^trial' | sed -u "s|^|  $name: |" &
   local sim=$!
   seek_children+=($sim)
-  "$seek_bin/seek-agent" --fri-listen "127.0.0.1:$port" --planner "$seek_planner_address" "${agent_args[@]}" \
+  "$seek_bin/seek-agent" --fri-listen "127.0.0.1:$port" --planner "$seek_planner_address" --fri-spin 200 "${agent_args[@]}" \
     >"$seek_logs/$name-agent.log" 2>&1 || seek_fail "seek-agent ($name) failed"
   wait "$sim" || true  # the pipeline's status is sed's: the trial lines were shown
 }

@@ -30,7 +30,7 @@ struct VerifyArguments {
   std::vector<std::string> journals;
   std::vector<std::string> truths;
   std::string format = "table";
-  std::string curves;  // SVG of success against time
+  std::string curves;            // SVG of success against time
   double force_tolerance = 0.5;  // N between the two peak forces
 };
 
@@ -52,8 +52,8 @@ std::map<TrialKey, v1::TrialTruth> read_truths(const std::vector<std::string>& p
         throw InputError(where, "is not a TrialTruth line (" + status.ToString() + ")");
       }
       if (!truths.emplace(TrialKey{truth.campaign(), truth.trial()}, truth).second) {
-        throw InputError(where, "repeats campaign " + std::to_string(truth.campaign()) +
-                                    " trial " + std::to_string(truth.trial()));
+        throw InputError(where, "repeats campaign " + std::to_string(truth.campaign()) + " trial " +
+                                    std::to_string(truth.trial()));
       }
     }
   }
@@ -149,7 +149,8 @@ void run_verify(const VerifyArguments& args) {
   std::map<std::string, LabelSummary> labels;
   for (const Pair& p : pairs) {
     const std::string why = disagreement(p, args.force_tolerance);
-    if (!why.empty()) problems.push_back(p.record.trial_id() + " (" + p.record.label() + "): " + why);
+    if (!why.empty())
+      problems.push_back(p.record.trial_id() + " (" + p.record.label() + "): " + why);
     LabelSummary& s = labels[p.record.label()];
     ++s.trials;
     const bool within = p.truth.started_within_catch();
@@ -167,11 +168,11 @@ void run_verify(const VerifyArguments& args) {
   table.header({"label", "seated", "starts within catch", "seated, other starts",
                 "median s to seat", "failures"});
   for (const auto& [label, s] : labels) {
-    table.row({label, rate(s.seated, s.trials),
-               std::to_string(s.within_catch) + " (" + std::to_string(s.seated_within_catch) +
-                   " seated)",
-               rate(s.seated - s.seated_within_catch, s.trials - s.within_catch),
-               median_time(s.times), failure_text(s)});
+    table.row(
+        {label, rate(s.seated, s.trials),
+         std::to_string(s.within_catch) + " (" + std::to_string(s.seated_within_catch) + " seated)",
+         rate(s.seated - s.seated_within_catch, s.trials - s.within_catch), median_time(s.times),
+         failure_text(s)});
   }
   if (args.format == "csv") {
     std::printf("%s", table.csv().c_str());
@@ -187,7 +188,8 @@ void run_verify(const VerifyArguments& args) {
   }
 
   if (!problems.empty()) {
-    for (const std::string& p : problems) std::fprintf(stderr, "seekctl: disagreement: %s\n", p.c_str());
+    for (const std::string& p : problems)
+      std::fprintf(stderr, "seekctl: disagreement: %s\n", p.c_str());
     throw InputError("verify", std::to_string(problems.size()) + " of " +
                                    std::to_string(pairs.size() + truths.size()) +
                                    " trials disagree between journal and truth (listed above); "
@@ -215,8 +217,9 @@ void add_verify_command(CLI::App& app, Action& run) {
       ->check(CLI::IsMember({"table", "csv", "markdown"}))
       ->capture_default_str();
   verify->add_option("--curves", args->curves, "Also draw success against time as SVG here");
-  verify->add_option("--force-tolerance", args->force_tolerance,
-                     "N the two peak forces may differ by (or 5 %)")
+  verify
+      ->add_option("--force-tolerance", args->force_tolerance,
+                   "N the two peak forces may differ by (or 5 %)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   verify->callback([&run, args] { run = [args] { run_verify(*args); }; });

@@ -202,8 +202,9 @@ void Agent::fri_loop() {
   double stopped_time = 0;
   const std::uint32_t max_trials = settings_.config.max_trials();
   int silent = 0;  // receive timeouts in a row
+  const std::chrono::microseconds spin(settings_.config.fri_spin_us());
   while (true) {
-    if (!socket_->receive(&measurement, std::chrono::milliseconds(100))) {
+    if (!socket_->receive(&measurement, std::chrono::milliseconds(100), spin)) {
       // Half a second without a measurement: the controller is gone; the trial cannot go on.
       if (++silent == 5) runner_->connection_lost();
       if (stop_requested_ && runner_->phase() == control::Phase::kIdle) break;

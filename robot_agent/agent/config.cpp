@@ -85,6 +85,8 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
   if (c.flight_recorder_cycles() == 0) c.set_flight_recorder_cycles(5000);
   if (c.flight_recorder_cycles() > 600000)
     throw InputError("flight_recorder_cycles", "must be at most 600000");
+  if (c.fri_spin_us() > 500)
+    throw InputError("fri_spin_us", "must be at most 500 (us of a 1000 us period)");
 
   for (char ch : c.label()) {
     if (static_cast<unsigned char>(ch) < 0x20) {

@@ -91,6 +91,11 @@ int main(int argc, char** argv) {
   app.add_option("--state-rate", state_rate, "RobotState samples per second, 10-100 (default 50)")
       ->group("Fleet telemetry (Cyclone DDS)");
   app.add_flag("--realtime-priority", realtime, "SCHED_FIFO and locked memory for the FRI thread");
+  unsigned fri_spin_us = 0;
+  app.add_option("--fri-spin", fri_spin_us,
+                 "us to poll for the next measurement before sleeping, 0-500: for a simulator in "
+                 "lockstep (default 0)")
+      ->check(CLI::Range(0u, 500u));
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
@@ -126,6 +131,7 @@ int main(int argc, char** argv) {
     if (!fleet.config.empty()) config.mutable_telemetry()->set_dds_config(fleet.config);
     if (state_rate != 0) config.mutable_telemetry()->set_state_rate(state_rate);
     if (realtime) config.set_realtime_priority(true);
+    if (fri_spin_us > 0) config.set_fri_spin_us(fri_spin_us);
     if (constant_stiffness) config.mutable_controller()->set_motion_aligned_stiffness(false);
     if (no_feed_forward) config.mutable_plan()->set_without_feed_forward(true);
     if (const auto kind = seek::planner_kind(planner_type))

@@ -59,6 +59,7 @@ void TrialRunner::begin_trial(const RobotState& state) {
   record_.start_pose = state.pose;
   io_.event(record_);
   outcome_pending_ = true;
+  force_.reset();
   continuations_ = 0;
   outcome_ = fri::TrialOutcome::kNone;
   phase_time_ = 0;
@@ -103,10 +104,6 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
   const ToolVector step = state.pose - last_pose_;
   record_.path_covered += std::hypot(step[0], step[1], kRotationLength * step[3]);
   last_pose_ = state.pose;
-  // The force as the limit sees it: low-passed, so that a contact's 1 ms impact spike counts
-  // for what it transmits, not for its peak.
-  force_.add(state.wrench.head<3>().norm(), dt);
-  record_.max_force = force_.peak();
 
   if (state.fri_state != fri::State::kCommand) {
     finish(state.quality < fri::Quality::kOk ? fri::TrialOutcome::kLinkQuality
@@ -161,7 +158,10 @@ ImpedanceCommand TrialRunner::touching_command(const RobotState& state) {
   c.setpoint[2] = start_z_ - settings_.touch_speed * phase_time_;
   c.stiffness[2] = settings_.touch_stiffness;
   if (state.wrench[2] >= settings_.touch_force) {
-    contact_z_ = state.pose[2];
+    // A surface deeper below the start than the engagement depth is a bore's bottom: the start
+    // lay over the hole and the tool went in. The start then stands for the surface.
+    const bool in_a_hole = start_z_ - state.pose[2] >= settings_.success_depth;
+    contact_z_ = in_a_hole ? start_z_ : state.pose[2];
     record_.contact_height = contact_z_;
     controller_.set_contact_height(contact_z_);
     phase_ = Phase::kRunning;
@@ -203,6 +203,12 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
   if (state.fri_state == fri::State::kCommand) {
     wrench_sum_ += state.wrench;
     ++wrench_count_;
+    // The trial's peak force, over all of its command mode (as seek-sim counts it); the force
+    // limit watches the same low-passed force.
+    if (outcome_pending_ && phase_ != Phase::kRecording) {
+      force_.add(state.wrench.head<3>().norm(), dt);
+      record_.max_force = force_.peak();
+    }
   }
   ImpedanceCommand command = hold_command(state.commanded, controller_.settings());
   fri::RemoteState remote = fri::RemoteState::kIdle;
@@ -245,7 +251,6 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
         last_pose_ = state.pose;
         trial_time_ = 0;
         deep_time_ = deviation_time_ = bad_link_time_ = 0;
-        force_.reset();
         next_recording_ = 0;
         phase_ = settings_.recording ? Phase::kRecording : Phase::kTouching;
         phase_time_ = 0;

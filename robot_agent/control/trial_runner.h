@@ -7,7 +7,9 @@
 //   ready        remote kReady(n); mirroring until the controller enters command mode
 //   touching     the setpoint descends until the surface pushes back: the contact height, from
 //                which the press (a setpoint below it) and success are measured; no surface
-//                within the touch travel ends the trial (kNoContact)
+//                within the touch travel ends the trial (kNoContact); a surface deeper than the
+//                success depth below the start is a bore's bottom (the start was over the hole,
+//                which the program places within that depth of the surface)
 //   running      the plan, through SearchController and CommandFilter; monitors:
 //                success (seated to the engagement depth below the contact height for the hold
 //                time), force (fri::PeakForce's low-pass),
@@ -40,7 +42,7 @@ struct TrialSettings {
   double touch_speed = 0.005;      // m/s the setpoint descends to find the surface
   double touch_stiffness = 1000;   // N/m along z while touching
   double touch_force = 2;          // N pushing back that marks the surface
-  double touch_travel = 0.01;      // m below the start without a surface: no contact
+  double touch_travel = 0.03;      // m below the start without a surface: no contact
   double deviation_limit = 0.025;  // m between setpoint and tool in the plane
   double deviation_time = 0.1;     // s it may last
   double link_grace = 0.02;        // s of link quality below OK tolerated

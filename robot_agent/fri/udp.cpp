@@ -118,9 +118,10 @@ bool UdpSocket::send_to(std::span<const std::uint8_t> bytes, const sockaddr_in& 
 FriRemoteSocket::FriRemoteSocket(const std::string& host, std::uint16_t port)
     : socket_(host, port) {}
 
-bool FriRemoteSocket::receive(Measurement* out, std::chrono::microseconds timeout) {
+bool FriRemoteSocket::receive(Measurement* out, std::chrono::microseconds timeout,
+                              std::chrono::microseconds spin) {
   sockaddr_in from{};
-  const long n = socket_.receive_newest(buffer_, timeout, &from);
+  const long n = socket_.receive_newest(buffer_, timeout, &from, spin);
   if (n <= 0) return false;
   const auto size = static_cast<std::size_t>(n);
   const DecodeError error = size > buffer_.size()

@@ -57,7 +57,8 @@ class FriRemoteSocket {
 
   // The newest valid measurement within `timeout`: true and `out` filled, or false (timeout).
   // Malformed datagrams are counted and dropped.
-  bool receive(Measurement* out, std::chrono::microseconds timeout);
+  bool receive(Measurement* out, std::chrono::microseconds timeout,
+               std::chrono::microseconds spin = std::chrono::microseconds(0));
   // The answer to the last measurement's sender.
   bool send(const Command& command);
   std::uint16_t port() const { return socket_.local_port(); }

@@ -50,6 +50,44 @@ TEST(TrialRunner, AStraightPlanOverTheHoleSucceeds) {
   expect_clean(loop);
 }
 
+TEST(TrialRunner, TheTouchFindsTheSurfaceAndSuccessIsMeasuredFromIt) {
+  ControlLoop loop(campaign_from(-0.006), {});
+  auto plan = straight_plan(ToolVector(0.012, 0, 0, 0), 4.0);
+  loop.io.offer(plan.get());
+  ASSERT_TRUE(loop.run_trial(10000));
+  const TrialEvent* outcome = loop.io.outcome();
+  EXPECT_EQ(outcome->outcome, fri::TrialOutcome::kSuccess);
+  // The program starts the tool 0.5 mm above the surface (z = 0); the face touches it.
+  EXPECT_NEAR(outcome->contact_height, 0.0, 2e-5);
+  EXPECT_GT(outcome->max_force, 5.0);  // the press, low-passed
+  expect_clean(loop);
+}
+
+TEST(TrialRunner, AStartOverTheHoleSeatsWhileTouching) {
+  ControlLoop loop(campaign_from(0.0), {});
+  auto plan = straight_plan(ToolVector(0.005, 0, 0, 0), 2.0);
+  loop.io.offer(plan.get());
+  ASSERT_TRUE(loop.run_trial(10000));
+  EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kSuccess);
+  for (int i = 0; i < 100; ++i) loop.cycle();
+  const auto truth = loop.program.take_completed();
+  ASSERT_EQ(truth.size(), 1u);
+  EXPECT_TRUE(truth[0].inserted);
+  EXPECT_TRUE(truth[0].started_within_catch);
+  expect_clean(loop);
+}
+
+TEST(TrialRunner, NoSurfaceWithinTheTouchTravelEndsTheTrial) {
+  sim::CampaignOptions campaign = campaign_from(-0.012);
+  campaign.start_height = 0.05;  // 50 mm up: the touch gives up after 30 mm
+  ControlLoop loop(campaign, {});
+  auto plan = straight_plan(ToolVector(0.005, 0, 0, 0), 2.0);
+  loop.io.offer(plan.get());
+  ASSERT_TRUE(loop.run_trial(20000));
+  EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kNoContact);
+  expect_clean(loop);
+}
+
 TEST(TrialRunner, APlanThatRunsOutWithoutContinuationsIsExhausted) {
   TrialSettings settings;
   settings.max_continuations = 0;

@@ -70,5 +70,28 @@ TEST(SeekctlPlot, WrongInputsAreExitCodeTwoWithWhatToDo) {
   EXPECT_EQ(none.exit_code, 2);
 }
 
+TEST(SeekctlPlot, DrawsTheCatchMapAndNamesABadOne) {
+  const std::string dir = testing::scratch_directory("SeekctlPlot.CatchMap");
+  const std::string map = std::string(SEEK_SOURCE_DIR) + "/docs/figures/catch-map.csv";
+  const auto good =
+      run_process({binary("seekctl"), "plot", "catch-map", map, "-o", dir + "/catch.svg"});
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_THAT(read_file(dir + "/catch.svg"), HasSubstr("P(seated) of a pass over the hole"));
+  std::ofstream(dir + "/short.csv") << "offset_mm,speed_mm_s\n0,2\n";
+  const auto missing = run_process(
+      {binary("seekctl"), "plot", "catch-map", dir + "/short.csv", "-o", dir + "/x.svg"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("short.csv:1"));
+  EXPECT_THAT(missing.err, HasSubstr("force_n"));
+  std::ofstream(dir + "/over.csv")
+      << "offset_mm,speed_mm_s,force_n,stiffness_n_m,feed_forward,passes,caught,p_caught\n"
+         "0,2,10,300,0,4,5,1.25\n";
+  const auto over = run_process(
+      {binary("seekctl"), "plot", "catch-map", dir + "/over.csv", "-o", dir + "/x.svg"});
+  EXPECT_EQ(over.exit_code, 2);
+  EXPECT_THAT(over.err, HasSubstr("over.csv:2"));
+  EXPECT_THAT(over.err, HasSubstr("caught must lie in 0..passes"));
+}
+
 }  // namespace
 }  // namespace seek

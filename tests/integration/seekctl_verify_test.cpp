@@ -1,0 +1,87 @@
+// seekctl verify: a campaign's journal against seek-sim's ground truth (fixtures from a real
+// table1 run): agreement tabulated, and every kind of disagreement named with exit code 2.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "services/base/files.h"
+#include "tests/support/process.h"
+
+namespace seek {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kFixtures = std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/campaigns/";
+const std::string kJournal = kFixtures + "peg.journal";
+const std::string kTruth = kFixtures + "peg.truth.jsonl";
+
+testing::ProcessResult verify(const std::string& journal, const std::string& truth,
+                              std::vector<std::string> extra = {}) {
+  std::vector<std::string> args{testing::binary("seekctl"), "verify", "--journal", journal,
+                                "--truth", truth};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return testing::run_process(args);
+}
+
+// The truth fixture with `from` replaced by `to` in its line for trial 2 (the seated one).
+std::string altered_truth(const std::string& dir, const std::string& from, const std::string& to) {
+  std::string text = read_text_file(kTruth);
+  const std::size_t line = text.find("{\"trial\":2,");
+  const std::size_t at = text.find(from, line);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const std::string path = dir + "/truth.jsonl";
+  write_text_file(path, text);
+  return path;
+}
+
+TEST(SeekctlVerify, AgreeingWitnessesGiveTheTable) {
+  const std::string dir = testing::scratch_directory("SeekctlVerify.Agree");
+  const auto result = verify(kJournal, kTruth, {"--curves", dir + "/time.svg"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_THAT(result.err, HasSubstr("agree on all 3 trials"));
+  EXPECT_THAT(result.out, HasSubstr("table1/tshix-300"));
+  EXPECT_THAT(result.out, HasSubstr("1/3 [6%, 79%]"));  // seated, with its Wilson interval
+  EXPECT_THAT(result.out, HasSubstr("passed near"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/time.svg"));
+  const auto markdown = verify(kJournal, kTruth, {"--format", "markdown"});
+  ASSERT_EQ(markdown.exit_code, 0) << markdown.err;
+  EXPECT_THAT(markdown.out, HasSubstr("| label | seated |"));
+  EXPECT_THAT(markdown.out, HasSubstr("| --- |"));
+}
+
+TEST(SeekctlVerify, ADisagreementNamesTheTrialAndFails) {
+  const std::string dir = testing::scratch_directory("SeekctlVerify.Disagree");
+  const auto seated = verify(kJournal, altered_truth(dir, "\"inserted\":true", "\"inserted\":false"));
+  EXPECT_EQ(seated.exit_code, 2);
+  EXPECT_THAT(seated.err, HasSubstr("robot-1/1797442251/2"));
+  EXPECT_THAT(seated.err, HasSubstr("the journal says success"));
+  const auto force = verify(kJournal, altered_truth(dir, "\"max_force\":", "\"max_force\":9"));
+  EXPECT_EQ(force.exit_code, 2);
+  EXPECT_THAT(force.err, HasSubstr("peak force"));
+}
+
+TEST(SeekctlVerify, MissingAndMalformedTruthAreNamed) {
+  const std::string dir = testing::scratch_directory("SeekctlVerify.Bad");
+  // Only trial 1's line: trials 2 and 3 are journalled without truth.
+  std::ifstream in(kTruth);
+  std::string first;
+  std::getline(in, first);
+  write_text_file(dir + "/one.jsonl", first + "\n");
+  const auto missing = verify(kJournal, dir + "/one.jsonl");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("robot-1/1797442251/3"));
+  EXPECT_THAT(missing.err, HasSubstr("no truth.jsonl line"));
+  write_text_file(dir + "/bad.jsonl", first + "\n{\"trial\": \"two\"}\n");
+  const auto malformed = verify(kJournal, dir + "/bad.jsonl");
+  EXPECT_EQ(malformed.exit_code, 2);
+  EXPECT_THAT(malformed.err, HasSubstr("bad.jsonl:2"));
+  EXPECT_THAT(malformed.err, HasSubstr("TrialTruth"));
+}
+
+}  // namespace
+}  // namespace seek

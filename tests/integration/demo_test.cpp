@@ -21,6 +21,8 @@ TEST(Demo, RunsTheWholeLoopAndLeavesItsFiles) {
        "--samples", "200", "--output", dir, "--bin", bin});
   ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
   EXPECT_THAT(demo.out, HasSubstr("trial 2/2:"));
+  // Both witnesses of every trial were compared.
+  EXPECT_THAT(demo.out + demo.err, HasSubstr("journal and truth agree on all 2 trials"));
   EXPECT_THAT(demo.out, HasSubstr("success table (seekctl stats, from seek-aggregator)"));
   EXPECT_THAT(demo.out, HasSubstr("planner  samples  feed_forward  successes"));
   EXPECT_THAT(demo.out, HasSubstr("2 trials"));

@@ -21,8 +21,8 @@ const std::string kTruth = kFixtures + "peg.truth.jsonl";
 
 testing::ProcessResult verify(const std::string& journal, const std::string& truth,
                               std::vector<std::string> extra = {}) {
-  std::vector<std::string> args{testing::binary("seekctl"), "verify", "--journal", journal,
-                                "--truth", truth};
+  std::vector<std::string> args{
+      testing::binary("seekctl"), "verify", "--journal", journal, "--truth", truth};
   args.insert(args.end(), extra.begin(), extra.end());
   return testing::run_process(args);
 }
@@ -56,7 +56,8 @@ TEST(SeekctlVerify, AgreeingWitnessesGiveTheTable) {
 
 TEST(SeekctlVerify, ADisagreementNamesTheTrialAndFails) {
   const std::string dir = testing::scratch_directory("SeekctlVerify.Disagree");
-  const auto seated = verify(kJournal, altered_truth(dir, "\"inserted\":true", "\"inserted\":false"));
+  const auto seated =
+      verify(kJournal, altered_truth(dir, "\"inserted\":true", "\"inserted\":false"));
   EXPECT_EQ(seated.exit_code, 2);
   EXPECT_THAT(seated.err, HasSubstr("robot-1/1797442251/2"));
   EXPECT_THAT(seated.err, HasSubstr("the journal says success"));

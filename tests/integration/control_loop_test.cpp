@@ -29,7 +29,7 @@ void expect_clean(const ControlLoop& loop) {
   EXPECT_EQ(loop.cell.warnings(), 0);
 }
 
-TEST(TrialRunner, AStraightPlanOverTheHoleSucceeds) {
+TEST(TrialRunner, AStraightPlanOverTheHoleSucceedsMeasuredFromTheTouchedSurface) {
   // Over the hole and past it: the tool lags the setpoint by its friction over the stiffness.
   ControlLoop loop(campaign_from(-0.006), {});
   auto plan = straight_plan(ToolVector(0.012, 0, 0, 0), 4.0);
@@ -40,6 +40,9 @@ TEST(TrialRunner, AStraightPlanOverTheHoleSucceeds) {
   EXPECT_GT(outcome->time_to_success, 0.3);
   EXPECT_GT(outcome->path_covered, 0.003);
   EXPECT_EQ(outcome->plans, 1);
+  // The touch found the surface: the program starts the tool 0.5 mm above it (z = 0).
+  EXPECT_NEAR(outcome->contact_height, 0.0, 2e-5);
+  EXPECT_GT(outcome->max_force, 5.0);  // the press, low-passed
   EXPECT_EQ(loop.io.events[0].kind, TrialEvent::Kind::kBegin);
   EXPECT_EQ(loop.io.last_request.continuation, 0);
   for (int i = 0; i < 100; ++i) loop.cycle();
@@ -47,19 +50,6 @@ TEST(TrialRunner, AStraightPlanOverTheHoleSucceeds) {
   ASSERT_EQ(truth.size(), 1u);
   EXPECT_TRUE(truth[0].inserted);
   EXPECT_EQ(truth[0].agent_outcome, fri::TrialOutcome::kSuccess);
-  expect_clean(loop);
-}
-
-TEST(TrialRunner, TheTouchFindsTheSurfaceAndSuccessIsMeasuredFromIt) {
-  ControlLoop loop(campaign_from(-0.006), {});
-  auto plan = straight_plan(ToolVector(0.012, 0, 0, 0), 4.0);
-  loop.io.offer(plan.get());
-  ASSERT_TRUE(loop.run_trial(10000));
-  const TrialEvent* outcome = loop.io.outcome();
-  EXPECT_EQ(outcome->outcome, fri::TrialOutcome::kSuccess);
-  // The program starts the tool 0.5 mm above the surface (z = 0); the face touches it.
-  EXPECT_NEAR(outcome->contact_height, 0.0, 2e-5);
-  EXPECT_GT(outcome->max_force, 5.0);  // the press, low-passed
   expect_clean(loop);
 }
 

@@ -30,6 +30,9 @@ void add_trial_filter_options(CLI::App* command, v1::TrialFilter& filter) {
   command->add_option_function<std::string>(
       "--label", [f](const std::string& v) { f->set_label(v); },
       "Only trials of this label (seek-agent --label)");
+  command->add_option_function<std::string>(
+      "--skill-family", [f](const std::string& v) { f->set_skill_family(v); },
+      "Only trials of agents following this skill family");
   command->add_option_function<std::int64_t>(
       "--campaign", [f](std::int64_t v) { f->set_campaign(v); }, "Only this campaign id");
   command->add_option_function<double>(

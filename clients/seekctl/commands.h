@@ -31,5 +31,7 @@ void add_health_command(CLI::App& app, Action& run);
 void add_robots_command(CLI::App& app, Action& run);
 void add_trials_command(CLI::App& app, Action& run);
 void add_verify_command(CLI::App& app, Action& run);
+void add_refine_command(CLI::App& app, Action& run);
+void add_skills_command(CLI::App& app, Action& run);
 
 }  // namespace seek::cli

@@ -14,7 +14,7 @@ seek_add_library(seek_trace
 seek_add_library(seek_agent
   HEADERS agent.h config.h latest_value.h plan_client.h spsc_queue.h telemetry_publisher.h
   SOURCES plan_client.cpp agent.cpp config.cpp telemetry_publisher.cpp
-  DEPS seek_journal seek_telemetry seek_control seek_fri seek_learn seek_rpc seek_proto
-  PRIVATE_DEPS seek_trace seek_convert seek_plan seek_demonstration seek_base spdlog::spdlog gRPC::grpc++)
+  DEPS seek_journal seek_telemetry seek_control seek_fri seek_plan seek_learn seek_rpc seek_proto
+  PRIVATE_DEPS seek_trace seek_convert seek_demonstration seek_base spdlog::spdlog gRPC::grpc++)
 seek_add_executable(seek-agent SOURCES main.cpp
                     DEPS seek_agent seek_convert seek_learn seek_telemetry seek_rpc seek_base seek_proto CLI11::CLI11 spdlog::spdlog)

@@ -360,6 +360,12 @@ void Agent::handle(const AgentEvent& event) {
   r->set_max_force(e.max_force);
   r->set_contact_height(e.contact_height);
   r->set_plans(static_cast<std::uint32_t>(e.plans));
+  if (e.skill_id[0]) r->set_skill_id(e.skill_id.data());  // the version its plans came from
+  if (e.found && plans_) {
+    for (double v : plans_->motion_coordinates(e.found_position)) r->add_found_position(v);
+  }
+  r->set_plan_progress(e.plan_time);
+  r->set_skill_family(c.skill_family());
   v1::LoopTiming* timing = r->mutable_timing();
   timing->set_cycles(event.timing.cycles);
   timing->set_missed(event.timing.missed);

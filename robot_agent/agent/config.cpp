@@ -47,7 +47,7 @@ v1::AgentConfig read_config(const std::string& path) {
   return config;
 }
 
-AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
+AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* skill_message) {
   AgentSettings s;
   if (c.robot_id().empty()) c.set_robot_id("robot-1");
   for (char ch : c.robot_id()) {
@@ -168,16 +168,36 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill) {
                      "traces trials that run plans; recording mode runs none (unset one of them)");
   }
 
+  if (!c.skill_family().empty() && c.skill_registry().empty()) {
+    throw InputError("skill_registry",
+                     "is needed to follow skill family '" + c.skill_family() +
+                         "': the HOST:PORT of the seek-aggregator that keeps its versions");
+  }
+  if (c.continuation().empty()) c.set_continuation("repeat");
+  if (c.continuation() != "repeat" && c.continuation() != "bayes") {
+    throw InputError("continuation", "is '" + c.continuation() + "'; expected repeat or bayes");
+  }
+  if (c.continuation() == "bayes" && c.catch_map().empty()) {
+    throw InputError("catch_map",
+                     "is needed for Bayesian continuations: a seek-sim --catch-map CSV (the "
+                     "detection probability of a pass)");
+  }
+
   s.planner_name = "demonstration";  // recording: the teacher is the planner
   if (!s.trial.recording) {
-    if (c.skill().empty())
-      throw InputError("skill", "is needed to plan (or set record_demonstrations to record)");
     v1::Skill message;
-    convert::from_json(read_file(c.skill(), "skill"), c.skill(), &message);
+    if (skill_message) {
+      message = *skill_message;
+    } else if (c.skill().empty()) {
+      throw InputError("skill", "is needed to plan (or set record_demonstrations to record)");
+    } else {
+      convert::from_json(read_file(c.skill(), "skill"), c.skill(), &message);
+    }
+    const std::string source = skill_message ? "registry " + c.skill_registry() : c.skill();
     try {
       *skill = convert::from_proto(message, "skill");
     } catch (const InputError& e) {
-      throw InputError(c.skill() + ": " + e.where(), e.detail());
+      throw InputError(source + ": " + e.where(), e.detail());
     }
     s.skill_id = skill->id;
     // The plan options are checked against the skill now, not at the first trial.

@@ -12,7 +12,9 @@ namespace seek::agent {
 v1::AgentConfig read_config(const std::string& path);
 
 // Fills defaults and checks every field; InputError names the field ("trial.force_limit")
-// and what it must be. Loads the skill (unless recording) and checks it too.
-AgentSettings settle(v1::AgentConfig config, learn::Skill* skill);
+// and what it must be. Loads the skill (unless recording) and checks it too: `skill_message`
+// when given (a version the registry sent), else the file `skill`.
+AgentSettings settle(v1::AgentConfig config, learn::Skill* skill,
+                     const v1::Skill* skill_message = nullptr);
 
 }  // namespace seek::agent

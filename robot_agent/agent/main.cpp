@@ -9,6 +9,7 @@
 
 #include "robot_agent/agent/config.h"
 #include "services/base/error.h"
+#include "services/base/files.h"
 #include "services/base/planner_names.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
@@ -96,6 +97,22 @@ int main(int argc, char** argv) {
                  "us to poll for the next measurement before sleeping, 0-500: for a simulator in "
                  "lockstep (default 0)")
       ->check(CLI::Range(0u, 500u));
+  std::string skill_family, skill_registry, continuation, catch_map;
+  app.add_option("--skill-family", skill_family,
+                 "Follow this skill family: before each trial, its newest version from the "
+                 "registry (--skill, if given, is the version to start with)")
+      ->group("Fleet learning");
+  app.add_option("--skill-registry", skill_registry,
+                 "HOST:PORT of the seek-aggregator that keeps the family's versions")
+      ->group("Fleet learning");
+  app.add_option("--continuation", continuation,
+                 "repeat: a continuation plans the skill's distribution again (default); bayes: "
+                 "the posterior after not finding the hole along the plans so far")
+      ->check(CLI::IsMember({"repeat", "bayes"}))
+      ->group("Fleet learning");
+  app.add_option("--catch-map", catch_map,
+                 "seek-sim --catch-map CSV: the detection probability for bayes continuations")
+      ->group("Fleet learning");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
@@ -165,8 +182,26 @@ int main(int argc, char** argv) {
       config.mutable_plan()->mutable_random_walk()->set_unconfined(true);
     }
 
+    if (!skill_family.empty()) config.set_skill_family(skill_family);
+    if (!skill_registry.empty()) config.set_skill_registry(skill_registry);
+    if (!continuation.empty()) config.set_continuation(continuation);
+    if (!catch_map.empty()) config.set_catch_map(catch_map);
+
+    // Following a family without a starting version: the registry's newest, before anything.
+    std::optional<seek::v1::Skill> registered;
+    if (!config.skill_family().empty() && config.skill().empty() &&
+        config.record_demonstrations().empty()) {
+      if (config.skill_registry().empty()) seek::agent::settle(config, nullptr);  // says why
+      const auto& t = config.registry_tls();
+      auto registry = seek::v1::Aggregator::NewStub(
+          seek::rpc::open_client_channel(config.skill_registry(), {t.ca(), t.cert(), t.key()}));
+      registered = seek::agent::fetch_skill_version(
+          *registry, config.skill_family(),
+          config.planner_timeout() > 0 ? config.planner_timeout() : 10);
+    }
     seek::learn::Skill loaded;
-    seek::agent::AgentSettings settings = seek::agent::settle(config, &loaded);
+    seek::agent::AgentSettings settings =
+        seek::agent::settle(config, &loaded, registered ? &*registered : nullptr);
     std::unique_ptr<seek::agent::PlanClient> plans;
     if (!settings.trial.recording) {
       seek::agent::PlanClientOptions options;
@@ -181,6 +216,19 @@ int main(int argc, char** argv) {
       options.seed = settings.config.seed();
       options.robot_id = settings.config.robot_id();
       options.plan_folder = settings.config.plan_folder();
+      options.skill_family = settings.config.skill_family();
+      options.registry = settings.config.skill_registry();
+      const auto& t = settings.config.registry_tls();
+      options.registry_tls = {t.ca(), t.cert(), t.key()};
+      if (settings.config.continuation() == "bayes") {
+        const std::string& file = settings.config.catch_map();
+        options.bayes_detection = seek::plan::DetectionModel::from_catch_map(
+            seek::read_text_file(file), file, settings.controller.pressing_force,
+            settings.controller.stiffness_perpendicular, settings.controller.feed_forward);
+        // The skill must suit it (translations only): found out now, not at the first trial.
+        (void)seek::plan::non_detection_posterior(loaded, loaded.exploration.mixture, {},
+                                                  *options.bayes_detection);
+      }
       plans = std::make_unique<seek::agent::PlanClient>(std::move(options));
     }
     agent = std::make_unique<seek::agent::Agent>(std::move(settings));

@@ -10,7 +10,9 @@
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
+#include "services/planner/convert/skill_convert.h"
 #include "services/planner/plan/planner.h"
+#include "services/rpc/call_metrics.h"
 
 namespace seek::agent {
 namespace {
@@ -67,7 +69,71 @@ PlanClient::PlanClient(PlanClientOptions options) : options_(std::move(options))
   if (!options_.address.empty()) {
     planner_ = v1::Planner::NewStub(rpc::open_client_channel(options_.address, options_.tls));
   }
+  if (!options_.skill_family.empty()) {
+    registry_ =
+        v1::Aggregator::NewStub(rpc::open_client_channel(options_.registry, options_.registry_tls));
+  }
   thread_ = std::thread([this] { run(); });
+}
+
+v1::Skill fetch_skill_version(v1::Aggregator::Stub& registry, const std::string& family,
+                              double timeout) {
+  v1::GetSkillRequest request;
+  request.set_family(family);
+  grpc::ClientContext context;
+  rpc::set_deadline(context, timeout);
+  v1::Skill skill;
+  const grpc::Status status = registry.GetSkill(&context, request, &skill);
+  if (!status.ok()) {
+    throw std::runtime_error("the skill registry answers " +
+                             std::string(rpc::status_code_name(status.error_code())) + ": " +
+                             status.error_message());
+  }
+  return skill;
+}
+
+std::vector<double> PlanClient::motion_coordinates(const control::ToolVector& search) const {
+  std::vector<double> out;
+  for (std::size_t j = 0; j < options_.skill.motion.size(); ++j)
+    out.push_back(search[motion_column_[j]]);
+  return out;
+}
+
+void PlanClient::follow_family() {
+  v1::Skill message;
+  try {
+    message = fetch_skill_version(*registry_, options_.skill_family, options_.timeout);
+  } catch (const std::exception& e) {
+    spdlog::warn("skill family {}: {}; this trial plans with {}", options_.skill_family, e.what(),
+                 options_.skill.id);
+    return;
+  }
+  if (message.id() == options_.skill.id) return;
+  try {
+    learn::Skill skill = convert::from_proto(message, "skill");
+    if (skill.motion != options_.skill.motion || skill.wrench != options_.skill.wrench)
+      throw InputError("skill", "moves or pushes in other coordinates than the version running");
+    const plan::PlanRequest request = convert::from_proto(options_.options, "plan");
+    plan::validate_plan_request(skill, request);
+    spdlog::info("skill family {}: now {} (generation {}, {} found positions), was {}",
+                 options_.skill_family, skill.id, skill.lineage.generation,
+                 skill.lineage.evidence.found_positions, options_.skill.id);
+    options_.skill = std::move(skill);
+    options_.skill_message = std::move(message);
+  } catch (const InputError& e) {
+    spdlog::error("skill family {}: version {} refused ({}); keeping {}", options_.skill_family,
+                  message.id(), e.what(), options_.skill.id);
+  }
+}
+
+void PlanClient::add_posterior(v1::PlanOptions* options) const {
+  const plan::DensityGrid grid = plan::non_detection_posterior(
+      options_.skill, options_.skill.exploration.mixture, travelled_, *options_.bayes_detection);
+  v1::DensityGrid* g = options->mutable_density()->mutable_grid();
+  for (Eigen::Index i = 0; i < grid.lower.size(); ++i) g->add_lower(grid.lower[i]);
+  for (Eigen::Index i = 0; i < grid.upper.size(); ++i) g->add_upper(grid.upper[i]);
+  for (int c : grid.cells) g->add_cells(static_cast<std::uint32_t>(c));
+  for (Eigen::Index i = 0; i < grid.mass.size(); ++i) g->add_mass(grid.mass[i]);
 }
 
 PlanClient::~PlanClient() {
@@ -113,6 +179,7 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::executable(
   auto out = std::make_unique<control::ExecutablePlan>(plan.t, std::move(pose), std::move(wrench),
                                                        pressing);
   std::strncpy(out->plan_id.data(), message.id().c_str(), out->plan_id.size() - 1);
+  std::strncpy(out->skill_id.data(), message.skill_id().c_str(), out->skill_id.size() - 1);
   out->seed = message.options().seed();
   return out;
 }
@@ -124,6 +191,7 @@ v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
   if (request.continuation > 0) {
     for (size_t j = 0; j < options_.skill.motion.size(); ++j)
       options.add_start(request.start[motion_column_[j]]);
+    if (options_.bayes_detection) add_posterior(&options);
   }
   if (!planner_) {
     return convert::to_proto(
@@ -169,6 +237,10 @@ void PlanClient::run() {
       continue;
     }
     if (gave_up_trial_.load() != request.trial) gave_up_trial_ = -1;
+    if (request.continuation == 0) {
+      travelled_.clear();
+      if (registry_) follow_family();  // between trials, never during one
+    }
     const auto started = Clock::now();
     double backoff = 0.1;
     for (int attempt = 1; !stop_; ++attempt) {
@@ -178,6 +250,10 @@ void PlanClient::run() {
         std::unique_ptr<control::ExecutablePlan> plan = executable(message);
         plan->continuation = request.continuation;
         if (!options_.plan_folder.empty()) keep(message);
+        if (options_.bayes_detection) {
+          const plan::SearchPlan run = convert::from_proto(message, "plan");
+          travelled_.push_back({run.t, run.pose});
+        }
         spdlog::info(
             "trial {}: plan {} ({:.1f} s{})", request.trial, plan->plan_id.data(), plan->duration(),
             request.continuation ? ", continuation " + std::to_string(request.continuation) : "");

@@ -8,15 +8,19 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "robot_agent/agent/spsc_queue.h"
 #include "robot_agent/control/trial_runner.h"
+#include "seek/v1/aggregator.grpc.pb.h"
 #include "seek/v1/plan.pb.h"
 #include "seek/v1/planner.grpc.pb.h"
 #include "seek/v1/skill.pb.h"
 #include "services/planner/learn/skill.h"
+#include "services/planner/plan/continuation.h"
 #include "services/rpc/client_channel.h"
 
 namespace seek::agent {
@@ -32,7 +36,20 @@ struct PlanClientOptions {
   std::uint64_t seed = 0;
   std::string robot_id;
   std::string plan_folder;  // keep every plan as <plan id>.json here; empty: don't
+  // Follow a skill family: before each trial's first plan, the newest version from the registry
+  // (seek-aggregator). A version the robot cannot run is refused and the current one kept.
+  std::string skill_family;
+  std::string registry;
+  rpc::ClientTls registry_tls;
+  // Continuations plan the posterior after the plans run so far (plan/continuation.h) instead
+  // of the skill's distribution again.
+  std::optional<plan::DetectionModel> bayes_detection;
 };
+
+// The newest version of a skill family from the registry; throws std::runtime_error if it
+// cannot be had (the message says why).
+v1::Skill fetch_skill_version(v1::Aggregator::Stub& registry, const std::string& family,
+                              double timeout);
 
 // What a plan was, for the trial's record (read by the event thread).
 struct PlanIdentity {
@@ -57,6 +74,8 @@ class PlanClient {
   std::uint64_t seed_for(int trial, int continuation) const;
   // The plan (as the loop will run it) for a planner reply; throws on a plan it cannot run.
   std::unique_ptr<control::ExecutablePlan> executable(const v1::SearchPlan& plan) const;
+  // A search-frame pose in the skill's motion coordinates (as found_position records it).
+  std::vector<double> motion_coordinates(const control::ToolVector& search) const;
   std::uint64_t calls() const { return calls_.load(); }
   std::uint64_t failures() const { return failures_.load(); }
 
@@ -64,6 +83,9 @@ class PlanClient {
   void run();
   v1::SearchPlan fetch(const control::PlanRequest& request);
   void keep(const v1::SearchPlan& plan) const;
+  void follow_family();  // between trials: the family's newest version, if it changed
+  // The posterior after this trial's plans so far, as the continuation's density.
+  void add_posterior(v1::PlanOptions* options) const;
 
   PlanClientOptions options_;
   std::array<int, 4> motion_column_{};  // skill motion coordinate -> tool column
@@ -73,6 +95,8 @@ class PlanClient {
   SpscQueue<control::ExecutablePlan*, 16> ready_;
   SpscQueue<control::ExecutablePlan*, 64> retired_;
   std::unique_ptr<v1::Planner::Stub> planner_;  // null: plan in-process
+  std::unique_ptr<v1::Aggregator::Stub> registry_;
+  std::vector<plan::TravelledPath> travelled_;  // this trial's plans (plan client thread)
   std::atomic<int> gave_up_trial_{-1};
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> calls_{0}, failures_{0};

@@ -28,6 +28,7 @@ struct ExecutablePlan {
 
   // Identity of the plan, for records (fixed size: readable in the real-time thread).
   std::array<char, 40> plan_id{};
+  std::array<char, 40> skill_id{};  // the skill (version) it was planned from
   std::uint64_t seed = 0;
   int continuation = 0;
 

@@ -78,6 +78,7 @@ void TrialRunner::start_plan(ExecutablePlan* plan) {
   plan_time_ = 0;
   if (++record_.plans == 1) {
     record_.first_plan_id = plan->plan_id;
+    record_.skill_id = plan->skill_id;
     record_.seed = plan->seed;
   }
   record_.last_plan_id = plan->plan_id;
@@ -85,6 +86,7 @@ void TrialRunner::start_plan(ExecutablePlan* plan) {
 
 void TrialRunner::finish(fri::TrialOutcome outcome, bool ramp) {
   outcome_ = outcome;
+  record_.plan_time = plan_time_;
   phase_time_ = 0;
   phase_ = ramp ? Phase::kRampDown : Phase::kFinishing;
 }
@@ -117,6 +119,8 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
   deep_time_ = seated ? deep_time_ + dt : 0;
   if (deep_time_ >= settings_.success_hold) {
     record_.time_to_success = trial_time_;
+    record_.found = true;
+    record_.found_position = controller_.to_search(state.pose);
     finish(fri::TrialOutcome::kSuccess, true);
     return true;
   }

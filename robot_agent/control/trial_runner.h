@@ -89,7 +89,12 @@ struct TrialEvent {
   int plans = 0;
   std::array<char, 40> first_plan_id{};
   std::array<char, 40> last_plan_id{};
-  std::uint64_t seed = 0;  // of the first plan
+  std::array<char, 40> skill_id{};  // of the first plan: every plan of a trial has the same
+  std::uint64_t seed = 0;           // of the first plan
+  // Where the hole was (success only): the seated pose in the search frame.
+  bool found = false;
+  ToolVector found_position = ToolVector::Zero();
+  double plan_time = 0;  // s into the last plan when the trial ended
 };
 
 struct RecordingSample {

@@ -6,8 +6,8 @@ seek_add_library(seek_statistics
   DEPS seek_proto
   PRIVATE_DEPS seek_base Eigen3::Eigen)
 seek_add_library(seek_aggregator
-  HEADERS aggregator_server.h fleet_listener.h trial_store.h
-  SOURCES trial_store.cpp fleet_listener.cpp aggregator_server.cpp
+  HEADERS aggregator_server.h fleet_listener.h skill_registry.h trial_store.h
+  SOURCES trial_store.cpp skill_registry.cpp fleet_listener.cpp aggregator_server.cpp
   DEPS seek_statistics seek_telemetry seek_rpc seek_proto prometheus-cpp::core
-  PRIVATE_DEPS SQLiteCpp seek_base spdlog::spdlog)
+  PRIVATE_DEPS SQLiteCpp seek_convert seek_base spdlog::spdlog)
 seek_add_executable(seek-aggregator SOURCES main.cpp DEPS seek_aggregator seek_rpc seek_telemetry seek_base CLI11::CLI11)

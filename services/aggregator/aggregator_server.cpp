@@ -3,6 +3,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "services/aggregator/statistics.h"
+#include "services/base/wall_clock.h"
 #include "services/rpc/call.h"
 
 namespace seek::aggregate {
@@ -13,6 +14,8 @@ template <class F>
 auto from_store(F&& read) {
   try {
     return read();
+  } catch (const InputError&) {
+    throw;  // the request's fault, not the store's
   } catch (const std::runtime_error& e) {
     throw rpc::UnavailableError(std::string("the trial store cannot be read now (") + e.what() +
                                 "); retry");
@@ -64,11 +67,58 @@ grpc::Status AggregatorService::ListRobots(grpc::ServerContext* context,
                           });
 }
 
+grpc::Status AggregatorService::PublishSkill(grpc::ServerContext* context,
+                                             const v1::PublishSkillRequest* request,
+                                             v1::SkillVersion* reply) {
+  return rpc::handle_call(
+      &metrics_, context, rpc::CallRecord("PublishSkill", request->ByteSizeLong()),
+      [&](rpc::CallRecord& record) {
+        *reply = from_store([&] { return skills_.publish(*request, unix_seconds()); });
+        record.details = fmt::format(" family={} version={} skill={}", reply->family(),
+                                     reply->version(), reply->skill_id());
+      });
+}
+
+grpc::Status AggregatorService::ListSkills(grpc::ServerContext* context,
+                                           const v1::ListSkillsRequest* request,
+                                           v1::ListSkillsReply* reply) {
+  return rpc::handle_call(
+      &metrics_, context, rpc::CallRecord("ListSkills", request->ByteSizeLong()),
+      [&](rpc::CallRecord& record) {
+        for (auto& v : from_store([&] { return skills_.list(request->family()); }))
+          *reply->add_versions() = std::move(v);
+        record.reply_bytes = reply->ByteSizeLong();
+      });
+}
+
+grpc::Status AggregatorService::GetSkill(grpc::ServerContext* context,
+                                         const v1::GetSkillRequest* request, v1::Skill* reply) {
+  return rpc::handle_call(
+      &metrics_, context, rpc::CallRecord("GetSkill", request->ByteSizeLong()),
+      [&](rpc::CallRecord& record) {
+        if (request->family().empty()) throw InputError("family", "is missing");
+        auto skill = from_store([&] { return skills_.get(request->family(), request->version()); });
+        if (!skill) {
+          throw rpc::NotFoundError(
+              request->version() == 0
+                  ? fmt::format("the registry has no skill family '{}'; publish one with "
+                                "seekctl skills publish",
+                                request->family())
+                  : fmt::format("skill family '{}' has no version {}; seekctl skills lists them",
+                                request->family(), request->version()));
+        }
+        *reply = std::move(*skill);
+        record.details = fmt::format(" family={} skill={}", request->family(), reply->id());
+        record.reply_bytes = reply->ByteSizeLong();
+      });
+}
+
 AggregatorServer::AggregatorServer(const AggregatorOptions& options)
     : metrics_(kAggregatorServiceName),
       store_(std::make_unique<TrialStore>(options.database)),
+      skills_(std::make_unique<SkillRegistry>(options.database)),
       listener_(std::make_unique<FleetListener>(options.listener, *store_, *metrics_.registry())),
-      service_(std::make_unique<AggregatorService>(*store_, *listener_, metrics_)),
+      service_(std::make_unique<AggregatorService>(*store_, *skills_, *listener_, metrics_)),
       host_(std::make_unique<rpc::GrpcHost>(options, std::vector<grpc::Service*>{service_.get()},
                                             kAggregatorServiceName, metrics_.registry(),
                                             "seek-aggregator")) {}

@@ -8,6 +8,7 @@
 
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "services/aggregator/fleet_listener.h"
+#include "services/aggregator/skill_registry.h"
 #include "services/aggregator/trial_store.h"
 #include "services/rpc/call_metrics.h"
 #include "services/rpc/grpc_host.h"
@@ -19,18 +20,25 @@ inline constexpr std::uint32_t kDefaultListLimit = 20, kMaxListLimit = 1000;
 
 class AggregatorService final : public v1::Aggregator::Service {
  public:
-  AggregatorService(const TrialStore& store, const FleetListener& listener,
+  AggregatorService(const TrialStore& store, SkillRegistry& skills, const FleetListener& listener,
                     rpc::CallMetrics& metrics)
-      : store_(store), listener_(listener), metrics_(metrics) {}
+      : store_(store), skills_(skills), listener_(listener), metrics_(metrics) {}
   grpc::Status GetStats(grpc::ServerContext* context, const v1::StatsRequest* request,
                         v1::StatsReply* reply) override;
   grpc::Status ListTrials(grpc::ServerContext* context, const v1::ListTrialsRequest* request,
                           v1::ListTrialsReply* reply) override;
   grpc::Status ListRobots(grpc::ServerContext* context, const v1::ListRobotsRequest* request,
                           v1::ListRobotsReply* reply) override;
+  grpc::Status PublishSkill(grpc::ServerContext* context, const v1::PublishSkillRequest* request,
+                            v1::SkillVersion* reply) override;
+  grpc::Status ListSkills(grpc::ServerContext* context, const v1::ListSkillsRequest* request,
+                          v1::ListSkillsReply* reply) override;
+  grpc::Status GetSkill(grpc::ServerContext* context, const v1::GetSkillRequest* request,
+                        v1::Skill* reply) override;
 
  private:
   const TrialStore& store_;
+  SkillRegistry& skills_;
   const FleetListener& listener_;
   rpc::CallMetrics& metrics_;
 };
@@ -57,6 +65,7 @@ class AggregatorServer {
  private:
   rpc::CallMetrics metrics_;
   std::unique_ptr<TrialStore> store_;
+  std::unique_ptr<SkillRegistry> skills_;
   std::unique_ptr<FleetListener> listener_;
   std::unique_ptr<AggregatorService> service_;
   std::unique_ptr<rpc::GrpcHost> host_;

@@ -83,6 +83,7 @@ bool matches(const v1::TrialRecord& r, const v1::TrialFilter& f) {
   if (f.until() > 0 && r.finished_at() >= f.until()) return false;
   if (f.campaign() && r.campaign() != f.campaign()) return false;
   if (!f.label().empty() && r.label() != f.label()) return false;
+  if (!f.skill_family().empty() && r.skill_family() != f.skill_family()) return false;
   return true;
 }
 

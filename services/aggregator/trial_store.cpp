@@ -10,6 +10,7 @@ namespace seek::aggregate {
 namespace {
 
 // Columns are what queries filter on; `record` is the whole TrialRecord (protobuf bytes).
+// `skills` is the skill registry's (skill_registry.h): one schema for the file.
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS trials (
   trial_id     TEXT PRIMARY KEY,
@@ -19,13 +20,28 @@ CREATE TABLE IF NOT EXISTS trials (
   planner      TEXT NOT NULL,
   samples      INTEGER NOT NULL,
   label        TEXT NOT NULL,
+  skill_family TEXT NOT NULL DEFAULT '',
   success      INTEGER NOT NULL,
   finished_at  REAL NOT NULL,
   received_at  REAL NOT NULL,
   record       BLOB NOT NULL
 ) WITHOUT ROWID;
 CREATE INDEX IF NOT EXISTS trials_by_finish ON trials (finished_at);
+CREATE TABLE IF NOT EXISTS skills (
+  family       TEXT NOT NULL,
+  version      INTEGER NOT NULL,
+  skill_id     TEXT NOT NULL,
+  parent_id    TEXT NOT NULL,
+  published_at REAL NOT NULL,
+  skill        BLOB NOT NULL,
+  PRIMARY KEY (family, version),
+  UNIQUE (family, skill_id)
+) WITHOUT ROWID;
 )sql";
+
+// Version 1 to 2: outcomes name the skill family an agent followed.
+constexpr const char* kMigrateFrom1 =
+    "ALTER TABLE trials ADD COLUMN skill_family TEXT NOT NULL DEFAULT ''";
 
 // SQLite::Exception carries SQLite's own message; the store adds which file.
 [[noreturn]] void rethrow(const std::string& path, const std::exception& e) {
@@ -52,6 +68,7 @@ TrialStore::TrialStore(const std::string& path) : path_(path) {
                                std::to_string(kSchemaVersion) + "); run a newer seek-aggregator");
     }
     SQLite::Transaction migration(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+    if (found == 1) db_->exec(kMigrateFrom1);
     db_->exec(kSchema);
     db_->exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
     migration.commit();
@@ -72,8 +89,8 @@ int TrialStore::insert(const std::vector<v1::TrialRecord>& records, double recei
     SQLite::Statement insert(
         *db_,
         "INSERT OR IGNORE INTO trials (trial_id, robot_id, campaign, skill_id, "
-        "planner, samples, label, success, finished_at, received_at, record) "
-        "VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+        "planner, samples, label, success, finished_at, received_at, record, skill_family) "
+        "VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
     int added = 0;
     for (const v1::TrialRecord& r : records) {
       const std::string bytes = r.SerializeAsString();
@@ -88,6 +105,7 @@ int TrialStore::insert(const std::vector<v1::TrialRecord>& records, double recei
       insert.bind(9, r.finished_at());
       insert.bind(10, received_at);
       insert.bind(11, bytes.data(), static_cast<int>(bytes.size()));
+      insert.bind(12, r.skill_family());
       added += insert.exec();
       insert.reset();
       insert.clearBindings();
@@ -108,6 +126,7 @@ std::vector<v1::TrialRecord> TrialStore::select(const v1::TrialFilter& f,
   if (f.samples() > 0) sql += " AND samples = :samples";
   if (f.campaign() != 0) sql += " AND campaign = :campaign";
   if (!f.label().empty()) sql += " AND label = :label";
+  if (!f.skill_family().empty()) sql += " AND skill_family = :family";
   if (f.since() > 0) sql += " AND finished_at >= :since";
   if (f.until() > 0) sql += " AND finished_at < :until";
   sql += limit > 0 ? " ORDER BY finished_at DESC, trial_id LIMIT :limit" : " ORDER BY trial_id";
@@ -124,6 +143,7 @@ std::vector<v1::TrialRecord> TrialStore::select(const v1::TrialFilter& f,
     bind(":samples", static_cast<std::int64_t>(f.samples()));
     bind(":campaign", static_cast<std::int64_t>(f.campaign()));
     bind(":label", f.label());
+    bind(":family", f.skill_family());
     bind(":since", f.since());
     bind(":until", f.until());
     bind(":limit", static_cast<std::int64_t>(limit));

@@ -23,7 +23,7 @@ namespace seek::aggregate {
 
 class TrialStore {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   // Opens or creates the file. Throws std::runtime_error naming it and what to do.
   explicit TrialStore(const std::string& path);
@@ -35,7 +35,8 @@ class TrialStore {
   int insert(const std::vector<v1::TrialRecord>& records, double received_at);
 
   // Records matching the filter's stored columns (skill prefix, planner, robot, samples,
-  // campaign, label, time window), newest first when `limit` > 0 (then at most `limit`).
+  // campaign, label, skill family, time window), newest first when `limit` > 0 (then at most
+  // `limit`).
   std::vector<v1::TrialRecord> select(const v1::TrialFilter& filter, std::uint32_t limit = 0) const;
 
   std::int64_t count() const;

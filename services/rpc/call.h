@@ -4,7 +4,8 @@
 //
 //   InputError -> INVALID_ARGUMENT     LimitError -> RESOURCE_EXHAUSTED
 //   CancelledError -> DEADLINE_EXCEEDED (past the deadline) or CANCELLED
-//   UnavailableError -> UNAVAILABLE     anything else -> INTERNAL (a bug in seek)
+//   UnavailableError -> UNAVAILABLE     NotFoundError -> NOT_FOUND
+//   anything else -> INTERNAL (a bug in seek)
 
 #include <grpcpp/server_context.h>
 #include <spdlog/spdlog.h>
@@ -20,6 +21,12 @@ namespace seek::rpc {
 
 // A dependency of the service (its store) cannot serve now; the client may retry.
 class UnavailableError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What the call asks for does not exist (NOT_FOUND).
+class NotFoundError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -57,6 +64,8 @@ grpc::Status handle_call(CallMetrics* metrics, grpc::ServerContext* context, Cal
                  : grpc::Status(grpc::StatusCode::CANCELLED, "the call was cancelled");
   } catch (const UnavailableError& e) {
     status = grpc::Status(grpc::StatusCode::UNAVAILABLE, e.what());
+  } catch (const NotFoundError& e) {
+    status = grpc::Status(grpc::StatusCode::NOT_FOUND, e.what());
   } catch (const std::exception& e) {
     status = grpc::Status(grpc::StatusCode::INTERNAL,
                           std::string("internal error (a bug in seek): ") + e.what());

@@ -10,12 +10,17 @@ RobotProgram::RobotProgram(const Scene& scene, const CampaignOptions& options)
 
 void RobotProgram::offer_next_trial(KrcController& krc) {
   ++trial_;
-  // A uniform start in the (half) disc, by rejection.
+  // A uniform start in the (half) disc, by rejection; or Gaussian.
   Eigen::Vector2d offset;
-  do {
-    offset = Eigen::Vector2d(2 * random_.uniform() - 1, 2 * random_.uniform() - 1) *
-             options_.start_radius;
-  } while (offset.norm() > options_.start_radius || (options_.northern_half && offset.y() < 0));
+  if (options_.start_std > 0) {
+    const double x = random_.normal(), y = random_.normal();
+    offset = Eigen::Vector2d(x, y) * options_.start_std;
+  } else {
+    do {
+      offset = Eigen::Vector2d(2 * random_.uniform() - 1, 2 * random_.uniform() - 1) *
+               options_.start_radius;
+    } while (offset.norm() > options_.start_radius || (options_.northern_half && offset.y() < 0));
+  }
   offset += options_.start_centre;
   const double rz = options_.start_rz * (2 * random_.uniform() - 1);
   const double c = std::cos(scene_.hole[2]), s = std::sin(scene_.hole[2]);

@@ -24,6 +24,7 @@ struct CampaignOptions {
   // with y >= centre (the socket's "northern hemisphere"), and an angle uniform in +-start_rz.
   Eigen::Vector2d start_centre{0.0, 0.010};
   double start_radius = 0.015;
+  double start_std = 0;  // > 0: Gaussian N(start_centre, start_std^2 I) instead of the disc
   bool northern_half = false;
   double start_rz = 0.0;
   double start_height = 0.0005;         // m above the surface, held until command mode

@@ -202,6 +202,11 @@ int main(int argc, char** argv) {
   app.add_option("--start-radius", campaign.start_radius, "Radius of the start region, m")
       ->capture_default_str()
       ->group(campaign_group);
+  app.add_option("--start-std", campaign.start_std,
+                 "Starts Gaussian around --start-centre with this standard deviation per axis, m, "
+                 "instead of uniform in --start-radius (a fixture with a consistent error)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(campaign_group);
   app.add_flag("--northern", campaign.northern_half,
                "Only the half of the start region with y >= its centre")
       ->group(campaign_group);

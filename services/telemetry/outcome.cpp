@@ -13,7 +13,7 @@ void check_no_nul(const v1::TrialRecord& r) {
       {"trial_id", &r.trial_id()}, {"robot_id", &r.robot_id()},
       {"skill_id", &r.skill_id()}, {"planner", &r.planner()},
       {"outcome", &r.outcome()},   {"agent_version", &r.agent_version()},
-      {"label", &r.label()}};
+      {"label", &r.label()},       {"skill_family", &r.skill_family()}};
   for (const auto& [name, value] : fields) {
     if (value->find('\0') != std::string::npos) {
       throw InputError("TrialOutcome " + r.trial_id() + ": " + name,
@@ -69,6 +69,12 @@ OutcomeSample::OutcomeSample(v1::TrialRecord record, double published_at)
   s.agent_version = sample_string(r.agent_version());
   s.label = sample_string(r.label());
   s.published_at = published_at;
+  s.contact_height = r.contact_height();
+  s.found_position._length = s.found_position._maximum =
+      static_cast<uint32_t>(r.found_position_size());
+  s.found_position._buffer = const_cast<double*>(r.found_position().data());
+  s.plan_progress = r.plan_progress();
+  s.skill_family = sample_string(r.skill_family());
 }
 
 v1::TrialRecord to_record(const seek_telemetry_TrialOutcome& s) {
@@ -106,6 +112,11 @@ v1::TrialRecord to_record(const seek_telemetry_TrialOutcome& s) {
   r.set_finished_at(s.finished_at);
   r.set_agent_version(text_of(s.agent_version));
   r.set_label(text_of(s.label));
+  r.set_contact_height(s.contact_height);
+  for (uint32_t i = 0; i < s.found_position._length; ++i)
+    r.add_found_position(s.found_position._buffer[i]);
+  r.set_plan_progress(s.plan_progress);
+  r.set_skill_family(text_of(s.skill_family));
   return r;
 }
 

@@ -14,6 +14,7 @@ seek_add_test(learn_tests LABEL unit
     learn/gaussian_test.cpp
     learn/mixture_fit_test.cpp
     learn/fit_skill_test.cpp
+    learn/refine_test.cpp
   DEPS seek_learn seek_demonstration seek_base seek_test_files seek_test_example_skill)
 
 seek_add_test(convert_tests LABEL unit
@@ -29,6 +30,7 @@ seek_add_test(plan_tests LABEL unit
     plan/ergodic_metric_test.cpp
     plan/planner_test.cpp
     plan/ergodic_test.cpp
+    plan/continuation_test.cpp
   DEPS seek_plan seek_learn seek_base seek_test_files seek_test_skills)
 
 seek_add_test(rpc_tests LABEL unit

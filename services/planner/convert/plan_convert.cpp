@@ -4,6 +4,7 @@
 
 #include "services/base/error.h"
 #include "services/planner/convert/message_hash.h"
+#include "services/planner/convert/skill_convert.h"
 
 namespace seek::convert {
 namespace {
@@ -161,6 +162,32 @@ plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& 
   request.include_itinerary = message.include_itinerary();
   request.seed = message.seed();
   request.start = matrix_from(message.start(), message.start_size(), 1, path + ".start");
+  if (message.has_density()) {
+    const v1::SearchDensity& density = message.density();
+    const std::string at = path + ".density";
+    if (density.has_mixture()) {
+      request.density.kind = plan::SearchDensity::Kind::kMixture;
+      const int d =
+          density.mixture().components_size() > 0 ? density.mixture().components(0).mean_size() : 0;
+      request.density.mixture = mixture_from_proto(density.mixture(), d, at + ".mixture");
+    } else if (density.has_grid()) {
+      const v1::DensityGrid& g = density.grid();
+      plan::DensityGrid& grid = request.density.grid;
+      request.density.kind = plan::SearchDensity::Kind::kGrid;
+      grid.lower = matrix_from(g.lower(), g.lower_size(), 1, at + ".grid.lower");
+      grid.upper = matrix_from(g.upper(), g.upper_size(), 1, at + ".grid.upper");
+      for (int i = 0; i < g.cells_size(); ++i) {
+        if (g.cells(i) > static_cast<std::uint32_t>(plan::kMaxDensityCells))
+          throw LimitError(at + ".grid.cells[" + std::to_string(i) + "]",
+                           "above the limit of " + std::to_string(plan::kMaxDensityCells));
+        grid.cells.push_back(static_cast<int>(g.cells(i)));
+      }
+      if (g.mass_size() > plan::kMaxDensityCells)
+        throw LimitError(at + ".grid.mass",
+                         "above the limit of " + std::to_string(plan::kMaxDensityCells) + " cells");
+      grid.mass = matrix_from(g.mass(), g.mass_size(), 1, at + ".grid.mass");
+    }
+  }
   return request;
 }
 
@@ -213,6 +240,16 @@ v1::PlanOptions to_proto(const plan::PlanRequest& request) {
   out.set_include_itinerary(request.include_itinerary);
   out.set_seed(request.seed);
   for (Eigen::Index i = 0; i < request.start.size(); ++i) out.add_start(request.start[i]);
+  if (request.density.kind == plan::SearchDensity::Kind::kMixture) {
+    mixture_to_proto(request.density.mixture, out.mutable_density()->mutable_mixture());
+  } else if (request.density.kind == plan::SearchDensity::Kind::kGrid) {
+    const plan::DensityGrid& grid = request.density.grid;
+    v1::DensityGrid* g = out.mutable_density()->mutable_grid();
+    for (Eigen::Index i = 0; i < grid.lower.size(); ++i) g->add_lower(grid.lower[i]);
+    for (Eigen::Index i = 0; i < grid.upper.size(); ++i) g->add_upper(grid.upper[i]);
+    for (int c : grid.cells) g->add_cells(static_cast<std::uint32_t>(c));
+    for (Eigen::Index i = 0; i < grid.mass.size(); ++i) g->add_mass(grid.mass[i]);
+  }
   return out;
 }
 

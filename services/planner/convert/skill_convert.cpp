@@ -26,6 +26,28 @@ double require_finite(double value, const std::string& where) {
   return value;
 }
 
+std::vector<Channel> channels_with_units(const RepeatedPtrField<std::string>& names,
+                                         const RepeatedPtrField<std::string>& units, bool pose,
+                                         const std::string& names_path,
+                                         const std::string& units_path) {
+  std::vector<Channel> channels = parse_channel_names(strings(names), pose, names_path);
+  if (units.size() != names.size()) {
+    throw InputError(units_path, "has " + std::to_string(units.size()) + " units; expected " +
+                                     std::to_string(names.size()) + ", one per coordinate");
+  }
+  for (int i = 0; i < units.size(); ++i) {
+    const std::string_view expected = channel_unit(channels[static_cast<size_t>(i)]);
+    if (units[i] != expected) {
+      throw InputError(units_path + "[" + std::to_string(i) + "]",
+                       "'" + units[i] + "' is not the unit of " + names[i] + "; expected " +
+                           std::string(expected));
+    }
+  }
+  return channels;
+}
+
+}  // namespace
+
 // ---- Gaussian mixtures ----
 
 void mixture_to_proto(const learn::GaussianMixture& mixture, v1::GaussianMixture* out) {
@@ -96,28 +118,6 @@ learn::GaussianMixture mixture_from_proto(const v1::GaussianMixture& message, in
   }
   return mixture;
 }
-
-std::vector<Channel> channels_with_units(const RepeatedPtrField<std::string>& names,
-                                         const RepeatedPtrField<std::string>& units, bool pose,
-                                         const std::string& names_path,
-                                         const std::string& units_path) {
-  std::vector<Channel> channels = parse_channel_names(strings(names), pose, names_path);
-  if (units.size() != names.size()) {
-    throw InputError(units_path, "has " + std::to_string(units.size()) + " units; expected " +
-                                     std::to_string(names.size()) + ", one per coordinate");
-  }
-  for (int i = 0; i < units.size(); ++i) {
-    const std::string_view expected = channel_unit(channels[static_cast<size_t>(i)]);
-    if (units[i] != expected) {
-      throw InputError(units_path + "[" + std::to_string(i) + "]",
-                       "'" + units[i] + "' is not the unit of " + names[i] + "; expected " +
-                           std::string(expected));
-    }
-  }
-  return channels;
-}
-
-}  // namespace
 
 // ---- demonstrations ----
 
@@ -228,6 +228,25 @@ v1::Skill to_proto(const learn::Skill& skill) {
   settings->set_seed(s.seed);
   settings->set_resample_period(s.resample_period);
   provenance->set_fit_algorithm_version(skill.fit_algorithm_version);
+  if (skill.lineage.generation > 0 || !skill.lineage.family.empty()) {
+    const learn::Lineage& l = skill.lineage;
+    v1::Lineage* lineage = out.mutable_lineage();
+    lineage->set_family(l.family);
+    if (l.generation > 0) {
+      lineage->set_generation(l.generation);
+      lineage->set_parent_id(l.parent_id);
+      lineage->set_prior_id(l.prior_id);
+      mixture_to_proto(l.prior, lineage->mutable_prior());
+      v1::Evidence* e = lineage->mutable_evidence();
+      e->set_outcomes(l.evidence.outcomes);
+      e->set_found_positions(l.evidence.found_positions);
+      e->set_weight(l.evidence.weight);
+      e->set_prior_strength(l.evidence.prior_strength);
+      e->set_half_life(l.evidence.half_life);
+      e->set_outcomes_hash(l.evidence.outcomes_hash);
+      e->set_newest_finished_at(l.evidence.newest_finished_at);
+    }
+  }
 
   out.set_id(skill_content_id(out));
   return out;
@@ -321,6 +340,34 @@ learn::Skill from_proto(const v1::Skill& message, const std::string& path) {
   skill.settings.seed = s.seed();
   skill.settings.resample_period = s.resample_period();
   skill.fit_algorithm_version = provenance.fit_algorithm_version();
+
+  if (message.has_lineage() && message.lineage().generation() > 0) {
+    const v1::Lineage& l = message.lineage();
+    const std::string at = path + ".lineage";
+    learn::Lineage& lineage = skill.lineage;
+    lineage.family = l.family();
+    lineage.generation = l.generation();
+    lineage.parent_id = l.parent_id();
+    lineage.prior_id = l.prior_id();
+    if (lineage.family.empty())
+      throw InputError(at + ".family", "a refined skill names its family");
+    lineage.prior = mixture_from_proto(l.prior(), d, at + ".prior");
+    if (lineage.prior.components.size() != skill.exploration.mixture.components.size()) {
+      throw InputError(at + ".prior.components", "must have as many components as the exploration");
+    }
+    const v1::Evidence& e = l.evidence();
+    lineage.evidence = {
+        e.outcomes(),
+        e.found_positions(),
+        require_finite(e.weight(), at + ".evidence.weight"),
+        require_finite(e.prior_strength(), at + ".evidence.prior_strength"),
+        require_finite(e.half_life(), at + ".evidence.half_life"),
+        e.outcomes_hash(),
+        require_finite(e.newest_finished_at(), at + ".evidence.newest_finished_at")};
+  } else if (message.has_lineage() && !message.lineage().family().empty()) {
+    skill.lineage.family =
+        message.lineage().family();  // a demonstrations' skill named for a family
+  }
 
   const std::string content_id = skill_content_id(message);
   if (!message.id().empty() && message.id() != content_id) {

@@ -22,6 +22,11 @@ v1::Skill to_proto(const learn::Skill& skill);
 // covariances, degenerate coordinates, and an id that is empty or equals the content hash.
 learn::Skill from_proto(const v1::Skill& message, const std::string& path);
 
+// A mixture over `dimension` coordinates; validated (weights, shapes, finite, symmetric PSD).
+void mixture_to_proto(const learn::GaussianMixture& mixture, v1::GaussianMixture* out);
+learn::GaussianMixture mixture_from_proto(const v1::GaussianMixture& message, int dimension,
+                                          const std::string& path);
+
 // The content hash of a skill message: SHA-256 of its deterministic encoding with id cleared.
 std::string skill_content_id(const v1::Skill& message);
 

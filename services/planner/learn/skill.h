@@ -67,6 +67,28 @@ struct FitSettings {
   double resample_period = 0;  // s; 0: resample only irregular demonstrations, at their median
 };
 
+// What a refined skill was learned from (skill.proto Evidence).
+struct Evidence {
+  std::uint32_t outcomes = 0;         // trial records offered
+  std::uint32_t found_positions = 0;  // successes with a found position: the update's data
+  double weight = 0;                  // their total weight after forgetting
+  double prior_strength = 0;
+  double half_life = 0;  // found positions; 0: nothing forgotten
+  std::string outcomes_hash;
+  double newest_finished_at = 0;
+};
+
+// Where a refined version came from; generation 0 (no lineage) for a skill fitted from
+// demonstrations.
+struct Lineage {
+  std::string family;
+  std::uint32_t generation = 0;
+  std::string parent_id;
+  std::string prior_id;
+  GaussianMixture prior;  // the demonstrations' exploration: every refinement starts from it
+  Evidence evidence;
+};
+
 // Bumped whenever fitting changes what it computes from the same demonstrations.
 inline constexpr std::uint32_t kFitAlgorithmVersion = 1;
 
@@ -81,6 +103,7 @@ struct Skill {
   std::vector<DemonstrationSummary> demonstrations;
   FitSettings settings;
   std::uint32_t fit_algorithm_version = kFitAlgorithmVersion;
+  Lineage lineage;  // generation 0: fitted from demonstrations
 
   // Per motion coordinate: 1 for translations, rotation_length_scale for rotations.
   Eigen::VectorXd length_scales() const;

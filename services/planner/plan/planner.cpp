@@ -122,6 +122,26 @@ void validate_plan_request(const learn::Skill& skill, const PlanRequest& request
 
 SearchPlan make_plan(const learn::Skill& skill, const PlanRequest& request,
                      const CancellationCheck& cancelled) {
+  if (request.density.kind != SearchDensity::Kind::kSkill) {
+    // A density instead of the skill's exploration: plan the skill that has it.
+    validate_density(skill, request.density, "density");
+    learn::Skill searched = skill;
+    searched.exploration.mixture = search_mixture(skill, request.density);
+    const auto* tshix = std::get_if<TshixOptions>(&request.planner);
+    if (tshix && tshix->sampling == SamplingTarget::kCoverageMatched &&
+        searched.exploration.mixture.components.size() > kMaxSquaredComponents) {
+      throw LimitError("tshix.sampling",
+                       "coverage-matched sampling squares the density's " +
+                           std::to_string(searched.exploration.mixture.components.size()) +
+                           " components; it serves up to " + std::to_string(kMaxSquaredComponents) +
+                           ". Sample the density itself (SAMPLING_TARGET_DISTRIBUTION)");
+    }
+    PlanRequest inner = request;
+    inner.density = {};
+    SearchPlan plan = make_plan(searched, inner, cancelled);
+    plan.request = request;
+    return plan;
+  }
   validate_plan_request(skill, request);
   const auto d = static_cast<Eigen::Index>(skill.motion.size());
   const Eigen::VectorXd start = request.start.size() ? request.start : Eigen::VectorXd::Zero(d);

@@ -10,6 +10,7 @@
 
 #include "services/base/channel.h"
 #include "services/base/planner_names.h"
+#include "services/planner/plan/density.h"
 
 namespace seek::plan {
 
@@ -106,6 +107,7 @@ struct PlanRequest {
   bool include_itinerary = false;  // keep TSHIX's sampled points and visit order in the plan
   std::uint64_t seed = 0;
   Eigen::VectorXd start;  // search-frame start; empty = the origin (continuations set it)
+  SearchDensity density;  // what to search; the skill's exploration unless set
 };
 
 struct PlanStatistics {

@@ -7,6 +7,7 @@
 #include "services/base/error.h"
 #include "services/planner/convert/fit_convert.h"
 #include "services/planner/convert/plan_convert.h"
+#include "services/planner/convert/refine_convert.h"
 #include "services/planner/convert/skill_convert.h"
 #include "services/planner/learn/fit_skill.h"
 #include "services/planner/plan/planner.h"
@@ -175,6 +176,18 @@ grpc::Status PlannerService::ScorePlan(grpc::ServerContext* context,
         reply->set_coefficients(static_cast<std::uint32_t>(score.coefficients));
         reply->set_duration(score.duration);
         reply->set_path_length(score.path_length);
+        record.reply_bytes = reply->ByteSizeLong();
+      });
+}
+
+grpc::Status PlannerService::RefineSkill(grpc::ServerContext* context,
+                                         const v1::RefineRequest* request, v1::Skill* reply) {
+  return rpc::handle_call(
+      metrics_, context, rpc::CallRecord("RefineSkill", request->ByteSizeLong()),
+      [&](rpc::CallRecord& record) {
+        *reply = convert::refine(*request);
+        record.details += " parent=" + reply->lineage().parent_id() + " skill=" + reply->id() +
+                          " found=" + std::to_string(reply->lineage().evidence().found_positions());
         record.reply_bytes = reply->ByteSizeLong();
       });
 }

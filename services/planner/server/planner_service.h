@@ -30,6 +30,8 @@ class PlannerService final : public v1::Planner::Service {
                           v1::SearchPlan* reply) override;
   grpc::Status ScorePlan(grpc::ServerContext* context, const v1::ScoreRequest* request,
                          v1::ScoreReply* reply) override;
+  grpc::Status RefineSkill(grpc::ServerContext* context, const v1::RefineRequest* request,
+                           v1::Skill* reply) override;
 
  private:
   rpc::CallMetrics* metrics_;

@@ -1,0 +1,237 @@
+#include "services/planner/plan/continuation.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "services/base/csv_table.h"
+#include "services/base/error.h"
+
+namespace seek::plan {
+namespace {
+
+bool is_translation(Channel c) { return c == Channel::kX || c == Channel::kY || c == Channel::kZ; }
+
+// Index of `x` in the increasing `grid` for bilinear weights: the cell [i, i + 1] and the
+// fraction along it.
+std::pair<std::size_t, double> bracket(const std::vector<double>& grid, double x) {
+  if (grid.size() == 1 || x <= grid.front()) return {0, 0.0};
+  if (x >= grid.back()) return {grid.size() - 2, 1.0};
+  const auto upper = std::upper_bound(grid.begin(), grid.end(), x);
+  const auto i = static_cast<std::size_t>(upper - grid.begin()) - 1;
+  return {i, (x - grid[i]) / (grid[i + 1] - grid[i])};
+}
+
+using BucketKey = std::array<long, 3>;
+
+}  // namespace
+
+DetectionModel::DetectionModel(std::vector<double> offsets, std::vector<double> speeds,
+                               Eigen::MatrixXd probability)
+    : offsets_(std::move(offsets)), speeds_(std::move(speeds)), probability_(std::move(probability)) {
+  if (offsets_.empty() || speeds_.empty() ||
+      probability_.rows() != static_cast<Eigen::Index>(speeds_.size()) ||
+      probability_.cols() != static_cast<Eigen::Index>(offsets_.size())) {
+    throw InputError("detection model", "needs a probability for every speed and offset");
+  }
+  if (!std::is_sorted(offsets_.begin(), offsets_.end()) ||
+      std::adjacent_find(offsets_.begin(), offsets_.end()) != offsets_.end() ||
+      !std::is_sorted(speeds_.begin(), speeds_.end()) ||
+      std::adjacent_find(speeds_.begin(), speeds_.end()) != speeds_.end()) {
+    throw InputError("detection model", "offsets and speeds must be strictly increasing");
+  }
+  if (!(probability_.array() >= 0).all() || !(probability_.array() <= 1).all())
+    throw InputError("detection model", "probabilities must be in [0, 1]");
+}
+
+DetectionModel DetectionModel::from_catch_map(std::string_view csv, const std::string& source,
+                                              double force, double stiffness, bool feed_forward) {
+  const CsvTable table(csv, source, "offset_mm,speed_mm_s,force_n,stiffness_n_m,feed_forward,...");
+  const char* names[] = {"offset_mm", "speed_mm_s", "force_n", "stiffness_n_m", "feed_forward",
+                         "p_caught"};
+  std::array<std::size_t, 6> column{};
+  for (std::size_t i = 0; i < column.size(); ++i) {
+    const int c = table.find(names[i]);
+    if (c < 0)
+      throw InputError(source + ":1", std::string("no column '") + names[i] +
+                                          "'; expected seek-sim --catch-map output");
+    column[i] = static_cast<std::size_t>(c);
+  }
+  // The measured force and stiffness nearest the controller's.
+  double best_force = 0, best_stiffness = 0, force_gap = 1e300, stiffness_gap = 1e300;
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    const double f = table.number(r, column[2]), k = table.number(r, column[3]);
+    if (std::abs(f - force) < force_gap) force_gap = std::abs(f - force), best_force = f;
+    if (std::abs(k - stiffness) < stiffness_gap)
+      stiffness_gap = std::abs(k - stiffness), best_stiffness = k;
+  }
+  std::map<double, std::map<double, double>> by_speed;  // speed -> offset -> p
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    if (table.number(r, column[2]) != best_force || table.number(r, column[3]) != best_stiffness ||
+        (table.number(r, column[4]) != 0) != feed_forward)
+      continue;
+    const double p = table.number(r, column[5]);
+    if (p < 0 || p > 1) throw InputError(table.where(static_cast<std::ptrdiff_t>(r), column[5]), "must be in [0, 1]");
+    by_speed[table.number(r, column[1]) * 1e-3][table.number(r, column[0]) * 1e-3] = p;
+  }
+  if (by_speed.empty())
+    throw InputError(source, "has no rows with feed_forward " + std::to_string(feed_forward));
+  std::vector<double> speeds, offsets;
+  for (const auto& [offset, p] : by_speed.begin()->second) offsets.push_back(offset);
+  Eigen::MatrixXd probability(static_cast<Eigen::Index>(by_speed.size()),
+                              static_cast<Eigen::Index>(offsets.size()));
+  for (const auto& [speed, row] : by_speed) {
+    if (row.size() != offsets.size())
+      throw InputError(source, "the speed " + std::to_string(speed * 1e3) +
+                                   " mm/s does not have every offset the others have");
+    const auto i = static_cast<Eigen::Index>(speeds.size());
+    speeds.push_back(speed);
+    Eigen::Index j = 0;
+    for (const auto& [offset, p] : row) probability(i, j++) = p;
+  }
+  return DetectionModel(offsets, speeds, probability);
+}
+
+double DetectionModel::probability(double offset, double speed) const {
+  if (offset >= offsets_.back()) return 0;
+  const auto [i, s] = bracket(speeds_, speed);
+  const auto [j, o] = bracket(offsets_, offset);
+  const Eigen::Index i0 = static_cast<Eigen::Index>(i), j0 = static_cast<Eigen::Index>(j);
+  const Eigen::Index i1 = std::min<Eigen::Index>(i0 + 1, probability_.rows() - 1);
+  const Eigen::Index j1 = std::min<Eigen::Index>(j0 + 1, probability_.cols() - 1);
+  const double low = (1 - o) * probability_(i0, j0) + o * probability_(i0, j1);
+  const double high = (1 - o) * probability_(i1, j0) + o * probability_(i1, j1);
+  return (1 - s) * low + s * high;
+}
+
+DensityGrid non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
+                                    const std::vector<TravelledPath>& travelled,
+                                    const DetectionModel& detection,
+                                    const PosteriorGridOptions& options) {
+  const auto d = static_cast<Eigen::Index>(skill.motion.size());
+  const Eigen::VectorXd mean = prior.mean();
+  const Eigen::MatrixXd covariance = prior.covariance();
+  std::vector<Eigen::Index> moving;  // coordinates with variance: translations only
+  for (Eigen::Index j = 0; j < d; ++j) {
+    if (covariance(j, j) <= 0) continue;
+    if (!is_translation(skill.motion[static_cast<std::size_t>(j)])) {
+      throw InputError("continuation",
+                       "the Bayesian continuation needs a skill that moves only in x, y and z "
+                       "(the catch map is a function of the lateral offset); this one moves in " +
+                           std::string(channel_name(skill.motion[static_cast<std::size_t>(j)])));
+    }
+    moving.push_back(j);
+  }
+  if (moving.empty() || moving.size() > 3)
+    throw InputError("continuation", "needs 1 to 3 moving coordinates");
+  const auto m = static_cast<int>(moving.size());
+
+  DensityGrid grid;
+  grid.lower = grid.upper = Eigen::VectorXd::Zero(d);
+  grid.cells.assign(static_cast<std::size_t>(d), 1);
+  for (Eigen::Index j : moving) {
+    const double half = options.extent * std::sqrt(covariance(j, j));
+    grid.lower[j] = mean[j] - half;
+    grid.upper[j] = mean[j] + half;
+    grid.cells[static_cast<std::size_t>(j)] = options.cells;
+  }
+  for (Eigen::Index j = 0; j < d; ++j) {
+    if (grid.cells[static_cast<std::size_t>(j)] == 1) grid.lower[j] = grid.upper[j] = mean[j];
+  }
+
+  // Segments of every path, bucketed by position (buckets the detection reach wide, each
+  // segment in every bucket its reach touches), so that a point looks at nearby ones only.
+  const double reach = detection.reach();
+  struct Segment {
+    Eigen::Vector3d a, b;
+    double speed;
+    int path;
+  };
+  std::vector<Segment> segments;
+  std::map<BucketKey, std::vector<int>> buckets;
+  auto point3 = [&](const Eigen::MatrixXd& pose, Eigen::Index row) {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int i = 0; i < m; ++i) p[i] = pose(row, moving[static_cast<std::size_t>(i)]);
+    return p;
+  };
+  auto key_of = [&](const Eigen::Vector3d& p) {
+    BucketKey k{0, 0, 0};
+    for (int i = 0; i < m; ++i) k[static_cast<std::size_t>(i)] = std::lround(std::floor(p[i] / reach));
+    return k;
+  };
+  for (std::size_t n = 0; n < travelled.size() && reach > 0; ++n) {
+    const TravelledPath& path = travelled[n];
+    if (path.pose.cols() != d || path.t.size() != path.pose.rows())
+      throw InputError("travelled[" + std::to_string(n) + "]", "needs a time and a pose per waypoint");
+    for (Eigen::Index r = 0; r + 1 < path.pose.rows(); ++r) {
+      Segment s{point3(path.pose, r), point3(path.pose, r + 1), 0, static_cast<int>(n)};
+      const double dt = path.t[r + 1] - path.t[r];
+      s.speed = dt > 0 ? (s.b - s.a).norm() / dt : 0;
+      const auto index = static_cast<int>(segments.size());
+      segments.push_back(s);
+      const Eigen::Vector3d low = s.a.cwiseMin(s.b).array() - reach;
+      const Eigen::Vector3d high = s.a.cwiseMax(s.b).array() + reach;
+      const BucketKey k0 = key_of(low), k1 = key_of(high);
+      for (long x = k0[0]; x <= k1[0]; ++x)
+        for (long y = k0[1]; y <= k1[1]; ++y)
+          for (long z = k0[2]; z <= k1[2]; ++z) buckets[{x, y, z}].push_back(index);
+    }
+  }
+
+  // Not found along the paths: the product over passes, a pass being a run of consecutive
+  // segments within reach.
+  auto likelihood = [&](const Eigen::Vector3d& x) {
+    const auto found = buckets.find(key_of(x));
+    if (found == buckets.end()) return 1.0;
+    double l = 1;
+    int previous = -2;
+    double closest = 1e300, speed = 0;
+    auto close_pass = [&] {
+      if (closest < reach) l *= 1 - detection.probability(closest, speed);
+      closest = 1e300;
+    };
+    for (int index : found->second) {
+      const Segment& s = segments[static_cast<std::size_t>(index)];
+      const Eigen::Vector3d ab = s.b - s.a;
+      const double length2 = ab.squaredNorm();
+      const double u = length2 > 0 ? std::clamp((x - s.a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+      const double distance = (s.a + u * ab - x).norm();
+      if (distance >= reach) continue;
+      const bool same_pass =
+          index == previous + 1 && segments[static_cast<std::size_t>(previous)].path == s.path;
+      if (!same_pass) close_pass();
+      if (distance < closest) closest = distance, speed = s.speed;
+      previous = index;
+    }
+    close_pass();
+    return l;
+  };
+
+  const learn::MixtureDensity density(prior);
+  const Eigen::Index cells = grid.size();
+  grid.mass.resize(cells);
+  const int sub = std::max(1, options.subsamples);
+  const auto subpoints = static_cast<int>(std::pow(sub, m));
+  for (Eigen::Index c = 0; c < cells; ++c) {
+    const Eigen::VectorXd centre = grid.centre(c);
+    double mass = 0;
+    for (int q = 0; q < subpoints; ++q) {
+      Eigen::VectorXd x = centre;
+      for (int i = 0, rest = q; i < m; ++i, rest /= sub) {
+        const Eigen::Index j = moving[static_cast<std::size_t>(i)];
+        x[j] += ((rest % sub + 0.5) / sub - 0.5) * grid.cell_width(j);
+      }
+      Eigen::Vector3d x3 = Eigen::Vector3d::Zero();
+      for (int i = 0; i < m; ++i) x3[i] = x[moving[static_cast<std::size_t>(i)]];
+      mass += std::exp(density.log_density(x)) * likelihood(x3);
+    }
+    grid.mass[c] = mass;
+  }
+  const double total = grid.mass.sum();
+  if (!(total > 0)) throw InputError("continuation", "the posterior has no mass on its grid");
+  grid.mass /= total;
+  return grid;
+}
+
+}  // namespace seek::plan

@@ -1,0 +1,67 @@
+#pragma once
+// The Bayesian continuation: where the hole can still be after a search that did not find it.
+//
+// The law. Let p(x) be the prior over the hole's position x in the search frame (the skill's
+// exploration distribution). A pass of the peg whose closest approach to x is b, at speed v,
+// catches the hole with probability P(b, v) (the contact cell's catch map, DetectionModel).
+// Along the paths travelled so far, every maximal run of path segments that stays within the
+// detection reach of x is one pass, with b its closest approach and v the speed there. Given no
+// detection, the posterior is
+//   p(x | not found) ∝ p(x) prod_passes (1 - P(b_pass(x), v_pass)).
+// It is evaluated on a grid spanning the prior's mean +- `extent` standard deviations per
+// moving coordinate (the mass outside, 0.05 % per coordinate at 3.5 sigma, is left out), each
+// cell's mass the midpoint rule over subsamples^m points in it, and normalised. Passes are
+// counted independently: a second pass over the same spot multiplies again, so repeating a
+// path still lowers the belief there, as the catch map's repeated passes say it should.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "services/planner/learn/skill.h"
+#include "services/planner/plan/density.h"
+
+namespace seek::plan {
+
+// P(caught | b, v) on a table: bilinear in offset and speed, the speed clamped to the table's
+// range, 0 from the largest offset on.
+class DetectionModel {
+ public:
+  // offsets (m) and speeds (m/s) increasing; probability(speed, offset) in [0, 1].
+  DetectionModel(std::vector<double> offsets, std::vector<double> speeds,
+                 Eigen::MatrixXd probability);
+  // The rows of seek-sim's catch-map CSV (offset_mm, speed_mm_s, force_n, stiffness_n_m,
+  // feed_forward, passes, caught, p_caught) for the force and cross stiffness nearest those
+  // given and the feed-forward given. Throws InputError naming `source`, the line and column.
+  static DetectionModel from_catch_map(std::string_view csv, const std::string& source,
+                                       double force, double stiffness, bool feed_forward);
+
+  double probability(double offset, double speed) const;
+  double reach() const { return offsets_.back(); }
+
+ private:
+  std::vector<double> offsets_, speeds_;
+  Eigen::MatrixXd probability_;
+};
+
+// A path the robot travelled: waypoints in the search frame, the skill's motion coordinates.
+struct TravelledPath {
+  Eigen::VectorXd t;
+  Eigen::MatrixXd pose;
+};
+
+struct PosteriorGridOptions {
+  int cells = 48;       // per moving coordinate
+  int subsamples = 4;   // points per cell and coordinate
+  double extent = 3.5;  // prior standard deviations each side of its mean
+};
+
+// The posterior over the hole's position after not finding it along `travelled`. The skill's
+// moving coordinates must be translations (the catch map is a function of the lateral offset);
+// throws InputError otherwise.
+DensityGrid non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
+                                    const std::vector<TravelledPath>& travelled,
+                                    const DetectionModel& detection,
+                                    const PosteriorGridOptions& grid = {});
+
+}  // namespace seek::plan

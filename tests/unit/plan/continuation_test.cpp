@@ -1,0 +1,140 @@
+// The Bayesian continuation's posterior against a case worked by hand, the detection table, and
+// plans of a density given with the request (plan/continuation.h, plan/density.h).
+#include "services/planner/plan/continuation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "services/base/error.h"
+#include "services/base/files.h"
+#include "services/planner/plan/planner.h"
+#include "tests/support/skills.h"
+
+namespace seek::plan {
+namespace {
+
+double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+learn::Skill line_skill(double sigma) {
+  learn::Skill skill;
+  skill.id = "line";
+  skill.motion = {Channel::kX};
+  skill.exploration.mixture.components.push_back(
+      {1.0, Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Constant(1, 1, sigma * sigma)});
+  return skill;
+}
+
+// A pass right over a point catches with 0.8, one 0.1 mm off with 0 (a sharp catch).
+DetectionModel sharp(double p) {
+  return DetectionModel({0.0, 1e-4}, {0.005}, (Eigen::MatrixXd(1, 2) << p, 0.0).finished());
+}
+
+// Prior N(0, 1 cm^2) over a line; the search swept [0, 1 cm] once and did not find the hole.
+// Over the swept span the belief is multiplied by 1 - 0.8, elsewhere unchanged:
+//   P(x in [0, 1 cm] | not found) = 0.2 q / (1 - 0.8 q),  q = Phi(1) - Phi(0).
+TEST(NonDetectionPosterior, OneSweepOnALineWorkedByHand) {
+  const double sigma = 0.01;
+  const learn::Skill skill = line_skill(sigma);
+  TravelledPath path;
+  path.t = Eigen::VectorXd::LinSpaced(201, 0, 2);
+  path.pose = Eigen::VectorXd::LinSpaced(201, 0, sigma);
+  // 70 cells of 1 mm over +-3.5 sigma: cell edges fall on 0 and 1 cm.
+  const DensityGrid grid =
+      non_detection_posterior(skill, skill.exploration.mixture, {path}, sharp(0.8), {70, 20, 3.5});
+  ASSERT_EQ(grid.mass.size(), 70);
+  double swept = 0, total = 0;
+  for (Eigen::Index i = 0; i < grid.mass.size(); ++i) {
+    const double x = grid.centre(i)[0];
+    total += grid.mass[i];
+    if (x > 0 && x < sigma) swept += grid.mass[i];
+  }
+  const double q = normal_cdf(1) - normal_cdf(0);
+  const double within_grid = normal_cdf(3.5) - normal_cdf(-3.5);
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  EXPECT_NEAR(swept, 0.2 * q / (within_grid - 0.8 * q), 2e-3);
+  // Outside the sweep the posterior is the prior, rescaled by the same normaliser.
+  const Eigen::Index left = 10;  // the cell [-2.5 cm, -2.4 cm]
+  const double prior_left = normal_cdf(-2.4) - normal_cdf(-2.5);
+  EXPECT_NEAR(grid.mass[left], prior_left / (within_grid - 0.8 * q), 1e-4);
+}
+
+TEST(NonDetectionPosterior, APassTwiceMultipliesTwice) {
+  const learn::Skill skill = line_skill(0.01);
+  TravelledPath path;
+  path.t = Eigen::VectorXd::LinSpaced(101, 0, 1);
+  path.pose = Eigen::VectorXd::LinSpaced(101, 0, 0.01);
+  const DensityGrid once =
+      non_detection_posterior(skill, skill.exploration.mixture, {path}, sharp(0.5), {70, 8, 3.5});
+  const DensityGrid twice = non_detection_posterior(skill, skill.exploration.mixture,
+                                                    {path, path}, sharp(0.5), {70, 8, 3.5});
+  const Eigen::Index swept = 40, away = 10;  // cells [0.5, 0.6] cm and [-2.5, -2.4] cm
+  EXPECT_NEAR(once.mass[swept] / once.mass[away] / (twice.mass[swept] / twice.mass[away]), 2.0,
+              0.05);
+}
+
+TEST(NonDetectionPosterior, NothingTravelledIsThePrior) {
+  const learn::Skill skill = testing::planar_skill();
+  const DensityGrid grid =
+      non_detection_posterior(skill, skill.exploration.mixture, {}, sharp(0.9), {32, 2, 3.5});
+  const learn::GaussianMixture m = grid_mixture(grid);
+  EXPECT_TRUE(m.mean().isApprox(skill.exploration.mixture.mean(), 1e-2));
+  EXPECT_EQ(grid.cells, (std::vector<int>{32, 32}));
+}
+
+TEST(NonDetectionPosterior, RefusesASkillThatRotates) {
+  const learn::Skill skill = testing::socket_skill();
+  EXPECT_THROW(non_detection_posterior(skill, skill.exploration.mixture, {}, sharp(0.9)),
+               InputError);
+}
+
+TEST(DetectionModel, BilinearInOffsetAndSpeedZeroFromTheLastOffset) {
+  Eigen::MatrixXd p(2, 3);
+  p << 1.0, 0.5, 0.0,  // at 2 mm/s
+      0.8, 0.2, 0.0;   // at 10 mm/s
+  const DetectionModel model({0, 0.00025, 0.0005}, {0.002, 0.01}, p);
+  EXPECT_DOUBLE_EQ(model.probability(0, 0.002), 1.0);
+  EXPECT_NEAR(model.probability(0.000125, 0.002), 0.75, 1e-12);
+  EXPECT_NEAR(model.probability(0, 0.006), 0.9, 1e-12);
+  EXPECT_NEAR(model.probability(0, 0.05), 0.8, 1e-12);  // clamped in speed
+  EXPECT_EQ(model.probability(0.0005, 0.002), 0.0);
+  EXPECT_EQ(model.probability(0.01, 0.002), 0.0);
+}
+
+TEST(DetectionModel, ReadsTheCommittedCatchMap) {
+  const std::string file = std::string(SEEK_SOURCE_DIR) + "/docs/figures/catch-map.csv";
+  const DetectionModel model =
+      DetectionModel::from_catch_map(read_text_file(file), file, 10, 300, true);
+  EXPECT_DOUBLE_EQ(model.probability(0, 0.005), 1.0);  // a pass over the axis at 5 mm/s seats
+  EXPECT_EQ(model.reach(), 0.002);
+  EXPECT_THROW(DetectionModel::from_catch_map("offset_mm,speed\n0,1\n", "bad.csv", 10, 300, true),
+               InputError);
+}
+
+TEST(DensityPlans, TshixSamplesAGridDensityDeterministically) {
+  const learn::Skill skill = testing::planar_skill();
+  PlanRequest request;
+  request.planner = TshixOptions{.samples = 50};
+  request.seed = 7;
+  request.density.kind = SearchDensity::Kind::kGrid;
+  DensityGrid& g = request.density.grid;
+  // All the mass in one 4 mm cell 2 cm east: the plan goes there.
+  g.lower = Eigen::Vector2d(0.018, -0.002);
+  g.upper = Eigen::Vector2d(0.022, 0.002);
+  g.cells = {1, 2};
+  g.mass = Eigen::Vector2d(1.0, 0.0);
+  const SearchPlan a = make_plan(skill, request);
+  const SearchPlan b = make_plan(skill, request);
+  EXPECT_EQ(a.pose, b.pose);
+  EXPECT_GT(a.pose.col(0).maxCoeff(), 0.015);
+  EXPECT_LT(a.pose.col(1).maxCoeff(), 0.0035);
+  EXPECT_EQ(a.request.density.kind, SearchDensity::Kind::kGrid);
+
+  request.density.grid.mass = Eigen::Vector2d(0.7, 0.7);
+  EXPECT_THROW(make_plan(skill, request), InputError);  // does not sum to 1
+  request.density.grid.mass = Eigen::Vector3d(0.5, 0.25, 0.25);
+  EXPECT_THROW(make_plan(skill, request), InputError);  // one value per cell
+}
+
+}  // namespace
+}  // namespace seek::plan

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 
 #include "clients/seekctl/aggregator_options.h"
@@ -44,6 +45,16 @@ std::string spread(const v1::Skill& message) {
   return out;
 }
 
+// ISO 8601 UTC of a unix time.
+std::string utc(double unix_s) {
+  const auto t = static_cast<std::time_t>(unix_s);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
 v1::Skill newest_version(const RemoteOptions& registry, const std::string& family) {
   v1::GetSkillRequest request;
   request.set_family(family);
@@ -80,8 +91,8 @@ void run_refine(RefineArguments& args) {
 
   v1::Skill refined;
   if (args.planner.remote()) {
-    refined = call<v1::Planner>(args.planner, &v1::Planner::Stub::RefineSkill, request,
-                                "RefineSkill");
+    refined =
+        call<v1::Planner>(args.planner, &v1::Planner::Stub::RefineSkill, request, "RefineSkill");
   } else {
     refined = convert::refine(request);
   }
@@ -133,7 +144,7 @@ void run_list(const SkillsArguments& args) {
                refined ? std::to_string(e.outcomes()) : "-",
                refined ? std::to_string(e.found_positions()) : "-",
                refined ? fixed(e.weight(), 1) : "-", refined ? fixed(e.prior_strength(), 1) : "-",
-               refined ? fixed(e.half_life(), 0) : "-", fixed(v.published_at(), 0)});
+               refined ? fixed(e.half_life(), 0) : "-", utc(v.published_at())});
   }
   std::printf("%s", args.format == "csv" ? table.csv().c_str() : table.text().c_str());
   if (args.format == "table") std::printf("%d versions\n", reply.versions_size());
@@ -172,21 +183,24 @@ void add_refine_command(CLI::App& app, Action& run) {
       "distribution\nupdated (Normal-Inverse-Wishart, services/planner/learn/refine.h) with the "
       "positions at which\ntrials found the hole. Outcomes come from seek-aggregator (--server), "
       "the newest --limit of them.");
-  refine->add_option("--family", args->family,
-                     "The skill family: its newest version is refined, its trials are the "
-                     "evidence (seek-agent --skill-family)")
+  refine
+      ->add_option("--family", args->family,
+                   "The skill family: its newest version is refined, its trials are the "
+                   "evidence (seek-agent --skill-family)")
       ->required();
-  refine->add_option("--from", args->skill,
-                     "Refine this skill file instead of the family's newest version")
+  refine
+      ->add_option("--from", args->skill,
+                   "Refine this skill file instead of the family's newest version")
       ->check(CLI::ExistingFile);
   add_trial_filter_options(refine, args->filter);
   refine->add_option("-n,--limit", args->limit, "Outcomes to use, newest first (at most 1000)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   auto* options = &args->options;
-  refine->add_option_function<double>(
-      "--prior-strength", [options](double v) { options->set_prior_strength(v); },
-      "The demonstrations' weight, in found positions (default 4)")
+  refine
+      ->add_option_function<double>(
+          "--prior-strength", [options](double v) { options->set_prior_strength(v); },
+          "The demonstrations' weight, in found positions (default 4)")
       ->check(kPositive);
   refine->add_option_function<double>(
       "--half-life", [options](double v) { options->set_half_life(v); },

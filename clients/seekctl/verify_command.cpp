@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -115,8 +116,34 @@ std::string failure_text(const LabelSummary& s) {
 std::string median_time(std::vector<double> times) {
   if (times.empty()) return "-";
   std::sort(times.begin(), times.end());
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f", aggregate::quantile(times, 0.5));
+  char text[64];
+  const auto interval = aggregate::median_interval(times);
+  if (interval) {
+    std::snprintf(text, sizeof text, "%.1f [%.1f, %.1f]", aggregate::quantile(times, 0.5),
+                  interval->low, interval->high);
+  } else {
+    std::snprintf(text, sizeof text, "%.1f", aggregate::quantile(times, 0.5));
+  }
+  return text;
+}
+
+// Over every trial, a failure counting as never seated: the time by which half had seated (the
+// lower median), with the median's order-statistic interval. What a fleet waits for, where the
+// median over the successes alone favours whatever seats rarely but early.
+std::string half_seated_by(std::vector<double> times, unsigned trials) {
+  if (trials == 0 || 2 * times.size() < trials) return "never";
+  times.resize(trials, std::numeric_limits<double>::infinity());
+  std::sort(times.begin(), times.end());
+  const double median = times[(times.size() - 1) / 2];
+  char text[64];
+  const auto interval = aggregate::median_interval(times);
+  if (!interval) {
+    std::snprintf(text, sizeof text, "%.1f", median);
+  } else if (std::isinf(interval->high)) {
+    std::snprintf(text, sizeof text, "%.1f [%.1f, never]", median, interval->low);
+  } else {
+    std::snprintf(text, sizeof text, "%.1f [%.1f, %.1f]", median, interval->low, interval->high);
+  }
   return text;
 }
 
@@ -166,13 +193,13 @@ void run_verify(const VerifyArguments& args) {
 
   Table table;
   table.header({"label", "seated", "starts within catch", "seated, other starts",
-                "median s to seat", "failures"});
+                "median s to seat [95 %]", "half seated by s [95 %]", "failures"});
   for (const auto& [label, s] : labels) {
     table.row(
         {label, rate(s.seated, s.trials),
          std::to_string(s.within_catch) + " (" + std::to_string(s.seated_within_catch) + " seated)",
          rate(s.seated - s.seated_within_catch, s.trials - s.within_catch), median_time(s.times),
-         failure_text(s)});
+         half_seated_by(s.times, s.trials), failure_text(s)});
   }
   if (args.format == "csv") {
     std::printf("%s", table.csv().c_str());

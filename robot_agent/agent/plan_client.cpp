@@ -126,9 +126,15 @@ void PlanClient::follow_family() {
   }
 }
 
-void PlanClient::add_posterior(v1::PlanOptions* options) const {
-  const plan::DensityGrid grid = plan::non_detection_posterior(
+void PlanClient::add_posterior(const control::PlanRequest& request,
+                               v1::PlanOptions* options) const {
+  const plan::Posterior posterior = plan::non_detection_posterior(
       options_.skill, options_.skill.exploration.mixture, travelled_, *options_.bayes_detection);
+  spdlog::info(
+      "trial {}: continuation {} searches the posterior; under the prior the {} plan(s) so far "
+      "would have found the hole with p = {:.3f}",
+      request.trial, request.continuation, travelled_.size(), posterior.found_probability);
+  const plan::DensityGrid& grid = posterior.grid;
   v1::DensityGrid* g = options->mutable_density()->mutable_grid();
   for (Eigen::Index i = 0; i < grid.lower.size(); ++i) g->add_lower(grid.lower[i]);
   for (Eigen::Index i = 0; i < grid.upper.size(); ++i) g->add_upper(grid.upper[i]);
@@ -191,7 +197,7 @@ v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
   if (request.continuation > 0) {
     for (size_t j = 0; j < options_.skill.motion.size(); ++j)
       options.add_start(request.start[motion_column_[j]]);
-    if (options_.bayes_detection) add_posterior(&options);
+    if (options_.bayes_detection) add_posterior(request, &options);
   }
   if (!planner_) {
     return convert::to_proto(

@@ -85,7 +85,7 @@ class PlanClient {
   void keep(const v1::SearchPlan& plan) const;
   void follow_family();  // between trials: the family's newest version, if it changed
   // The posterior after this trial's plans so far, as the continuation's density.
-  void add_posterior(v1::PlanOptions* options) const;
+  void add_posterior(const control::PlanRequest& request, v1::PlanOptions* options) const;
 
   PlanClientOptions options_;
   std::array<int, 4> motion_column_{};  // skill motion coordinate -> tool column

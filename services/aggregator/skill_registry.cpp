@@ -46,8 +46,8 @@ v1::SkillVersion SkillRegistry::publish(const v1::PublishSkillRequest& request, 
   skill.set_id(checked.id);
   const std::string& named = skill.lineage().family();
   if (!request.family().empty() && !named.empty() && request.family() != named) {
-    throw InputError("family", "is '" + request.family() + "' but the skill's lineage names '" +
-                                   named + "'");
+    throw InputError("family",
+                     "is '" + request.family() + "' but the skill's lineage names '" + named + "'");
   }
   const std::string family = !named.empty() ? named : request.family();
   if (family.empty())
@@ -64,7 +64,8 @@ v1::SkillVersion SkillRegistry::publish(const v1::PublishSkillRequest& request, 
       return version_of(skill, family, static_cast<std::uint32_t>(existing.getColumn(0).getInt()),
                         existing.getColumn(1).getDouble());
     }
-    SQLite::Statement next(*db_, "SELECT coalesce(max(version), 0) + 1 FROM skills WHERE family = ?");
+    SQLite::Statement next(*db_,
+                           "SELECT coalesce(max(version), 0) + 1 FROM skills WHERE family = ?");
     next.bind(1, family);
     next.executeStep();
     const auto version = static_cast<std::uint32_t>(next.getColumn(0).getInt());

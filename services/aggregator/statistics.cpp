@@ -26,6 +26,23 @@ double quantile(const std::vector<double>& sorted, double q) {
   return sorted[below] + (h - static_cast<double>(below)) * (sorted[above] - sorted[below]);
 }
 
+std::optional<Interval> median_interval(const std::vector<double>& sorted) {
+  const std::size_t n = sorted.size();
+  // P(B < j) for j = 1, 2, ...: the binomial cdf at j - 1, summed in logs.
+  double cdf = 0;
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double log_p =
+        std::lgamma(static_cast<double>(n) + 1) - std::lgamma(static_cast<double>(k) + 1) -
+        std::lgamma(static_cast<double>(n - k) + 1) - static_cast<double>(n) * std::log(2.0);
+    cdf += std::exp(log_p);
+    if (cdf > 0.025) break;
+    j = k + 1;  // P(B <= k) = P(B < k + 1) <= 0.025
+  }
+  if (j == 0) return std::nullopt;
+  return Interval{sorted[j - 1], sorted[n - j]};
+}
+
 const std::vector<std::string>& group_keys() {
   static const std::vector<std::string> kKeys = {"label",        "skill", "planner",  "samples",
                                                  "feed_forward", "robot", "campaign", "outcome"};

@@ -4,6 +4,7 @@
 // its store) and seekctl stats (over local journals), so both report the same numbers.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,11 @@ Interval wilson_interval(unsigned successes, unsigned trials, double z = 1.95996
 
 // Type 7 quantile (linear between order statistics, numpy's default) of sorted values.
 double quantile(const std::vector<double>& sorted, double q);
+
+// The distribution-free interval of the median of sorted values: the order statistics
+// x_(j) and x_(n+1-j) with j the largest rank such that P(Binomial(n, 1/2) < j) <= 0.025, which
+// covers the median with at least 95 %. Nullopt below 6 values, where no such j exists.
+std::optional<Interval> median_interval(const std::vector<double>& sorted);
 
 // The group keys StatsRequest.group_by accepts, in their documented order.
 const std::vector<std::string>& group_keys();

@@ -8,6 +8,8 @@ endfunction()
 seek_add_benchmark(gmm_bench SOURCES gmm_bench.cpp HEADERS bench_data.h DEPS seek_learn seek_base)
 seek_add_benchmark(plan_bench SOURCES plan_bench.cpp HEADERS bench_data.h
                    DEPS seek_plan seek_learn seek_base seek_test_skills seek_test_example_skill)
+seek_add_benchmark(fleet_learning_bench SOURCES fleet_learning_bench.cpp
+                   DEPS seek_plan seek_learn seek_base seek_test_example_skill)
 seek_add_benchmark(ergodic_bench SOURCES ergodic_bench.cpp
                    DEPS seek_plan seek_learn seek_base seek_test_skills seek_test_example_skill)
 

@@ -56,3 +56,15 @@ seek_add_fuzzer(journal_fuzzer
   SOURCE journal_fuzzer.cpp
   DEPS seek_journal seek_telemetry seek_base seek_proto
   SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/journals/demo.journal)
+
+# The catch map a Bayesian continuation reads; seeded with the committed one.
+seek_add_fuzzer(catch_map_fuzzer
+  SOURCE catch_map_fuzzer.cpp
+  DEPS seek_plan seek_base
+  SEEDS ${PROJECT_SOURCE_DIR}/docs/figures/catch-map.csv)
+
+# RefineSkill's request through the conversion layer and the refinement law.
+seek_add_fuzzer(refine_request_fuzzer
+  SOURCE refine_request_fuzzer.cpp
+  DEPS seek_convert seek_learn seek_base seek_proto
+  SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/refine/refine_request.json)

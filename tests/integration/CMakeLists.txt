@@ -46,6 +46,6 @@ add_dependencies(demo_tests seek-agent seek-sim seek-planner seek-aggregator see
 if(SEEK_BUILD_BENCHMARKS)
   seek_add_test(fleet_process_tests LABEL process
     SOURCES fleet_process_test.cpp
-    DEPS seek_test_process seek_test_files seek_journal seek_proto gRPC::grpc++)
+    DEPS seek_test_process seek_test_files seek_journal seek_convert seek_proto gRPC::grpc++)
   add_dependencies(fleet_process_tests seek-aggregator seek-agent seek-sim fleet_load)
 endif()

@@ -2,6 +2,7 @@
 // fleet_load's simulated ones) publish over real Cyclone DDS to a seek-aggregator process with
 // a real SQLite file. Whatever is killed, the aggregate holds each journalled outcome exactly once.
 
+#include <gmock/gmock.h>
 #include <grpcpp/create_channel.h>
 #include <gtest/gtest.h>
 
@@ -10,10 +11,14 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "robot_agent/agent/journal.h"
 #include "seek/v1/aggregator.grpc.pb.h"
+#include "seek/v1/campaign.pb.h"
+#include "services/planner/convert/json.h"
+#include "services/planner/convert/refine_convert.h"
 #include "tests/support/background_process.h"
 #include "tests/support/dds_config.h"
 #include "tests/support/eventually.h"
@@ -197,6 +202,101 @@ TEST(FleetProcess, KillingTheAggregatorAndAnAgentLosesAndDuplicatesNothing) {
   EXPECT_EQ(heard[0].robot_id(), "killed");
   EXPECT_GT(heard[0].states_received(), 0u);
   EXPECT_EQ(heard[0].pose_size(), 4);
+}
+
+v1::SkillVersion publish(const std::string& address, const v1::Skill& skill,
+                         const std::string& family) {
+  auto stub =
+      v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + 5s);
+  v1::PublishSkillRequest request;
+  *request.mutable_skill() = skill;
+  request.set_family(family);
+  v1::SkillVersion reply;
+  const grpc::Status status = stub->PublishSkill(&context, request, &reply);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  return reply;
+}
+
+// An agent that follows a skill family takes up the version published while it runs, from its
+// next trial on and never within one; successes record where the hole was, which agrees with
+// the simulator's truth.
+TEST(FleetProcess, AnAgentTakesUpANewSkillVersionBetweenTrials) {
+  const std::string dir = testing::scratch_directory("FleetProcess.SkillVersions");
+  const std::string config = testing::dds_test_config();
+  ServiceProcess aggregator(aggregator_args(dir + "/fleet.db", config), dir + "/aggregator.log");
+  v1::Skill first;
+  convert::from_json(testing::read_file(std::string(SEEK_SOURCE_DIR) +
+                                        "/tests/fixtures/skills/example_skill.json"),
+                     "example_skill.json", &first);
+  EXPECT_EQ(publish(aggregator.address(), first, "peg").version(), 1u);
+  // The next version, refined with one found position 2 mm east of the start.
+  v1::RefineRequest refine;
+  *refine.mutable_skill() = first;
+  refine.mutable_options()->set_family("peg");
+  v1::TrialRecord* found = refine.add_outcomes();
+  found->set_success(true);
+  found->add_found_position(0.002);
+  found->add_found_position(0.0);
+  const v1::Skill second = convert::refine(refine);
+  ASSERT_NE(second.id(), first.id());
+
+  const std::string journal = dir + "/journal.jsonl";
+  AgentProcess agent({"--skill-family", "peg", "--skill-registry", aggregator.address(),
+                      "--journal", journal, "--samples", "100", "--max-continuations", "0"},
+                     dir + "/agent.log");
+  BackgroundProcess sim(testing::sim_args(agent.fri_port(), 4, 0.0, 0.003, 0.002, dir + "/sim"),
+                        dir + "/sim.log");
+  ASSERT_TRUE(eventually(
+      [&] {
+        return std::filesystem::exists(journal) && journalled({journal}).outcomes.size() >= 1;
+      },
+      60s, "the first trial's outcome"));
+  EXPECT_EQ(publish(aggregator.address(), second, "").version(), 2u);  // the lineage names it
+  EXPECT_EQ(agent.wait(), 0) << testing::read_file(dir + "/agent.log");
+  EXPECT_EQ(sim.wait(), 0);
+
+  std::vector<v1::TrialRecord> records;
+  for (const v1::JournalEntry& e : agent::read_journal(journal)) {
+    if (e.has_outcome()) records.push_back(e.outcome());
+  }
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_EQ(records.front().skill_id(), first.id());
+  EXPECT_EQ(records.back().skill_id(), second.id());
+  bool switched = false;
+  for (const v1::TrialRecord& r : records) {
+    EXPECT_EQ(r.skill_family(), "peg");
+    EXPECT_TRUE(r.skill_id() == first.id() || r.skill_id() == second.id()) << r.skill_id();
+    EXPECT_FALSE(switched && r.skill_id() == first.id()) << "went back to the first version";
+    switched = switched || r.skill_id() == second.id();
+  }
+  EXPECT_THAT(testing::read_file(dir + "/agent.log"),
+              ::testing::HasSubstr("skill family peg: now"));
+
+  // Where the hole was: the seated pose relative to the start is minus the start's offset from
+  // the hole, as the simulator knows it (the peg seats within its clearance of the axis).
+  std::map<std::uint32_t, v1::TrialTruth> truth;
+  std::istringstream lines(testing::read_file(dir + "/sim/truth.jsonl"));
+  for (std::string line; std::getline(lines, line);) {
+    v1::TrialTruth t;
+    convert::from_json(line, "truth.jsonl", &t);
+    truth[t.trial()] = t;
+  }
+  int found_positions = 0;
+  for (const v1::TrialRecord& r : records) {
+    EXPECT_GT(r.plan_progress(), 0);
+    if (!r.success()) {
+      EXPECT_EQ(r.found_position_size(), 0);
+      continue;
+    }
+    ++found_positions;
+    ASSERT_EQ(r.found_position_size(), 2);
+    const v1::TrialTruth& t = truth.at(r.trial());
+    EXPECT_NEAR(r.found_position(0), -t.start_offset(0), 0.5e-3);
+    EXPECT_NEAR(r.found_position(1), -t.start_offset(1), 0.5e-3);
+  }
+  EXPECT_GE(found_positions, 1);
 }
 
 }  // namespace

@@ -268,6 +268,27 @@ TEST_F(PlannerServiceTest, EveryValidationErrorNamesItsFieldWithTheRightCode) {
   bad_start.mutable_options()->add_start(std::nan(""));
   EXPECT_THAT(plan_failure(bad_start).message,
               StartsWith("options.start[0]: must be a finite number"));
+  // A density to search instead of the skill's: its mass, its size, its dimension.
+  v1::PlanRequest grid = tshix_request(skill, 100, 0);
+  v1::DensityGrid* g = grid.mutable_options()->mutable_density()->mutable_grid();
+  for (int i = 0; i < 2; ++i) g->add_lower(-0.01), g->add_upper(0.01), g->add_cells(2);
+  for (int i = 0; i < 4; ++i) g->add_mass(0.25);
+  v1::SearchPlan grid_plan;
+  EXPECT_TRUE(call_plan(grid, &grid_plan).ok());
+  EXPECT_EQ(grid_plan.options().density().grid().mass_size(), 4);  // the plan says what it searched
+  g->set_mass(3, 0.5);
+  EXPECT_THAT(plan_failure(grid).message, StartsWith("options.density.grid.mass: sums to 1.25"));
+  g->set_cells(0, 200);
+  g->set_cells(1, 200);
+  EXPECT_EQ(plan_failure(grid).code, grpc::StatusCode::RESOURCE_EXHAUSTED);
+  v1::PlanRequest mixture = tshix_request(skill, 100, 0);
+  v1::GaussianComponent* c =
+      mixture.mutable_options()->mutable_density()->mutable_mixture()->add_components();
+  c->set_weight(1);
+  c->add_mean(0);
+  c->add_covariance(1e-4);
+  EXPECT_THAT(plan_failure(mixture).message,
+              StartsWith("options.density.mixture.components[0].mean: has 1 coordinates"));
 
   // Score without a trajectory; upload without options.
   v1::ScoreRequest score;
@@ -288,6 +309,54 @@ TEST_F(PlannerServiceTest, EveryValidationErrorNamesItsFieldWithTheRightCode) {
   EXPECT_EQ(upload_status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(upload_status.error_message(),
               StartsWith("chunks[0].options: the first chunk must carry"));
+}
+
+// RefineSkill over gRPC: a new version with its lineage; bad evidence names its field.
+TEST_F(PlannerServiceTest, RefinesASkillFromFoundPositions) {
+  const v1::Skill skill = fit();
+  v1::RefineRequest request;
+  *request.mutable_skill() = skill;
+  request.mutable_options()->set_family("peg");
+  for (int i = 0; i < 5; ++i) {
+    v1::TrialRecord* r = request.add_outcomes();
+    r->set_trial_id("r/1/" + std::to_string(i));
+    r->set_success(i != 2);
+    r->set_finished_at(100 + i);
+    if (i != 2) {
+      r->add_found_position(0.004 + 0.0005 * i);
+      r->add_found_position(-0.003);
+    }
+  }
+  v1::Skill refined;
+  {
+    grpc::ClientContext context;
+    context.set_deadline(in(30));
+    const grpc::Status status = stub_->RefineSkill(&context, request, &refined);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+  }
+  EXPECT_EQ(refined.id(), convert::skill_content_id(refined));
+  EXPECT_NE(refined.id(), skill.id());
+  EXPECT_EQ(refined.lineage().family(), "peg");
+  EXPECT_EQ(refined.lineage().generation(), 1u);
+  EXPECT_EQ(refined.lineage().parent_id(), skill.id());
+  EXPECT_EQ(refined.lineage().evidence().outcomes(), 5u);
+  EXPECT_EQ(refined.lineage().evidence().found_positions(), 4u);
+  // Deterministic: the same evidence gives the same version.
+  {
+    grpc::ClientContext context;
+    v1::Skill again;
+    ASSERT_TRUE(stub_->RefineSkill(&context, request, &again).ok());
+    EXPECT_EQ(again.SerializeAsString(), refined.SerializeAsString());
+  }
+  // A plan of the new version runs as any other.
+  v1::SearchPlan plan;
+  EXPECT_TRUE(call_plan(tshix_request(refined, 100, 1), &plan).ok());
+
+  request.mutable_outcomes(1)->add_found_position(0.0);  // three values for x, y
+  grpc::ClientContext context;
+  const grpc::Status status = stub_->RefineSkill(&context, request, &refined);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("outcomes[1].found_position"));
 }
 
 TEST_F(PlannerServiceTest, ALongErgodicPlanStopsAtItsDeadline) {

@@ -52,9 +52,9 @@ v1::Skill refine(const v1::RefineRequest& request) {
     if (!r.success())
       throw InputError(at + ".found_position", "only a successful trial found the hole");
     if (r.found_position_size() != d) {
-      throw InputError(at + ".found_position",
-                       "has " + std::to_string(r.found_position_size()) + " values; expected " +
-                           std::to_string(d) + " (the skill's motion coordinates)");
+      throw InputError(at + ".found_position", "has " + std::to_string(r.found_position_size()) +
+                                                   " values; expected " + std::to_string(d) +
+                                                   " (the skill's motion coordinates)");
     }
     for (int j = 0; j < d; ++j) {
       if (!std::isfinite(r.found_position(j)))

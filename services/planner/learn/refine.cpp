@@ -109,7 +109,8 @@ Skill refine_skill(const Skill& current, const Eigen::MatrixXd& found, Evidence 
       refined_before ? current.lineage.prior : current.exploration.mixture;
   std::vector<bool> moving(current.motion.size(), true);
   for (std::size_t j = 0; j < current.motion.size(); ++j) {
-    for (Channel c : current.exploration.degenerate) moving[j] = moving[j] && c != current.motion[j];
+    for (Channel c : current.exploration.degenerate)
+      moving[j] = moving[j] && c != current.motion[j];
   }
   const RefinedExploration refined = refine_exploration(prior, found, moving, settings);
 
@@ -119,7 +120,7 @@ Skill refine_skill(const Skill& current, const Eigen::MatrixXd& found, Evidence 
   next.exploration.selected_by_bic = false;
   next.exploration.bic.clear();
   Lineage& lineage = next.lineage;
-  lineage.family = !family.empty() ? family
+  lineage.family = !family.empty()                   ? family
                    : !current.lineage.family.empty() ? current.lineage.family
                                                      : current.id;
   lineage.generation = current.lineage.generation + 1;

@@ -29,7 +29,9 @@ using BucketKey = std::array<long, 3>;
 
 DetectionModel::DetectionModel(std::vector<double> offsets, std::vector<double> speeds,
                                Eigen::MatrixXd probability)
-    : offsets_(std::move(offsets)), speeds_(std::move(speeds)), probability_(std::move(probability)) {
+    : offsets_(std::move(offsets)),
+      speeds_(std::move(speeds)),
+      probability_(std::move(probability)) {
   if (offsets_.empty() || speeds_.empty() ||
       probability_.rows() != static_cast<Eigen::Index>(speeds_.size()) ||
       probability_.cols() != static_cast<Eigen::Index>(offsets_.size())) {
@@ -48,8 +50,8 @@ DetectionModel::DetectionModel(std::vector<double> offsets, std::vector<double> 
 DetectionModel DetectionModel::from_catch_map(std::string_view csv, const std::string& source,
                                               double force, double stiffness, bool feed_forward) {
   const CsvTable table(csv, source, "offset_mm,speed_mm_s,force_n,stiffness_n_m,feed_forward,...");
-  const char* names[] = {"offset_mm", "speed_mm_s", "force_n", "stiffness_n_m", "feed_forward",
-                         "p_caught"};
+  const char* names[] = {"offset_mm",     "speed_mm_s",   "force_n",
+                         "stiffness_n_m", "feed_forward", "p_caught"};
   std::array<std::size_t, 6> column{};
   for (std::size_t i = 0; i < column.size(); ++i) {
     const int c = table.find(names[i]);
@@ -72,7 +74,8 @@ DetectionModel DetectionModel::from_catch_map(std::string_view csv, const std::s
         (table.number(r, column[4]) != 0) != feed_forward)
       continue;
     const double p = table.number(r, column[5]);
-    if (p < 0 || p > 1) throw InputError(table.where(static_cast<std::ptrdiff_t>(r), column[5]), "must be in [0, 1]");
+    if (p < 0 || p > 1)
+      throw InputError(table.where(static_cast<std::ptrdiff_t>(r), column[5]), "must be in [0, 1]");
     by_speed[table.number(r, column[1]) * 1e-3][table.number(r, column[0]) * 1e-3] = p;
   }
   if (by_speed.empty())
@@ -105,10 +108,10 @@ double DetectionModel::probability(double offset, double speed) const {
   return (1 - s) * low + s * high;
 }
 
-DensityGrid non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
-                                    const std::vector<TravelledPath>& travelled,
-                                    const DetectionModel& detection,
-                                    const PosteriorGridOptions& options) {
+Posterior non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
+                                  const std::vector<TravelledPath>& travelled,
+                                  const DetectionModel& detection,
+                                  const PosteriorGridOptions& options) {
   const auto d = static_cast<Eigen::Index>(skill.motion.size());
   const Eigen::VectorXd mean = prior.mean();
   const Eigen::MatrixXd covariance = prior.covariance();
@@ -157,13 +160,15 @@ DensityGrid non_detection_posterior(const learn::Skill& skill, const learn::Gaus
   };
   auto key_of = [&](const Eigen::Vector3d& p) {
     BucketKey k{0, 0, 0};
-    for (int i = 0; i < m; ++i) k[static_cast<std::size_t>(i)] = std::lround(std::floor(p[i] / reach));
+    for (int i = 0; i < m; ++i)
+      k[static_cast<std::size_t>(i)] = std::lround(std::floor(p[i] / reach));
     return k;
   };
   for (std::size_t n = 0; n < travelled.size() && reach > 0; ++n) {
     const TravelledPath& path = travelled[n];
     if (path.pose.cols() != d || path.t.size() != path.pose.rows())
-      throw InputError("travelled[" + std::to_string(n) + "]", "needs a time and a pose per waypoint");
+      throw InputError("travelled[" + std::to_string(n) + "]",
+                       "needs a time and a pose per waypoint");
     for (Eigen::Index r = 0; r + 1 < path.pose.rows(); ++r) {
       Segment s{point3(path.pose, r), point3(path.pose, r + 1), 0, static_cast<int>(n)};
       const double dt = path.t[r + 1] - path.t[r];
@@ -213,6 +218,7 @@ DensityGrid non_detection_posterior(const learn::Skill& skill, const learn::Gaus
   grid.mass.resize(cells);
   const int sub = std::max(1, options.subsamples);
   const auto subpoints = static_cast<int>(std::pow(sub, m));
+  double prior_total = 0;
   for (Eigen::Index c = 0; c < cells; ++c) {
     const Eigen::VectorXd centre = grid.centre(c);
     double mass = 0;
@@ -224,14 +230,16 @@ DensityGrid non_detection_posterior(const learn::Skill& skill, const learn::Gaus
       }
       Eigen::Vector3d x3 = Eigen::Vector3d::Zero();
       for (int i = 0; i < m; ++i) x3[i] = x[moving[static_cast<std::size_t>(i)]];
-      mass += std::exp(density.log_density(x)) * likelihood(x3);
+      const double p = std::exp(density.log_density(x));
+      prior_total += p;
+      mass += p * likelihood(x3);
     }
     grid.mass[c] = mass;
   }
   const double total = grid.mass.sum();
   if (!(total > 0)) throw InputError("continuation", "the posterior has no mass on its grid");
   grid.mass /= total;
-  return grid;
+  return {std::move(grid), 1 - total / prior_total};
 }
 
 }  // namespace seek::plan

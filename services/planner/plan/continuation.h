@@ -56,12 +56,19 @@ struct PosteriorGridOptions {
   double extent = 3.5;  // prior standard deviations each side of its mean
 };
 
+struct Posterior {
+  DensityGrid grid;
+  // 1 - sum prior L over the grid: how likely the paths were to find the hole under the prior
+  // (what the detection model predicts for them; a campaign's success rate checks it).
+  double found_probability = 0;
+};
+
 // The posterior over the hole's position after not finding it along `travelled`. The skill's
 // moving coordinates must be translations (the catch map is a function of the lateral offset);
 // throws InputError otherwise.
-DensityGrid non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
-                                    const std::vector<TravelledPath>& travelled,
-                                    const DetectionModel& detection,
-                                    const PosteriorGridOptions& grid = {});
+Posterior non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
+                                  const std::vector<TravelledPath>& travelled,
+                                  const DetectionModel& detection,
+                                  const PosteriorGridOptions& grid = {});
 
 }  // namespace seek::plan

@@ -33,7 +33,8 @@ void validate_density(const learn::Skill& skill, const SearchDensity& density,
   const auto d = static_cast<Eigen::Index>(skill.motion.size());
   std::vector<bool> degenerate(skill.motion.size(), false);
   for (std::size_t j = 0; j < skill.motion.size(); ++j) {
-    for (Channel c : skill.exploration.degenerate) degenerate[j] = degenerate[j] || c == skill.motion[j];
+    for (Channel c : skill.exploration.degenerate)
+      degenerate[j] = degenerate[j] || c == skill.motion[j];
   }
   auto expect_dimension = [&](Eigen::Index n, const std::string& field) {
     if (n != d) {
@@ -79,8 +80,9 @@ void validate_density(const learn::Skill& skill, const SearchDensity& density,
         if (!std::isfinite(g.lower[jj]) || !std::isfinite(g.upper[jj]) || g.upper[jj] < g.lower[jj])
           throw InputError(at + ".upper" + c, "must be finite and not below lower" + c);
         if (g.upper[jj] == g.lower[jj] && g.cells[j] != 1)
-          throw InputError(at + ".cells" + c, "a coordinate held at one value (lower == upper) "
-                                              "has one cell");
+          throw InputError(at + ".cells" + c,
+                           "a coordinate held at one value (lower == upper) "
+                           "has one cell");
         if (degenerate[j] && (g.cells[j] != 1 || g.lower[jj] != 0 || g.upper[jj] != 0))
           throw InputError(at + ".cells" + c,
                            std::string(channel_name(skill.motion[j])) +

@@ -129,3 +129,24 @@ TEST(Statistics, UnknownOrRepeatedKeysAreNamed) {
 
 }  // namespace
 }  // namespace seek::aggregate
+
+namespace seek::aggregate {
+namespace {
+
+// Binomial(20, 1/2): P(B <= 5) = 0.0207, P(B <= 6) = 0.0577, so the ranks are 6 and 15.
+TEST(MedianInterval, OrderStatisticsOfTheBinomial) {
+  std::vector<double> twenty(20);
+  for (int i = 0; i < 20; ++i) twenty[static_cast<std::size_t>(i)] = i + 1;
+  const auto interval = median_interval(twenty);
+  ASSERT_TRUE(interval);
+  EXPECT_EQ(interval->low, 6);
+  EXPECT_EQ(interval->high, 15);
+  const auto six = median_interval({1, 2, 3, 4, 5, 6});  // P(B = 0) = 1/64
+  ASSERT_TRUE(six);
+  EXPECT_EQ(six->low, 1);
+  EXPECT_EQ(six->high, 6);
+  EXPECT_FALSE(median_interval({1, 2, 3, 4, 5}));  // 1/32 > 0.025: no 95 % interval
+}
+
+}  // namespace
+}  // namespace seek::aggregate

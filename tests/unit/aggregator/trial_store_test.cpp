@@ -8,7 +8,10 @@
 
 #include <filesystem>
 
+#include "services/aggregator/skill_registry.h"
 #include "services/aggregator/statistics.h"
+#include "services/base/error.h"
+#include "services/planner/convert/json.h"
 #include "tests/support/process.h"
 
 namespace seek::aggregate {
@@ -117,6 +120,103 @@ TEST(TrialStore, AnUnwritableFolderIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/folder/trials.db"), std::string::npos)
         << e.what();
   }
+}
+
+TEST(TrialStore, AVersionOneFileIsMigratedAndKeepsItsTrials) {
+  const std::string path = testing::scratch_directory("TrialStore.Migrate") + "/trials.db";
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  // The version 1 schema as seek-aggregator 0.1 wrote it, with one trial.
+  ASSERT_EQ(
+      sqlite3_exec(db,
+                   "CREATE TABLE trials (trial_id TEXT PRIMARY KEY, robot_id TEXT NOT NULL, "
+                   "campaign INTEGER NOT NULL, skill_id TEXT NOT NULL, planner TEXT NOT NULL, "
+                   "samples INTEGER NOT NULL, label TEXT NOT NULL, success INTEGER NOT NULL, "
+                   "finished_at REAL NOT NULL, received_at REAL NOT NULL, record BLOB NOT "
+                   "NULL) WITHOUT ROWID; PRAGMA user_version=1;",
+                   nullptr, nullptr, nullptr),
+      SQLITE_OK);
+  const std::string bytes = record("a", 1, "tshix", 300, true, 5).SerializeAsString();
+  sqlite3_stmt* insert = nullptr;
+  sqlite3_prepare_v2(db,
+                     "INSERT INTO trials VALUES ('a/1/1', 'a', 1, 'sha256:feed1', 'tshix', 300, "
+                     "'exp', 1, 5, 1, ?)",
+                     -1, &insert, nullptr);
+  sqlite3_bind_blob(insert, 1, bytes.data(), static_cast<int>(bytes.size()), SQLITE_TRANSIENT);
+  ASSERT_EQ(sqlite3_step(insert), SQLITE_DONE);
+  sqlite3_finalize(insert);
+  sqlite3_close(db);
+
+  TrialStore store(path);
+  EXPECT_EQ(store.count(), 1);
+  v1::TrialRecord followed = record("a", 2, "tshix", 300, true, 6);
+  followed.set_skill_family("peg");
+  store.insert({followed}, 2);
+  v1::TrialFilter family;
+  family.set_skill_family("peg");
+  ASSERT_EQ(store.select(family).size(), 1u);
+  EXPECT_EQ(store.select(family)[0].trial_id(), "a/1/2");
+}
+
+v1::Skill example_skill() {
+  v1::Skill skill;
+  convert::from_json(testing::read_file(std::string(SEEK_SOURCE_DIR) +
+                                        "/tests/fixtures/skills/example_skill.json"),
+                     "example_skill.json", &skill);
+  return skill;
+}
+
+TEST(SkillRegistry, NumbersAFamilysVersionsAndPublishesIdempotently) {
+  const std::string path = testing::scratch_directory("SkillRegistry.Versions") + "/fleet.db";
+  { TrialStore store(path); }  // the schema
+  SkillRegistry registry(path);
+  v1::PublishSkillRequest request;
+  *request.mutable_skill() = example_skill();
+  request.set_family("peg");
+  const v1::SkillVersion first = registry.publish(request, 10);
+  EXPECT_EQ(first.version(), 1u);
+  EXPECT_EQ(registry.publish(request, 11).version(), 1u);  // again: the same version
+
+  v1::Skill refined = example_skill();
+  refined.clear_id();
+  refined.mutable_lineage()->set_family("peg");
+  refined.mutable_lineage()->set_generation(1);
+  refined.mutable_lineage()->set_parent_id(first.skill_id());
+  *refined.mutable_lineage()->mutable_prior() = refined.exploration().mixture();
+  refined.mutable_lineage()->mutable_evidence()->set_found_positions(3);
+  v1::PublishSkillRequest next;
+  *next.mutable_skill() = refined;
+  const v1::SkillVersion second = registry.publish(next, 12);
+  EXPECT_EQ(second.version(), 2u);
+  EXPECT_EQ(second.parent_id(), first.skill_id());
+  EXPECT_EQ(second.evidence().found_positions(), 3u);
+
+  const auto versions = registry.list("peg");
+  ASSERT_EQ(versions.size(), 2u);
+  EXPECT_EQ(versions[0].published_at(), 10);
+  EXPECT_EQ(registry.get("peg", 0)->id(), second.skill_id());
+  EXPECT_EQ(registry.get("peg", 1)->id(), first.skill_id());
+  EXPECT_FALSE(registry.get("peg", 3));
+  EXPECT_FALSE(registry.get("socket", 0));
+  // Reopened: still there.
+  SkillRegistry reopened(path);
+  EXPECT_EQ(reopened.list("").size(), 2u);
+}
+
+TEST(SkillRegistry, RefusesASkillWithoutAFamilyOrWithAWrongId) {
+  const std::string path = testing::scratch_directory("SkillRegistry.Refuses") + "/fleet.db";
+  { TrialStore store(path); }
+  SkillRegistry registry(path);
+  v1::PublishSkillRequest request;
+  *request.mutable_skill() = example_skill();
+  EXPECT_THROW(registry.publish(request, 1), InputError);  // no family
+  request.set_family("peg");
+  request.mutable_skill()->set_id("0000000000000000");
+  EXPECT_THROW(registry.publish(request, 1), InputError);  // edited
+  request.mutable_skill()->clear_id();
+  request.mutable_skill()->mutable_lineage()->set_family("socket");
+  EXPECT_THROW(registry.publish(request, 1), InputError);  // two families named
+  EXPECT_TRUE(registry.list("").empty());
 }
 
 }  // namespace

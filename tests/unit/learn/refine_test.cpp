@@ -88,7 +88,8 @@ TEST(RefineExploration, DegenerateCoordinatesStayDegenerate) {
 
 TEST(RefineExploration, MixtureComponentsTakeTheirOwnEvidence) {
   GaussianMixture prior;
-  prior.components.push_back({0.5, Eigen::VectorXd::Constant(1, -1.0), Eigen::MatrixXd::Ones(1, 1)});
+  prior.components.push_back(
+      {0.5, Eigen::VectorXd::Constant(1, -1.0), Eigen::MatrixXd::Ones(1, 1)});
   prior.components.push_back({0.5, Eigen::VectorXd::Constant(1, 1.0), Eigen::MatrixXd::Ones(1, 1)});
   Eigen::MatrixXd found(20, 1);
   for (int i = 0; i < 20; ++i) found(i, 0) = 1.5 + 0.01 * (i - 10);  // all by the second

@@ -40,8 +40,9 @@ TEST(NonDetectionPosterior, OneSweepOnALineWorkedByHand) {
   path.t = Eigen::VectorXd::LinSpaced(201, 0, 2);
   path.pose = Eigen::VectorXd::LinSpaced(201, 0, sigma);
   // 70 cells of 1 mm over +-3.5 sigma: cell edges fall on 0 and 1 cm.
-  const DensityGrid grid =
+  const Posterior posterior =
       non_detection_posterior(skill, skill.exploration.mixture, {path}, sharp(0.8), {70, 20, 3.5});
+  const DensityGrid& grid = posterior.grid;
   ASSERT_EQ(grid.mass.size(), 70);
   double swept = 0, total = 0;
   for (Eigen::Index i = 0; i < grid.mass.size(); ++i) {
@@ -52,6 +53,12 @@ TEST(NonDetectionPosterior, OneSweepOnALineWorkedByHand) {
   const double q = normal_cdf(1) - normal_cdf(0);
   const double within_grid = normal_cdf(3.5) - normal_cdf(-3.5);
   EXPECT_NEAR(total, 1.0, 1e-12);
+  // The sweep would have found the hole with 0.8 q of the prior's mass on the grid, plus the
+  // ends: P falls from 0.8 to 0 over the 0.1 mm reach beyond 0 and 1 cm, a triangle of area
+  // 0.8 * 0.05 mm at the density there (phi(0) and phi(1) per sigma).
+  const auto phi = [](double z) { return std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI); };
+  const double ends = 0.8 * 0.5 * (1e-4 / sigma) * (phi(0) + phi(1));
+  EXPECT_NEAR(posterior.found_probability, (0.8 * q + ends) / within_grid, 2e-4);
   EXPECT_NEAR(swept, 0.2 * q / (within_grid - 0.8 * q), 2e-3);
   // Outside the sweep the posterior is the prior, rescaled by the same normaliser.
   const Eigen::Index left = 10;  // the cell [-2.5 cm, -2.4 cm]
@@ -65,9 +72,11 @@ TEST(NonDetectionPosterior, APassTwiceMultipliesTwice) {
   path.t = Eigen::VectorXd::LinSpaced(101, 0, 1);
   path.pose = Eigen::VectorXd::LinSpaced(101, 0, 0.01);
   const DensityGrid once =
-      non_detection_posterior(skill, skill.exploration.mixture, {path}, sharp(0.5), {70, 8, 3.5});
-  const DensityGrid twice = non_detection_posterior(skill, skill.exploration.mixture,
-                                                    {path, path}, sharp(0.5), {70, 8, 3.5});
+      non_detection_posterior(skill, skill.exploration.mixture, {path}, sharp(0.5), {70, 8, 3.5})
+          .grid;
+  const DensityGrid twice = non_detection_posterior(skill, skill.exploration.mixture, {path, path},
+                                                    sharp(0.5), {70, 8, 3.5})
+                                .grid;
   const Eigen::Index swept = 40, away = 10;  // cells [0.5, 0.6] cm and [-2.5, -2.4] cm
   EXPECT_NEAR(once.mass[swept] / once.mass[away] / (twice.mass[swept] / twice.mass[away]), 2.0,
               0.05);
@@ -75,8 +84,10 @@ TEST(NonDetectionPosterior, APassTwiceMultipliesTwice) {
 
 TEST(NonDetectionPosterior, NothingTravelledIsThePrior) {
   const learn::Skill skill = testing::planar_skill();
-  const DensityGrid grid =
+  const Posterior posterior =
       non_detection_posterior(skill, skill.exploration.mixture, {}, sharp(0.9), {32, 2, 3.5});
+  EXPECT_NEAR(posterior.found_probability, 0.0, 1e-12);
+  const DensityGrid& grid = posterior.grid;
   const learn::GaussianMixture m = grid_mixture(grid);
   EXPECT_TRUE(m.mean().isApprox(skill.exploration.mixture.mean(), 1e-2));
   EXPECT_EQ(grid.cells, (std::vector<int>{32, 32}));

@@ -62,10 +62,9 @@ void BM_PlanOfThePosterior(benchmark::State& state) {
   request.seed = 3;
   const plan::SearchPlan first = plan::make_plan(skill, request);
   request.density.kind = plan::SearchDensity::Kind::kGrid;
-  request.density.grid =
-      plan::non_detection_posterior(skill, skill.exploration.mixture, {{first.t, first.pose}},
-                                    catch_map())
-          .grid;
+  request.density.grid = plan::non_detection_posterior(skill, skill.exploration.mixture,
+                                                       {{first.t, first.pose}}, catch_map())
+                             .grid;
   std::uint64_t seed = 10;
   for (auto _ : state) {
     request.seed = ++seed;

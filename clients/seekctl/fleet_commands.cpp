@@ -8,19 +8,14 @@
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/tables.h"
 #include "seek/v1/aggregator.grpc.pb.h"
+#include "services/base/number_format.h"
 #include "services/base/wall_clock.h"
 #include "services/planner/convert/json.h"
 
 namespace seek::cli {
 namespace {
 
-std::string fixed(double v, int digits) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
-
-std::string ago(double unix_s) { return fixed(unix_seconds() - unix_s, 1) + " s ago"; }
+std::string ago(double unix_s) { return format_fixed(unix_seconds() - unix_s, 1) + " s ago"; }
 
 void print(const Table& table, const std::string& format, const google::protobuf::Message& reply,
            std::size_t rows, const char* noun) {
@@ -46,12 +41,12 @@ void run_robots(const RobotsArguments& args) {
                 "fz N", "latency max us", "missed", "trials done", "unacked", "version"});
   for (const v1::RobotStatus& r : reply.robots()) {
     auto at = [](const auto& values, int i, double scale, int digits) {
-      return values.size() > i ? fixed(scale * values[i], digits) : std::string("-");
+      return values.size() > i ? format_fixed(scale * values[i], digits) : std::string("-");
     };
     table.row({r.robot_id(), r.alive() ? "yes" : "no", ago(r.last_heard()), r.fri_state(),
                r.fri_quality(), r.phase(), r.current_trial().empty() ? "-" : r.current_trial(),
                at(r.pose(), 0, 1000, 1), at(r.pose(), 1, 1000, 1), at(r.wrench(), 2, 1, 1),
-               fixed(r.latency_max_us(), 0), std::to_string(r.missed_cycles()),
+               format_fixed(r.latency_max_us(), 0), std::to_string(r.missed_cycles()),
                std::to_string(r.trials_done()), std::to_string(r.outcomes_unacknowledged()),
                r.agent_version()});
   }
@@ -78,8 +73,9 @@ void run_trials(const TrialsArguments& args) {
     const std::uint32_t samples = r.options().tshix().samples();
     table.row({r.trial_id(), r.label().empty() ? "-" : r.label(), r.planner(),
                samples ? std::to_string(samples) : "-", r.outcome(),
-               r.success() ? fixed(r.time_to_success(), 2) : "-", fixed(r.duration(), 2),
-               fixed(r.max_force(), 1), std::to_string(r.plans()), ago(r.finished_at())});
+               r.success() ? format_fixed(r.time_to_success(), 2) : "-",
+               format_fixed(r.duration(), 2), format_fixed(r.max_force(), 1),
+               std::to_string(r.plans()), ago(r.finished_at())});
   }
   print(table, args.format, reply, static_cast<std::size_t>(reply.trials_size()), "trials");
 }

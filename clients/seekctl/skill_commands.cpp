@@ -14,18 +14,13 @@
 #include "seek/v1/planner.grpc.pb.h"
 #include "services/base/error.h"
 #include "services/base/files.h"
+#include "services/base/number_format.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/refine_convert.h"
 #include "services/planner/convert/skill_convert.h"
 
 namespace seek::cli {
 namespace {
-
-std::string fixed(double v, int digits) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
 
 // "x 1.2 ± 3.4 mm": the exploration's mean and standard deviation per motion coordinate.
 std::string spread(const v1::Skill& message) {
@@ -38,8 +33,8 @@ std::string spread(const v1::Skill& message) {
     const bool rotation = message.motion_units(static_cast<int>(j)) == "rad";
     const double scale = rotation ? 180 / 3.141592653589793 : 1000;
     if (!out.empty()) out += ", ";
-    out += std::string(channel_name(skill.motion[j])) + " " + fixed(scale * mean[i], 1) + " ± " +
-           fixed(scale * std::sqrt(std::max(0.0, covariance(i, i))), 1) +
+    out += std::string(channel_name(skill.motion[j])) + " " + format_fixed(scale * mean[i], 1) +
+           " ± " + format_fixed(scale * std::sqrt(std::max(0.0, covariance(i, i))), 1) +
            (rotation ? " deg" : " mm");
   }
   return out;
@@ -143,8 +138,9 @@ void run_list(const SkillsArguments& args) {
                refined ? v.parent_id() : "- (demonstrations)",
                refined ? std::to_string(e.outcomes()) : "-",
                refined ? std::to_string(e.found_positions()) : "-",
-               refined ? fixed(e.weight(), 1) : "-", refined ? fixed(e.prior_strength(), 1) : "-",
-               refined ? fixed(e.half_life(), 0) : "-", utc(v.published_at())});
+               refined ? format_fixed(e.weight(), 1) : "-",
+               refined ? format_fixed(e.prior_strength(), 1) : "-",
+               refined ? format_fixed(e.half_life(), 0) : "-", utc(v.published_at())});
   }
   std::printf("%s", args.format == "csv" ? table.csv().c_str() : table.text().c_str());
   if (args.format == "table") std::printf("%d versions\n", reply.versions_size());

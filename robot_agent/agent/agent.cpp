@@ -348,8 +348,10 @@ void Agent::handle(const AgentEvent& event) {
   // The outcome repeats what its begin said (a trial given up before it began has none yet).
   v1::TrialRecord* r = entry.mutable_outcome();
   *r = record_of(open_trial_.trial_id() == id ? open_trial_ : begin_of(e, id));
-  if (e.first_plan_id[0]) r->add_plan_ids(e.first_plan_id.data());
-  if (e.plans > 1 && e.last_plan_id[0]) r->add_plan_ids(e.last_plan_id.data());
+  for (int i = 0; i < std::min(e.plans, control::kMaxPlansPerTrial); ++i) {
+    if (e.plan_ids[static_cast<std::size_t>(i)][0])
+      r->add_plan_ids(e.plan_ids[static_cast<std::size_t>(i)].data());
+  }
   r->mutable_options()->set_seed(e.seed);
   r->set_seed(e.seed);
   r->set_success(e.outcome == fri::TrialOutcome::kSuccess);

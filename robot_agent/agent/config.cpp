@@ -150,8 +150,10 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
       or_default(t.trial_timeout(), td.trial_timeout, 0.1, 86400, "trial.trial_timeout", "s");
   if (t.has_max_continuations())
     s.trial.max_continuations = static_cast<int>(t.max_continuations());
-  if (s.trial.max_continuations > 100)
-    throw InputError("trial.max_continuations", "must be at most 100");
+  if (s.trial.max_continuations > control::kMaxPlansPerTrial - 1) {
+    throw InputError("trial.max_continuations",
+                     "must be at most " + std::to_string(control::kMaxPlansPerTrial - 1));
+  }
   s.trial.ramp_time = or_default(t.ramp_time(), td.ramp_time, 0.01, 10, "trial.ramp_time", "s");
   s.trial.touch_speed =
       or_default(t.touch_speed(), td.touch_speed, 0.0001, 0.05, "trial.touch_speed", "m/s");

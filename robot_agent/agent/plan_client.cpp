@@ -134,12 +134,7 @@ void PlanClient::add_posterior(const control::PlanRequest& request,
       "trial {}: continuation {} searches the posterior; under the prior the {} plan(s) so far "
       "would have found the hole with p = {:.3f}",
       request.trial, request.continuation, travelled_.size(), posterior.found_probability);
-  const plan::DensityGrid& grid = posterior.grid;
-  v1::DensityGrid* g = options->mutable_density()->mutable_grid();
-  for (Eigen::Index i = 0; i < grid.lower.size(); ++i) g->add_lower(grid.lower[i]);
-  for (Eigen::Index i = 0; i < grid.upper.size(); ++i) g->add_upper(grid.upper[i]);
-  for (int c : grid.cells) g->add_cells(static_cast<std::uint32_t>(c));
-  for (Eigen::Index i = 0; i < grid.mass.size(); ++i) g->add_mass(grid.mass[i]);
+  convert::grid_to_proto(posterior.grid, options->mutable_density()->mutable_grid());
 }
 
 PlanClient::~PlanClient() {

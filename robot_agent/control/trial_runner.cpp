@@ -76,12 +76,13 @@ void TrialRunner::start_plan(ExecutablePlan* plan) {
   plan_ = plan;
   cursor_ = 0;
   plan_time_ = 0;
-  if (++record_.plans == 1) {
-    record_.first_plan_id = plan->plan_id;
+  if (record_.plans == 0) {
     record_.skill_id = plan->skill_id;
     record_.seed = plan->seed;
   }
-  record_.last_plan_id = plan->plan_id;
+  if (record_.plans < kMaxPlansPerTrial)
+    record_.plan_ids[static_cast<std::size_t>(record_.plans)] = plan->plan_id;
+  ++record_.plans;
 }
 
 void TrialRunner::finish(fri::TrialOutcome outcome, bool ramp) {

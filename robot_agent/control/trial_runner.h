@@ -48,7 +48,7 @@ struct TrialSettings {
   double link_grace = 0.02;        // s of link quality below OK tolerated
   double trial_timeout = 600;      // s in command mode
   double plan_end_settle = 0.5;    // s after a plan's last waypoint before it counts as run out
-  int max_continuations = 2;       // further plans from where one ran out
+  int max_continuations = 2;       // further plans from where one ran out (< kMaxPlansPerTrial)
   double ramp_time = 0.3;          // s
   bool recording = false;          // recording mode: zero stiffness, samples out
   double recording_period = 0.01;  // s between recorded (or traced) samples
@@ -74,6 +74,9 @@ struct PlanRequest {
   ToolVector start = ToolVector::Zero();  // search frame
 };
 
+// A trial's plans: the first and up to 100 continuations (the agent's limit).
+inline constexpr int kMaxPlansPerTrial = 101;
+
 struct TrialEvent {
   enum class Kind { kBegin, kOutcome };
   Kind kind = Kind::kBegin;
@@ -87,8 +90,8 @@ struct TrialEvent {
   double max_force = 0;       // N, fri::PeakForce over the trial (what force_limit watches)
   double contact_height = 0;  // m, base z of the surface found at the start
   int plans = 0;
-  std::array<char, 40> first_plan_id{};
-  std::array<char, 40> last_plan_id{};
+  // Every plan run, in order: with plan_time, the path the trial travelled.
+  std::array<std::array<char, 40>, kMaxPlansPerTrial> plan_ids{};
   std::array<char, 40> skill_id{};  // of the first plan: every plan of a trial has the same
   std::uint64_t seed = 0;           // of the first plan
   // Where the hole was (success only): the seated pose in the search frame.

@@ -2,6 +2,7 @@
 // Text forms of numbers that read back bit for bit.
 
 #include <charconv>
+#include <cstdio>
 #include <string>
 
 namespace seek {
@@ -17,6 +18,13 @@ inline std::string format_double(double value) {
   std::string out;
   append_double(out, value);
   return out;
+}
+
+// `digits` after the point, for tables and figures ("12.30").
+inline std::string format_fixed(double value, int digits) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
 }
 
 }  // namespace seek

@@ -84,9 +84,11 @@ TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
     EXPECT_EQ(o.count.at(r.trial_id()), 1);
     EXPECT_EQ(r.planner(), "tshix");
     ASSERT_GE(r.plan_ids_size(), 1);
-    // Every plan run is kept, and every trial traced.
-    EXPECT_TRUE(std::filesystem::exists(dir + "/plans/" + r.plan_ids(0) + ".json"))
-        << r.plan_ids(0);
+    // Every plan run is named, in order, and kept; every trial traced.
+    EXPECT_EQ(r.plan_ids_size(), static_cast<int>(r.plans()));
+    for (const std::string& id : r.plan_ids())
+      EXPECT_TRUE(std::filesystem::exists(dir + "/plans/" + id + ".json")) << id;
+    EXPECT_GT(r.plan_progress(), 0);
     std::string trace_name = r.trial_id();
     std::replace(trace_name.begin(), trace_name.end(), '/', '_');
     EXPECT_THAT(read_file(dir + "/traces/trace_" + trace_name + ".csv"), HasSubstr("setpoint_x"));

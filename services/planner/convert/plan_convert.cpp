@@ -243,14 +243,16 @@ v1::PlanOptions to_proto(const plan::PlanRequest& request) {
   if (request.density.kind == plan::SearchDensity::Kind::kMixture) {
     mixture_to_proto(request.density.mixture, out.mutable_density()->mutable_mixture());
   } else if (request.density.kind == plan::SearchDensity::Kind::kGrid) {
-    const plan::DensityGrid& grid = request.density.grid;
-    v1::DensityGrid* g = out.mutable_density()->mutable_grid();
-    for (Eigen::Index i = 0; i < grid.lower.size(); ++i) g->add_lower(grid.lower[i]);
-    for (Eigen::Index i = 0; i < grid.upper.size(); ++i) g->add_upper(grid.upper[i]);
-    for (int c : grid.cells) g->add_cells(static_cast<std::uint32_t>(c));
-    for (Eigen::Index i = 0; i < grid.mass.size(); ++i) g->add_mass(grid.mass[i]);
+    grid_to_proto(request.density.grid, out.mutable_density()->mutable_grid());
   }
   return out;
+}
+
+void grid_to_proto(const plan::DensityGrid& grid, v1::DensityGrid* out) {
+  for (Eigen::Index i = 0; i < grid.lower.size(); ++i) out->add_lower(grid.lower[i]);
+  for (Eigen::Index i = 0; i < grid.upper.size(); ++i) out->add_upper(grid.upper[i]);
+  for (int c : grid.cells) out->add_cells(static_cast<std::uint32_t>(c));
+  for (Eigen::Index i = 0; i < grid.mass.size(); ++i) out->add_mass(grid.mass[i]);
 }
 
 std::string plan_content_id(const v1::SearchPlan& message) {

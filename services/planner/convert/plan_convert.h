@@ -14,6 +14,7 @@ namespace seek::convert {
 plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& path);
 // The effective options, every default filled in.
 v1::PlanOptions to_proto(const plan::PlanRequest& request);
+void grid_to_proto(const plan::DensityGrid& grid, v1::DensityGrid* out);
 
 // Fills in the id: the content hash of the message with its id empty.
 v1::SearchPlan to_proto(const plan::SearchPlan& plan);

@@ -8,6 +8,7 @@
 
 #include "services/base/error.h"
 #include "services/base/files.h"
+#include "services/planner/plan/ergodic_metric.h"
 #include "services/planner/plan/planner.h"
 #include "tests/support/skills.h"
 
@@ -145,6 +146,28 @@ TEST(DensityPlans, TshixSamplesAGridDensityDeterministically) {
   EXPECT_THROW(make_plan(skill, request), InputError);  // does not sum to 1
   request.density.grid.mass = Eigen::Vector3d(0.5, 0.25, 0.25);
   EXPECT_THROW(make_plan(skill, request), InputError);  // one value per cell
+}
+
+// The ergodic planner's target is the density too: its Fourier coefficients are the mixture's,
+// so the path spends its time where the density's mass is.
+TEST(DensityPlans, ErgodicCoversADensityMixture) {
+  const learn::Skill skill = testing::planar_skill();
+  PlanRequest request;
+  ErgodicOptions ergodic;
+  ergodic.algorithm = ErgodicAlgorithm::kSmc;
+  request.planner = ergodic;
+  request.seed = 1;
+  const SearchPlan prior_plan = make_plan(skill, request);
+  request.density.kind = SearchDensity::Kind::kMixture;
+  request.density.mixture.components.push_back(
+      {1.0, Eigen::Vector2d(-0.02, 0.01), Eigen::Matrix2d::Identity() * 4e-6});
+  const SearchPlan plan = make_plan(skill, request);
+  const Eigen::Vector2d mean = plan.pose.colwise().mean().transpose();
+  EXPECT_LT(mean.x(), prior_plan.pose.col(0).mean() - 0.01);
+  EXPECT_GT(mean.y(), prior_plan.pose.col(1).mean() + 0.005);
+  // Scored against what it searched, it is better than the skill's own plan is against it.
+  EXPECT_LT(plan.statistics.ergodic_metric,
+            ergodic_metric(request.density.mixture, prior_plan.t, prior_plan.pose));
 }
 
 }  // namespace

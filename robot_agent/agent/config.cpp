@@ -13,6 +13,7 @@
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
 #include "services/planner/plan/planner.h"
+#include "services/rpc/replicas.h"
 
 namespace seek::agent {
 namespace {
@@ -71,6 +72,9 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
       or_default(c.planner_timeout(), client_defaults.timeout, 0.01, 3600, "planner_timeout", "s"));
   c.set_planner_patience(or_default(c.planner_patience(), client_defaults.patience, 0.0, 86400,
                                     "planner_patience", "s"));
+  if (!c.planner().empty()) rpc::split_replicas(c.planner(), "planner");
+  if (c.reuse_last_plan() && c.planner().empty())
+    throw InputError("reuse_last_plan", "an in-process planner is never unavailable; set planner");
   const v1::ClientTlsConfig& tls = c.planner_tls();
   if (tls.cert().empty() != tls.key().empty()) {
     throw InputError(tls.cert().empty() ? "planner_tls.cert" : "planner_tls.key",

@@ -45,7 +45,20 @@ int main(int argc, char** argv) {
                  "Free text on every record (an experiment's name); seekctl stats --by label");
   app.add_option("--fri-listen", fri_listen,
                  "HOST:PORT of the FRI remote (default 127.0.0.1:49938)");
-  app.add_option("--planner", planner, "seek-planner HOST:PORT (default: plan in-process)");
+  app.add_option("--planner", planner,
+                 "seek-planner HOST:PORT, several replicas joined by commas (called in turn; a "
+                 "failed call goes to the next), or a gRPC target such as dns:///planner:50051 "
+                 "resolving to several (balanced round robin); default: plan in-process");
+  double planner_timeout = 0, planner_patience = 0;
+  app.add_option("--planner-timeout", planner_timeout, "s per PlanSearch call (default 10)")
+      ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--planner-patience", planner_patience,
+                 "s of retries over every replica before a trial is given up (default 60)")
+      ->check(CLI::Range(0.01, 86400.0));
+  bool reuse_last_plan = false;
+  app.add_flag("--reuse-last-plan", reuse_last_plan,
+               "When no planner replica answers within the patience, run the last first plan "
+               "again instead of giving the trial up");
   std::string planner_tls_ca, planner_tls_cert, planner_tls_key;
   app.add_option("--planner-tls-ca", planner_tls_ca,
                  "Talk TLS to seek-planner, trusting this CA certificate (PEM)");
@@ -149,6 +162,9 @@ int main(int argc, char** argv) {
     if (!label.empty()) config.set_label(label);
     if (!fri_listen.empty()) config.set_fri_listen(fri_listen);
     if (!planner.empty()) config.set_planner(planner == "in-process" ? "" : planner);
+    if (reuse_last_plan) config.set_reuse_last_plan(true);
+    if (planner_timeout > 0) config.set_planner_timeout(planner_timeout);
+    if (planner_patience > 0) config.set_planner_patience(planner_patience);
     if (!planner_tls_ca.empty()) config.mutable_planner_tls()->set_ca(planner_tls_ca);
     if (!planner_tls_cert.empty()) config.mutable_planner_tls()->set_cert(planner_tls_cert);
     if (!planner_tls_key.empty()) config.mutable_planner_tls()->set_key(planner_tls_key);
@@ -234,6 +250,7 @@ int main(int argc, char** argv) {
       options.tls = {settings.config.planner_tls().ca(), settings.config.planner_tls().cert(),
                      settings.config.planner_tls().key()};
       options.patience = settings.config.planner_patience();
+      options.reuse_last_plan = settings.config.reuse_last_plan();
       options.skill_message = seek::convert::to_proto(loaded);
       options.skill = loaded;
       options.options = settings.config.plan();

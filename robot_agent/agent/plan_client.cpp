@@ -67,7 +67,9 @@ PlanClient::PlanClient(PlanClientOptions options) : options_(std::move(options))
     pressing_ = pressing_ || wrench[i] == Channel::kFz;
   }
   if (!options_.address.empty()) {
-    planner_ = v1::Planner::NewStub(rpc::open_client_channel(options_.address, options_.tls));
+    planners_ = std::make_unique<rpc::Replicas>(options_.address, options_.tls, "planner");
+    for (std::size_t i = 0; i < planners_->size(); ++i)
+      planner_stubs_.push_back(v1::Planner::NewStub(planners_->channel(i)));
   }
   if (!options_.skill_family.empty()) {
     registry_ =
@@ -185,7 +187,8 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::executable(
   return out;
 }
 
-v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
+v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request, std::size_t replica,
+                                 double deadline) {
   v1::PlanOptions options = options_.options;
   options.set_seed(seed_for(request.trial, request.continuation));
   options.clear_start();
@@ -194,7 +197,7 @@ v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
       options.add_start(request.start[motion_column_[j]]);
     if (options_.bayes_detection) add_posterior(request, &options);
   }
-  if (!planner_) {
+  if (!planners_) {
     return convert::to_proto(
         plan::make_plan(options_.skill, convert::from_proto(options, "options")));
   }
@@ -202,16 +205,16 @@ v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request) {
   *message.mutable_skill() = options_.skill_message;
   *message.mutable_options() = options;
   grpc::ClientContext context;
-  rpc::set_deadline(context, options_.timeout);
+  rpc::set_deadline(context, deadline);
   v1::SearchPlan reply;
-  const grpc::Status status = planner_->PlanSearch(&context, message, &reply);
+  const grpc::Status status = planner_stubs_[replica]->PlanSearch(&context, message, &reply);
   if (!status.ok()) {
-    // Bad requests will not get better by trying again.
-    if (status.error_code() == grpc::StatusCode::INVALID_ARGUMENT ||
-        status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+    // A request every replica would refuse will not get better by trying again.
+    if (!rpc::worth_another_replica(status.error_code()))
       throw InputError("PlanSearch", status.error_message());
-    }
-    throw std::runtime_error(status.error_message());
+    throw std::runtime_error(planners_->address(replica) + ": " +
+                             rpc::status_code_name(status.error_code()) + ": " +
+                             status.error_message());
   }
   return reply;
 }
@@ -227,8 +230,64 @@ void PlanClient::keep(const v1::SearchPlan& plan) const {
   if (!out.flush()) spdlog::warn("cannot keep plan {} in {}", plan.id(), file.string());
 }
 
-void PlanClient::run() {
+std::unique_ptr<control::ExecutablePlan> PlanClient::plan_for(const control::PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  const auto waited = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
+  const std::size_t replicas = planners_ ? planners_->size() : 1;
+  double backoff = 0.1;
+  int attempt = 0;
+  std::string why;
+  while (!stop_ && (attempt == 0 || waited() < options_.patience)) {
+    ++attempt;
+    const std::size_t replica = planners_ ? planners_->next() : 0;
+    try {
+      ++calls_;
+      const double deadline =
+          std::max(0.05, std::min(options_.timeout, options_.patience - waited()));
+      const v1::SearchPlan message = fetch(request, replica, deadline);
+      std::unique_ptr<control::ExecutablePlan> plan = executable(message);
+      if (!options_.plan_folder.empty()) keep(message);
+      if (options_.bayes_detection) {
+        const plan::SearchPlan run = convert::from_proto(message, "plan");
+        travelled_.push_back({run.t, run.pose});
+      }
+      if (request.continuation == 0 && options_.reuse_last_plan) last_first_plan_ = message;
+      return plan;
+    } catch (const InputError& e) {
+      ++failures_;
+      spdlog::error("trial {}: the planner rejects the request: {}", request.trial, e.what());
+      return nullptr;
+    } catch (const std::exception& e) {
+      ++failures_;
+      why = e.what();
+      if (attempt % static_cast<int>(replicas) != 0) {
+        spdlog::warn("trial {}: planner unavailable ({}); trying the next replica", request.trial,
+                     why);
+        continue;
+      }
+      if (waited() + backoff > options_.patience) break;
+      spdlog::warn("trial {}: planner unavailable ({}); the robot holds, retrying in {:.1f} s",
+                   request.trial, why, backoff);
+      std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(backoff * 1e6)));
+      backoff = std::min(backoff * 2, 5.0);
+    }
+  }
+  if (stop_) return nullptr;
+  if (request.continuation == 0 && last_first_plan_) {
+    ++reused_plans_;
+    spdlog::warn(
+        "trial {}: no plan after {} attempts in {:.0f} s ({}); running plan {} again "
+        "(reuse_last_plan)",
+        request.trial, attempt, waited(), why, last_first_plan_->id());
+    return executable(*last_first_plan_);
+  }
+  spdlog::error("trial {}: no plan after {} attempts in {:.0f} s ({}); giving the trial up",
+                request.trial, attempt, waited(), why);
+  return nullptr;
+}
+
+void PlanClient::run() {
   while (!stop_) {
     control::ExecutablePlan* old = nullptr;
     while (retired_.pop(old)) delete old;
@@ -242,45 +301,18 @@ void PlanClient::run() {
       travelled_.clear();
       if (registry_) follow_family();  // between trials, never during one
     }
-    const auto started = Clock::now();
-    double backoff = 0.1;
-    for (int attempt = 1; !stop_; ++attempt) {
-      try {
-        ++calls_;
-        const v1::SearchPlan message = fetch(request);
-        std::unique_ptr<control::ExecutablePlan> plan = executable(message);
-        plan->continuation = request.continuation;
-        if (!options_.plan_folder.empty()) keep(message);
-        if (options_.bayes_detection) {
-          const plan::SearchPlan run = convert::from_proto(message, "plan");
-          travelled_.push_back({run.t, run.pose});
-        }
-        spdlog::info(
-            "trial {}: plan {} ({:.1f} s{})", request.trial, plan->plan_id.data(), plan->duration(),
-            request.continuation ? ", continuation " + std::to_string(request.continuation) : "");
-        if (!ready_.push(plan.get())) throw std::runtime_error("plan queue full");
-        plan.release();
-        break;
-      } catch (const InputError& e) {
-        ++failures_;
-        spdlog::error("trial {}: the planner rejects the request: {}", request.trial, e.what());
-        gave_up_trial_ = request.trial;
-        break;
-      } catch (const std::exception& e) {
-        ++failures_;
-        const double waited = std::chrono::duration<double>(Clock::now() - started).count();
-        if (waited + backoff > options_.patience) {
-          spdlog::error("trial {}: no plan after {} attempts in {:.0f} s ({}); giving the trial up",
-                        request.trial, attempt, waited, e.what());
-          gave_up_trial_ = request.trial;
-          break;
-        }
-        spdlog::warn("trial {}: planner unavailable ({}); the robot holds, retrying in {:.1f} s",
-                     request.trial, e.what(), backoff);
-        std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(backoff * 1e6)));
-        backoff = std::min(backoff * 2, 5.0);
-      }
+    std::unique_ptr<control::ExecutablePlan> plan = plan_for(request);
+    if (!plan) {
+      gave_up_trial_ = request.trial;
+      continue;
     }
+    plan->continuation = request.continuation;
+    spdlog::info(
+        "trial {}: plan {} ({:.1f} s{})", request.trial, plan->plan_id.data(), plan->duration(),
+        request.continuation ? ", continuation " + std::to_string(request.continuation) : "");
+    // The loop asks for one plan at a time and retires each, so a full queue is a bug.
+    SEEK_CHECK(ready_.push(plan.get()));
+    plan.release();
   }
 }
 

@@ -1,8 +1,11 @@
 #pragma once
 // Plans for the real-time loop, fetched off it. The loop asks through a lock-free queue; this
 // client's thread calls seek-planner's PlanSearch (or plans in-process when no planner is
-// configured) with a deadline, retrying with exponential backoff while the planner is down -
-// the trial waits, the robot holds - and gives the trial up after the configured patience.
+// configured) with a deadline. Several planner replicas are called in turn (rpc/replicas.h); a
+// call that fails on one is tried on the next at once (PlanSearch is a pure function of its
+// request), and once every replica has failed the client backs off exponentially - the trial
+// waits, the robot holds - and gives the trial up after the configured patience, or, if asked
+// to, runs the last first plan it had again.
 // Finished plans go back to the loop through another queue; retired ones come back here to be
 // freed, so the loop never allocates or frees.
 
@@ -22,14 +25,18 @@
 #include "services/planner/learn/skill.h"
 #include "services/planner/plan/continuation.h"
 #include "services/rpc/client_channel.h"
+#include "services/rpc/replicas.h"
 
 namespace seek::agent {
 
 struct PlanClientOptions {
-  std::string address;   // seek-planner HOST:PORT; empty: in-process
+  std::string address;   // seek-planner replicas (rpc/replicas.h); empty: in-process
   rpc::ClientTls tls;    // plaintext unless tls.ca is set
   double timeout = 10;   // s per call
   double patience = 60;  // s of retries for one plan
+  // When no replica answers within the patience, a trial's first plan may be the last first plan
+  // received (first plans do not depend on where the robot is). Off: the trial is given up.
+  bool reuse_last_plan = false;
   v1::Skill skill_message;
   learn::Skill skill;
   v1::PlanOptions options;  // the seed and the start are set per request
@@ -78,10 +85,14 @@ class PlanClient {
   std::vector<double> motion_coordinates(const control::ToolVector& search) const;
   std::uint64_t calls() const { return calls_.load(); }
   std::uint64_t failures() const { return failures_.load(); }
+  std::uint64_t reused_plans() const { return reused_plans_.load(); }
 
  private:
   void run();
-  v1::SearchPlan fetch(const control::PlanRequest& request);
+  // One call on one replica, its deadline the per-call timeout or what is left of the patience.
+  v1::SearchPlan fetch(const control::PlanRequest& request, std::size_t replica, double deadline);
+  // Every replica in turn, then backoff, until a plan or the patience runs out.
+  std::unique_ptr<control::ExecutablePlan> plan_for(const control::PlanRequest& request);
   void keep(const v1::SearchPlan& plan) const;
   void follow_family();  // between trials: the family's newest version, if it changed
   // The posterior after this trial's plans so far, as the continuation's density.
@@ -94,12 +105,14 @@ class PlanClient {
   SpscQueue<control::PlanRequest, 16> requests_;
   SpscQueue<control::ExecutablePlan*, 16> ready_;
   SpscQueue<control::ExecutablePlan*, 64> retired_;
-  std::unique_ptr<v1::Planner::Stub> planner_;  // null: plan in-process
+  std::unique_ptr<rpc::Replicas> planners_;                        // null: plan in-process
+  std::vector<std::unique_ptr<v1::Planner::Stub>> planner_stubs_;  // one per replica
+  std::optional<v1::SearchPlan> last_first_plan_;                  // for reuse_last_plan
   std::unique_ptr<v1::Aggregator::Stub> registry_;
   std::vector<plan::TravelledPath> travelled_;  // this trial's plans (plan client thread)
   std::atomic<int> gave_up_trial_{-1};
   std::atomic<bool> stop_{false};
-  std::atomic<std::uint64_t> calls_{0}, failures_{0};
+  std::atomic<std::uint64_t> calls_{0}, failures_{0}, reused_plans_{0};
   std::thread thread_;
 };
 

@@ -9,6 +9,27 @@
 #include "services/base/files.h"
 
 namespace seek::rpc {
+namespace {
+
+// A name that resolves to several replicas (a headless Service, a DNS round robin) is balanced
+// over all of them, not pinned to the first. The planner's calls are pure functions of their
+// request, so gRPC may retry one that found a replica unreachable on another of the name's
+// addresses (before any reply, as gRPC retries).
+constexpr const char* kServiceConfig = R"({
+  "loadBalancingConfig": [{"round_robin": {}}],
+  "methodConfig": [{
+    "name": [{"service": "seek.v1.Planner"}],
+    "retryPolicy": {
+      "maxAttempts": 3,
+      "initialBackoff": "0.05s",
+      "maxBackoff": "0.5s",
+      "backoffMultiplier": 2,
+      "retryableStatusCodes": ["UNAVAILABLE"]
+    }
+  }]
+})";
+
+}  // namespace
 
 std::shared_ptr<grpc::Channel> open_client_channel(const std::string& address,
                                                    const ClientTls& tls) {
@@ -23,6 +44,7 @@ std::shared_ptr<grpc::Channel> open_client_channel(const std::string& address,
   // Plans of 10^5 waypoints and statistics of 10^5 records exceed gRPC's 4 MiB default.
   arguments.SetMaxReceiveMessageSize(256 << 20);
   arguments.SetMaxSendMessageSize(256 << 20);
+  arguments.SetServiceConfigJSON(kServiceConfig);
   std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
   if (tls.enabled()) {
     grpc::SslCredentialsOptions ssl;

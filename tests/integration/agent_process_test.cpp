@@ -222,6 +222,68 @@ TEST(AgentProcess, AMissingPlannerMakesTheTrialWaitThenItRuns) {
   EXPECT_NE(o.records[0].outcome(), "planner unavailable");
 }
 
+// Two planner replicas: the agent's calls go to both in turn; when one is killed mid-campaign
+// every later plan comes from the other, and no trial waits for the dead one or is given up.
+TEST(AgentProcess, APlannerReplicaGoingAwayLeavesTheOtherServingEveryTrial) {
+  const std::string dir = testing::scratch_directory("AgentProcess.Replicas");
+  auto doomed = start_planner(dir + "/planner_a.log");
+  const auto survivor = start_planner(dir + "/planner_b.log");
+  AgentProcess agent(
+      {"--planner", doomed->address() + "," + survivor->address(), "--skill", skill_file(),
+       "--journal", dir + "/journal.jsonl", "--samples", "200", "--planner-patience", "20"},
+      dir + "/agent.log");
+  Process sim(sim_args(agent.fri_port(), 4, 0.0, 0.004, 0.002, dir + "/sim"), dir + "/sim.log");
+  const auto planned_by = [&](const std::string& log) {
+    const std::string text = read_file(log);
+    std::size_t n = 0;
+    for (auto at = text.find("method=PlanSearch status=OK"); at != std::string::npos;
+         at = text.find("method=PlanSearch status=OK", at + 1))
+      ++n;
+    return n;
+  };
+  ASSERT_TRUE(eventually([&] { return outcome_count(dir + "/journal.jsonl") >= 2; }, 120s,
+                         "two trials on both replicas"))
+      << read_file(dir + "/agent.log");
+  EXPECT_GE(planned_by(dir + "/planner_a.log"), 1u) << "round robin reaches the first replica";
+  EXPECT_GE(planned_by(dir + "/planner_b.log"), 1u) << "round robin reaches the second replica";
+  doomed->kill_now();
+  const std::size_t before = planned_by(dir + "/planner_b.log");
+  EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
+  sim.wait();
+  const Outcomes o = read_outcomes(dir + "/journal.jsonl");
+  ASSERT_EQ(o.records.size(), 4u);
+  for (const v1::TrialRecord& r : o.records) {
+    EXPECT_EQ(o.count.at(r.trial_id()), 1);
+    EXPECT_NE(r.outcome(), "planner unavailable") << r.trial_id();
+  }
+  EXPECT_GT(planned_by(dir + "/planner_b.log"), before) << "the survivor plans the later trials";
+}
+
+// With --reuse-last-plan, a trial whose planner is gone runs the last first plan again instead
+// of being given up; without it, the same outage gives the trial up.
+TEST(AgentProcess, ReuseLastPlanRunsTheLastFirstPlanWhenNoPlannerAnswers) {
+  const std::string dir = testing::scratch_directory("AgentProcess.ReuseLastPlan");
+  auto planner = start_planner(dir + "/planner.log");
+  AgentProcess agent({"--planner", planner->address(), "--skill", skill_file(), "--journal",
+                      dir + "/journal.jsonl", "--samples", "200", "--planner-patience", "1",
+                      "--planner-timeout", "0.5", "--reuse-last-plan"},
+                     dir + "/agent.log");
+  Process sim(sim_args(agent.fri_port(), 2, 0.0, 0.004, 0.002, dir + "/sim"), dir + "/sim.log");
+  ASSERT_TRUE(eventually([&] { return agent.find_in_log("trial [0-9]+: plan ").has_value(); }, 60s,
+                         "the first trial's plan"))
+      << read_file(dir + "/agent.log");
+  planner->kill_now();
+  EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
+  sim.wait();
+  const Outcomes o = read_outcomes(dir + "/journal.jsonl");
+  ASSERT_EQ(o.records.size(), 2u) << read_file(dir + "/agent.log");
+  EXPECT_THAT(agent.log(), HasSubstr("(reuse_last_plan)"));
+  ASSERT_GE(o.records[0].plan_ids_size(), 1);
+  ASSERT_GE(o.records[1].plan_ids_size(), 1);
+  EXPECT_EQ(o.records[1].plan_ids(0), o.records[0].plan_ids(0));
+  EXPECT_NE(o.records[1].outcome(), "planner unavailable");
+}
+
 TEST(AgentProcess, RecordingModeRecordsTheTeacherOverFri) {
   const std::string dir = testing::scratch_directory("AgentProcess.Record");
   AgentProcess agent({"--record", dir + "/demos", "--journal", dir + "/journal.jsonl"},

@@ -69,6 +69,18 @@ bool worth_another_replica(grpc::StatusCode code) {
   }
 }
 
+std::size_t Replicas::next() {
+  const std::size_t first = next_.fetch_add(1, std::memory_order_relaxed);
+  for (std::size_t k = 0; k < size(); ++k) {
+    const std::size_t i = (first + k) % size();
+    if (channels_[i]->GetState(false) != GRPC_CHANNEL_TRANSIENT_FAILURE) {
+      next_.store(i + 1, std::memory_order_relaxed);
+      return i;
+    }
+  }
+  return first % size();
+}
+
 Replicas::Replicas(const std::string& addresses, const ClientTls& tls, const std::string& field)
     : addresses_(split_replicas(addresses, field)) {
   for (const std::string& address : addresses_)

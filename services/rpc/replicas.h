@@ -33,8 +33,9 @@ class Replicas {
   Replicas(const std::string& addresses, const ClientTls& tls, const std::string& field);
 
   std::size_t size() const { return channels_.size(); }
-  // The replica a new call starts at: one further round than the last call's.
-  std::size_t next() { return next_.fetch_add(1, std::memory_order_relaxed) % size(); }
+  // The replica a new call goes to: the next in turn whose channel is not known to be failing
+  // (gRPC keeps reconnecting a failed one in the background), or simply the next if all are.
+  std::size_t next();
   const std::shared_ptr<grpc::Channel>& channel(std::size_t i) const { return channels_.at(i); }
   const std::string& address(std::size_t i) const { return addresses_.at(i); }
 

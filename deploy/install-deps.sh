@@ -22,6 +22,10 @@ packages=(
   libnanoflann-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # deployment: namespaces as hosts, containers (runc: crun refuses hybrid cgroups), a local
+  # base image from Debian packages, container DNS, and offline checks of the Kubernetes manifests
+  iproute2 podman runc mmdebstrap podman-compose golang-github-containernetworking-plugin-dnsname
+  kubernetes-client
 )
 
 missing=()

@@ -118,7 +118,8 @@ void TelemetryPublisher::run() {
       std::chrono::duration<double>(1.0 / settings_.state_rate));
   auto next_state = Clock::now();
   double last_status = 0;
-  bool draining = false;
+  bool draining = false, first_drain = false;
+  Clock::time_point drain_deadline{};
   while (true) {
     const double now = unix_seconds();
     try {
@@ -145,21 +146,38 @@ void TelemetryPublisher::run() {
           p.published_at = now;
         }
       }
-      if (Clock::now() >= next_state || draining) {
+      if (Clock::now() >= next_state || first_drain) {
         publish_state(now);
         next_state = std::max(next_state + state_period, Clock::now());
       }
-      if (now - last_status >= 1.0 || draining) {
+      if (now - last_status >= 1.0 || first_drain) {
         publish_status(now);
         last_status = now;
       }
     } catch (const std::exception& e) {
       spdlog::warn("telemetry: {}", e.what());
     }
-    if (draining) break;
-    // On stop: one more round, so the last outcome and status go out before the writers close.
+    // On stop: one more round, so the last outcome and status go out before the writers close,
+    // then a grace for their acknowledgements.
+    if (draining) {
+      first_drain = false;
+      if (pending_.empty() || outcomes_.matched() == 0 || Clock::now() >= drain_deadline) {
+        if (!pending_.empty()) {
+          spdlog::info(
+              "telemetry: {} outcome(s) not acknowledged at stop; the next start "
+              "publishes them again",
+              pending_.size());
+        }
+        break;
+      }
+      waitset_.wait(std::chrono::milliseconds(50));
+      continue;
+    }
     if (stop_) {
-      draining = true;
+      draining = first_drain = true;
+      drain_deadline =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(settings_.stop_grace_seconds));
       continue;
     }
     waitset_.wait(next_state - Clock::now());

@@ -45,6 +45,9 @@ struct TelemetrySettings {
   std::string journal;     // its outcomes are published; <journal>.acked is kept beside it
   double state_rate = 50;  // Hz, 10-100
   double republish_seconds = 5;
+  // On stop, s to wait for the aggregator to acknowledge what is still pending (while one
+  // listens), so a clean stop leaves nothing for the next start to republish.
+  double stop_grace_seconds = 2;
   // Called on the telemetry thread when seek-aggregator acknowledges an outcome, with the unix
   // time it was first published (for latency figures); may be empty.
   std::function<void(const std::string& trial_id, double first_published_at)> on_acknowledged;

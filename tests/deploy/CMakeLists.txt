@@ -1,0 +1,7 @@
+# seek deployed: a fleet across network namespaces (hosts with their own addresses), and the
+# container fleet from deploy/containers. They run the release binaries once; the asan preset
+# leaves them out (SEEK_DEPLOY_TESTS=OFF), having nothing to add by starting hosts again.
+add_test(NAME deploy.netns_fleet_across_hosts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_fleet_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.netns_fleet_across_hosts PROPERTIES
+  LABELS "deploy;process" TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -23,10 +23,12 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # deployment: namespaces as hosts, containers (runc: crun refuses hybrid cgroups), a local
-  # base image from Debian packages, container DNS, and offline checks of the Kubernetes manifests
+  # base image from Debian packages, container DNS
   iproute2 podman runc mmdebstrap podman-compose golang-github-containernetworking-plugin-dnsname
-  kubernetes-client
 )
+# Offline checks of the Kubernetes manifests: any kubectl will do (another vendor's package
+# would conflict with Debian's).
+command -v kubectl >/dev/null || packages+=(kubernetes-client)
 
 missing=()
 for package in "${packages[@]}"; do

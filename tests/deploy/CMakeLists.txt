@@ -5,3 +5,9 @@ add_test(NAME deploy.netns_fleet_across_hosts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_fleet_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.netns_fleet_across_hosts PROPERTIES
   LABELS "deploy;process" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# Builds the images from the release binaries and runs the compose fleet through kills: minutes,
+# and a machine's worth of processes, so it runs alone.
+add_test(NAME deploy.container_fleet_through_kills
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/container_fleet_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.container_fleet_through_kills PROPERTIES
+  LABELS "deploy;container" TIMEOUT 1500 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

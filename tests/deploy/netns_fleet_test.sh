@@ -8,8 +8,8 @@
 #
 #   netns_fleet_test.sh BUILD_DIR SOURCE_DIR    (root; exit 77, a skip, where namespaces cannot be made)
 set -euo pipefail
-build=$1
-source=$2
+build=$(cd "$1" && pwd)
+source=$(cd "$2" && pwd)
 bin=$build/bin
 netns=$source/deploy/netns/seek-netns
 prefix=st$$

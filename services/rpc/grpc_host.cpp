@@ -9,6 +9,12 @@
 #include <stdexcept>
 
 namespace seek::rpc {
+namespace {
+
+constexpr int kMaxConnectionAgeMs = 5 * 60 * 1000;
+constexpr int kMaxConnectionAgeGraceMs = 60 * 1000;
+
+}  // namespace
 
 GrpcHost::GrpcHost(const HostOptions& options, const std::vector<grpc::Service*>& services,
                    const std::string& health_name, std::shared_ptr<prometheus::Registry> metrics,
@@ -31,6 +37,10 @@ GrpcHost::GrpcHost(const HostOptions& options, const std::vector<grpc::Service*>
   grpc::ServerBuilder builder;
   // gRPC shares ports (SO_REUSEPORT) by default: two servers would split one port's calls.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  // Connections are closed after a while (calls in flight get the grace to finish), so clients
+  // balancing over a name's addresses resolve it again and find replicas added since.
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, kMaxConnectionAgeMs);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS, kMaxConnectionAgeGraceMs);
   builder.AddListeningPort(options.listen, credentials, &port_);
   for (grpc::Service* service : services) builder.RegisterService(service);
   builder.SetMaxReceiveMessageSize(options.max_message_bytes);

@@ -15,7 +15,7 @@ seek_add_benchmark(ergodic_bench SOURCES ergodic_bench.cpp
 
 # Load generators, not Google Benchmarks: they run against seek's processes.
 seek_add_executable(planner_load NO_INSTALL SOURCES planner_load.cpp
-                    DEPS seek_convert seek_plan seek_learn seek_demonstration seek_base seek_proto CLI11::CLI11 gRPC::grpc++)
+                    DEPS seek_rpc seek_convert seek_plan seek_learn seek_demonstration seek_base seek_proto CLI11::CLI11 gRPC::grpc++)
 seek_add_executable(fri_echo_remote NO_INSTALL SOURCES fri_echo_remote.cpp DEPS seek_test_fri_remote seek_fri CLI11::CLI11)
 seek_add_executable(fleet_load NO_INSTALL SOURCES fleet_load.cpp
                     DEPS seek_agent seek_telemetry seek_journal seek_base seek_proto CLI11::CLI11 gRPC::grpc++)

@@ -4,8 +4,11 @@
 //
 //   build/bin/seek-planner --listen 127.0.0.1:50051 --metrics off &
 //   build/bin/planner_load --server 127.0.0.1:50051 --skill skill.json --server-pid $!
+//
+// --server takes several replicas as seek-agent does (HOST:PORT,HOST:PORT): calls go to them in
+// turn through the same client shell (services/rpc/replicas.h), and each replica's share is
+// reported.
 
-#include <grpcpp/create_channel.h>
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +24,7 @@
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
 #include "services/planner/plan/planner.h"
+#include "services/rpc/replicas.h"
 
 namespace {
 
@@ -32,6 +36,7 @@ struct Call {
   grpc::Status status;
   std::unique_ptr<grpc::ClientAsyncResponseReader<seek::v1::SearchPlan>> reader;
   Clock::time_point started;
+  std::size_t replica = 0;
 };
 
 long resident_kib(int pid) {
@@ -63,7 +68,8 @@ int main(int argc, char** argv) {
   std::string server = "127.0.0.1:50051", skill_path;
   int concurrency = 64, samples = 300, server_pid = 0;
   double seconds = 60, in_process_seconds = 5;
-  app.add_option("--server", server, "seek-planner HOST:PORT")->capture_default_str();
+  app.add_option("--server", server, "seek-planner HOST:PORT, or replicas joined by commas")
+      ->capture_default_str();
   app.add_option("--skill", skill_path, "Skill JSON to plan with")->required();
   app.add_option("--concurrency", concurrency, "Calls kept in flight")->capture_default_str();
   app.add_option("--samples", samples, "TSHIX samples per plan")->capture_default_str();
@@ -102,10 +108,11 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
 
-  grpc::ChannelArguments arguments;
-  arguments.SetMaxReceiveMessageSize(256 << 20);
-  auto stub = seek::v1::Planner::NewStub(
-      grpc::CreateCustomChannel(server, grpc::InsecureChannelCredentials(), arguments));
+  seek::rpc::Replicas replicas(server, {}, "--server");
+  std::vector<std::unique_ptr<seek::v1::Planner::Stub>> stubs;
+  for (std::size_t i = 0; i < replicas.size(); ++i)
+    stubs.push_back(seek::v1::Planner::NewStub(replicas.channel(i)));
+  std::vector<long> served(replicas.size(), 0);
   grpc::CompletionQueue queue;
   std::uint64_t seed = 1000000;
   auto issue = [&] {
@@ -113,7 +120,8 @@ int main(int argc, char** argv) {
     request.mutable_options()->set_seed(seed++);
     call->context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
     call->started = Clock::now();
-    call->reader = stub->AsyncPlanSearch(&call->context, request, &queue);
+    call->replica = replicas.next();
+    call->reader = stubs[call->replica]->AsyncPlanSearch(&call->context, request, &queue);
     call->reader->Finish(&call->reply, &call->status, call);
   };
 
@@ -134,6 +142,8 @@ int main(int argc, char** argv) {
     if (!ok || !call->status.ok()) {
       ++errors;
       if (errors <= 5) std::fprintf(stderr, "error: %s\n", call->status.error_message().c_str());
+    } else {
+      ++served[call->replica];
     }
     latencies.push_back(
         std::chrono::duration<double, std::milli>(Clock::now() - call->started).count());
@@ -162,6 +172,9 @@ int main(int argc, char** argv) {
   std::printf("latency ms: p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f\n", percentile(latencies, 0.5),
               percentile(latencies, 0.99), percentile(latencies, 0.999),
               percentile(latencies, 1.0));
+  for (std::size_t i = 0; i < replicas.size(); ++i)
+    std::printf("replica %s: %ld plans (%.1f plans/s)\n", replicas.address(i).c_str(), served[i],
+                static_cast<double>(served[i]) / elapsed);
   std::printf("load generator CPU: %.1f s (%.0f %% of one core)\n", cpu_seconds() - cpu_begin,
               100 * (cpu_seconds() - cpu_begin) / elapsed);
   if (server_pid)

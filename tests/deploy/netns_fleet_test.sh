@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# seek as a multi-host fleet on one machine: a planner host, an aggregator host and two robot
+# seek as a multi-host fleet on one machine: two planner hosts, an aggregator host and two robot
 # cells, each a network namespace with its own address on one switch (deploy/netns/seek-netns).
 # For DDS discovery by multicast (deploy/cyclonedds/lan.xml, as shipped) and then by unicast peers,
-# a campaign runs on every cell, with plans over gRPC from the planner host and outcomes over
-# DDS to the aggregator host. Passes when the aggregate holds exactly the journals' outcomes,
-# each once, and every outcome was acknowledged back to its cell.
+# a campaign runs on every cell, with plans over gRPC from the planner hosts and outcomes over
+# DDS to the aggregator host. The cells find the planners by one name resolving to both hosts
+# (as a headless Service does) in the first mode, by a list of both in the second. Passes when
+# the aggregate holds exactly the journals' outcomes, each once, every outcome was acknowledged
+# back to its cell, and both planner hosts served plans.
 #
 #   netns_fleet_test.sh BUILD_DIR SOURCE_DIR    (root; exit 77, a skip, where namespaces cannot be made)
 set -euo pipefail
@@ -32,7 +34,7 @@ fail() {
 }
 
 status=0
-"$netns" up --prefix "$prefix" planner aggregator cell1 cell2 >"$work/hosts.txt" || status=$?
+"$netns" up --prefix "$prefix" planner1 planner2 aggregator cell1 cell2 >"$work/hosts.txt" || status=$?
 if ((status == 77)); then
   echo "netns fleet: SKIPPED: network namespaces cannot be made here (needs root and ip netns)"
   exit 77
@@ -48,7 +50,10 @@ spawn() {
   children+=($!)
 }
 address() { "$netns" address --prefix "$prefix" "$1"; }
-planner=$(address planner):50051
+# One name for both planner hosts, as a headless Service's DNS name is.
+for cell in cell1 cell2; do
+  for host in planner1 planner2; do echo "$(address $host) seek-planner"; done >>"/etc/netns/$prefix-$cell/hosts"
+done
 aggregator=$(address aggregator):50052
 skill=$source/tests/fixtures/skills/example_skill.json
 trials=2
@@ -79,11 +84,15 @@ run_mode() {
     cell_config=$dir/cell.xml
     aggregator_config=$dir/aggregator.xml
   fi
-  spawn planner "$dir/planner.log" "$bin/seek-planner" --listen "$planner" --metrics off
+  local planners=dns:///seek-planner:50051
+  [[ $mode == unicast ]] && planners=planner1:50051,planner2:50051
+  for host in planner1 planner2; do
+    spawn "$host" "$dir/$host.log" "$bin/seek-planner" --listen "$(address $host):50051" --metrics off
+  done
   spawn aggregator "$dir/aggregator.log" "$bin/seek-aggregator" --listen "$aggregator" --metrics off \
     --db "$dir/aggregate.db" --fleet "$fleet" --dds-config "$aggregator_config"
-  for host in planner aggregator; do
-    local service=seek.v1.Planner target=$planner
+  for host in planner1 planner2 aggregator; do
+    local service=seek.v1.Planner target=$host:50051
     [[ $host == aggregator ]] && service=seek.v1.Aggregator target=$aggregator
     for _ in $(seq 100); do
       on cell1 "$bin/seekctl" health --server "$target" --service "$service" --timeout 1 >/dev/null 2>&1 && break
@@ -99,7 +108,7 @@ run_mode() {
     spawn "$cell" "$dir/$cell-sim.log" "$bin/seek-sim" --remote "127.0.0.1:$port" --trials "$trials" \
       --start-centre 0,0.004 --start-radius 0.002 -o "$dir/$cell-sim"
     spawn "$cell" "$dir/$cell-agent.log" "$bin/seek-agent" --robot-id "$cell" \
-      --fri-listen "127.0.0.1:$port" --planner "$planner" --skill "$skill" --samples 200 \
+      --fri-listen "127.0.0.1:$port" --planner "$planners" --skill "$skill" --samples 200 \
       --journal "$dir/$cell.journal" --fleet "$fleet" --dds-config "$cell_config"
     agents+=("${children[-1]}")
   done
@@ -120,7 +129,12 @@ run_mode() {
     acked=$(sort -u "$dir/$cell.journal.acked" 2>/dev/null | wc -l)
     [[ $acked -ge $trials ]] || fail "$mode: $cell has $acked of its $trials outcomes acknowledged"
   done
-  echo "netns fleet: $mode: $((2 * trials)) outcomes from 2 cells stored once each and acknowledged; plans from $planner"
+  local served=()
+  for host in planner1 planner2; do
+    served+=("$(grep -c 'method=PlanSearch status=OK' "$dir/$host.log" || true)")
+  done
+  ((served[0] > 0 && served[1] > 0)) || fail "$mode: the planner hosts served ${served[0]} and ${served[1]} plans; the cells should balance over both ($planners)"
+  echo "netns fleet: $mode: $((2 * trials)) outcomes from 2 cells stored once each and acknowledged; plans from $planners: ${served[0]} and ${served[1]}"
   for pid in "${children[@]}"; do kill "$pid" 2>/dev/null || true; done
   wait 2>/dev/null || true
   children=()

@@ -116,7 +116,8 @@ add_subdirectory(clients)
 
 # What a deployment needs beside the programs: Cyclone configurations, the agent's example
 # configuration and the KRL program for a real controller.
-install(DIRECTORY deploy/cyclonedds deploy/krc DESTINATION ${CMAKE_INSTALL_DATADIR}/seek)
+install(DIRECTORY deploy/cyclonedds deploy/krc deploy/kubernetes deploy/netns DESTINATION ${CMAKE_INSTALL_DATADIR}/seek
+        USE_SOURCE_PERMISSIONS)
 install(FILES deploy/agent.example.json DESTINATION ${CMAKE_INSTALL_DATADIR}/seek)
 
 if(SEEK_BUILD_TESTS OR SEEK_BUILD_FUZZERS)

@@ -115,7 +115,8 @@ add_subdirectory(robot_agent)
 add_subdirectory(clients)
 
 # What a deployment needs beside the programs: Cyclone configurations, the agent's example
-# configuration and the KRL program for a real controller.
+# configuration, the KRL program for a real controller, the Kubernetes manifests and the
+# namespace tool.
 install(DIRECTORY deploy/cyclonedds deploy/krc deploy/kubernetes deploy/netns DESTINATION ${CMAKE_INSTALL_DATADIR}/seek
         USE_SOURCE_PERMISSIONS)
 install(FILES deploy/agent.example.json DESTINATION ${CMAKE_INSTALL_DATADIR}/seek)

@@ -1,5 +1,5 @@
-// seek-agent's configuration: the shipped example settles as written, and a bad telemetry
-// field is an InputError naming it.
+// seek-agent's configuration: the shipped example settles as written, and a bad telemetry or
+// planner field is an InputError naming it.
 
 #include "robot_agent/agent/config.h"
 
@@ -49,6 +49,20 @@ TEST(AgentConfig, TelemetryDefaultsAndBadFieldsAreNamed) {
   c = example();
   c.mutable_telemetry()->set_domain(300);
   EXPECT_EQ(error_of(c), "telemetry.domain");
+}
+
+TEST(AgentConfig, PlannerReplicasAreCheckedAtStartByReplica) {
+  v1::AgentConfig c = example();
+  c.set_planner("10.0.0.2:50051, 10.0.0.3:50051");
+  learn::Skill skill;
+  EXPECT_NO_THROW(settle(c, &skill));
+  c.set_planner("dns:///seek-planner:50051");
+  EXPECT_NO_THROW(settle(c, &skill));
+  c.set_planner("10.0.0.2:50051,10.0.0.3");
+  EXPECT_EQ(error_of(c), "planner (replica 2)");
+  c.set_planner("");
+  c.set_reuse_last_plan(true);  // an in-process planner is never unavailable
+  EXPECT_EQ(error_of(c), "reuse_last_plan");
 }
 
 TEST(AgentConfig, PlanDefaultsAreWrittenOutSoRecordsSayWhatRan) {

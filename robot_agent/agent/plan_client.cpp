@@ -246,6 +246,7 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::plan_for(const control::Pla
       const double deadline =
           std::max(0.05, std::min(options_.timeout, options_.patience - waited()));
       const v1::SearchPlan message = fetch(request, replica, deadline);
+      if (planners_) planners_->succeeded(replica);
       std::unique_ptr<control::ExecutablePlan> plan = executable(message);
       if (!options_.plan_folder.empty()) keep(message);
       if (options_.bayes_detection) {
@@ -261,6 +262,7 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::plan_for(const control::Pla
     } catch (const std::exception& e) {
       ++failures_;
       why = e.what();
+      if (planners_) planners_->failed(replica);
       if (attempt % static_cast<int>(replicas) != 0) {
         spdlog::warn("trial {}: planner unavailable ({}); trying the next replica", request.trial,
                      why);

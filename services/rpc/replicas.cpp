@@ -69,22 +69,53 @@ bool worth_another_replica(grpc::StatusCode code) {
   }
 }
 
+namespace {
+
+constexpr std::chrono::seconds kFirstRest{1};
+constexpr std::chrono::seconds kLongestRest{30};
+
+}  // namespace
+
 std::size_t Replicas::next() {
-  const std::size_t first = next_.fetch_add(1, std::memory_order_relaxed);
+  std::lock_guard lock(mutex_);
+  const Clock::time_point now = Clock::now();
+  const std::size_t first = next_;
   for (std::size_t k = 0; k < size(); ++k) {
     const std::size_t i = (first + k) % size();
-    if (channels_[i]->GetState(false) != GRPC_CHANNEL_TRANSIENT_FAILURE) {
-      next_.store(i + 1, std::memory_order_relaxed);
+    if (now >= rest_until_[i] && channels_[i]->GetState(false) != GRPC_CHANNEL_TRANSIENT_FAILURE) {
+      next_ = i + 1;
       return i;
     }
   }
+  next_ = first + 1;
   return first % size();
+}
+
+void Replicas::failed(std::size_t i) {
+  std::lock_guard lock(mutex_);
+  rest_[i] = rest_[i] == Clock::duration::zero()
+                 ? std::chrono::duration_cast<Clock::duration>(kFirstRest)
+                 : std::min<Clock::duration>(2 * rest_[i], kLongestRest);
+  rest_until_[i] = Clock::now() + rest_[i];
+}
+
+void Replicas::succeeded(std::size_t i) {
+  std::lock_guard lock(mutex_);
+  rest_[i] = Clock::duration::zero();
+  rest_until_[i] = Clock::time_point{};
+}
+
+bool Replicas::resting(std::size_t i) const {
+  std::lock_guard lock(mutex_);
+  return Clock::now() < rest_until_.at(i);
 }
 
 Replicas::Replicas(const std::string& addresses, const ClientTls& tls, const std::string& field)
     : addresses_(split_replicas(addresses, field)) {
   for (const std::string& address : addresses_)
     channels_.push_back(open_client_channel(address, tls));
+  rest_until_.assign(size(), Clock::time_point{});
+  rest_.assign(size(), Clock::duration::zero());
 }
 
 }  // namespace seek::rpc

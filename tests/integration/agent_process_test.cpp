@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -257,6 +258,35 @@ TEST(AgentProcess, APlannerReplicaGoingAwayLeavesTheOtherServingEveryTrial) {
     EXPECT_NE(r.outcome(), "planner unavailable") << r.trial_id();
   }
   EXPECT_GT(planned_by(dir + "/planner_b.log"), before) << "the survivor plans the later trials";
+}
+
+// A replica that hangs (stopped: its connection stays open, nothing answers) costs one call its
+// deadline; then it rests and the other replica serves the trials.
+TEST(AgentProcess, AHungPlannerReplicaCostsOneDeadlineThenTheOtherServes) {
+  const std::string dir = testing::scratch_directory("AgentProcess.HungReplica");
+  const auto hung = start_planner(dir + "/planner_a.log");
+  const auto live = start_planner(dir + "/planner_b.log");
+  AgentProcess agent({"--planner", hung->address() + "," + live->address(), "--skill", skill_file(),
+                      "--journal", dir + "/journal.jsonl", "--samples", "200", "--planner-timeout",
+                      "1", "--planner-patience", "30"},
+                     dir + "/agent.log");
+  ::kill(hung->pid(), SIGSTOP);
+  Process sim(sim_args(agent.fri_port(), 3, 0.0, 0.004, 0.002, dir + "/sim"), dir + "/sim.log");
+  EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
+  sim.wait();
+  ::kill(hung->pid(), SIGCONT);
+  const Outcomes o = read_outcomes(dir + "/journal.jsonl");
+  ASSERT_EQ(o.records.size(), 3u);
+  for (const v1::TrialRecord& r : o.records) EXPECT_NE(r.outcome(), "planner unavailable");
+  const std::string log = agent.log();
+  std::size_t deadlines = 0;
+  for (auto at = log.find("DEADLINE_EXCEEDED"); at != std::string::npos;
+       at = log.find("DEADLINE_EXCEEDED", at + 1))
+    ++deadlines;
+  // Each rest (1, 2, 4, 8, 16, 30 s) ends with one more try of the hung replica: a handful over
+  // the campaign, where round robin without rests would hang every other call.
+  EXPECT_GE(deadlines, 1u) << log;
+  EXPECT_LE(deadlines, 8u) << log;
 }
 
 // With --reuse-last-plan, a trial whose planner is gone runs the last first plan again instead

@@ -79,5 +79,26 @@ TEST(Replicas, CallsInTurnReachEveryReplicaAndADeadOneFailsAlone) {
   EXPECT_TRUE(serving(replicas, 1));
 }
 
+TEST(Replicas, AReplicaThatFailedRestsUntilOneOfItsCallsSucceeds) {
+  HostOptions options;
+  options.listen = "127.0.0.1:0";
+  GrpcHost first(options, {}, "seek.test", nullptr, "rpc_tests");
+  GrpcHost second(options, {}, "seek.test", nullptr, "rpc_tests");
+  Replicas replicas(first.address() + "," + second.address(), {}, "planner");
+  replicas.failed(0);
+  EXPECT_TRUE(replicas.resting(0));
+  std::vector<std::size_t> order;
+  for (int i = 0; i < 3; ++i) order.push_back(replicas.next());
+  EXPECT_THAT(order, ElementsAre(1, 1, 1));
+  replicas.failed(1);  // every replica resting: calls still go somewhere, in turn
+  order.clear();
+  for (int i = 0; i < 2; ++i) order.push_back(replicas.next());
+  EXPECT_THAT(order, ::testing::UnorderedElementsAre(0, 1));
+  replicas.succeeded(0);
+  EXPECT_FALSE(replicas.resting(0));
+  EXPECT_EQ(replicas.next(), 0u);
+  EXPECT_EQ(replicas.next(), 0u);  // replica 1 still rests
+}
+
 }  // namespace
 }  // namespace seek::rpc

@@ -230,6 +230,12 @@ void PlanClient::keep(const v1::SearchPlan& plan) const {
   if (!out.flush()) spdlog::warn("cannot keep plan {} in {}", plan.id(), file.string());
 }
 
+void PlanClient::remember_travelled(const v1::SearchPlan& message) {
+  if (!options_.bayes_detection) return;
+  const plan::SearchPlan run = convert::from_proto(message, "plan");
+  travelled_.push_back({run.t, run.pose});
+}
+
 std::unique_ptr<control::ExecutablePlan> PlanClient::plan_for(const control::PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
@@ -249,10 +255,7 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::plan_for(const control::Pla
       if (planners_) planners_->succeeded(replica);
       std::unique_ptr<control::ExecutablePlan> plan = executable(message);
       if (!options_.plan_folder.empty()) keep(message);
-      if (options_.bayes_detection) {
-        const plan::SearchPlan run = convert::from_proto(message, "plan");
-        travelled_.push_back({run.t, run.pose});
-      }
+      remember_travelled(message);
       if (request.continuation == 0 && options_.reuse_last_plan) last_first_plan_ = message;
       return plan;
     } catch (const InputError& e) {
@@ -282,6 +285,7 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::plan_for(const control::Pla
         "trial {}: no plan after {} attempts in {:.0f} s ({}); running plan {} again "
         "(reuse_last_plan)",
         request.trial, attempt, waited(), why, last_first_plan_->id());
+    remember_travelled(*last_first_plan_);
     return executable(*last_first_plan_);
   }
   spdlog::error("trial {}: no plan after {} attempts in {:.0f} s ({}); giving the trial up",

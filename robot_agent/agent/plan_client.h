@@ -94,6 +94,8 @@ class PlanClient {
   // Every replica in turn, then backoff, until a plan or the patience runs out.
   std::unique_ptr<control::ExecutablePlan> plan_for(const control::PlanRequest& request);
   void keep(const v1::SearchPlan& plan) const;
+  // A plan this trial runs, for the posterior of its continuations (bayes only).
+  void remember_travelled(const v1::SearchPlan& plan);
   void follow_family();  // between trials: the family's newest version, if it changed
   // The posterior after this trial's plans so far, as the continuation's density.
   void add_posterior(const control::PlanRequest& request, v1::PlanOptions* options) const;

@@ -110,7 +110,10 @@ TEST_P(FaultInjection, HasItsExpectedOutcomeAndTheRobotNeverReceivesABadCommand)
     EXPECT_GT(bridged, 0u) << "a lost answer was bridged";
   }
   if (c.expected == Expected::kNoEffect) {
-    EXPECT_EQ(bridged, 0u) << "no answer was missed";
+    // The fault costs no answer. A loaded machine may still hold the agent past the 5 ms answer
+    // timeout now and then (two in a parallel ctest run), so misses must be rare against the
+    // faults injected: handling them wrong would miss about one answer per fault.
+    EXPECT_LT(bridged * 20, injected) << bridged << " answers missed for " << injected << " faults";
   }
 }
 

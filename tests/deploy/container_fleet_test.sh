@@ -64,8 +64,12 @@ start=$SECONDS
 SEEK_DATA=$work SEEK_TRIALS=$trials SEEK_SKILL=$source/tests/fixtures/skills/example_skill.json \
   compose up -d >"$work/compose-up.log" 2>&1 || { cat "$work/compose-up.log" >&2; fail "podman-compose up failed"; }
 for container in seek-planner-1 seek-planner-2 seek-aggregator; do
-  for _ in $(seq 100); do podman healthcheck run "$container" >/dev/null 2>&1 && break; sleep 0.2; done
-  podman healthcheck run "$container" >/dev/null || fail "$container is not healthy"
+  healthy=0
+  for _ in $(seq 60); do
+    if podman healthcheck run "$container" >"$work/health.txt" 2>&1; then healthy=1; break; fi
+    sleep 0.5
+  done
+  ((healthy)) || fail "$container is not healthy: $(cat "$work/health.txt")"
 done
 step "fleet up and healthy in $((SECONDS - start)) s"
 

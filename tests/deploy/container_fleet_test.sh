@@ -108,7 +108,7 @@ plans_served() {
 
 # Each kill lands while trials run: every cell's campaign is $trials trials.
 await_journalled 2
-kill_and_restart seek-planner-1 6
+kill_and_restart seek-planner-1 10
 served=$(plans_served seek-planner-2 "$down_since" "$down_until")
 ((served > 0)) || fail "seek-planner-2 served no plan while seek-planner-1 was down"
 step "seek-planner-2 served $served plans while seek-planner-1 was down"

@@ -1,6 +1,7 @@
 #include "services/aggregator/aggregator_server.h"
 
 #include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
 
 #include "services/aggregator/statistics.h"
 #include "services/base/wall_clock.h"
@@ -26,15 +27,14 @@ auto from_store(F&& read) {
 
 grpc::Status AggregatorService::GetStats(grpc::ServerContext* context,
                                          const v1::StatsRequest* request, v1::StatsReply* reply) {
-  return rpc::handle_call(
-      &metrics_, context, rpc::CallRecord("GetStats", request->ByteSizeLong()),
-      [&](rpc::CallRecord& record) {
-        validate(*request);
-        const auto records = from_store([&] { return store_.select(request->filter()); });
-        *reply = summarise(records, *request);
-        record.reply_bytes = reply->ByteSizeLong();
-        record.details = fmt::format(" trials={} rows={}", reply->trials(), reply->rows_size());
-      });
+  return rpc::handle_call(&metrics_, context, rpc::CallRecord("GetStats", request->ByteSizeLong()),
+                          [&](rpc::CallRecord& record) {
+                            validate(*request);
+                            *reply = from_store([&] { return store_.stats(*request); });
+                            record.reply_bytes = reply->ByteSizeLong();
+                            record.details = fmt::format(" trials={} rows={}", reply->trials(),
+                                                         reply->rows_size());
+                          });
 }
 
 grpc::Status AggregatorService::ListTrials(grpc::ServerContext* context,
@@ -115,15 +115,44 @@ grpc::Status AggregatorService::GetSkill(grpc::ServerContext* context,
 
 AggregatorServer::AggregatorServer(const AggregatorOptions& options)
     : metrics_(kAggregatorServiceName),
-      store_(std::make_unique<TrialStore>(options.database)),
-      skills_(std::make_unique<SkillRegistry>(options.database)),
+      store_(open_trial_store(options.database)),
+      skills_(std::make_unique<SkillRegistry>(*store_)),
       listener_(std::make_unique<FleetListener>(options.listener, *store_, *metrics_.registry())),
       service_(std::make_unique<AggregatorService>(*store_, *skills_, *listener_, metrics_)),
       host_(std::make_unique<rpc::GrpcHost>(options, std::vector<grpc::Service*>{service_.get()},
                                             kAggregatorServiceName, metrics_.registry(),
-                                            "seek-aggregator")) {}
+                                            "seek-aggregator")) {
+  if (is_postgresql_uri(options.database)) store_watch_ = std::thread([this] { watch_store(); });
+}
+
+void AggregatorServer::watch_store() {
+  bool serving = true;
+  std::unique_lock lock(watch_mutex_);
+  while (!watch_wake_.wait_for(lock, std::chrono::seconds(1), [&] { return watch_stop_; })) {
+    lock.unlock();
+    const bool reachable = store_->reachable();
+    lock.lock();
+    if (reachable == serving) continue;
+    serving = reachable;
+    host_->set_serving(serving);
+    if (serving) {
+      spdlog::info("the trial store {} is reachable again: serving", store_->name());
+    } else {
+      spdlog::error("the trial store {} is unreachable: health NOT_SERVING until it is back",
+                    store_->name());
+    }
+  }
+}
 
 AggregatorServer::~AggregatorServer() {
+  if (store_watch_.joinable()) {
+    {
+      std::lock_guard lock(watch_mutex_);
+      watch_stop_ = true;
+    }
+    watch_wake_.notify_all();
+    store_watch_.join();
+  }
   host_.reset();  // no calls in flight before the store goes
   service_.reset();
   listener_.reset();

@@ -3,8 +3,11 @@
 // service in a GrpcHost (health, reflection, TLS, metrics). main and the tests run this object.
 
 #include <chrono>
+#include <condition_variable>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "services/aggregator/fleet_listener.h"
@@ -44,7 +47,7 @@ class AggregatorService final : public v1::Aggregator::Service {
 };
 
 struct AggregatorOptions : rpc::HostOptions {
-  std::string database = "seek-aggregator.db";
+  std::string database = "seek-aggregator.db";  // a SQLite file or a postgresql:// URI
   ListenerSettings listener;
 };
 
@@ -58,6 +61,7 @@ class AggregatorServer {
   const std::string& address() const { return host_->address(); }
   const std::string& metrics_address() const { return host_->metrics_address(); }
   const TrialStore& store() const { return *store_; }
+  const FleetListener& listener() const { return *listener_; }
   FleetListener::Counts counts() const { return listener_->counts(); }
   void shutdown(std::chrono::milliseconds grace) { host_->shutdown(grace); }
   void wait() { host_->wait(); }
@@ -69,6 +73,12 @@ class AggregatorServer {
   std::unique_ptr<FleetListener> listener_;
   std::unique_ptr<AggregatorService> service_;
   std::unique_ptr<rpc::GrpcHost> host_;
+  // Health follows the store: NOT_SERVING while it cannot be reached.
+  void watch_store();
+  std::mutex watch_mutex_;
+  std::condition_variable watch_wake_;
+  bool watch_stop_ = false;
+  std::thread store_watch_;
 };
 
 }  // namespace seek::aggregate

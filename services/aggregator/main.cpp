@@ -1,5 +1,5 @@
-// seek-aggregator: the fleet's trial outcomes over Cyclone DDS into SQLite, exactly once, and
-// success statistics over gRPC.
+// seek-aggregator: the fleet's trial outcomes over Cyclone DDS into SQLite or PostgreSQL,
+// exactly once, and success statistics over gRPC.
 
 #include <spdlog/spdlog.h>
 
@@ -14,14 +14,17 @@ int main(int argc, char** argv) {
       "seek-aggregator: every trial outcome of a fleet, counted once, and success statistics.\n"
       "Subscribes to the fleet's DDS telemetry (TrialOutcome, RobotState, AgentStatus), stores "
       "outcomes\n"
-      "in SQLite (WAL, synchronous=FULL; acknowledged to agents only once durable) and serves\n"
+      "in SQLite (WAL, synchronous=FULL) or PostgreSQL (shared by several aggregators), each\n"
+      "acknowledged to its agent only once committed, and serves\n"
       "seek.v1.Aggregator (GetStats, ListTrials, ListRobots) with health checking and reflection.",
       "seek-aggregator"};
   seek::aggregate::AggregatorOptions options;
   seek::rpc::HostFlags flags;
   seek::rpc::add_host_flags(app, options, flags, "SEEK_AGGREGATOR", "127.0.0.1:50052",
                             "127.0.0.1:9465");
-  app.add_option("--db", options.database, "SQLite file of the trial store (created if missing)")
+  app.add_option("--db", options.database,
+                 "The trial store: a SQLite file (created if missing) or a PostgreSQL URI,\n"
+                 "postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE (migrated at start)")
       ->envname("SEEK_AGGREGATOR_DB")
       ->capture_default_str();
   app.add_option("--id", options.listener.aggregator_id,
@@ -42,7 +45,7 @@ int main(int argc, char** argv) {
             "seek-aggregator listening on {}; fleet '{}' in DDS domain {}; {} trial(s) in {}; "
             "metrics {}",
             server.address(), options.listener.fleet.fleet, options.listener.fleet.domain,
-            server.store().count(), options.database,
+            server.store().count(), server.store().name(),
             options.metrics_listen.empty() ? "off"
                                            : "on http://" + server.metrics_address() + "/metrics");
       });

@@ -1,31 +1,24 @@
 #pragma once
 // The skill registry: each skill family's versions, numbered 1, 2, ... in the order they were
-// published, kept in the aggregator's SQLite file (the `skills` table of trial_store.cpp's
-// schema). Agents following a family ask for its newest version between trials.
+// published, kept in the aggregator's store (trial_store.h, its `skills` table). Agents following
+// a family ask for its newest version between trials.
 //
 // A skill is validated as the planner would before it is kept (convert::from_proto, the content
 // hash included). Publishing a version the family already has returns that version: publishing
-// is idempotent, so a retried call adds nothing. Thread-safe: one connection behind a mutex.
+// is idempotent, so a retried call adds nothing. Thread-safe as its store is.
 
-#include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "seek/v1/aggregator.pb.h"
-
-namespace SQLite {
-class Database;
-}
+#include "services/aggregator/trial_store.h"
 
 namespace seek::aggregate {
 
 class SkillRegistry {
  public:
-  // `path` is the trial store's file, already migrated by TrialStore.
-  explicit SkillRegistry(const std::string& path);
-  ~SkillRegistry();
+  explicit SkillRegistry(TrialStore& store) : store_(store) {}
 
   // Throws InputError naming the field of a skill that is not valid or names no family.
   v1::SkillVersion publish(const v1::PublishSkillRequest& request, double now);
@@ -34,9 +27,7 @@ class SkillRegistry {
   std::optional<v1::Skill> get(const std::string& family, std::uint32_t version) const;
 
  private:
-  std::string path_;
-  std::unique_ptr<SQLite::Database> db_;
-  mutable std::mutex mutex_;
+  TrialStore& store_;
 };
 
 }  // namespace seek::aggregate

@@ -118,63 +118,78 @@ std::string key_value(const v1::TrialRecord& r, const std::string& key) {
   return "?";
 }
 
+v1::StatsReply reply_of(const v1::StatsRequest& request, std::vector<GroupTotals> groups) {
+  std::sort(groups.begin(), groups.end(),
+            [](const GroupTotals& a, const GroupTotals& b) { return key_less(a.key, b.key); });
+  v1::StatsReply reply;
+  *reply.mutable_group_by() = request.group_by();
+  std::uint32_t total = 0;
+  for (const GroupTotals& g : groups) {
+    v1::StatsRow* row = reply.add_rows();
+    for (const std::string& k : g.key) row->add_key(k);
+    const Interval ci = wilson_interval(g.successes, g.trials);
+    row->set_trials(g.trials);
+    row->set_successes(g.successes);
+    row->set_success_rate(g.trials ? static_cast<double>(g.successes) / g.trials : 0);
+    row->set_rate_low(ci.low);
+    row->set_rate_high(ci.high);
+    row->set_time_to_success_p10(g.time_to_success_p10);
+    row->set_time_to_success_median(g.time_to_success_median);
+    row->set_time_to_success_p90(g.time_to_success_p90);
+    row->set_time_to_success_mean(g.time_to_success_mean);
+    row->set_duration_mean(g.duration_mean);
+    row->set_max_force_median(g.max_force_median);
+    for (const auto& [outcome, n] : g.outcomes) (*row->mutable_outcomes())[outcome] = n;
+    total += g.trials;
+  }
+  reply.set_trials(total);
+  return reply;
+}
+
 v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records,
                          const v1::StatsRequest& request) {
   validate(request);
-  struct Group {
-    std::vector<const v1::TrialRecord*> records;
-  };
-  std::vector<std::pair<std::vector<std::string>, Group>> groups;
+  std::vector<std::vector<const v1::TrialRecord*>> members;
+  std::vector<GroupTotals> groups;
   std::map<std::vector<std::string>, std::size_t> index;
-  v1::StatsReply reply;
-  *reply.mutable_group_by() = request.group_by();
   for (const v1::TrialRecord& r : records) {
     if (!matches(r, request.filter())) continue;
     std::vector<std::string> key;
     for (const std::string& k : request.group_by()) key.push_back(key_value(r, k));
     const auto [it, inserted] = index.try_emplace(key, groups.size());
-    if (inserted) groups.push_back({key, {}});
-    groups[it->second].second.records.push_back(&r);
+    if (inserted) {
+      groups.push_back({});
+      groups.back().key = std::move(key);
+      members.emplace_back();
+    }
+    members[it->second].push_back(&r);
   }
-  std::sort(groups.begin(), groups.end(),
-            [](const auto& a, const auto& b) { return key_less(a.first, b.first); });
-  std::uint32_t total = 0;
-  for (const auto& [key, group] : groups) {
-    v1::StatsRow* row = reply.add_rows();
-    for (const std::string& k : key) row->add_key(k);
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    GroupTotals& g = groups[i];
     std::vector<double> times, forces;
     double duration = 0;
-    std::uint32_t successes = 0;
-    for (const v1::TrialRecord* r : group.records) {
+    for (const v1::TrialRecord* r : members[i]) {
       if (r->success()) {
-        ++successes;
+        ++g.successes;
         times.push_back(r->time_to_success());
       }
       forces.push_back(r->max_force());
       duration += r->duration();
-      ++(*row->mutable_outcomes())[r->outcome().empty() ? "unknown" : r->outcome()];
+      ++g.outcomes[r->outcome().empty() ? "unknown" : r->outcome()];
     }
-    const auto n = static_cast<std::uint32_t>(group.records.size());
-    total += n;
+    g.trials = static_cast<std::uint32_t>(members[i].size());
     std::sort(times.begin(), times.end());
     std::sort(forces.begin(), forces.end());
-    const Interval ci = wilson_interval(successes, n);
-    row->set_trials(n);
-    row->set_successes(successes);
-    row->set_success_rate(n ? static_cast<double>(successes) / n : 0);
-    row->set_rate_low(ci.low);
-    row->set_rate_high(ci.high);
-    row->set_time_to_success_p10(quantile(times, 0.1));
-    row->set_time_to_success_median(quantile(times, 0.5));
-    row->set_time_to_success_p90(quantile(times, 0.9));
+    g.time_to_success_p10 = quantile(times, 0.1);
+    g.time_to_success_median = quantile(times, 0.5);
+    g.time_to_success_p90 = quantile(times, 0.9);
     double sum = 0;
     for (double t : times) sum += t;
-    row->set_time_to_success_mean(times.empty() ? 0 : sum / static_cast<double>(times.size()));
-    row->set_duration_mean(n ? duration / n : 0);
-    row->set_max_force_median(quantile(forces, 0.5));
+    g.time_to_success_mean = times.empty() ? 0 : sum / static_cast<double>(times.size());
+    g.duration_mean = g.trials ? duration / g.trials : 0;
+    g.max_force_median = quantile(forces, 0.5);
   }
-  reply.set_trials(total);
-  return reply;
+  return reply_of(request, std::move(groups));
 }
 
 }  // namespace seek::aggregate

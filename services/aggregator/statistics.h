@@ -4,6 +4,7 @@
 // its store) and seekctl stats (over local journals), so both report the same numbers.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,7 +42,21 @@ std::uint32_t tshix_samples(const v1::TrialRecord& record);
 // A record's value of a group key ("tshix", "300", "on", ...).
 std::string key_value(const v1::TrialRecord& record, const std::string& key);
 
-// One row per group of the records that match the filter, sorted by key (numbers as numbers).
+// One group's totals, however they were computed (from records here, in SQL by the stores).
+struct GroupTotals {
+  std::vector<std::string> key;  // in group_by order
+  std::uint32_t trials = 0, successes = 0;
+  double duration_mean = 0;
+  double time_to_success_p10 = 0, time_to_success_median = 0, time_to_success_p90 = 0,
+         time_to_success_mean = 0;  // over the successes; 0 without any
+  double max_force_median = 0;
+  std::map<std::string, std::uint32_t> outcomes;  // "unknown" for an outcome not named
+};
+
+// The reply for these groups: sorted by key (numbers as numbers), rates with Wilson intervals.
+v1::StatsReply reply_of(const v1::StatsRequest& request, std::vector<GroupTotals> groups);
+
+// One row per group of the records that match the filter: reply_of over the records' totals.
 v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records,
                          const v1::StatsRequest& request);
 

@@ -1,51 +1,76 @@
 #pragma once
-// The aggregator's store: one SQLite file of trial outcomes, keyed by trial id.
+// The aggregator's store: trial outcomes keyed by trial id, and the skill registry's versions.
+// Two backends share this interface and the SQL of trial_sql.h: SQLite, one file beside one
+// aggregator (the embedded default), and PostgreSQL, which several aggregators share.
 //
-// Durability: WAL journal with synchronous=FULL, so a transaction that has returned survives a
-// kill -9 or power loss; seek-aggregator acknowledges an outcome to its agent only after that.
-// Idempotence: INSERT OR IGNORE on the trial id, so a republished outcome is stored once.
-// Schema: PRAGMA user_version (kSchemaVersion); an older file is migrated, a newer one refused.
-// Thread-safe: one connection behind a mutex (writes come from one thread, in batches).
+// Both promise the same:
+// - Durability: insert() returns only once its transaction is committed; seek-aggregator
+//   acknowledges an outcome to its agent only after that.
+// - Idempotence: a trial id already stored is skipped, so a republished outcome is stored once
+//   however many aggregators receive it.
+// - Versioned schema: an older schema is migrated at open, a newer one refused.
+// - Statistics in the database: stats() groups and counts in SQL, never parsing records.
+// Errors are std::runtime_error naming the store; InputError is the request's fault.
 
 #include <cstdint>
 #include <memory>
-#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "seek/v1/aggregator.pb.h"
 
-namespace SQLite {
-class Database;
-}
-
 namespace seek::aggregate {
+
+// A skill registry row: the skill as stored (protobuf bytes) and where it sits in its family.
+struct StoredSkill {
+  std::string family;
+  std::uint32_t version = 0;
+  double published_at = 0;
+  std::string skill;
+};
 
 class TrialStore {
  public:
-  static constexpr int kSchemaVersion = 2;
+  virtual ~TrialStore() = default;
 
-  // Opens or creates the file. Throws std::runtime_error naming it and what to do.
-  explicit TrialStore(const std::string& path);
-  ~TrialStore();
-  TrialStore(const TrialStore&) = delete;
-  TrialStore& operator=(const TrialStore&) = delete;
+  // Stores the records not stored yet, in one committed transaction. Returns how many were new.
+  virtual int insert(const std::vector<v1::TrialRecord>& records, double received_at) = 0;
 
-  // Stores the records not stored yet, in one durable transaction. Returns how many were new.
-  int insert(const std::vector<v1::TrialRecord>& records, double received_at);
+  // Records matching the filter (skill prefix, planner, robot, samples, campaign, label, skill
+  // family, time window): by trial id, or newest first when `limit` > 0 (then at most `limit`).
+  virtual std::vector<v1::TrialRecord> select(const v1::TrialFilter& filter,
+                                              std::uint32_t limit = 0) const = 0;
 
-  // Records matching the filter's stored columns (skill prefix, planner, robot, samples,
-  // campaign, label, skill family, time window), newest first when `limit` > 0 (then at most
-  // `limit`).
-  std::vector<v1::TrialRecord> select(const v1::TrialFilter& filter, std::uint32_t limit = 0) const;
+  // statistics.h's summarise(), computed by the database. Throws InputError for a bad group key.
+  virtual v1::StatsReply stats(const v1::StatsRequest& request) const = 0;
 
-  std::int64_t count() const;
-  const std::string& path() const { return path_; }
+  virtual std::int64_t count() const = 0;
 
- private:
-  std::string path_;
-  std::unique_ptr<SQLite::Database> db_;  // SQLiteCpp: RAII statements and transactions
-  mutable std::mutex mutex_;
+  // False while the database cannot be reached (a PostgreSQL server down or cut off); true
+  // again once it is, after reconnecting.
+  virtual bool reachable() const = 0;
+
+  // The file, or the URI without its password: for logs and errors.
+  virtual const std::string& name() const = 0;
+
+  // The skill registry's rows (skill_registry.h validates what it publishes). add_skill gives
+  // the next version of the family unless the family already has this skill id, in which case
+  // it returns that row: publishing is idempotent.
+  virtual StoredSkill add_skill(const std::string& family, const std::string& skill_id,
+                                const std::string& parent_id, const std::string& skill,
+                                double now) = 0;
+  virtual std::vector<StoredSkill> skills(const std::string& family) const = 0;
+  // The version (0: the newest); nullopt if the family or version is unknown.
+  virtual std::optional<StoredSkill> skill(const std::string& family,
+                                           std::uint32_t version) const = 0;
 };
+
+// `database`: a postgresql:// (or postgres://) URI, or a SQLite file path. Throws
+// std::runtime_error naming the store and what to do.
+std::unique_ptr<TrialStore> open_trial_store(const std::string& database);
+
+// Whether `database` names a PostgreSQL server rather than a file.
+bool is_postgresql_uri(const std::string& database);
 
 }  // namespace seek::aggregate

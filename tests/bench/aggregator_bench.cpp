@@ -10,8 +10,8 @@
 #include <memory>
 
 #include "services/aggregator/aggregator_server.h"
+#include "services/aggregator/sqlite_trial_store.h"
 #include "services/aggregator/statistics.h"
-#include "services/aggregator/trial_store.h"
 
 namespace {
 
@@ -21,7 +21,7 @@ std::string store_path() {
   static const std::string path = [] {
     const std::string p = std::filesystem::temp_directory_path() /
                           ("seek_aggregator_bench_" + std::to_string(getpid()) + ".db");
-    seek::aggregate::TrialStore store(p);
+    seek::aggregate::SqliteTrialStore store(p);
     std::vector<seek::v1::TrialRecord> batch;
     const char* planners[] = {"tshix", "ergodic", "spiral", "random_walk"};
     for (int i = 0; i < kTrials; ++i) {
@@ -59,14 +59,14 @@ seek::v1::StatsRequest by_planner_and_samples() {
 }
 
 void BM_SelectAll(benchmark::State& state) {
-  seek::aggregate::TrialStore store(store_path());
+  seek::aggregate::SqliteTrialStore store(store_path());
   for (auto _ : state) benchmark::DoNotOptimize(store.select({}));
   state.SetItemsProcessed(state.iterations() * kTrials);
 }
 BENCHMARK(BM_SelectAll)->Unit(benchmark::kMillisecond);
 
 void BM_StatsInProcess(benchmark::State& state) {
-  seek::aggregate::TrialStore store(store_path());
+  seek::aggregate::SqliteTrialStore store(store_path());
   const auto request = by_planner_and_samples();
   for (auto _ : state)
     benchmark::DoNotOptimize(seek::aggregate::summarise(store.select(request.filter()), request));
@@ -75,7 +75,7 @@ void BM_StatsInProcess(benchmark::State& state) {
 BENCHMARK(BM_StatsInProcess)->Unit(benchmark::kMillisecond);
 
 void BM_StatsOneRobotInProcess(benchmark::State& state) {
-  seek::aggregate::TrialStore store(store_path());
+  seek::aggregate::SqliteTrialStore store(store_path());
   auto request = by_planner_and_samples();
   request.mutable_filter()->set_robot_id("robot-7");
   for (auto _ : state)

@@ -1,17 +1,27 @@
-// The aggregator's SQLite store on a real file: idempotent on the trial id, durable across
-// reopening, filtered in SQL as StatsRequest filters, and refusing a schema it does not know.
+// The aggregator's two stores, SQLite on a real file and PostgreSQL on a real server started
+// for the test, pass the same tests: idempotent on the trial id, durable across reopening,
+// filtered as StatsRequest filters, statistics computed in SQL that equal summarise() over the
+// same records (Wilson intervals included), and the skill registry. Then what is particular to
+// each: SQLite's file migrations; PostgreSQL's concurrent migration and a server going away.
 
 #include "services/aggregator/trial_store.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <atomic>
 #include <filesystem>
+#include <random>
+#include <thread>
 
+#include "services/aggregator/postgres_trial_store.h"
 #include "services/aggregator/skill_registry.h"
+#include "services/aggregator/sqlite_trial_store.h"
 #include "services/aggregator/statistics.h"
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
+#include "tests/support/eventually.h"
+#include "tests/support/postgres_server.h"
 #include "tests/support/process.h"
 
 namespace seek::aggregate {
@@ -35,37 +45,84 @@ v1::TrialRecord record(const std::string& robot, int trial, const std::string& p
   return r;
 }
 
-TEST(TrialStore, StoresEachTrialOnceAndKeepsItAcrossReopening) {
-  const std::string path = testing::scratch_directory("TrialStore.Once") + "/trials.db";
+// One server for the whole binary, started on first use.
+testing::PostgresServer& postgres() {
+  static testing::PostgresServer server("trial_store_tests");
+  return server;
+}
+
+enum class Backend { kSqlite, kPostgres };
+
+class EveryStore : public ::testing::TestWithParam<Backend> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == Backend::kPostgres) {
+      if (const auto why = testing::PostgresServer::unavailable()) GTEST_SKIP() << *why;
+    }
+    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    static std::atomic<int> databases{0};
+    location_ =
+        GetParam() == Backend::kSqlite
+            ? testing::scratch_directory(std::string("TrialStore.") + test->name()) + "/trials.db"
+            : postgres().create_database("t" + std::to_string(++databases));
+  }
+  // The same store each time: reopening it is reconnecting.
+  std::unique_ptr<TrialStore> open() const { return open_trial_store(location_); }
+
+  std::string location_;
+};
+
+INSTANTIATE_TEST_SUITE_P(Stores, EveryStore,
+                         ::testing::Values(Backend::kSqlite, Backend::kPostgres),
+                         [](const auto& backend) {
+                           return backend.param == Backend::kSqlite ? "SQLite" : "PostgreSQL";
+                         });
+
+TEST_P(EveryStore, StoresEachTrialOnceAndKeepsItAcrossReopening) {
   {
-    TrialStore store(path);
+    const auto store = open();
     EXPECT_EQ(
-        store.insert(
+        store->insert(
             {record("a", 1, "tshix", 300, true, 10), record("a", 2, "tshix", 300, false, 11)}, 100),
         2);
     // The republished outcome changes nothing, even with different contents.
     v1::TrialRecord again = record("a", 1, "tshix", 300, false, 99);
-    EXPECT_EQ(store.insert({again, record("a", 3, "ergodic", 0, true, 12)}, 101), 1);
-    EXPECT_EQ(store.count(), 3);
+    EXPECT_EQ(store->insert({again, record("a", 3, "ergodic", 0, true, 12)}, 101), 1);
+    EXPECT_EQ(store->count(), 3);
+    EXPECT_TRUE(store->reachable());
   }
-  TrialStore reopened(path);
-  EXPECT_EQ(reopened.count(), 3);
-  const auto all = reopened.select({});
+  const auto reopened = open();
+  EXPECT_EQ(reopened->count(), 3);
+  const auto all = reopened->select({});
   ASSERT_EQ(all.size(), 3u);
   EXPECT_EQ(all[0].trial_id(), "a/1/1");
   EXPECT_TRUE(all[0].success());  // the first one stored, not the republication
+  EXPECT_EQ(all[0].finished_at(), 10);
 }
 
-TEST(TrialStore, FiltersLikeTheStatistics) {
-  const std::string path = testing::scratch_directory("TrialStore.Filter") + "/trials.db";
-  TrialStore store(path);
+TEST_P(EveryStore, KeepsEveryFieldOfARecordExactly) {
+  const auto store = open();
+  v1::TrialRecord r = record("robot-7", 3, "tshix", 300, true, 1765000000.123456789);
+  r.set_time_to_success(12.3456789012345);
+  r.set_max_force(31.25);
+  r.add_found_position(0.001);
+  r.add_found_position(-0.0025);
+  r.set_controller_error("controller error 7");
+  store->insert({r}, 1765000001.5);
+  const auto back = store->select({});
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].SerializeAsString(), r.SerializeAsString());
+}
+
+TEST_P(EveryStore, FiltersLikeTheStatistics) {
+  const auto store = open();
   std::vector<v1::TrialRecord> records;
   for (int i = 1; i <= 40; ++i) {
     records.push_back(record(i % 2 ? "a" : "b", i, i % 4 < 2 ? "tshix" : "ergodic",
                              i % 3 ? 300 : 100, i % 5 != 0, i));
   }
-  store.insert(records, 1);
-  std::vector<v1::TrialFilter> filters(8);
+  store->insert(records, 1);
+  std::vector<v1::TrialFilter> filters(9);
   filters[0].set_planner("tshix");
   filters[1].set_robot_id("b");
   filters[2].set_samples(100);
@@ -75,36 +132,199 @@ TEST(TrialStore, FiltersLikeTheStatistics) {
   filters[5].set_until(20);
   filters[6].set_label("exp");
   filters[7].set_label("other");
+  filters[8].set_robot_id("a");
+  filters[8].set_planner("ergodic");
+  filters[8].set_since(5.5);
   for (std::size_t f = 0; f < filters.size(); ++f) {
     std::size_t expected = 0;
     for (const auto& r : records) expected += matches(r, filters[f]);
-    const auto selected = store.select(filters[f]);
+    const auto selected = store->select(filters[f]);
     EXPECT_EQ(selected.size(), expected) << "filter " << f;
     for (const auto& r : selected)
       EXPECT_TRUE(matches(r, filters[f])) << "filter " << f << ": " << r.trial_id();
   }
 }
 
-TEST(TrialStore, ListsNewestFirstUpToTheLimit) {
-  TrialStore store(testing::scratch_directory("TrialStore.Newest") + "/trials.db");
-  store.insert({record("a", 1, "tshix", 300, true, 5), record("a", 2, "tshix", 300, true, 7),
-                record("a", 3, "tshix", 300, true, 6)},
-               1);
-  const auto newest = store.select({}, 2);
+TEST_P(EveryStore, ListsNewestFirstUpToTheLimit) {
+  const auto store = open();
+  store->insert({record("a", 1, "tshix", 300, true, 5), record("a", 2, "tshix", 300, true, 7),
+                 record("a", 3, "tshix", 300, true, 6)},
+                1);
+  const auto newest = store->select({}, 2);
   ASSERT_EQ(newest.size(), 2u);
   EXPECT_EQ(newest[0].trial_id(), "a/1/2");
   EXPECT_EQ(newest[1].trial_id(), "a/1/3");
 }
 
-TEST(TrialStore, ANewerSchemaIsRefusedWithWhatToDo) {
+// A fleet's worth of varied records: every group key takes several values, some groups have
+// no success and some a single trial.
+std::vector<v1::TrialRecord> varied_records(int n) {
+  std::mt19937 random(7);
+  auto hundredths = [&](unsigned below) { return static_cast<double>(random() % below) / 100.0; };
+  const char* planners[] = {"tshix", "ergodic", "spiral", "random_walk", ""};
+  const char* failures[] = {"plan exhausted", "force limit", "", "link lost"};
+  std::vector<v1::TrialRecord> records;
+  for (int i = 0; i < n; ++i) {
+    v1::TrialRecord r;
+    r.set_robot_id("robot-" + std::to_string(random() % 5));
+    r.set_campaign(1 + static_cast<int>(random() % 3));
+    r.set_trial(static_cast<std::uint32_t>(i));
+    r.set_trial_id(r.robot_id() + "/" + std::to_string(r.campaign()) + "/" + std::to_string(i));
+    r.set_skill_id(random() % 3 ? "sha256:peg" : "sha256:socket");
+    r.set_planner(planners[random() % 5]);
+    if (r.planner() == "tshix" && random() % 4)
+      r.mutable_options()->mutable_tshix()->set_samples(random() % 2 ? 300 : 100);
+    r.mutable_options()->set_without_feed_forward(random() % 3 == 0);
+    r.set_label(random() % 4 ? "table1" : "");
+    r.set_success(random() % 10 < 6);
+    r.set_outcome(r.success() ? "success" : failures[random() % 4]);
+    r.set_time_to_success(r.success() ? 0.5 + hundredths(10000) : 0);
+    r.set_duration(10 + hundredths(7000));
+    r.set_max_force(5 + hundredths(4000));
+    r.set_finished_at(1.7e9 + i * 3.25);
+    records.push_back(std::move(r));
+  }
+  // One group of a single failed trial.
+  records.back().set_robot_id("robot-lonely");
+  records.back().set_success(false);
+  records.back().set_outcome("force limit");
+  return records;
+}
+
+TEST_P(EveryStore, StatisticsInTheDatabaseEqualSummariseOverTheRecords) {
+  const auto store = open();
+  const std::vector<v1::TrialRecord> records = varied_records(1200);
+  for (std::size_t at = 0; at < records.size(); at += 500) {
+    store->insert({records.begin() + static_cast<long>(at),
+                   records.begin() + static_cast<long>(std::min(at + 500, records.size()))},
+                  1);
+  }
+  std::vector<v1::StatsRequest> requests(7);
+  requests[1].add_group_by("planner");
+  requests[1].add_group_by("samples");
+  requests[2].add_group_by("robot");
+  requests[2].add_group_by("feed_forward");
+  requests[3].add_group_by("outcome");
+  requests[3].mutable_filter()->set_planner("tshix");
+  requests[4].add_group_by("label");
+  requests[4].add_group_by("skill");
+  requests[4].add_group_by("campaign");
+  requests[4].mutable_filter()->set_since(1.7e9 + 1000);
+  requests[4].mutable_filter()->set_until(1.7e9 + 3000);
+  requests[5].add_group_by("robot");
+  requests[5].mutable_filter()->set_robot_id("nobody");  // no rows at all
+  requests[6].add_group_by("samples");
+  requests[6].mutable_filter()->set_samples(300);
+  requests[6].mutable_filter()->set_skill_id("sha256:p");
+  for (std::size_t q = 0; q < requests.size(); ++q) {
+    const v1::StatsReply expected = summarise(records, requests[q]);
+    const v1::StatsReply got = store->stats(requests[q]);
+    ASSERT_EQ(got.rows_size(), expected.rows_size()) << "request " << q;
+    EXPECT_EQ(got.trials(), expected.trials()) << "request " << q;
+    EXPECT_EQ(got.group_by_size(), expected.group_by_size());
+    for (int i = 0; i < got.rows_size(); ++i) {
+      const v1::StatsRow& a = got.rows(i);
+      const v1::StatsRow& e = expected.rows(i);
+      const std::string where = "request " + std::to_string(q) + " row " + std::to_string(i);
+      ASSERT_EQ(std::vector<std::string>(a.key().begin(), a.key().end()),
+                std::vector<std::string>(e.key().begin(), e.key().end()))
+          << where;
+      EXPECT_EQ(a.trials(), e.trials()) << where;
+      EXPECT_EQ(a.successes(), e.successes()) << where;
+      EXPECT_DOUBLE_EQ(a.success_rate(), e.success_rate()) << where;
+      EXPECT_DOUBLE_EQ(a.rate_low(), e.rate_low()) << where;
+      EXPECT_DOUBLE_EQ(a.rate_high(), e.rate_high()) << where;
+      EXPECT_NEAR(a.time_to_success_p10(), e.time_to_success_p10(), 1e-9) << where;
+      EXPECT_NEAR(a.time_to_success_median(), e.time_to_success_median(), 1e-9) << where;
+      EXPECT_NEAR(a.time_to_success_p90(), e.time_to_success_p90(), 1e-9) << where;
+      EXPECT_NEAR(a.time_to_success_mean(), e.time_to_success_mean(), 1e-9) << where;
+      EXPECT_NEAR(a.duration_mean(), e.duration_mean(), 1e-9) << where;
+      EXPECT_NEAR(a.max_force_median(), e.max_force_median(), 1e-9) << where;
+      EXPECT_EQ((std::map<std::string, std::uint32_t>(a.outcomes().begin(), a.outcomes().end())),
+                (std::map<std::string, std::uint32_t>(e.outcomes().begin(), e.outcomes().end())))
+          << where;
+    }
+  }
+  v1::StatsRequest unknown;
+  unknown.add_group_by("colour");
+  EXPECT_THROW(store->stats(unknown), InputError);
+}
+
+v1::Skill example_skill() {
+  v1::Skill skill;
+  convert::from_json(testing::read_file(std::string(SEEK_SOURCE_DIR) +
+                                        "/tests/fixtures/skills/example_skill.json"),
+                     "example_skill.json", &skill);
+  return skill;
+}
+
+TEST_P(EveryStore, TheSkillRegistryNumbersAFamilysVersionsAndPublishesIdempotently) {
+  v1::SkillVersion first, second;
+  {
+    const auto store = open();
+    SkillRegistry registry(*store);
+    v1::PublishSkillRequest request;
+    *request.mutable_skill() = example_skill();
+    request.set_family("peg");
+    first = registry.publish(request, 10);
+    EXPECT_EQ(first.version(), 1u);
+    EXPECT_EQ(registry.publish(request, 11).version(), 1u);  // again: the same version
+
+    v1::Skill refined = example_skill();
+    refined.clear_id();
+    refined.mutable_lineage()->set_family("peg");
+    refined.mutable_lineage()->set_generation(1);
+    refined.mutable_lineage()->set_parent_id(first.skill_id());
+    *refined.mutable_lineage()->mutable_prior() = refined.exploration().mixture();
+    refined.mutable_lineage()->mutable_evidence()->set_found_positions(3);
+    v1::PublishSkillRequest next;
+    *next.mutable_skill() = refined;
+    second = registry.publish(next, 12);
+    EXPECT_EQ(second.version(), 2u);
+    EXPECT_EQ(second.parent_id(), first.skill_id());
+    EXPECT_EQ(second.evidence().found_positions(), 3u);
+
+    const auto versions = registry.list("peg");
+    ASSERT_EQ(versions.size(), 2u);
+    EXPECT_EQ(versions[0].published_at(), 10);
+    EXPECT_EQ(registry.get("peg", 0)->id(), second.skill_id());
+    EXPECT_EQ(registry.get("peg", 1)->id(), first.skill_id());
+    EXPECT_FALSE(registry.get("peg", 3));
+    EXPECT_FALSE(registry.get("socket", 0));
+  }
+  // Reopened: still there.
+  const auto store = open();
+  SkillRegistry reopened(*store);
+  EXPECT_EQ(reopened.list("").size(), 2u);
+  EXPECT_EQ(reopened.get("peg", 0)->id(), second.skill_id());
+}
+
+TEST_P(EveryStore, TheSkillRegistryRefusesASkillWithoutAFamilyOrWithAWrongId) {
+  const auto store = open();
+  SkillRegistry registry(*store);
+  v1::PublishSkillRequest request;
+  *request.mutable_skill() = example_skill();
+  EXPECT_THROW(registry.publish(request, 1), InputError);  // no family
+  request.set_family("peg");
+  request.mutable_skill()->set_id("0000000000000000");
+  EXPECT_THROW(registry.publish(request, 1), InputError);  // edited
+  request.mutable_skill()->clear_id();
+  request.mutable_skill()->mutable_lineage()->set_family("socket");
+  EXPECT_THROW(registry.publish(request, 1), InputError);  // two families named
+  EXPECT_TRUE(registry.list("").empty());
+}
+
+// ---- SQLite ----
+
+TEST(SqliteTrialStore, ANewerSchemaIsRefusedWithWhatToDo) {
   const std::string path = testing::scratch_directory("TrialStore.Schema") + "/trials.db";
-  { TrialStore store(path); }
+  { SqliteTrialStore store(path); }
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
   sqlite3_exec(db, "PRAGMA user_version=7", nullptr, nullptr, nullptr);
   sqlite3_close(db);
   try {
-    TrialStore store(path);
+    SqliteTrialStore store(path);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
@@ -112,9 +332,9 @@ TEST(TrialStore, ANewerSchemaIsRefusedWithWhatToDo) {
   }
 }
 
-TEST(TrialStore, AnUnwritableFolderIsAClearError) {
+TEST(SqliteTrialStore, AnUnwritableFolderIsAClearError) {
   try {
-    TrialStore store("/nonexistent/folder/trials.db");
+    SqliteTrialStore store("/nonexistent/folder/trials.db");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/folder/trials.db"), std::string::npos)
@@ -122,7 +342,7 @@ TEST(TrialStore, AnUnwritableFolderIsAClearError) {
   }
 }
 
-TEST(TrialStore, AVersionOneFileIsMigratedAndKeepsItsTrials) {
+TEST(SqliteTrialStore, AVersionOneFileIsMigratedAndItsStatisticsComeFromItsRecords) {
   const std::string path = testing::scratch_directory("TrialStore.Migrate") + "/trials.db";
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
@@ -136,7 +356,11 @@ TEST(TrialStore, AVersionOneFileIsMigratedAndKeepsItsTrials) {
                    "NULL) WITHOUT ROWID; PRAGMA user_version=1;",
                    nullptr, nullptr, nullptr),
       SQLITE_OK);
-  const std::string bytes = record("a", 1, "tshix", 300, true, 5).SerializeAsString();
+  v1::TrialRecord old = record("a", 1, "tshix", 300, true, 5);
+  old.set_time_to_success(4.5);
+  old.set_max_force(21);
+  old.mutable_options()->set_without_feed_forward(true);
+  const std::string bytes = old.SerializeAsString();
   sqlite3_stmt* insert = nullptr;
   sqlite3_prepare_v2(db,
                      "INSERT INTO trials VALUES ('a/1/1', 'a', 1, 'sha256:feed1', 'tshix', 300, "
@@ -147,7 +371,7 @@ TEST(TrialStore, AVersionOneFileIsMigratedAndKeepsItsTrials) {
   sqlite3_finalize(insert);
   sqlite3_close(db);
 
-  TrialStore store(path);
+  SqliteTrialStore store(path);
   EXPECT_EQ(store.count(), 1);
   v1::TrialRecord followed = record("a", 2, "tshix", 300, true, 6);
   followed.set_skill_family("peg");
@@ -156,67 +380,95 @@ TEST(TrialStore, AVersionOneFileIsMigratedAndKeepsItsTrials) {
   family.set_skill_family("peg");
   ASSERT_EQ(store.select(family).size(), 1u);
   EXPECT_EQ(store.select(family)[0].trial_id(), "a/1/2");
+  // The migration filled the new columns from the stored record.
+  v1::StatsRequest by_feed_forward;
+  by_feed_forward.add_group_by("feed_forward");
+  const v1::StatsReply stats = store.stats(by_feed_forward);
+  const v1::StatsReply expected = summarise(store.select({}), by_feed_forward);
+  ASSERT_EQ(stats.rows_size(), 2);
+  EXPECT_EQ(stats.rows(0).key(0), "off");
+  EXPECT_EQ(stats.rows(0).time_to_success_median(), 4.5);
+  EXPECT_EQ(stats.rows(0).max_force_median(), 21);
+  EXPECT_EQ(stats.rows(0).outcomes().at("success"), 1u);
+  EXPECT_EQ(stats.SerializeAsString(), expected.SerializeAsString());
 }
 
-v1::Skill example_skill() {
-  v1::Skill skill;
-  convert::from_json(testing::read_file(std::string(SEEK_SOURCE_DIR) +
-                                        "/tests/fixtures/skills/example_skill.json"),
-                     "example_skill.json", &skill);
-  return skill;
+// ---- PostgreSQL ----
+
+class PostgresStore : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (const auto why = testing::PostgresServer::unavailable()) GTEST_SKIP() << *why;
+  }
+};
+
+TEST_F(PostgresStore, ANewerSchemaIsRefusedWithWhatToDo) {
+  const std::string uri = postgres().create_database("newer_schema");
+  { PostgresTrialStore store(uri); }
+  ASSERT_EQ(testing::run_process(
+                {"/usr/bin/psql", uri, "-q", "-c", "INSERT INTO seek_schema VALUES (7, 0)"})
+                .exit_code,
+            0);
+  try {
+    PostgresTrialStore store(uri);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("newer seek-aggregator"), std::string::npos) << e.what();
+  }
 }
 
-TEST(SkillRegistry, NumbersAFamilysVersionsAndPublishesIdempotently) {
-  const std::string path = testing::scratch_directory("SkillRegistry.Versions") + "/fleet.db";
-  { TrialStore store(path); }  // the schema
-  SkillRegistry registry(path);
-  v1::PublishSkillRequest request;
-  *request.mutable_skill() = example_skill();
-  request.set_family("peg");
-  const v1::SkillVersion first = registry.publish(request, 10);
-  EXPECT_EQ(first.version(), 1u);
-  EXPECT_EQ(registry.publish(request, 11).version(), 1u);  // again: the same version
-
-  v1::Skill refined = example_skill();
-  refined.clear_id();
-  refined.mutable_lineage()->set_family("peg");
-  refined.mutable_lineage()->set_generation(1);
-  refined.mutable_lineage()->set_parent_id(first.skill_id());
-  *refined.mutable_lineage()->mutable_prior() = refined.exploration().mixture();
-  refined.mutable_lineage()->mutable_evidence()->set_found_positions(3);
-  v1::PublishSkillRequest next;
-  *next.mutable_skill() = refined;
-  const v1::SkillVersion second = registry.publish(next, 12);
-  EXPECT_EQ(second.version(), 2u);
-  EXPECT_EQ(second.parent_id(), first.skill_id());
-  EXPECT_EQ(second.evidence().found_positions(), 3u);
-
-  const auto versions = registry.list("peg");
-  ASSERT_EQ(versions.size(), 2u);
-  EXPECT_EQ(versions[0].published_at(), 10);
-  EXPECT_EQ(registry.get("peg", 0)->id(), second.skill_id());
-  EXPECT_EQ(registry.get("peg", 1)->id(), first.skill_id());
-  EXPECT_FALSE(registry.get("peg", 3));
-  EXPECT_FALSE(registry.get("socket", 0));
-  // Reopened: still there.
-  SkillRegistry reopened(path);
-  EXPECT_EQ(reopened.list("").size(), 2u);
+TEST_F(PostgresStore, AggregatorsStartingTogetherMigrateOnce) {
+  const std::string uri = postgres().create_database("together");
+  std::vector<std::thread> starting;
+  std::atomic<int> failures{0};
+  for (int i = 0; i < 4; ++i) {
+    starting.emplace_back([&] {
+      try {
+        PostgresTrialStore store(uri);
+      } catch (const std::exception& e) {
+        ++failures;
+        ADD_FAILURE() << e.what();
+      }
+    });
+  }
+  for (auto& t : starting) t.join();
+  EXPECT_EQ(failures, 0);
+  const auto applied =
+      testing::run_process({"/usr/bin/psql", uri, "-At", "-c", "SELECT count(*) FROM seek_schema"});
+  EXPECT_EQ(applied.out, std::to_string(PostgresTrialStore::kSchemaVersion) + "\n");
 }
 
-TEST(SkillRegistry, RefusesASkillWithoutAFamilyOrWithAWrongId) {
-  const std::string path = testing::scratch_directory("SkillRegistry.Refuses") + "/fleet.db";
-  { TrialStore store(path); }
-  SkillRegistry registry(path);
-  v1::PublishSkillRequest request;
-  *request.mutable_skill() = example_skill();
-  EXPECT_THROW(registry.publish(request, 1), InputError);  // no family
-  request.set_family("peg");
-  request.mutable_skill()->set_id("0000000000000000");
-  EXPECT_THROW(registry.publish(request, 1), InputError);  // edited
-  request.mutable_skill()->clear_id();
-  request.mutable_skill()->mutable_lineage()->set_family("socket");
-  EXPECT_THROW(registry.publish(request, 1), InputError);  // two families named
-  EXPECT_TRUE(registry.list("").empty());
+TEST_F(PostgresStore, NoServerIsAClearErrorNamingItWithoutThePassword) {
+  testing::PostgresServer& server = postgres();  // a port that was free, with nothing on it
+  const std::string uri =
+      "postgresql://seek:secret@127.0.0.1:" + std::to_string(server.port() + 1) + "/none";
+  try {
+    PostgresTrialStore store(uri);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("postgresql://seek@127.0.0.1"), std::string::npos) << what;
+    EXPECT_EQ(what.find("secret"), std::string::npos) << what;
+    EXPECT_NE(what.find("is the server running"), std::string::npos) << what;
+  }
+}
+
+// It stops the server and starts it again.
+TEST_F(PostgresStore, AServerGoingAwayIsUnreachableUntilItIsBackAndNothingIsClaimed) {
+  testing::PostgresServer& server = postgres();
+  const std::string uri = server.create_database("going_away");
+  PostgresTrialStore store(uri);
+  ASSERT_EQ(store.insert({record("a", 1, "tshix", 300, true, 1)}, 1), 1);
+  server.stop();
+  EXPECT_FALSE(store.reachable());
+  EXPECT_THROW(store.insert({record("a", 2, "tshix", 300, true, 2)}, 2), std::runtime_error);
+  EXPECT_THROW(store.count(), std::runtime_error);
+  server.start();
+  // The backoff decides when it tries again: within its 5 s ceiling.
+  EXPECT_TRUE(testing::eventually([&] { return store.reachable(); }, std::chrono::seconds(10),
+                                  "reconnected"));
+  EXPECT_EQ(store.count(), 1);  // the failed batch was not half stored
+  EXPECT_EQ(store.insert({record("a", 2, "tshix", 300, true, 2)}, 3), 1);
 }
 
 }  // namespace

@@ -1,0 +1,350 @@
+#include "services/aggregator/postgres_trial_store.h"
+
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <pqxx/pqxx>
+#include <stdexcept>
+
+#include "services/aggregator/statistics.h"
+#include "services/aggregator/trial_sql.h"
+#include "services/base/wall_clock.h"
+
+namespace seek::aggregate {
+
+struct PostgresTrialStore::Connection {
+  explicit Connection(const std::string& uri) : connection(uri) {}
+  pqxx::connection connection;
+};
+
+namespace {
+
+// Text columns order bytewise (COLLATE "C"), as SQLite's do, so both stores list alike.
+constexpr const char* kSchemaV1 = R"sql(
+CREATE TABLE trials (
+  trial_id        TEXT COLLATE "C" PRIMARY KEY,
+  robot_id        TEXT COLLATE "C" NOT NULL,
+  campaign        BIGINT NOT NULL,
+  skill_id        TEXT COLLATE "C" NOT NULL,
+  planner         TEXT COLLATE "C" NOT NULL,
+  samples         BIGINT NOT NULL,
+  label           TEXT COLLATE "C" NOT NULL,
+  skill_family    TEXT COLLATE "C" NOT NULL,
+  success         INTEGER NOT NULL,
+  outcome         TEXT COLLATE "C" NOT NULL,
+  feed_forward    INTEGER NOT NULL,
+  time_to_success DOUBLE PRECISION NOT NULL,
+  duration        DOUBLE PRECISION NOT NULL,
+  max_force       DOUBLE PRECISION NOT NULL,
+  finished_at     DOUBLE PRECISION NOT NULL,
+  received_at     DOUBLE PRECISION NOT NULL,
+  record          BYTEA NOT NULL
+);
+CREATE TABLE skills (
+  family       TEXT COLLATE "C" NOT NULL,
+  version      INTEGER NOT NULL,
+  skill_id     TEXT COLLATE "C" NOT NULL,
+  parent_id    TEXT NOT NULL,
+  published_at DOUBLE PRECISION NOT NULL,
+  skill        BYTEA NOT NULL,
+  PRIMARY KEY (family, version),
+  UNIQUE (family, skill_id)
+);
+)sql";
+
+// Any number; the key of the advisory lock aggregators migrate under.
+constexpr long kMigrationLock = 0x5eec;
+
+// postgresql://user:secret@host/db -> postgresql://user@host/db, for logs and errors.
+std::string without_password(const std::string& uri) {
+  const auto scheme = uri.find("://");
+  if (scheme == std::string::npos) return uri;
+  const auto at = uri.find('@', scheme + 3);
+  const auto slash = uri.find('/', scheme + 3);
+  if (at == std::string::npos || (slash != std::string::npos && slash < at)) return uri;
+  const auto colon = uri.find(':', scheme + 3);
+  if (colon == std::string::npos || colon > at) return uri;
+  return uri.substr(0, colon) + uri.substr(at);
+}
+
+// libpq takes text parameters; numbers as their shortest round-trip text.
+std::vector<std::string> as_text(const std::vector<sql::Value>& values) {
+  std::vector<std::string> texts;
+  for (const sql::Value& v : values) {
+    if (const auto* text = std::get_if<std::string>(&v)) {
+      texts.push_back(*text);
+    } else if (const auto* integer = std::get_if<std::int64_t>(&v)) {
+      texts.push_back(std::to_string(*integer));
+    } else {
+      texts.push_back(fmt::format("{}", std::get<double>(v)));
+    }
+  }
+  return texts;
+}
+
+pqxx::result run(pqxx::transaction_base& tx, const sql::Query& q) {
+  const std::vector<std::string> texts = as_text(q.values);
+  return tx.exec_params(q.text, pqxx::prepare::make_dynamic_params(texts));
+}
+
+std::vector<std::string> key_of(const pqxx::row& row, int keys) {
+  std::vector<std::string> key;
+  for (int i = 0; i < keys; ++i) key.emplace_back(row[i].c_str());
+  return key;
+}
+
+double number(const pqxx::field& field) { return field.is_null() ? 0 : field.as<double>(); }
+
+// "{0.5,1.25,3}" (a float8[] as text) -> its values.
+std::vector<double> numbers(const pqxx::field& field) {
+  std::vector<double> out;
+  if (field.is_null()) return out;
+  std::string text = field.c_str();
+  text.erase(std::remove_if(text.begin(), text.end(), [](char c) { return c == '{' || c == '}'; }),
+             text.end());
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    out.push_back(std::stod(text.substr(start, end - start)));
+    start = end + 1;
+  }
+  return out;
+}
+
+std::string bytes_of(const pqxx::field& field) {
+  const pqxx::binarystring bytes(field);
+  return bytes.str();
+}
+
+StoredSkill skill_row(const pqxx::row& row) {
+  return {row[0].c_str(), row[1].as<std::uint32_t>(), row[2].as<double>(), bytes_of(row[3])};
+}
+
+// Applies the migrations the database lacks, under an advisory lock.
+void migrate(pqxx::connection& connection, const std::string& store) {
+  pqxx::work tx(connection);
+  tx.exec("SELECT pg_advisory_xact_lock(" + std::to_string(kMigrationLock) + ")");
+  tx.exec(
+      "CREATE TABLE IF NOT EXISTS seek_schema (version INTEGER PRIMARY KEY, "
+      "applied_at DOUBLE PRECISION NOT NULL)");
+  const int found = tx.exec1("SELECT coalesce(max(version), 0) FROM seek_schema")[0].as<int>();
+  if (found > PostgresTrialStore::kSchemaVersion) {
+    throw std::runtime_error(fmt::format(
+        "PostgreSQL {}: schema version {} is newer than this seek-aggregator's ({}); run a "
+        "newer seek-aggregator",
+        store, found, PostgresTrialStore::kSchemaVersion));
+  }
+  // Migration N is applied to a schema at N - 1, in the same transaction as its record.
+  const std::vector<std::string> migrations = {std::string(kSchemaV1) + sql::kIndexes};
+  for (int version = found + 1; version <= PostgresTrialStore::kSchemaVersion; ++version) {
+    tx.exec(migrations[static_cast<std::size_t>(version - 1)]);
+    tx.exec_params("INSERT INTO seek_schema (version, applied_at) VALUES ($1, $2)", version,
+                   fmt::format("{}", unix_seconds()));
+    spdlog::info("PostgreSQL {}: schema migrated to version {}", store, version);
+  }
+  tx.commit();
+}
+
+}  // namespace
+
+template <class Work>
+auto PostgresTrialStore::with_connection(Work&& work) const {
+  std::lock_guard lock(mutex_);
+  if (!connection_) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_attempt_) {
+      throw std::runtime_error(fmt::format(
+          "PostgreSQL {} is unreachable ({}); the next attempt is in {:.1f} s", name_,
+          last_error_, std::chrono::duration<double>(next_attempt_ - now).count()));
+    }
+    try {
+      connection_ = std::make_unique<Connection>(uri_);
+      if (backoff_.count() > 0) spdlog::info("reconnected to PostgreSQL {}", name_);
+      backoff_ = std::chrono::milliseconds(0);
+    } catch (const pqxx::broken_connection& e) {
+      backoff_ = std::clamp(backoff_ * 2, std::chrono::milliseconds(100),
+                            std::chrono::milliseconds(5000));
+      next_attempt_ = now + backoff_;
+      last_error_ = e.what();
+      while (!last_error_.empty() && last_error_.back() == '\n') last_error_.pop_back();
+      throw std::runtime_error("cannot connect to PostgreSQL " + name_ + ": " + last_error_);
+    }
+  }
+  try {
+    return work(connection_->connection);
+  } catch (const pqxx::broken_connection& e) {
+    connection_.reset();
+    last_error_ = e.what();
+    throw std::runtime_error("lost the connection to PostgreSQL " + name_ + ": " + e.what());
+  } catch (const pqxx::in_doubt_error& e) {
+    connection_.reset();
+    throw std::runtime_error("PostgreSQL " + name_ +
+                             ": the connection went during a commit, which may not have "
+                             "landed: " + e.what());
+  } catch (const pqxx::sql_error& e) {
+    throw std::runtime_error("PostgreSQL " + name_ + ": " + e.what());
+  }
+}
+
+PostgresTrialStore::PostgresTrialStore(const std::string& uri)
+    : uri_(uri), name_(without_password(uri)) {
+  try {
+    with_connection([&](pqxx::connection& c) {
+      migrate(c, name_);
+      return 0;
+    });
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) +
+                             " (is the server running, and does the URI name a database this "
+                             "user may create tables in?)");
+  }
+}
+
+PostgresTrialStore::~PostgresTrialStore() = default;
+
+int PostgresTrialStore::insert(const std::vector<v1::TrialRecord>& records, double received_at) {
+  const std::string statement =
+      std::string("INSERT INTO trials (") + sql::kInsertColumns +
+      ") VALUES ($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14,$15,$16,$17) "
+      "ON CONFLICT (trial_id) DO NOTHING";
+  return with_connection([&](pqxx::connection& c) {
+    pqxx::work tx(c);
+    int added = 0;
+    for (const v1::TrialRecord& r : records) {
+      std::vector<sql::Value> values = sql::insert_values(r, received_at);
+      const pqxx::binarystring record(std::get<std::string>(values.back()));
+      values.pop_back();
+      const std::vector<std::string> texts = as_text(values);
+      added += static_cast<int>(
+          tx.exec_params(statement, pqxx::prepare::make_dynamic_params(texts), record)
+              .affected_rows());
+    }
+    tx.commit();
+    return added;
+  });
+}
+
+std::vector<v1::TrialRecord> PostgresTrialStore::select(const v1::TrialFilter& filter,
+                                                        std::uint32_t limit) const {
+  const sql::Query q = sql::select_records(filter, limit);
+  return with_connection([&](pqxx::connection& c) {
+    pqxx::read_transaction tx(c);
+    std::vector<v1::TrialRecord> records;
+    for (const pqxx::row& row : run(tx, q)) {
+      const pqxx::binarystring bytes(row[0]);
+      if (!records.emplace_back().ParseFromArray(bytes.data(), static_cast<int>(bytes.size())))
+        throw std::runtime_error("trial store " + name_ + ": a stored record is corrupt");
+    }
+    return records;
+  });
+}
+
+v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const {
+  validate(request);
+  const int keys = request.group_by_size();
+  // percentile_cont interpolates linearly between order statistics: numpy's type 7.
+  const sql::Query totals = sql::group_totals(
+      request,
+      "percentile_cont(ARRAY[0.1, 0.5, 0.9]) WITHIN GROUP (ORDER BY time_to_success) "
+      "FILTER (WHERE success = 1), percentile_cont(0.5) WITHIN GROUP (ORDER BY max_force)");
+  const sql::Query outcomes = sql::group_outcomes(request);
+  sql::GroupCollector groups;
+  with_connection([&](pqxx::connection& c) {
+    pqxx::read_transaction tx(c);
+    for (const pqxx::row& row : run(tx, totals)) {
+      GroupTotals& g = groups.group(key_of(row, keys));
+      g.trials = row[keys].as<std::uint32_t>();
+      g.successes = row[keys + 1].as<std::uint32_t>();
+      g.duration_mean = number(row[keys + 2]);
+      g.time_to_success_mean = number(row[keys + 3]);
+      if (const std::vector<double> q = numbers(row[keys + 4]); q.size() == 3) {
+        g.time_to_success_p10 = q[0];
+        g.time_to_success_median = q[1];
+        g.time_to_success_p90 = q[2];
+      }
+      g.max_force_median = number(row[keys + 5]);
+    }
+    for (const pqxx::row& row : run(tx, outcomes))
+      groups.group(key_of(row, keys)).outcomes[row[keys].c_str()] = row[keys + 1].as<std::uint32_t>();
+    return 0;
+  });
+  return reply_of(request, groups.take());
+}
+
+std::int64_t PostgresTrialStore::count() const {
+  return with_connection([&](pqxx::connection& c) {
+    pqxx::read_transaction tx(c);
+    return tx.exec1("SELECT count(*) FROM trials")[0].as<std::int64_t>();
+  });
+}
+
+bool PostgresTrialStore::reachable() const {
+  try {
+    return with_connection([&](pqxx::connection& c) {
+      pqxx::nontransaction tx(c);
+      tx.exec1("SELECT 1");
+      return true;
+    });
+  } catch (const std::runtime_error&) {
+    return false;
+  }
+}
+
+StoredSkill PostgresTrialStore::add_skill(const std::string& family, const std::string& skill_id,
+                                          const std::string& parent_id, const std::string& skill,
+                                          double now) {
+  return with_connection([&](pqxx::connection& c) {
+    pqxx::work tx(c);
+    // Versions are numbered per family: publishers of one family take turns.
+    tx.exec_params("SELECT pg_advisory_xact_lock(hashtext($1))", family);
+    const pqxx::result existing = tx.exec_params(
+        "SELECT family, version, published_at, skill FROM skills WHERE family = $1 AND "
+        "skill_id = $2",
+        family, skill_id);
+    if (!existing.empty()) return skill_row(existing[0]);
+    const auto version =
+        tx.exec_params1("SELECT coalesce(max(version), 0) + 1 FROM skills WHERE family = $1",
+                        family)[0]
+            .as<std::uint32_t>();
+    tx.exec_params(
+        "INSERT INTO skills (family, version, skill_id, parent_id, published_at, skill) "
+        "VALUES ($1, $2, $3, $4, $5, $6)",
+        family, version, skill_id, parent_id, fmt::format("{}", now), pqxx::binarystring(skill));
+    tx.commit();
+    return StoredSkill{family, version, now, skill};
+  });
+}
+
+std::vector<StoredSkill> PostgresTrialStore::skills(const std::string& family) const {
+  return with_connection([&](pqxx::connection& c) {
+    pqxx::read_transaction tx(c);
+    const pqxx::result rows =
+        family.empty() ? tx.exec("SELECT family, version, published_at, skill FROM skills "
+                                 "ORDER BY family, version")
+                       : tx.exec_params("SELECT family, version, published_at, skill FROM skills "
+                                        "WHERE family = $1 ORDER BY version",
+                                        family);
+    std::vector<StoredSkill> out;
+    for (const pqxx::row& row : rows) out.push_back(skill_row(row));
+    return out;
+  });
+}
+
+std::optional<StoredSkill> PostgresTrialStore::skill(const std::string& family,
+                                                     std::uint32_t version) const {
+  return with_connection([&](pqxx::connection& c) -> std::optional<StoredSkill> {
+    pqxx::read_transaction tx(c);
+    const pqxx::result rows =
+        version == 0 ? tx.exec_params("SELECT family, version, published_at, skill FROM skills "
+                                      "WHERE family = $1 ORDER BY version DESC LIMIT 1",
+                                      family)
+                     : tx.exec_params("SELECT family, version, published_at, skill FROM skills "
+                                      "WHERE family = $1 AND version = $2",
+                                      family, version);
+    if (rows.empty()) return std::nullopt;
+    return skill_row(rows[0]);
+  });
+}
+
+}  // namespace seek::aggregate

@@ -1,0 +1,127 @@
+#pragma once
+// A real PostgreSQL server for tests (Debian's postgresql 15): initdb into a fresh folder under
+// the system's temporary directory, run as an unprivileged user (initdb and postgres refuse
+// root: as root, the `postgres` user the package made, through setpriv), trust authentication
+// for the role `seek`, listening on 127.0.0.1 on a free port. stop() is a fast shutdown;
+// the destructor stops it and removes the folder.
+
+#include <netinet/in.h>
+#include <pwd.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tests/support/background_process.h"
+#include "tests/support/process.h"
+
+namespace seek::testing {
+
+class PostgresServer {
+ public:
+  static constexpr const char* kBin = "/usr/lib/postgresql/15/bin";
+
+  // Why a server cannot be started here (a test skips with it), or nullopt.
+  static std::optional<std::string> unavailable() {
+    if (!std::filesystem::exists(std::string(kBin) + "/postgres"))
+      return std::string("PostgreSQL 15 is not installed (apt-get install postgresql)");
+    if (geteuid() == 0 && getpwnam("postgres") == nullptr)
+      return std::string("running as root and there is no `postgres` user to run the server as");
+    return std::nullopt;
+  }
+
+  explicit PostgresServer(const std::string& name) {
+    if (const auto why = unavailable()) throw std::runtime_error(*why);
+    char pattern[] = "/tmp/seek-pg-XXXXXX";
+    if (mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot make a folder under /tmp");
+    folder_ = pattern;
+    data_ = folder_ + "/data";
+    log_ = folder_ + "/" + name + ".log";
+    if (geteuid() == 0) {
+      const passwd* user = getpwnam("postgres");
+      if (chown(folder_.c_str(), user->pw_uid, user->pw_gid) != 0)
+        throw std::runtime_error("cannot give " + folder_ + " to the postgres user");
+      // setpriv execs: signals reach the server itself.
+      as_user_ = {"/usr/bin/setpriv", "--reuid=postgres", "--regid=postgres", "--init-groups"};
+    }
+    const ProcessResult init = run_process(command(
+        {std::string(kBin) + "/initdb", "-D", data_, "-U", "seek", "--auth=trust", "-E", "UTF8",
+         "--no-sync"}));
+    if (init.exit_code != 0)
+      throw std::runtime_error("initdb failed:\n" + init.out + init.err);
+    port_ = free_port();
+    start();
+  }
+  ~PostgresServer() {
+    stop();
+    std::filesystem::remove_all(folder_);
+  }
+  PostgresServer(const PostgresServer&) = delete;
+  PostgresServer& operator=(const PostgresServer&) = delete;
+
+  // Starts (again) on the same port and waits until it accepts connections.
+  void start() {
+    // fsync stays on: the stores' durability is what is under test.
+    process_ = std::make_unique<BackgroundProcess>(
+        command({std::string(kBin) + "/postgres", "-D", data_, "-p", std::to_string(port_), "-k",
+                 folder_, "-c", "listen_addresses=127.0.0.1", "-c", "max_connections=200"}),
+        log_);
+    for (int i = 0; i < 200; ++i) {
+      const ProcessResult ready = run_process({std::string(kBin) + "/pg_isready", "-h",
+                                               "127.0.0.1", "-p", std::to_string(port_), "-q"});
+      if (ready.exit_code == 0) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    throw std::runtime_error("PostgreSQL did not start in 10 s:\n" + read_file(log_));
+  }
+  // Fast shutdown (SIGINT): connections are cut, as when a server goes away.
+  void stop() {
+    if (!process_) return;
+    kill(process_->pid(), SIGINT);
+    process_->wait();
+    process_.reset();
+  }
+
+  // A new, empty database and its URI.
+  std::string create_database(const std::string& database) const {
+    const ProcessResult made = run_process({"/usr/bin/psql", uri("postgres"), "-q", "-c",
+                                            "CREATE DATABASE \"" + database + "\""});
+    if (made.exit_code != 0)
+      throw std::runtime_error("CREATE DATABASE " + database + ": " + made.err);
+    return uri(database);
+  }
+  std::string uri(const std::string& database) const {
+    return "postgresql://seek@127.0.0.1:" + std::to_string(port_) + "/" + database;
+  }
+  int port() const { return port_; }
+  std::string log() const { return read_file(log_); }
+
+ private:
+  std::vector<std::string> command(std::vector<std::string> args) const {
+    args.insert(args.begin(), as_user_.begin(), as_user_.end());
+    return args;
+  }
+  static int free_port() {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t length = sizeof address;
+    bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
+    getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+    close(fd);
+    return ntohs(address.sin_port);
+  }
+
+  std::string folder_, data_, log_;
+  std::vector<std::string> as_user_;
+  int port_ = 0;
+  std::unique_ptr<BackgroundProcess> process_;
+};
+
+}  // namespace seek::testing

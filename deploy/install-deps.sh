@@ -16,8 +16,12 @@ packages=(
   libmujoco-dev libqhull-dev
   # command lines, logs, storage, metrics, hashing
   libcli11-dev libspdlog-dev libsqlite3-dev libsqlitecpp-dev prometheus-cpp-dev libssl-dev
-  # tests: TLS certificates made at test time, the metrics endpoint read over HTTP
-  openssl curl
+  # the shared trial store (PostgreSQL through libpqxx; the tests start a real server) and the
+  # dashboard's HTTP server
+  libpqxx-dev postgresql libcivetweb-dev
+  # tests: TLS certificates made at test time, the metrics endpoint read over HTTP, the
+  # dashboard in a real browser
+  openssl curl chromium
   # nearest-neighbour search (itinerary candidate lists)
   libnanoflann-dev
   # tests and benchmarks

@@ -40,6 +40,11 @@ FleetListener::FleetListener(const ListenerSettings& settings, TrialStore& store
           counter(metrics, "seek_outcomes_rejected_total", "Malformed outcomes, not acknowledged")),
       states_metric_(
           counter(metrics, "seek_robot_states_received_total", "RobotState samples taken")),
+      outcome_metric_(prometheus::BuildCounter()
+                          .Name("seek_trial_outcomes_total")
+                          .Help("Trials stored, by skill (its family if it follows one, else its "
+                                "id) and outcome class")
+                          .Register(metrics)),
       latency_metric_(
           prometheus::BuildHistogram()
               .Name("seek_outcome_latency_seconds")
@@ -130,7 +135,17 @@ void FleetListener::run() {
 }
 
 void FleetListener::store_and_acknowledge() {
-  const int added = store_.insert(batch_, unix_seconds());
+  const std::vector<bool> is_new = store_.insert(batch_, unix_seconds());
+  int added = 0;
+  for (std::size_t i = 0; i < batch_.size(); ++i) {
+    if (!is_new[i]) continue;
+    ++added;
+    const v1::TrialRecord& r = batch_[i];
+    outcome_metric_
+        .Add({{"skill", r.skill_family().empty() ? r.skill_id() : r.skill_family()},
+              {"outcome", r.outcome().empty() ? "unknown" : r.outcome()}})
+        .Increment();
+  }
   stored_ += static_cast<std::uint64_t>(added);
   duplicates_ += batch_.size() - static_cast<std::uint64_t>(added);
   stored_metric_.Increment(added);

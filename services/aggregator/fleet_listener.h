@@ -68,6 +68,9 @@ class FleetListener {
   prometheus::Counter& duplicate_metric_;
   prometheus::Counter& rejected_metric_;
   prometheus::Counter& states_metric_;
+  // seek_trial_outcomes_total{skill, outcome}: trials this aggregator stored first, so the sum
+  // over aggregators sharing a store counts each trial once.
+  prometheus::Family<prometheus::Counter>& outcome_metric_;
   prometheus::Histogram& latency_metric_;
 
   mutable std::mutex robots_mutex_;

@@ -68,6 +68,14 @@ std::string without_password(const std::string& uri) {
   return uri.substr(0, colon) + uri.substr(at);
 }
 
+// libpq's messages span lines ("...refused\n\tIs the server running..."); logs want one.
+std::string one_line(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  std::replace(text.begin(), text.end(), '\t', ' ');
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
 // libpq takes text parameters; numbers as their shortest round-trip text.
 std::vector<std::string> as_text(const std::vector<sql::Value>& values) {
   std::vector<std::string> texts;
@@ -154,20 +162,19 @@ auto PostgresTrialStore::with_connection(Work&& work) const {
   if (!connection_) {
     const auto now = std::chrono::steady_clock::now();
     if (now < next_attempt_) {
-      throw std::runtime_error(fmt::format(
-          "PostgreSQL {} is unreachable ({}); the next attempt is in {:.1f} s", name_,
-          last_error_, std::chrono::duration<double>(next_attempt_ - now).count()));
+      throw std::runtime_error(
+          fmt::format("PostgreSQL {} is unreachable ({}); the next attempt is in {:.1f} s", name_,
+                      last_error_, std::chrono::duration<double>(next_attempt_ - now).count()));
     }
     try {
       connection_ = std::make_unique<Connection>(uri_);
       if (backoff_.count() > 0) spdlog::info("reconnected to PostgreSQL {}", name_);
       backoff_ = std::chrono::milliseconds(0);
     } catch (const pqxx::broken_connection& e) {
-      backoff_ = std::clamp(backoff_ * 2, std::chrono::milliseconds(100),
-                            std::chrono::milliseconds(5000));
+      backoff_ =
+          std::clamp(backoff_ * 2, std::chrono::milliseconds(100), std::chrono::milliseconds(5000));
       next_attempt_ = now + backoff_;
-      last_error_ = e.what();
-      while (!last_error_.empty() && last_error_.back() == '\n') last_error_.pop_back();
+      last_error_ = one_line(e.what());
       throw std::runtime_error("cannot connect to PostgreSQL " + name_ + ": " + last_error_);
     }
   }
@@ -175,13 +182,14 @@ auto PostgresTrialStore::with_connection(Work&& work) const {
     return work(connection_->connection);
   } catch (const pqxx::broken_connection& e) {
     connection_.reset();
-    last_error_ = e.what();
-    throw std::runtime_error("lost the connection to PostgreSQL " + name_ + ": " + e.what());
+    last_error_ = one_line(e.what());
+    throw std::runtime_error("lost the connection to PostgreSQL " + name_ + ": " + last_error_);
   } catch (const pqxx::in_doubt_error& e) {
     connection_.reset();
     throw std::runtime_error("PostgreSQL " + name_ +
                              ": the connection went during a commit, which may not have "
-                             "landed: " + e.what());
+                             "landed: " +
+                             e.what());
   } catch (const pqxx::sql_error& e) {
     throw std::runtime_error("PostgreSQL " + name_ + ": " + e.what());
   }
@@ -203,22 +211,22 @@ PostgresTrialStore::PostgresTrialStore(const std::string& uri)
 
 PostgresTrialStore::~PostgresTrialStore() = default;
 
-int PostgresTrialStore::insert(const std::vector<v1::TrialRecord>& records, double received_at) {
+std::vector<bool> PostgresTrialStore::insert(const std::vector<v1::TrialRecord>& records,
+                                             double received_at) {
   const std::string statement =
       std::string("INSERT INTO trials (") + sql::kInsertColumns +
       ") VALUES ($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14,$15,$16,$17) "
       "ON CONFLICT (trial_id) DO NOTHING";
   return with_connection([&](pqxx::connection& c) {
     pqxx::work tx(c);
-    int added = 0;
+    std::vector<bool> added;
     for (const v1::TrialRecord& r : records) {
       std::vector<sql::Value> values = sql::insert_values(r, received_at);
       const pqxx::binarystring record(std::get<std::string>(values.back()));
       values.pop_back();
       const std::vector<std::string> texts = as_text(values);
-      added += static_cast<int>(
-          tx.exec_params(statement, pqxx::prepare::make_dynamic_params(texts), record)
-              .affected_rows());
+      added.push_back(tx.exec_params(statement, pqxx::prepare::make_dynamic_params(texts), record)
+                          .affected_rows() == 1);
     }
     tx.commit();
     return added;
@@ -266,7 +274,8 @@ v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const 
       g.max_force_median = number(row[keys + 5]);
     }
     for (const pqxx::row& row : run(tx, outcomes))
-      groups.group(key_of(row, keys)).outcomes[row[keys].c_str()] = row[keys + 1].as<std::uint32_t>();
+      groups.group(key_of(row, keys)).outcomes[row[keys].c_str()] =
+          row[keys + 1].as<std::uint32_t>();
     return 0;
   });
   return reply_of(request, groups.take());
@@ -319,10 +328,12 @@ StoredSkill PostgresTrialStore::add_skill(const std::string& family, const std::
 std::vector<StoredSkill> PostgresTrialStore::skills(const std::string& family) const {
   return with_connection([&](pqxx::connection& c) {
     pqxx::read_transaction tx(c);
-    const pqxx::result rows =
-        family.empty() ? tx.exec("SELECT family, version, published_at, skill FROM skills "
-                                 "ORDER BY family, version")
-                       : tx.exec_params("SELECT family, version, published_at, skill FROM skills "
+    const pqxx::result rows = family.empty()
+                                  ? tx.exec(
+                                        "SELECT family, version, published_at, skill FROM skills "
+                                        "ORDER BY family, version")
+                                  : tx.exec_params(
+                                        "SELECT family, version, published_at, skill FROM skills "
                                         "WHERE family = $1 ORDER BY version",
                                         family);
     std::vector<StoredSkill> out;
@@ -335,13 +346,15 @@ std::optional<StoredSkill> PostgresTrialStore::skill(const std::string& family,
                                                      std::uint32_t version) const {
   return with_connection([&](pqxx::connection& c) -> std::optional<StoredSkill> {
     pqxx::read_transaction tx(c);
-    const pqxx::result rows =
-        version == 0 ? tx.exec_params("SELECT family, version, published_at, skill FROM skills "
-                                      "WHERE family = $1 ORDER BY version DESC LIMIT 1",
-                                      family)
-                     : tx.exec_params("SELECT family, version, published_at, skill FROM skills "
-                                      "WHERE family = $1 AND version = $2",
-                                      family, version);
+    const pqxx::result rows = version == 0
+                                  ? tx.exec_params(
+                                        "SELECT family, version, published_at, skill FROM skills "
+                                        "WHERE family = $1 ORDER BY version DESC LIMIT 1",
+                                        family)
+                                  : tx.exec_params(
+                                        "SELECT family, version, published_at, skill FROM skills "
+                                        "WHERE family = $1 AND version = $2",
+                                        family, version);
     if (rows.empty()) return std::nullopt;
     return skill_row(rows[0]);
   });

@@ -29,7 +29,8 @@ class PostgresTrialStore final : public TrialStore {
   explicit PostgresTrialStore(const std::string& uri);
   ~PostgresTrialStore() override;
 
-  int insert(const std::vector<v1::TrialRecord>& records, double received_at) override;
+  std::vector<bool> insert(const std::vector<v1::TrialRecord>& records,
+                           double received_at) override;
   std::vector<v1::TrialRecord> select(const v1::TrialFilter& filter,
                                       std::uint32_t limit = 0) const override;
   v1::StatsReply stats(const v1::StatsRequest& request) const override;
@@ -41,8 +42,7 @@ class PostgresTrialStore final : public TrialStore {
                         const std::string& parent_id, const std::string& skill,
                         double now) override;
   std::vector<StoredSkill> skills(const std::string& family) const override;
-  std::optional<StoredSkill> skill(const std::string& family,
-                                   std::uint32_t version) const override;
+  std::optional<StoredSkill> skill(const std::string& family, std::uint32_t version) const override;
 
  private:
   // Runs `work` on the connection, (re)connecting first if it is due; a failure to reach the

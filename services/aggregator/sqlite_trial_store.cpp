@@ -148,7 +148,8 @@ void SqliteTrialStore::migrate(int found) {
   }
 }
 
-int SqliteTrialStore::insert(const std::vector<v1::TrialRecord>& records, double received_at) {
+std::vector<bool> SqliteTrialStore::insert(const std::vector<v1::TrialRecord>& records,
+                                           double received_at) {
   std::lock_guard lock(mutex_);
   try {
     // Rolled back by the destructor unless committed.
@@ -157,11 +158,11 @@ int SqliteTrialStore::insert(const std::vector<v1::TrialRecord>& records, double
                                        sql::kInsertColumns +
                                        ") VALUES ($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,"
                                        "$14,$15,$16,$17)");
-    int added = 0;
+    std::vector<bool> added;
     for (const v1::TrialRecord& r : records) {
       const std::vector<sql::Value> values = sql::insert_values(r, received_at);
       bind_all(insert, values, values.size());
-      added += insert.exec();
+      added.push_back(insert.exec() == 1);
       insert.reset();
     }
     transaction.commit();

@@ -28,7 +28,8 @@ class SqliteTrialStore final : public TrialStore {
   explicit SqliteTrialStore(const std::string& path);
   ~SqliteTrialStore() override;
 
-  int insert(const std::vector<v1::TrialRecord>& records, double received_at) override;
+  std::vector<bool> insert(const std::vector<v1::TrialRecord>& records,
+                           double received_at) override;
   std::vector<v1::TrialRecord> select(const v1::TrialFilter& filter,
                                       std::uint32_t limit = 0) const override;
   v1::StatsReply stats(const v1::StatsRequest& request) const override;
@@ -40,8 +41,7 @@ class SqliteTrialStore final : public TrialStore {
                         const std::string& parent_id, const std::string& skill,
                         double now) override;
   std::vector<StoredSkill> skills(const std::string& family) const override;
-  std::optional<StoredSkill> skill(const std::string& family,
-                                   std::uint32_t version) const override;
+  std::optional<StoredSkill> skill(const std::string& family, std::uint32_t version) const override;
 
  private:
   void migrate(int found);

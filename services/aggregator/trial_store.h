@@ -34,8 +34,10 @@ class TrialStore {
  public:
   virtual ~TrialStore() = default;
 
-  // Stores the records not stored yet, in one committed transaction. Returns how many were new.
-  virtual int insert(const std::vector<v1::TrialRecord>& records, double received_at) = 0;
+  // Stores the records not stored yet, in one committed transaction. Returns which of them were
+  // new, in order (the others were stored before, by this aggregator or another).
+  virtual std::vector<bool> insert(const std::vector<v1::TrialRecord>& records,
+                                   double received_at) = 0;
 
   // Records matching the filter (skill prefix, planner, robot, samples, campaign, label, skill
   // family, time window): by trial id, or newest first when `limit` > 0 (then at most `limit`).

@@ -2,7 +2,7 @@
 // TelemetryPublisher with its own journal, publishing RobotState at the agents' rate (handed
 // over at 1 kHz, as the FRI thread does) and an outcome every period. It waits until every
 // outcome is acknowledged and reports what arrived: outcome acknowledgement latency (publish ->
-// stored in SQLite -> ack back), lost outcomes, and - given the aggregator's address and pid -
+// stored -> ack back), lost outcomes, and - given the aggregator's address and pid -
 // the RobotState rate it took and its CPU. It measures; exit code 1 only if outcomes are missing.
 //
 //   build/bin/seek-aggregator --listen 127.0.0.1:50052 --dds-config deploy/cyclonedds/loopback.xml
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
   {
     std::lock_guard lock(mutex);
     std::printf(
-        "acknowledgement latency (publish -> SQLite -> ack): p50 %.1f ms, p99 %.1f ms, max %.1f "
+        "acknowledgement latency (publish -> store -> ack): p50 %.1f ms, p99 %.1f ms, max %.1f "
         "ms\n",
         1000 * percentile(latencies, 0.5), 1000 * percentile(latencies, 0.99),
         1000 * percentile(latencies, 1.0));

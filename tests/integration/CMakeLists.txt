@@ -49,6 +49,10 @@ if(SEEK_BUILD_BENCHMARKS)
     SOURCES fleet_process_test.cpp
     DEPS seek_test_process seek_test_files seek_journal seek_convert seek_proto gRPC::grpc++)
   add_dependencies(fleet_process_tests seek-aggregator seek-agent seek-sim fleet_load)
+  seek_add_test(shared_store_tests LABEL process
+    SOURCES shared_store_test.cpp
+    DEPS seek_test_process seek_test_files seek_journal seek_proto gRPC::grpc++)
+  add_dependencies(shared_store_tests seek-aggregator seekctl fleet_load)
 endif()
 
 seek_add_test(fault_injection_tests LABEL process

@@ -49,11 +49,10 @@ class PostgresServer {
       // setpriv execs: signals reach the server itself.
       as_user_ = {"/usr/bin/setpriv", "--reuid=postgres", "--regid=postgres", "--init-groups"};
     }
-    const ProcessResult init = run_process(command(
-        {std::string(kBin) + "/initdb", "-D", data_, "-U", "seek", "--auth=trust", "-E", "UTF8",
-         "--no-sync"}));
-    if (init.exit_code != 0)
-      throw std::runtime_error("initdb failed:\n" + init.out + init.err);
+    const ProcessResult init =
+        run_process(command({std::string(kBin) + "/initdb", "-D", data_, "-U", "seek",
+                             "--auth=trust", "-E", "UTF8", "--no-sync"}));
+    if (init.exit_code != 0) throw std::runtime_error("initdb failed:\n" + init.out + init.err);
     port_ = free_port();
     start();
   }
@@ -72,8 +71,8 @@ class PostgresServer {
                  folder_, "-c", "listen_addresses=127.0.0.1", "-c", "max_connections=200"}),
         log_);
     for (int i = 0; i < 200; ++i) {
-      const ProcessResult ready = run_process({std::string(kBin) + "/pg_isready", "-h",
-                                               "127.0.0.1", "-p", std::to_string(port_), "-q"});
+      const ProcessResult ready = run_process({std::string(kBin) + "/pg_isready", "-h", "127.0.0.1",
+                                               "-p", std::to_string(port_), "-q"});
       if (ready.exit_code == 0) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
@@ -89,8 +88,8 @@ class PostgresServer {
 
   // A new, empty database and its URI.
   std::string create_database(const std::string& database) const {
-    const ProcessResult made = run_process({"/usr/bin/psql", uri("postgres"), "-q", "-c",
-                                            "CREATE DATABASE \"" + database + "\""});
+    const ProcessResult made = run_process(
+        {"/usr/bin/psql", uri("postgres"), "-q", "-c", "CREATE DATABASE \"" + database + "\""});
     if (made.exit_code != 0)
       throw std::runtime_error("CREATE DATABASE " + database + ": " + made.err);
     return uri(database);

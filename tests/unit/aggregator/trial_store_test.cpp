@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <random>
@@ -43,6 +44,10 @@ v1::TrialRecord record(const std::string& robot, int trial, const std::string& p
   r.set_finished_at(finished_at);
   r.set_label("exp");
   return r;
+}
+
+int added(const std::vector<bool>& is_new) {
+  return static_cast<int>(std::count(is_new.begin(), is_new.end(), true));
 }
 
 // One server for the whole binary, started on first use.
@@ -81,13 +86,14 @@ INSTANTIATE_TEST_SUITE_P(Stores, EveryStore,
 TEST_P(EveryStore, StoresEachTrialOnceAndKeepsItAcrossReopening) {
   {
     const auto store = open();
-    EXPECT_EQ(
-        store->insert(
-            {record("a", 1, "tshix", 300, true, 10), record("a", 2, "tshix", 300, false, 11)}, 100),
-        2);
+    EXPECT_EQ(added(store->insert(
+                  {record("a", 1, "tshix", 300, true, 10), record("a", 2, "tshix", 300, false, 11)},
+                  100)),
+              2);
     // The republished outcome changes nothing, even with different contents.
     v1::TrialRecord again = record("a", 1, "tshix", 300, false, 99);
-    EXPECT_EQ(store->insert({again, record("a", 3, "ergodic", 0, true, 12)}, 101), 1);
+    EXPECT_EQ(store->insert({again, record("a", 3, "ergodic", 0, true, 12)}, 101),
+              (std::vector<bool>{false, true}));
     EXPECT_EQ(store->count(), 3);
     EXPECT_TRUE(store->reachable());
   }
@@ -458,7 +464,7 @@ TEST_F(PostgresStore, AServerGoingAwayIsUnreachableUntilItIsBackAndNothingIsClai
   testing::PostgresServer& server = postgres();
   const std::string uri = server.create_database("going_away");
   PostgresTrialStore store(uri);
-  ASSERT_EQ(store.insert({record("a", 1, "tshix", 300, true, 1)}, 1), 1);
+  ASSERT_EQ(added(store.insert({record("a", 1, "tshix", 300, true, 1)}, 1)), 1);
   server.stop();
   EXPECT_FALSE(store.reachable());
   EXPECT_THROW(store.insert({record("a", 2, "tshix", 300, true, 2)}, 2), std::runtime_error);
@@ -468,7 +474,7 @@ TEST_F(PostgresStore, AServerGoingAwayIsUnreachableUntilItIsBackAndNothingIsClai
   EXPECT_TRUE(testing::eventually([&] { return store.reachable(); }, std::chrono::seconds(10),
                                   "reconnected"));
   EXPECT_EQ(store.count(), 1);  // the failed batch was not half stored
-  EXPECT_EQ(store.insert({record("a", 2, "tshix", 300, true, 2)}, 3), 1);
+  EXPECT_EQ(added(store.insert({record("a", 2, "tshix", 300, true, 2)}, 3)), 1);
 }
 
 }  // namespace

@@ -1,0 +1,160 @@
+// Two seek-aggregator processes on one real PostgreSQL server, both subscribed to the same
+// fleet of simulated agents (fleet_load, real Cyclone DDS on loopback). One is killed with
+// SIGKILL mid-campaign: every journalled outcome is stored exactly once and every agent still
+// gets its acknowledgements, from the survivor. Then the server itself goes away: the
+// aggregator reports NOT_SERVING, acknowledges nothing, and catches up once it is back.
+
+#include <grpcpp/create_channel.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <set>
+#include <thread>
+
+#include "robot_agent/agent/journal.h"
+#include "seek/v1/aggregator.grpc.pb.h"
+#include "tests/support/background_process.h"
+#include "tests/support/dds_config.h"
+#include "tests/support/eventually.h"
+#include "tests/support/postgres_server.h"
+#include "tests/support/process.h"
+
+namespace seek {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::BackgroundProcess;
+using testing::eventually;
+using testing::ServiceProcess;
+
+std::vector<std::string> aggregator_args(const std::string& db, const std::string& id,
+                                         const std::string& config) {
+  return {testing::binary("seek-aggregator"),
+          "--listen",
+          "127.0.0.1:0",
+          "--metrics",
+          "127.0.0.1:0",
+          "--db",
+          db,
+          "--id",
+          id,
+          "--fleet",
+          "shared-store-test",
+          "--dds-config",
+          config};
+}
+
+std::vector<std::string> load_args(const std::string& folder, int agents, double seconds,
+                                   const std::string& config) {
+  return {testing::binary("fleet_load"), "--agents",       std::to_string(agents),
+          "--seconds",                   std::to_string(seconds),
+          "--outcome-period",            "0.25",
+          "--state-rate",                "20",
+          "--folder",                    folder,
+          "--fleet",                     "shared-store-test",
+          "--dds-config",                config,
+          "--ack-timeout",               "40"};
+}
+
+std::multiset<std::string> journalled(const std::string& folder) {
+  std::multiset<std::string> ids;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".journal") continue;
+    for (const v1::JournalEntry& e : agent::read_journal(entry.path().string())) {
+      if (e.has_outcome()) ids.insert(e.outcome().trial_id());
+    }
+  }
+  return ids;
+}
+
+// Every trial id the aggregator's store holds, as ListTrials gives them (at most 1000).
+std::multiset<std::string> stored_ids(const std::string& address) {
+  auto stub =
+      v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + 5s);
+  v1::ListTrialsRequest request;
+  request.set_limit(1000);
+  v1::ListTrialsReply reply;
+  std::multiset<std::string> ids;
+  if (!stub->ListTrials(&context, request, &reply).ok()) return ids;
+  for (const auto& r : reply.trials()) ids.insert(r.trial_id());
+  return ids;
+}
+
+bool healthy(const std::string& address) {
+  return testing::run_process({testing::binary("seekctl"), "health", "--server", address,
+                               "--service", "seek.v1.Aggregator", "--timeout", "2"})
+             .exit_code == 0;
+}
+
+class SharedStore : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (const auto why = testing::PostgresServer::unavailable()) GTEST_SKIP() << *why;
+  }
+};
+
+TEST_F(SharedStore, KillingOneOfTwoAggregatorsLosesAndDuplicatesNothing) {
+  const std::string dir = testing::scratch_directory("SharedStore.Kill");
+  const std::string config = testing::dds_test_config();
+  testing::PostgresServer postgres("shared_store");
+  const std::string uri = postgres.create_database("fleet");
+  auto first = std::make_unique<ServiceProcess>(aggregator_args(uri, "aggregator-a", config),
+                                                dir + "/a.log");
+  ServiceProcess second(aggregator_args(uri, "aggregator-b", config), dir + "/b.log");
+  ASSERT_FALSE(first->address().empty()) << first->log();
+  ASSERT_FALSE(second.address().empty()) << second.log();
+
+  BackgroundProcess load(load_args(dir + "/agents", 8, 6, config), dir + "/load.log");
+  // Mid-campaign: once the first has stored some outcomes.
+  ASSERT_TRUE(eventually([&] { return stored_ids(first->address()).size() >= 40; }, 30s,
+                         "40 outcomes stored"))
+      << first->log();
+  first->kill_now();
+  const std::size_t at_kill = stored_ids(second.address()).size();
+
+  // Every outcome acknowledged (fleet_load exits 1 otherwise): after the kill, by the second.
+  EXPECT_EQ(load.wait(), 0) << load.log();
+  const std::multiset<std::string> expected = journalled(dir + "/agents");
+  ASSERT_GT(expected.size(), at_kill + 40) << "outcomes were published after the kill";
+  std::multiset<std::string> stored;
+  EXPECT_TRUE(eventually([&] { return (stored = stored_ids(second.address())) == expected; }, 20s,
+                         "every journalled outcome stored once"))
+      << "stored " << stored.size() << ", journalled " << expected.size();
+  // Outcomes the survivor stored for the first time count under its own metric.
+  const auto metrics =
+      testing::run_process({"/usr/bin/curl", "-s", "http://" + second.metrics() + "/metrics"});
+  EXPECT_NE(metrics.out.find("seek_trial_outcomes_total{"), std::string::npos) << metrics.out;
+  EXPECT_NE(metrics.out.find("outcome=\"plan exhausted\""), std::string::npos);
+}
+
+TEST_F(SharedStore, AnUnreachableServerIsNotServingAndAcknowledgesNothingUntilItIsBack) {
+  const std::string dir = testing::scratch_directory("SharedStore.Outage");
+  const std::string config = testing::dds_test_config();
+  testing::PostgresServer postgres("outage");
+  const std::string uri = postgres.create_database("fleet");
+  ServiceProcess aggregator(aggregator_args(uri, "aggregator", config), dir + "/aggregator.log");
+  ASSERT_TRUE(healthy(aggregator.address()));
+
+  postgres.stop();
+  EXPECT_TRUE(eventually([&] { return !healthy(aggregator.address()); }, 10s, "NOT_SERVING"))
+      << aggregator.log();
+  BackgroundProcess load(load_args(dir + "/agents", 2, 2, config), dir + "/load.log");
+  // Published while the server is down: journalled, none acknowledged.
+  std::this_thread::sleep_for(3s);
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/agents")) {
+    if (entry.path().extension() == ".acked") {
+      EXPECT_EQ(testing::read_file(entry.path().string()), "") << entry.path();
+    }
+  }
+  postgres.start();
+  EXPECT_TRUE(eventually([&] { return healthy(aggregator.address()); }, 15s, "SERVING again"))
+      << aggregator.log();
+  EXPECT_EQ(load.wait(), 0) << load.log();  // every outcome acknowledged once stored
+  EXPECT_EQ(stored_ids(aggregator.address()), journalled(dir + "/agents"));
+}
+
+}  // namespace
+}  // namespace seek

@@ -332,14 +332,6 @@ void Agent::report_trace(const CpuTimes& after, const CpuTimes& before) const {
 
 namespace {
 
-std::string file_name_of(const std::string& trial_id) {
-  std::string name = trial_id;
-  for (char& ch : name) {
-    if (ch == '/') ch = '_';
-  }
-  return name;
-}
-
 // Flight records and traces share one CSV layout (seekctl plot trace reads both).
 template <typename ForEach>
 void write_cycles(const std::filesystem::path& file, ForEach&& for_each) {
@@ -366,8 +358,8 @@ void write_cycles(const std::filesystem::path& file, ForEach&& for_each) {
 }  // namespace
 
 void Agent::write_flight_record(const std::string& id) {
-  const std::filesystem::path file = std::filesystem::path(settings_.config.flight_recorder()) /
-                                     ("flight_" + file_name_of(id) + ".csv");
+  const std::filesystem::path file =
+      std::filesystem::path(settings_.config.flight_recorder()) / trial_file_name("flight", id);
   const std::size_t cycles = flight_->frozen_size();
   try {
     write_cycles(file, [&](const auto& row) { flight_->read_frozen(row); });
@@ -404,8 +396,8 @@ void Agent::write_trace(const std::string& id, int trial) {
   }
   recorded_ = std::move(later);
   if (cycles.empty()) return;  // never in command mode
-  const std::filesystem::path file = std::filesystem::path(settings_.config.trace_folder()) /
-                                     ("trace_" + file_name_of(id) + ".csv");
+  const std::filesystem::path file =
+      std::filesystem::path(settings_.config.trace_folder()) / trial_file_name("trace", id);
   try {
     write_cycles(file, [&](const auto& row) {
       for (const CycleRecord& r : cycles) row(r);

@@ -89,4 +89,12 @@ Trace parse_trace_csv(std::string_view text, const std::string& source) {
   return trace;
 }
 
+std::string trial_file_name(const std::string& kind, const std::string& trial_id) {
+  std::string name = trial_id;
+  for (char& ch : name) {
+    if (ch == '/') ch = '_';
+  }
+  return kind + "_" + name + ".csv";
+}
+
 }  // namespace seek::agent

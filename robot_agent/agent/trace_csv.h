@@ -44,4 +44,9 @@ struct Trace {
 // Parses a trace; InputError names the file, line and column of anything wrong.
 Trace parse_trace_csv(std::string_view text, const std::string& source);
 
+// The file of a trial's trace ("trace") or flight record ("flight") in the agent's folder:
+// <kind>_<id>.csv, the id's slashes as underscores (the aggregator's dashboard finds traces by
+// it).
+std::string trial_file_name(const std::string& kind, const std::string& trial_id);
+
 }  // namespace seek::agent

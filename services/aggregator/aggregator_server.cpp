@@ -122,6 +122,10 @@ AggregatorServer::AggregatorServer(const AggregatorOptions& options)
       host_(std::make_unique<rpc::GrpcHost>(options, std::vector<grpc::Service*>{service_.get()},
                                             kAggregatorServiceName, metrics_.registry(),
                                             "seek-aggregator")) {
+  if (!options.dashboard.listen.empty()) {
+    dashboard_ = std::make_unique<Dashboard>(options.dashboard, *store_,
+                                             [this] { return listener_->robots(); });
+  }
   if (is_postgresql_uri(options.database)) store_watch_ = std::thread([this] { watch_store(); });
 }
 
@@ -153,6 +157,7 @@ AggregatorServer::~AggregatorServer() {
     watch_wake_.notify_all();
     store_watch_.join();
   }
+  dashboard_.reset();
   host_.reset();  // no calls in flight before the store goes
   service_.reset();
   listener_.reset();

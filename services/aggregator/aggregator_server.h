@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "seek/v1/aggregator.grpc.pb.h"
+#include "services/aggregator/dashboard.h"
 #include "services/aggregator/fleet_listener.h"
 #include "services/aggregator/skill_registry.h"
 #include "services/aggregator/trial_store.h"
@@ -49,6 +50,7 @@ class AggregatorService final : public v1::Aggregator::Service {
 struct AggregatorOptions : rpc::HostOptions {
   std::string database = "seek-aggregator.db";  // a SQLite file or a postgresql:// URI
   ListenerSettings listener;
+  DashboardOptions dashboard;  // listen empty: no dashboard
 };
 
 class AggregatorServer {
@@ -62,6 +64,8 @@ class AggregatorServer {
   const std::string& metrics_address() const { return host_->metrics_address(); }
   const TrialStore& store() const { return *store_; }
   const FleetListener& listener() const { return *listener_; }
+  // HOST:PORT of the dashboard; empty when it is off.
+  std::string dashboard_address() const { return dashboard_ ? dashboard_->address() : ""; }
   FleetListener::Counts counts() const { return listener_->counts(); }
   void shutdown(std::chrono::milliseconds grace) { host_->shutdown(grace); }
   void wait() { host_->wait(); }
@@ -73,6 +77,7 @@ class AggregatorServer {
   std::unique_ptr<FleetListener> listener_;
   std::unique_ptr<AggregatorService> service_;
   std::unique_ptr<rpc::GrpcHost> host_;
+  std::unique_ptr<Dashboard> dashboard_;
   // Health follows the store: NOT_SERVING while it cannot be reached.
   void watch_store();
   std::mutex watch_mutex_;

@@ -156,6 +156,15 @@ void FleetListener::store_and_acknowledge() {
     ack.trial_id = telemetry::sample_string(r.trial_id());
     acks_.write(ack);
   }
+  {
+    std::lock_guard lock(robots_mutex_);
+    for (const v1::TrialRecord& r : batch_) {
+      v1::RobotStatus& robot = robots_[r.robot_id()];
+      robot.set_robot_id(r.robot_id());
+      robot.set_last_outcome(r.outcome().empty() ? "unknown" : r.outcome());
+      robot.set_last_trial(r.trial_id());
+    }
+  }
   if (added > 0) spdlog::info("stored {} new outcome(s), {} in all", added, stored_.load());
   batch_.clear();
 }

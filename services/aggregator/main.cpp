@@ -30,11 +30,24 @@ int main(int argc, char** argv) {
   app.add_option("--id", options.listener.aggregator_id,
                  "This aggregator's name in acknowledgements")
       ->capture_default_str();
+  app.add_option("--http", options.dashboard.listen,
+                 "Serve the dashboard and its JSON (/api/robots, /api/stats, /api/trials) on\n"
+                 "HOST:PORT, or on 127.0.0.1:PORT given a port alone; off by default. Anything\n"
+                 "but loopback shows the fleet to the network")
+      ->envname("SEEK_AGGREGATOR_HTTP");
+  app.add_option("--traces", options.dashboard.traces,
+                 "The agents' trace folder (seek-agent --trace): the dashboard draws a trial's\n"
+                 "trace figure from it")
+      ->check(CLI::ExistingDirectory);
   seek::telemetry::add_fleet_flags(app, options.listener.fleet);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!options.dashboard.listen.empty() &&
+      options.dashboard.listen.find(':') == std::string::npos) {
+    options.dashboard.listen = "127.0.0.1:" + options.dashboard.listen;
   }
   using seek::aggregate::AggregatorServer;
   return seek::rpc::serve<AggregatorServer>(
@@ -43,10 +56,12 @@ int main(int argc, char** argv) {
       [&](AggregatorServer& server) {
         spdlog::info(
             "seek-aggregator listening on {}; fleet '{}' in DDS domain {}; {} trial(s) in {}; "
-            "metrics {}",
+            "metrics {}; dashboard {}",
             server.address(), options.listener.fleet.fleet, options.listener.fleet.domain,
             server.store().count(), server.store().name(),
             options.metrics_listen.empty() ? "off"
-                                           : "on http://" + server.metrics_address() + "/metrics");
+                                           : "on http://" + server.metrics_address() + "/metrics",
+            server.dashboard_address().empty() ? "off"
+                                               : "on http://" + server.dashboard_address() + "/");
       });
 }

@@ -53,6 +53,10 @@ if(SEEK_BUILD_BENCHMARKS)
     SOURCES shared_store_test.cpp
     DEPS seek_test_process seek_test_files seek_journal seek_proto gRPC::grpc++)
   add_dependencies(shared_store_tests seek-aggregator seekctl fleet_load)
+  seek_add_test(dashboard_tests LABEL process
+    SOURCES dashboard_test.cpp
+    DEPS seek_aggregator seek_test_process seek_test_files seek_base seek_proto)
+  add_dependencies(dashboard_tests seek-aggregator seek-agent seek-sim fleet_load)
 endif()
 
 seek_add_test(fault_injection_tests LABEL process

@@ -47,14 +47,23 @@ std::vector<std::string> aggregator_args(const std::string& db, const std::strin
 
 std::vector<std::string> load_args(const std::string& folder, int agents, double seconds,
                                    const std::string& config) {
-  return {testing::binary("fleet_load"), "--agents",       std::to_string(agents),
-          "--seconds",                   std::to_string(seconds),
-          "--outcome-period",            "0.25",
-          "--state-rate",                "20",
-          "--folder",                    folder,
-          "--fleet",                     "shared-store-test",
-          "--dds-config",                config,
-          "--ack-timeout",               "40"};
+  return {testing::binary("fleet_load"),
+          "--agents",
+          std::to_string(agents),
+          "--seconds",
+          std::to_string(seconds),
+          "--outcome-period",
+          "0.25",
+          "--state-rate",
+          "20",
+          "--folder",
+          folder,
+          "--fleet",
+          "shared-store-test",
+          "--dds-config",
+          config,
+          "--ack-timeout",
+          "40"};
 }
 
 std::multiset<std::string> journalled(const std::string& folder) {

@@ -1,0 +1,59 @@
+#pragma once
+// seek-aggregator's dashboard: a page for people running a fleet, and the same data as JSON.
+//
+//   /                     the page (HTML, CSS and script embedded in the binary: no CDN, no
+//                         framework, works offline); it polls the JSON below every second
+//   /api/robots           ListRobots as JSON: alive, current trial, phase, link, last outcome
+//   /api/stats            GetStats as JSON; ?group_by=planner,samples and the TrialFilter
+//                         fields as parameters (skill, planner, robot, samples, campaign, label,
+//                         family, since, until)
+//   /api/trials           ListTrials as JSON, newest first; ?limit= and the same filters
+//   /trials/ID/trace.svg  the trial's trace figure, from the agents' trace folder (--traces)
+//
+// JSON is protobuf's JSON mapping with the proto field names, so what seekctl and gRPC clients
+// see is what the page sees. A bad parameter is 400 with {"error": "..."} naming it; a store
+// that cannot be read is 503. Served by civetweb on its own threads.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "seek/v1/aggregator.pb.h"
+#include "services/aggregator/trial_store.h"
+
+class CivetServer;
+
+namespace seek::aggregate {
+
+struct DashboardOptions {
+  std::string listen;  // HOST:PORT; port 0 picks one
+  std::string traces;  // the agents' trace folder (trace_<trial>.csv); empty: no trace figures
+};
+
+class Dashboard {
+ public:
+  using RobotsSource = std::function<std::vector<v1::RobotStatus>()>;
+  // Starts serving. Throws std::runtime_error naming the address and what to do.
+  Dashboard(const DashboardOptions& options, const TrialStore& store, RobotsSource robots);
+  ~Dashboard();
+  Dashboard(const Dashboard&) = delete;
+  Dashboard& operator=(const Dashboard&) = delete;
+
+  // HOST:PORT it listens on (the port it bound when asked for 0).
+  const std::string& address() const { return address_; }
+
+  struct Handlers;
+
+ private:
+  std::unique_ptr<Handlers> handlers_;
+  std::unique_ptr<CivetServer> server_;
+  std::string address_;
+};
+
+// The query parameters of /api/stats and /api/trials as a TrialFilter. Throws InputError naming
+// the parameter. `get` returns a parameter's value, or nullopt if the query lacks it.
+v1::TrialFilter filter_from_query(
+    const std::function<std::optional<std::string>(const std::string&)>& get);
+
+}  // namespace seek::aggregate

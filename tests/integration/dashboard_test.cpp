@@ -1,0 +1,217 @@
+// seek-aggregator's dashboard. Its JSON on a real civetweb server on loopback answers as the
+// gRPC service does and names a bad parameter; then the page in a real browser (headless
+// Chromium) against a seek-aggregator process fed by a campaign (seek-agent against seek-sim,
+// and simulated agents): the rendered DOM lists the robots and draws rates with intervals, and
+// a screenshot stays in the test's scratch folder.
+
+#include "services/aggregator/dashboard.h"
+
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <regex>
+
+#include "services/aggregator/aggregator_server.h"
+#include "services/aggregator/sqlite_trial_store.h"
+#include "services/base/error.h"
+#include "tests/support/background_process.h"
+#include "tests/support/dds_config.h"
+#include "tests/support/eventually.h"
+#include "tests/support/process.h"
+
+namespace seek::aggregate {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Http {
+  int status = 0;
+  std::string body;
+};
+
+Http get(const std::string& url) {
+  const auto r = testing::run_process(
+      {"/usr/bin/curl", "-s", "--max-time", "10", "-w", "\n%{http_code}", url});
+  const auto split = r.out.rfind('\n');
+  if (split == std::string::npos) return {};
+  return {std::atoi(r.out.c_str() + split + 1), r.out.substr(0, split)};
+}
+
+v1::TrialRecord record(int i) {
+  v1::TrialRecord r;
+  r.set_robot_id(i % 2 ? "cell-a" : "cell-b");
+  r.set_trial_id(r.robot_id() + "/1/" + std::to_string(i));
+  r.set_campaign(1);
+  r.set_planner(i % 3 ? "tshix" : "spiral");
+  if (r.planner() == "tshix") r.mutable_options()->mutable_tshix()->set_samples(300);
+  r.set_success(i % 4 != 0);
+  r.set_outcome(r.success() ? "success" : "plan exhausted");
+  r.set_time_to_success(r.success() ? 2.0 + i : 0);
+  r.set_finished_at(1.7e9 + i);
+  return r;
+}
+
+TEST(Dashboard, ItsJsonIsWhatTheGrpcServiceAnswersAndABadParameterIsNamed) {
+  const std::string dir = testing::scratch_directory("Dashboard.Json");
+  {
+    SqliteTrialStore store(dir + "/trials.db");
+    std::vector<v1::TrialRecord> records;
+    for (int i = 1; i <= 30; ++i) records.push_back(record(i));
+    store.insert(records, 1);
+  }
+  AggregatorOptions options;
+  options.listen = "127.0.0.1:0";
+  options.metrics_listen.clear();
+  options.database = dir + "/trials.db";
+  options.listener.fleet.fleet = "dashboard-json";
+  options.listener.fleet.config = testing::dds_test_config();
+  options.dashboard.listen = "127.0.0.1:0";
+  AggregatorServer server(options);
+  const std::string base = "http://" + server.dashboard_address();
+
+  v1::StatsRequest request;
+  request.add_group_by("planner");
+  request.mutable_filter()->set_robot_id("cell-a");
+  const Http stats = get(base + "/api/stats?group_by=planner&robot=cell-a");
+  ASSERT_EQ(stats.status, 200) << stats.body;
+  v1::StatsReply parsed;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(stats.body, &parsed).ok()) << stats.body;
+  EXPECT_EQ(parsed.SerializeAsString(), server.store().stats(request).SerializeAsString());
+  EXPECT_EQ(parsed.rows_size(), 2);
+
+  const Http trials = get(base + "/api/trials?limit=5&planner=tshix");
+  ASSERT_EQ(trials.status, 200) << trials.body;
+  v1::ListTrialsReply listed;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(trials.body, &listed).ok());
+  ASSERT_EQ(listed.trials_size(), 5);
+  EXPECT_EQ(listed.trials(0).trial_id(), "cell-a/1/29");  // newest first
+
+  const Http page = get(base + "/");
+  EXPECT_EQ(page.status, 200);
+  EXPECT_NE(page.body.find("<title>seek fleet</title>"), std::string::npos);
+  EXPECT_EQ(get(base + "/dashboard.js").status, 200);
+  EXPECT_EQ(get(base + "/api/robots").status, 200);
+
+  // Bad input: 400 naming the parameter; unknown pages and missing traces: 404 saying why.
+  const Http samples = get(base + "/api/stats?samples=many");
+  EXPECT_EQ(samples.status, 400);
+  EXPECT_NE(samples.body.find("samples: expected a whole number, got 'many'"), std::string::npos)
+      << samples.body;
+  const Http key = get(base + "/api/stats?group_by=planner,colour");
+  EXPECT_EQ(key.status, 400);
+  EXPECT_NE(key.body.find("group_by[1]: unknown key 'colour'"), std::string::npos) << key.body;
+  EXPECT_EQ(get(base + "/api/trials?limit=5000").status, 400);
+  EXPECT_EQ(get(base + "/nothing-here").status, 404);
+  const Http trace = get(base + "/trace.svg?trial=cell-a/1/1");
+  EXPECT_EQ(trace.status, 404);
+  EXPECT_NE(trace.body.find("--traces"), std::string::npos) << trace.body;
+}
+
+TEST(Dashboard, AnAddressInUseIsAClearError) {
+  AggregatorOptions options;
+  options.listen = "127.0.0.1:0";
+  options.metrics_listen.clear();
+  options.database = testing::scratch_directory("Dashboard.InUse") + "/trials.db";
+  options.listener.fleet.fleet = "dashboard-in-use";
+  options.listener.fleet.config = testing::dds_test_config();
+  options.dashboard.listen = "127.0.0.1:0";
+  AggregatorServer first(options);
+  options.dashboard.listen = first.dashboard_address();
+  try {
+    AggregatorServer second(options);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(first.dashboard_address()), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("--http"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampaign) {
+  const std::string chromium = "/usr/bin/chromium";
+  if (!std::filesystem::exists(chromium)) GTEST_SKIP() << "chromium is not installed";
+  const std::string dir = testing::scratch_directory("DashboardInABrowser.Campaign");
+  const std::string config = testing::dds_test_config();
+  const std::string traces = dir + "/traces";
+  std::filesystem::create_directories(traces);
+  testing::ServiceProcess aggregator(
+      {testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--metrics", "off", "--db",
+       dir + "/trials.db", "--http", "127.0.0.1:0", "--traces", traces, "--fleet",
+       "dashboard-browser", "--dds-config", config},
+      dir + "/aggregator.log");
+  const std::string dashboard =
+      aggregator.await_log("dashboard on http://(127\\.0\\.0\\.1:[0-9]+)/");
+  // Simulated agents first (more robots, more outcomes), then a real cell: its trials are the
+  // newest, so the recent trials list them.
+  testing::BackgroundProcess load(
+      {testing::binary("fleet_load"), "--agents", "3", "--seconds", "3", "--outcome-period",
+       "0.3", "--state-rate", "20", "--folder", dir + "/load", "--robot-prefix", "cell-sim-",
+       "--fleet", "dashboard-browser", "--dds-config", config},
+      dir + "/load.log");
+  EXPECT_EQ(load.wait(), 0) << load.log();
+  // The real cell: seek-agent against seek-sim, writing traces where the aggregator reads them.
+  testing::AgentProcess agent(
+      {"--skill", std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json",
+       "--journal", dir + "/agent.journal", "--samples", "100", "--max-continuations", "0",
+       "--trace", traces, "--robot-id", "cell-real", "--fleet", "dashboard-browser",
+       "--dds-config", config},
+      dir + "/agent.log");
+  testing::BackgroundProcess sim(testing::sim_args(agent.fri_port(), 2, 0.0, 0.003, 0.002,
+                                                   dir + "/sim"),
+                                 dir + "/sim.log");
+  EXPECT_EQ(agent.wait(), 0) << agent.log();
+
+  const std::string url = "http://" + dashboard + "/";
+  const std::vector<std::string> browser = {chromium,
+                                            "--headless",
+                                            "--no-sandbox",
+                                            "--disable-gpu",
+                                            "--user-data-dir=" + dir + "/profile",
+                                            "--window-size=1300,1300",
+                                            "--virtual-time-budget=5000"};
+  auto with = [&](std::vector<std::string> args, const std::string& last) {
+    args.insert(args.begin(), browser.begin(), browser.end());
+    args.push_back(last);
+    args.push_back(url);
+    return args;
+  };
+  const testing::ProcessResult dom = testing::run_process(with({}, "--dump-dom"));
+  ASSERT_EQ(dom.exit_code, 0) << dom.err;
+  // The robots, each with a row.
+  for (const std::string robot : {"cell-real", "cell-sim-0", "cell-sim-1", "cell-sim-2"})
+    EXPECT_NE(dom.out.find("data-robot=\"" + robot + "\""), std::string::npos) << robot;
+  // A rate drawn with its interval: low <= rate <= high, and the label says both.
+  const std::regex rate(
+      "class=\"rate\" data-group=\"([^\"]+)\" data-rate=\"([0-9.e-]+)\" "
+      "data-low=\"([0-9.e-]+)\" data-high=\"([0-9.e-]+)\"");
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(dom.out, match, rate)) << dom.out;
+  const double estimate = std::stod(match[2]), low = std::stod(match[3]),
+               high = std::stod(match[4]);
+  EXPECT_LE(low, estimate);
+  EXPECT_LE(estimate, high);
+  EXPECT_LT(low, high);
+  EXPECT_NE(dom.out.find("class=\"interval\""), std::string::npos);
+  EXPECT_TRUE(std::regex_search(dom.out, std::regex("[0-9]+ % \\[[0-9]+, [0-9]+\\] of [0-9]+")));
+  // The real trials open their trace figures.
+  std::smatch link;
+  ASSERT_TRUE(std::regex_search(dom.out, link, std::regex("/trace\\.svg\\?trial=cell-real%2F[0-9]+%2F1")))
+      << dom.out;
+  const Http figure = get("http://" + dashboard + link[0].str());
+  EXPECT_EQ(figure.status, 200) << figure.body;
+  EXPECT_NE(figure.body.find("<svg"), std::string::npos);
+  EXPECT_EQ(dom.out.find("class=\"stale\""), std::string::npos) << "the page lost its server";
+
+  const std::string screenshot = dir + "/dashboard.png";
+  const testing::ProcessResult shot =
+      testing::run_process(with({}, "--screenshot=" + screenshot));
+  EXPECT_EQ(shot.exit_code, 0) << shot.err;
+  EXPECT_GT(std::filesystem::file_size(screenshot), 10000u);
+  std::cout << "screenshot: " << screenshot << "\n";
+  EXPECT_EQ(sim.wait(), 0);
+}
+
+}  // namespace
+}  // namespace seek::aggregate

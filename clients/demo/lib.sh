@@ -45,11 +45,12 @@ seek_start_planner() {
 # seek-aggregator on loopback DDS (deploy/cyclonedds/loopback.xml) with its store in $1. The
 # fleet is named after this run, so two demos on one machine do not count each other's trials.
 seek_start_aggregator() {
-  local db="$1"
+  local db="$1" traces=()
+  [[ -n "${2:-}" ]] && traces=(--traces "$2")
   seek_fleet="demo-$$"
   seek_dds_config="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../deploy/cyclonedds" && pwd)/loopback.xml"
   "$seek_bin/seek-aggregator" --listen 127.0.0.1:0 --metrics off --db "$db" --fleet "$seek_fleet" \
-    --dds-config "$seek_dds_config" >"$seek_logs/aggregator.log" 2>&1 &
+    --dds-config "$seek_dds_config" --http 127.0.0.1:0 "${traces[@]}" >"$seek_logs/aggregator.log" 2>&1 &
   seek_children+=($!)
   seek_aggregator_address=""
   for _ in $(seq 100); do
@@ -58,6 +59,7 @@ seek_start_aggregator() {
     sleep 0.05
   done
   [[ -n "$seek_aggregator_address" ]] || seek_fail "seek-aggregator did not start"
+  seek_dashboard_address=$(sed -n 's|.*dashboard on http://\([0-9.:]*\)/.*|\1|p' "$seek_logs/aggregator.log")
 }
 
 # Waits until seek-aggregator holds as many trials as the journal $1 has outcomes.

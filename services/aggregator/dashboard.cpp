@@ -28,12 +28,18 @@ struct Reply {
 
 const char* reason(int status) {
   switch (status) {
-    case 200: return "OK";
-    case 400: return "Bad Request";
-    case 404: return "Not Found";
-    case 500: return "Internal Server Error";
-    case 503: return "Service Unavailable";
-    default: return "Error";
+    case 200:
+      return "OK";
+    case 400:
+      return "Bad Request";
+    case 404:
+      return "Not Found";
+    case 500:
+      return "Internal Server Error";
+    case 503:
+      return "Service Unavailable";
+    default:
+      return "Error";
   }
 }
 
@@ -103,8 +109,10 @@ v1::TrialFilter filter_from_query(
   if (auto v = get("robot")) f.set_robot_id(*v);
   if (auto v = get("label")) f.set_label(*v);
   if (auto v = get("family")) f.set_skill_family(*v);
-  if (auto v = get("samples")) f.set_samples(number<std::uint32_t>("samples", *v, "a whole number"));
-  if (auto v = get("campaign")) f.set_campaign(number<std::int64_t>("campaign", *v, "a whole number"));
+  if (auto v = get("samples"))
+    f.set_samples(number<std::uint32_t>("samples", *v, "a whole number"));
+  if (auto v = get("campaign"))
+    f.set_campaign(number<std::int64_t>("campaign", *v, "a whole number"));
   if (auto v = get("since")) f.set_since(number<double>("since", *v, "unix seconds"));
   if (auto v = get("until")) f.set_until(number<double>("until", *v, "unix seconds"));
   return f;
@@ -121,8 +129,8 @@ struct Dashboard::Handlers {
       } catch (const InputError& e) {
         reply = error(400, e.what());
       } catch (const std::runtime_error& e) {
-        reply = error(503, std::string("the trial store cannot be read now (") + e.what() +
-                               "); retry");
+        reply =
+            error(503, std::string("the trial store cannot be read now (") + e.what() + "); retry");
       } catch (const std::exception& e) {
         spdlog::error("dashboard: {}", e.what());
         reply = error(500, e.what());
@@ -189,8 +197,9 @@ struct Dashboard::Handlers {
     const std::optional<std::string> trial = parameter(connection, "trial");
     if (!trial || trial->empty()) throw InputError("trial", "is missing: name the trial id");
     if (options.traces.empty()) {
-      return error(404, "this seek-aggregator has no trace folder; start it with --traces DIR "
-                        "where the agents write theirs (seek-agent --trace)");
+      return error(404,
+                   "this seek-aggregator has no trace folder; start it with --traces DIR "
+                   "where the agents write theirs (seek-agent --trace)");
     }
     const std::filesystem::path file =
         std::filesystem::path(options.traces) / agent::trial_file_name("trace", *trial);
@@ -206,16 +215,15 @@ struct Dashboard::Handlers {
   std::vector<std::unique_ptr<Route>> routes;
 };
 
-Dashboard::Dashboard(const DashboardOptions& options, const TrialStore& store,
-                     RobotsSource robots)
+Dashboard::Dashboard(const DashboardOptions& options, const TrialStore& store, RobotsSource robots)
     : handlers_(std::make_unique<Handlers>(options, store, std::move(robots))) {
-  const std::vector<std::string> settings = {"listening_ports", options.listen, "num_threads",
-                                             "4", "request_timeout_ms", "10000"};
+  const std::vector<std::string> settings = {
+      "listening_ports", options.listen, "num_threads", "4", "request_timeout_ms", "10000"};
   try {
     server_ = std::make_unique<CivetServer>(settings);
   } catch (const CivetException& e) {
-    throw std::runtime_error("cannot serve the dashboard on " + options.listen + " (" +
-                             e.what() + "); choose another address with --http");
+    throw std::runtime_error("cannot serve the dashboard on " + options.listen + " (" + e.what() +
+                             "); choose another address with --http");
   }
   auto route = [&](const std::string& uri, Reply (Handlers::*serve)(mg_connection*) const) {
     Handlers* h = handlers_.get();

@@ -104,22 +104,6 @@ std::vector<std::string> key_of(const pqxx::row& row, int keys) {
 
 double number(const pqxx::field& field) { return field.is_null() ? 0 : field.as<double>(); }
 
-// "{0.5,1.25,3}" (a float8[] as text) -> its values.
-std::vector<double> numbers(const pqxx::field& field) {
-  std::vector<double> out;
-  if (field.is_null()) return out;
-  std::string text = field.c_str();
-  text.erase(std::remove_if(text.begin(), text.end(), [](char c) { return c == '{' || c == '}'; }),
-             text.end());
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = std::min(text.find(',', start), text.size());
-    out.push_back(std::stod(text.substr(start, end - start)));
-    start = end + 1;
-  }
-  return out;
-}
-
 std::string bytes_of(const pqxx::field& field) {
   const pqxx::binarystring bytes(field);
   return bytes.str();
@@ -251,12 +235,10 @@ std::vector<v1::TrialRecord> PostgresTrialStore::select(const v1::TrialFilter& f
 v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const {
   validate(request);
   const int keys = request.group_by_size();
-  // percentile_cont interpolates linearly between order statistics: numpy's type 7.
-  const sql::Query totals = sql::group_totals(
-      request,
-      "percentile_cont(ARRAY[0.1, 0.5, 0.9]) WITHIN GROUP (ORDER BY time_to_success) "
-      "FILTER (WHERE success = 1), percentile_cont(0.5) WITHIN GROUP (ORDER BY max_force)");
+  const sql::Query totals = sql::group_totals(request);
   const sql::Query outcomes = sql::group_outcomes(request);
+  const sql::Query times = sql::value_counts(request, "time_to_success", true);
+  const sql::Query forces = sql::value_counts(request, "max_force", false);
   sql::GroupCollector groups;
   with_connection([&](pqxx::connection& c) {
     pqxx::read_transaction tx(c);
@@ -266,16 +248,16 @@ v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const 
       g.successes = row[keys + 1].as<std::uint32_t>();
       g.duration_mean = number(row[keys + 2]);
       g.time_to_success_mean = number(row[keys + 3]);
-      if (const std::vector<double> q = numbers(row[keys + 4]); q.size() == 3) {
-        g.time_to_success_p10 = q[0];
-        g.time_to_success_median = q[1];
-        g.time_to_success_p90 = q[2];
-      }
-      g.max_force_median = number(row[keys + 5]);
     }
     for (const pqxx::row& row : run(tx, outcomes))
       groups.group(key_of(row, keys)).outcomes[row[keys].c_str()] =
           row[keys + 1].as<std::uint32_t>();
+    for (const pqxx::row& row : run(tx, times)) {
+      groups.add_time_to_success(key_of(row, keys), number(row[keys]),
+                                 row[keys + 1].as<std::uint64_t>());
+    }
+    for (const pqxx::row& row : run(tx, forces))
+      groups.add_max_force(key_of(row, keys), number(row[keys]), row[keys + 1].as<std::uint64_t>());
     return 0;
   });
   return reply_of(request, groups.take());

@@ -216,23 +216,21 @@ v1::StatsReply SqliteTrialStore::stats(const v1::StatsRequest& request) const {
       groups.group(key_of(o, keys)).outcomes[o.getColumn(keys).getString()] =
           static_cast<std::uint32_t>(o.getColumn(keys + 1).getInt64());
     }
-    // SQLite has no percentile aggregate: the two columns' values, sorted, per group.
-    auto sorted = [&](const std::string& column, bool successes_only) {
-      std::map<std::vector<std::string>, std::vector<double>> values;
-      const sql::Query q = sql::sorted_values(request, column, successes_only);
-      SQLite::Statement s(*db_, q.text);
-      bind_all(s, q.values);
-      while (s.executeStep()) values[key_of(s, keys)].push_back(s.getColumn(keys).getDouble());
-      return values;
-    };
-    for (const auto& [key, times] : sorted("time_to_success", true)) {
-      GroupTotals& g = groups.group(key);
-      g.time_to_success_p10 = quantile(times, 0.1);
-      g.time_to_success_median = quantile(times, 0.5);
-      g.time_to_success_p90 = quantile(times, 0.9);
+    for (const auto& [column, successes_only] :
+         {std::pair{"time_to_success", true}, std::pair{"max_force", false}}) {
+      const sql::Query q = sql::value_counts(request, column, successes_only);
+      SQLite::Statement v(*db_, q.text);
+      bind_all(v, q.values);
+      while (v.executeStep()) {
+        const double value = v.getColumn(keys).getDouble();
+        const auto count = static_cast<std::uint64_t>(v.getColumn(keys + 1).getInt64());
+        if (successes_only) {
+          groups.add_time_to_success(key_of(v, keys), value, count);
+        } else {
+          groups.add_max_force(key_of(v, keys), value, count);
+        }
+      }
     }
-    for (const auto& [key, forces] : sorted("max_force", false))
-      groups.group(key).max_force_median = quantile(forces, 0.5);
   } catch (const SQLite::Exception& e) {
     rethrow(path_, e);
   }

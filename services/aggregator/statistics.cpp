@@ -26,6 +26,27 @@ double quantile(const std::vector<double>& sorted, double q) {
   return sorted[below] + (h - static_cast<double>(below)) * (sorted[above] - sorted[below]);
 }
 
+double quantile_of_counts(const std::vector<std::pair<double, std::uint64_t>>& sorted, double q) {
+  std::uint64_t n = 0;
+  for (const auto& [value, count] : sorted) n += count;
+  if (n == 0) return 0;
+  const double h = q * static_cast<double>(n - 1);
+  const auto below = static_cast<std::uint64_t>(std::floor(h));
+  const std::uint64_t above = std::min(below + 1, n - 1);
+  // The values at ranks `below` and `above` (0-based), by walking the counts.
+  double at_below = 0, at_above = 0;
+  std::uint64_t seen = 0;
+  for (const auto& [value, count] : sorted) {
+    if (seen <= below && below < seen + count) at_below = value;
+    if (seen <= above && above < seen + count) {
+      at_above = value;
+      break;
+    }
+    seen += count;
+  }
+  return at_below + (h - static_cast<double>(below)) * (at_above - at_below);
+}
+
 std::optional<Interval> median_interval(const std::vector<double>& sorted) {
   const std::size_t n = sorted.size();
   // P(B < j) for j = 1, 2, ...: the binomial cdf at j - 1, summed in logs.

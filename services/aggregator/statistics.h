@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seek/v1/aggregator.pb.h"
@@ -22,6 +23,10 @@ Interval wilson_interval(unsigned successes, unsigned trials, double z = 1.95996
 
 // Type 7 quantile (linear between order statistics, numpy's default) of sorted values.
 double quantile(const std::vector<double>& sorted, double q);
+
+// The same quantile of values given as (value, how many) pairs sorted by value, without
+// expanding them: how the stores compute quantiles from counts the database grouped.
+double quantile_of_counts(const std::vector<std::pair<double, std::uint64_t>>& sorted, double q);
 
 // The distribution-free interval of the median of sorted values: the order statistics
 // x_(j) and x_(n+1-j) with j the largest rank such that P(Binomial(n, 1/2) < j) <= 0.025, which

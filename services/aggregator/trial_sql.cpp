@@ -1,5 +1,7 @@
 #include "services/aggregator/trial_sql.h"
 
+#include <algorithm>
+
 #include "services/base/planner_names.h"
 
 namespace seek::aggregate::sql {
@@ -110,11 +112,10 @@ Query select_records(const v1::TrialFilter& filter, std::uint32_t limit) {
   return q;
 }
 
-Query group_totals(const v1::StatsRequest& request, const std::string& extra) {
+Query group_totals(const v1::StatsRequest& request) {
   Query q{"SELECT " + key_columns(request) +
               "count(*), sum(success), avg(duration), "
-              "avg(CASE WHEN success = 1 THEN time_to_success END)" +
-              (extra.empty() ? "" : ", " + extra) + " FROM trials",
+              "avg(CASE WHEN success = 1 THEN time_to_success END) FROM trials",
           {}};
   add_filter(q, request.filter());
   q.text += group_by(request.group_by_size());
@@ -132,11 +133,11 @@ Query group_outcomes(const v1::StatsRequest& request) {
   return q;
 }
 
-Query sorted_values(const v1::StatsRequest& request, const std::string& column,
-                    bool successes_only) {
-  Query q{"SELECT " + key_columns(request) + column + " FROM trials", {}};
+Query value_counts(const v1::StatsRequest& request, const std::string& column,
+                   bool successes_only) {
+  Query q{"SELECT " + key_columns(request) + column + ", count(*) FROM trials", {}};
   add_filter(q, request.filter(), successes_only ? "success = 1" : "");
-  q.text += " ORDER BY " + std::to_string(request.group_by_size() + 1);
+  q.text += group_by(request.group_by_size(), 1);
   return q;
 }
 
@@ -146,10 +147,30 @@ GroupTotals& GroupCollector::group(const std::vector<std::string>& key) {
   return g;
 }
 
+void GroupCollector::add_time_to_success(const std::vector<std::string>& key, double value,
+                                         std::uint64_t count) {
+  counts_[key].times.emplace_back(value, count);
+}
+
+void GroupCollector::add_max_force(const std::vector<std::string>& key, double value,
+                                   std::uint64_t count) {
+  counts_[key].forces.emplace_back(value, count);
+}
+
 std::vector<GroupTotals> GroupCollector::take() {
   std::vector<GroupTotals> out;
-  for (auto& [key, g] : groups_) out.push_back(std::move(g));
+  for (auto& [key, g] : groups_) {
+    Counts& c = counts_[key];
+    std::sort(c.times.begin(), c.times.end());
+    std::sort(c.forces.begin(), c.forces.end());
+    g.time_to_success_p10 = quantile_of_counts(c.times, 0.1);
+    g.time_to_success_median = quantile_of_counts(c.times, 0.5);
+    g.time_to_success_p90 = quantile_of_counts(c.times, 0.9);
+    g.max_force_median = quantile_of_counts(c.forces, 0.5);
+    out.push_back(std::move(g));
+  }
   groups_.clear();
+  counts_.clear();
   return out;
 }
 

@@ -1,54 +1,99 @@
-// seek-aggregator's statistics over a store of 10^5 trials: the SQLite read alone, the read
-// plus grouping (what GetStats does), and GetStats over gRPC on loopback. It measures only.
+// seek-aggregator's GetStats over 10^5, 10^6 and 10^7 stored trials, grouped by planner and
+// samples, in SQLite and in PostgreSQL (a throwaway server this benchmark starts, as the tests
+// do), computed by the database as seek-aggregator computes it; also filtered to one robot (an
+// index), and the old way for reference: every record read and summarised in C++ (10^5 only).
+// Then GetStats over gRPC on loopback. It measures only.
+//
+// The stores are filled in SQL (generated rows, the record column left empty: statistics never
+// read it), which takes minutes at 10^7; SQLite files are kept in the temporary directory and
+// reused by later runs. PostgreSQL runs with work_mem=256MB so that the quantiles' sorts stay in
+// memory (its default, 4MB, spills them to disk).
+//
+//   build/bin/aggregator_bench --benchmark_filter='Stats/'      # the store figures
 
 #include <benchmark/benchmark.h>
 #include <grpcpp/create_channel.h>
 #include <spdlog/spdlog.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include "services/aggregator/aggregator_server.h"
+#include "services/aggregator/postgres_trial_store.h"
 #include "services/aggregator/sqlite_trial_store.h"
 #include "services/aggregator/statistics.h"
+#include "tests/support/postgres_server.h"
+#include "tests/support/process.h"
 
 namespace {
 
-constexpr int kTrials = 100000;
+enum Backend { kSqlite = 0, kPostgres = 1 };
 
-std::string store_path() {
-  static const std::string path = [] {
-    const std::string p = std::filesystem::temp_directory_path() /
-                          ("seek_aggregator_bench_" + std::to_string(getpid()) + ".db");
-    seek::aggregate::SqliteTrialStore store(p);
-    std::vector<seek::v1::TrialRecord> batch;
-    const char* planners[] = {"tshix", "ergodic", "spiral", "random_walk"};
-    for (int i = 0; i < kTrials; ++i) {
-      seek::v1::TrialRecord r;
-      r.set_robot_id("robot-" + std::to_string(i % 32));
-      r.set_trial_id(r.robot_id() + "/1/" + std::to_string(i));
-      r.set_campaign(1 + i % 10);
-      r.set_trial(static_cast<std::uint32_t>(i));
-      r.set_skill_id(i % 3 ? "sha256:peg" : "sha256:socket");
-      r.set_planner(planners[i % 4]);
-      if (i % 4 == 0) r.mutable_options()->mutable_tshix()->set_samples(i % 8 == 0 ? 300 : 100);
-      r.set_success(i % 5 != 0);
-      r.set_outcome(r.success() ? "success" : "plan exhausted");
-      r.set_time_to_success(r.success() ? 1.0 + (i * 7919 % 600) / 10.0 : 0);
-      r.set_duration(70);
-      r.set_max_force(30 + i % 20);
-      r.set_finished_at(1.7e9 + i);
-      r.set_label(i % 2 ? "table1" : "table2");
-      batch.push_back(std::move(r));
-      if (batch.size() == 5000) {
-        store.insert(batch, 1.7e9);
-        batch.clear();
-      }
-    }
-    return p;
-  }();
-  return path;
+// The trials, as SQL both stores read: planners in turn, TSHIX at 100 or 300 samples, 80 %
+// successes with times spread over 1-61 s, 32 robots, 10 campaigns.
+std::string fill_sql(std::int64_t n) {
+  return "WITH RECURSIVE n(i) AS (SELECT CAST(0 AS BIGINT) UNION ALL SELECT i + 1 FROM n WHERE "
+         "i + 1 < " +
+         std::to_string(n) +
+         ") INSERT INTO trials (trial_id, robot_id, campaign, skill_id, planner, samples, label, "
+         "skill_family, success, outcome, feed_forward, time_to_success, duration, max_force, "
+         "finished_at, received_at, record) SELECT "
+         "'robot-' || (i % 32) || '/1/' || i, 'robot-' || (i % 32), 1 + i % 10, "
+         "CASE WHEN i % 3 = 0 THEN 'sha256:socket' ELSE 'sha256:peg' END, "
+         "CASE i % 4 WHEN 0 THEN 'tshix' WHEN 1 THEN 'ergodic' WHEN 2 THEN 'spiral' "
+         "ELSE 'random_walk' END, "
+         "CASE WHEN i % 4 = 0 THEN (CASE WHEN i % 8 = 0 THEN 300 ELSE 100 END) ELSE 0 END, "
+         "CASE WHEN i % 2 = 1 THEN 'table1' ELSE 'table2' END, '', "
+         "CASE WHEN i % 5 = 0 THEN 0 ELSE 1 END, "
+         "CASE WHEN i % 5 = 0 THEN 'plan exhausted' ELSE 'success' END, "
+         "CASE WHEN i % 7 = 0 THEN 0 ELSE 1 END, "
+         "CASE WHEN i % 5 = 0 THEN 0 ELSE 1.0 + ((i * 7919) % 600) / 10.0 END, 70, 30 + i % 20, "
+         "1.7e9 + i, 1.7e9, '' FROM n";
+}
+
+seek::testing::PostgresServer& postgres() {
+  static seek::testing::PostgresServer server("aggregator_bench", {"work_mem=256MB"});
+  return server;
+}
+
+void report_fill(const std::string& what, std::chrono::steady_clock::time_point start) {
+  std::fprintf(stderr, "aggregator_bench: filled %s in %.0f s\n", what.c_str(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+// The store of `n` trials, filled on first use.
+std::string location(Backend backend, std::int64_t n) {
+  static std::map<std::pair<int, std::int64_t>, std::string> made;
+  auto& where = made[{backend, n}];
+  if (!where.empty()) return where;
+  const auto start = std::chrono::steady_clock::now();
+  if (backend == kSqlite) {
+    where = (std::filesystem::temp_directory_path() /
+             ("seek_aggregator_bench_" + std::to_string(n) + ".db"))
+                .string();
+    seek::aggregate::SqliteTrialStore store(where);  // the schema
+    if (store.count() == n) return where;
+    sqlite3* db = nullptr;
+    sqlite3_open(where.c_str(), &db);
+    sqlite3_exec(db, ("DELETE FROM trials; " + fill_sql(n) + "; ANALYZE").c_str(), nullptr, nullptr,
+                 nullptr);
+    sqlite3_close(db);
+  } else {
+    where = postgres().create_database("bench_" + std::to_string(n));
+    { seek::aggregate::PostgresTrialStore store(where); }  // the schema
+    const auto filled = seek::testing::run_process(
+        {"/usr/bin/psql", where, "-q", "-c", fill_sql(n), "-c", "VACUUM ANALYZE trials"});
+    if (filled.exit_code != 0) std::fprintf(stderr, "psql: %s\n", filled.err.c_str());
+  }
+  report_fill(
+      (backend == kSqlite ? "SQLite with " : "PostgreSQL with ") + std::to_string(n) + " trials",
+      start);
+  return where;
 }
 
 seek::v1::StatsRequest by_planner_and_samples() {
@@ -58,36 +103,95 @@ seek::v1::StatsRequest by_planner_and_samples() {
   return request;
 }
 
-void BM_SelectAll(benchmark::State& state) {
-  seek::aggregate::SqliteTrialStore store(store_path());
-  for (auto _ : state) benchmark::DoNotOptimize(store.select({}));
-  state.SetItemsProcessed(state.iterations() * kTrials);
+void label(benchmark::State& state) {
+  state.SetLabel(state.range(0) == kSqlite ? "SQLite" : "PostgreSQL");
 }
-BENCHMARK(BM_SelectAll)->Unit(benchmark::kMillisecond);
 
-void BM_StatsInProcess(benchmark::State& state) {
-  seek::aggregate::SqliteTrialStore store(store_path());
+void BM_Stats(benchmark::State& state) {
+  const auto backend = static_cast<Backend>(state.range(0));
+  const auto store = seek::aggregate::open_trial_store(location(backend, state.range(1)));
+  const auto request = by_planner_and_samples();
+  for (auto _ : state) benchmark::DoNotOptimize(store->stats(request));
+  state.SetItemsProcessed(state.iterations() * state.range(1));
+  label(state);
+}
+
+void BM_StatsOneRobot(benchmark::State& state) {
+  const auto backend = static_cast<Backend>(state.range(0));
+  const auto store = seek::aggregate::open_trial_store(location(backend, state.range(1)));
+  auto request = by_planner_and_samples();
+  request.mutable_filter()->set_robot_id("robot-7");
+  for (auto _ : state) benchmark::DoNotOptimize(store->stats(request));
+  label(state);
+}
+
+void store_sizes(benchmark::internal::Benchmark* b) {
+  for (int backend : {kSqlite, kPostgres}) {
+    for (std::int64_t n : {100'000, 1'000'000, 10'000'000}) b->Args({backend, n});
+  }
+}
+BENCHMARK(BM_Stats)
+    ->Apply(store_sizes)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_StatsOneRobot)
+    ->Apply(store_sizes)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
+
+// What GetStats did before the stores counted in SQL: read and parse every record, then group.
+// The records must be whole for this, so these stores are filled through insert().
+std::string whole_records(std::int64_t n) {
+  static std::map<std::int64_t, std::string> made;
+  auto& path = made[n];
+  if (!path.empty()) return path;
+  path = (std::filesystem::temp_directory_path() /
+          ("seek_aggregator_bench_records_" + std::to_string(getpid()) + ".db"))
+             .string();
+  seek::aggregate::SqliteTrialStore store(path);
+  std::vector<seek::v1::TrialRecord> batch;
+  const char* planners[] = {"tshix", "ergodic", "spiral", "random_walk"};
+  for (std::int64_t i = 0; i < n; ++i) {
+    seek::v1::TrialRecord r;
+    r.set_robot_id("robot-" + std::to_string(i % 32));
+    r.set_trial_id(r.robot_id() + "/1/" + std::to_string(i));
+    r.set_campaign(1 + i % 10);
+    r.set_planner(planners[i % 4]);
+    if (i % 4 == 0) r.mutable_options()->mutable_tshix()->set_samples(i % 8 == 0 ? 300 : 100);
+    r.set_success(i % 5 != 0);
+    r.set_outcome(r.success() ? "success" : "plan exhausted");
+    r.set_time_to_success(r.success() ? 1.0 + static_cast<double>(i * 7919 % 600) / 10.0 : 0);
+    r.set_duration(70);
+    r.set_max_force(static_cast<double>(30 + i % 20));
+    r.set_finished_at(1.7e9 + static_cast<double>(i));
+    batch.push_back(std::move(r));
+    if (batch.size() == 5000) {
+      store.insert(batch, 1.7e9);
+      batch.clear();
+    }
+  }
+  return path;
+}
+
+void BM_SummariseEveryRecord(benchmark::State& state) {
+  seek::aggregate::SqliteTrialStore store(whole_records(state.range(0)));
   const auto request = by_planner_and_samples();
   for (auto _ : state)
     benchmark::DoNotOptimize(seek::aggregate::summarise(store.select(request.filter()), request));
-  state.SetItemsProcessed(state.iterations() * kTrials);
+  state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_StatsInProcess)->Unit(benchmark::kMillisecond);
-
-void BM_StatsOneRobotInProcess(benchmark::State& state) {
-  seek::aggregate::SqliteTrialStore store(store_path());
-  auto request = by_planner_and_samples();
-  request.mutable_filter()->set_robot_id("robot-7");
-  for (auto _ : state)
-    benchmark::DoNotOptimize(seek::aggregate::summarise(store.select(request.filter()), request));
-}
-BENCHMARK(BM_StatsOneRobotInProcess)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SummariseEveryRecord)->Arg(100'000)->Unit(benchmark::kMillisecond);
 
 void BM_GetStatsOverGrpc(benchmark::State& state) {
   spdlog::set_level(spdlog::level::warn);  // no log line per call
   seek::aggregate::AggregatorOptions options;
   options.listen = "127.0.0.1:0";
-  options.database = store_path();
+  options.metrics_listen.clear();
+  options.database = location(kSqlite, 100'000);
   options.listener.fleet.fleet = "bench-" + std::to_string(getpid());
   seek::aggregate::AggregatorServer server(options);
   auto stub = seek::v1::Aggregator::NewStub(

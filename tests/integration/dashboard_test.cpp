@@ -123,8 +123,7 @@ TEST(Dashboard, AnAddressInUseIsAClearError) {
     AggregatorServer second(options);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(first.dashboard_address()), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find(first.dashboard_address()), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("--http"), std::string::npos) << e.what();
   }
 }
@@ -146,21 +145,20 @@ TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampa
   // Simulated agents first (more robots, more outcomes), then a real cell: its trials are the
   // newest, so the recent trials list them.
   testing::BackgroundProcess load(
-      {testing::binary("fleet_load"), "--agents", "3", "--seconds", "3", "--outcome-period",
-       "0.3", "--state-rate", "20", "--folder", dir + "/load", "--robot-prefix", "cell-sim-",
-       "--fleet", "dashboard-browser", "--dds-config", config},
+      {testing::binary("fleet_load"), "--agents", "3", "--seconds", "3", "--outcome-period", "0.3",
+       "--state-rate", "20", "--folder", dir + "/load", "--robot-prefix", "cell-sim-", "--fleet",
+       "dashboard-browser", "--dds-config", config},
       dir + "/load.log");
   EXPECT_EQ(load.wait(), 0) << load.log();
   // The real cell: seek-agent against seek-sim, writing traces where the aggregator reads them.
   testing::AgentProcess agent(
       {"--skill", std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json",
        "--journal", dir + "/agent.journal", "--samples", "100", "--max-continuations", "0",
-       "--trace", traces, "--robot-id", "cell-real", "--fleet", "dashboard-browser",
-       "--dds-config", config},
+       "--trace", traces, "--robot-id", "cell-real", "--fleet", "dashboard-browser", "--dds-config",
+       config},
       dir + "/agent.log");
-  testing::BackgroundProcess sim(testing::sim_args(agent.fri_port(), 2, 0.0, 0.003, 0.002,
-                                                   dir + "/sim"),
-                                 dir + "/sim.log");
+  testing::BackgroundProcess sim(
+      testing::sim_args(agent.fri_port(), 2, 0.0, 0.003, 0.002, dir + "/sim"), dir + "/sim.log");
   EXPECT_EQ(agent.wait(), 0) << agent.log();
 
   const std::string url = "http://" + dashboard + "/";
@@ -197,7 +195,8 @@ TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampa
   EXPECT_TRUE(std::regex_search(dom.out, std::regex("[0-9]+ % \\[[0-9]+, [0-9]+\\] of [0-9]+")));
   // The real trials open their trace figures.
   std::smatch link;
-  ASSERT_TRUE(std::regex_search(dom.out, link, std::regex("/trace\\.svg\\?trial=cell-real%2F[0-9]+%2F1")))
+  ASSERT_TRUE(
+      std::regex_search(dom.out, link, std::regex("/trace\\.svg\\?trial=cell-real%2F[0-9]+%2F1")))
       << dom.out;
   const Http figure = get("http://" + dashboard + link[0].str());
   EXPECT_EQ(figure.status, 200) << figure.body;
@@ -205,8 +204,7 @@ TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampa
   EXPECT_EQ(dom.out.find("class=\"stale\""), std::string::npos) << "the page lost its server";
 
   const std::string screenshot = dir + "/dashboard.png";
-  const testing::ProcessResult shot =
-      testing::run_process(with({}, "--screenshot=" + screenshot));
+  const testing::ProcessResult shot = testing::run_process(with({}, "--screenshot=" + screenshot));
   EXPECT_EQ(shot.exit_code, 0) << shot.err;
   EXPECT_GT(std::filesystem::file_size(screenshot), 10000u);
   std::cout << "screenshot: " << screenshot << "\n";

@@ -35,7 +35,9 @@ class PostgresServer {
     return std::nullopt;
   }
 
-  explicit PostgresServer(const std::string& name) {
+  // `settings`: more server settings, "name=value" each (postgres -c).
+  explicit PostgresServer(const std::string& name, std::vector<std::string> settings = {})
+      : settings_(std::move(settings)) {
     if (const auto why = unavailable()) throw std::runtime_error(*why);
     char pattern[] = "/tmp/seek-pg-XXXXXX";
     if (mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot make a folder under /tmp");
@@ -66,10 +68,19 @@ class PostgresServer {
   // Starts (again) on the same port and waits until it accepts connections.
   void start() {
     // fsync stays on: the stores' durability is what is under test.
-    process_ = std::make_unique<BackgroundProcess>(
-        command({std::string(kBin) + "/postgres", "-D", data_, "-p", std::to_string(port_), "-k",
-                 folder_, "-c", "listen_addresses=127.0.0.1", "-c", "max_connections=200"}),
-        log_);
+    std::vector<std::string> args = {std::string(kBin) + "/postgres",
+                                     "-D",
+                                     data_,
+                                     "-p",
+                                     std::to_string(port_),
+                                     "-k",
+                                     folder_,
+                                     "-c",
+                                     "listen_addresses=127.0.0.1",
+                                     "-c",
+                                     "max_connections=200"};
+    for (const std::string& s : settings_) args.insert(args.end(), {"-c", s});
+    process_ = std::make_unique<BackgroundProcess>(command(args), log_);
     for (int i = 0; i < 200; ++i) {
       const ProcessResult ready = run_process({std::string(kBin) + "/pg_isready", "-h", "127.0.0.1",
                                                "-p", std::to_string(port_), "-q"});
@@ -118,7 +129,7 @@ class PostgresServer {
   }
 
   std::string folder_, data_, log_;
-  std::vector<std::string> as_user_;
+  std::vector<std::string> as_user_, settings_;
   int port_ = 0;
   std::unique_ptr<BackgroundProcess> process_;
 };

@@ -41,6 +41,16 @@ TEST(Statistics, QuantilesMatchNumpy) {
   EXPECT_EQ(quantile({7}, 0.9), 7);
 }
 
+TEST(Statistics, QuantilesOfCountsEqualQuantilesOfTheValues) {
+  // 1, 1, 1, 3, 5, 5, 10 as counts; every q over a grid, and the edges.
+  const std::vector<std::pair<double, std::uint64_t>> counts = {{1, 3}, {3, 1}, {5, 2}, {10, 1}};
+  const std::vector<double> values = {1, 1, 1, 3, 5, 5, 10};
+  for (double q = 0; q <= 1.0 + 1e-12; q += 0.05)
+    EXPECT_DOUBLE_EQ(quantile_of_counts(counts, q), quantile(values, q)) << q;
+  EXPECT_EQ(quantile_of_counts({}, 0.5), 0);
+  EXPECT_EQ(quantile_of_counts({{7, 4}}, 0.9), 7);
+}
+
 v1::TrialRecord record(const std::string& robot, int trial, const std::string& planner,
                        unsigned samples, bool success, double tts, double finished) {
   v1::TrialRecord r;

@@ -12,6 +12,11 @@ RemoteOptions aggregator_remote() {
 
 void add_aggregator_options(CLI::App* command, RemoteOptions& remote) {
   add_remote_options(command, remote, "seek-aggregator at HOST:PORT", "SEEK_AGGREGATOR");
+  command
+      ->add_option("--dashboard", remote.dashboard,
+                   "Read seek-aggregator's dashboard JSON at HOST:PORT (its --http) instead of\n"
+                   "calling gRPC: the same replies")
+      ->excludes("--server");
 }
 
 void add_trial_filter_options(CLI::App* command, v1::TrialFilter& filter) {

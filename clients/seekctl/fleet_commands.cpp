@@ -6,6 +6,7 @@
 
 #include "clients/seekctl/aggregator_options.h"
 #include "clients/seekctl/commands.h"
+#include "clients/seekctl/dashboard_client.h"
 #include "clients/seekctl/tables.h"
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "services/base/number_format.h"
@@ -34,8 +35,13 @@ struct RobotsArguments {
 };
 
 void run_robots(const RobotsArguments& args) {
-  const v1::ListRobotsReply reply = call<v1::Aggregator>(
-      args.remote, &v1::Aggregator::Stub::ListRobots, v1::ListRobotsRequest(), "ListRobots");
+  v1::ListRobotsReply reply;
+  if (!args.remote.dashboard.empty()) {
+    read_dashboard(args.remote.dashboard, "/api/robots", "", args.remote.timeout, &reply);
+  } else {
+    reply = call<v1::Aggregator>(args.remote, &v1::Aggregator::Stub::ListRobots,
+                                 v1::ListRobotsRequest(), "ListRobots");
+  }
   Table table;
   table.header({"robot", "alive", "heard", "fri", "quality", "phase", "trial", "x mm", "y mm",
                 "fz N", "latency max us", "missed", "trials done", "unacked", "version"});
@@ -64,8 +70,16 @@ void run_trials(const TrialsArguments& args) {
   v1::ListTrialsRequest request;
   *request.mutable_filter() = args.filter;
   request.set_limit(args.limit);
-  const v1::ListTrialsReply reply =
-      call<v1::Aggregator>(args.remote, &v1::Aggregator::Stub::ListTrials, request, "ListTrials");
+  v1::ListTrialsReply reply;
+  if (!args.remote.dashboard.empty()) {
+    const std::string filter = filter_query(args.filter);
+    read_dashboard(args.remote.dashboard, "/api/trials",
+                   "limit=" + std::to_string(args.limit) + (filter.empty() ? "" : "&" + filter),
+                   args.remote.timeout, &reply);
+  } else {
+    reply =
+        call<v1::Aggregator>(args.remote, &v1::Aggregator::Stub::ListTrials, request, "ListTrials");
+  }
   Table table;
   table.header({"trial", "label", "planner", "samples", "outcome", "time to success s",
                 "duration s", "max force N", "plans", "finished"});

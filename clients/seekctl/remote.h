@@ -19,8 +19,9 @@ struct RemoteOptions {
   std::string tls_ca;                    // PEM file: use TLS, trusting this CA
   std::string tls_cert;                  // PEM files: present a client certificate (mTLS)
   std::string tls_key;
+  std::string dashboard;  // host:port of seek-aggregator --http, read instead
 
-  bool remote() const { return !server.empty(); }
+  bool remote() const { return !server.empty() || !dashboard.empty(); }
 };
 
 // A failure of the call itself (unreachable server, deadline, internal error): exit code 1.

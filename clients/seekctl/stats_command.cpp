@@ -7,6 +7,7 @@
 #include "clients/plot/figures.h"
 #include "clients/seekctl/aggregator_options.h"
 #include "clients/seekctl/commands.h"
+#include "clients/seekctl/dashboard_client.h"
 #include "clients/seekctl/remote.h"
 #include "clients/seekctl/tables.h"
 #include "robot_agent/agent/journal.h"
@@ -139,11 +140,21 @@ v1::StatsReply local_stats(const StatsArguments& args, const v1::StatsRequest& r
 }
 
 v1::StatsReply remote_stats(const StatsArguments& args, const v1::StatsRequest& request) {
+  if (!args.remote.dashboard.empty()) {
+    std::string keys;
+    for (const std::string& k : request.group_by()) keys += (keys.empty() ? "" : ",") + k;
+    const std::string filter = filter_query(request.filter());
+    v1::StatsReply reply;
+    read_dashboard(args.remote.dashboard, "/api/stats",
+                   "group_by=" + keys + (filter.empty() ? "" : "&" + filter), args.remote.timeout,
+                   &reply);
+    return reply;
+  }
   return call<v1::Aggregator>(args.remote, &v1::Aggregator::Stub::GetStats, request, "GetStats");
 }
 
 void run_stats(const StatsArguments& args) {
-  if (args.journals.empty() == args.remote.server.empty()) {
+  if (args.journals.empty() == !args.remote.remote()) {
     throw InputError("--server",
                      "give seek-aggregator's address (--server HOST:PORT) or agents' journals "
                      "(--journal FILE ...), one of the two");

@@ -22,3 +22,4 @@ seek_add_executable(fleet_load NO_INSTALL SOURCES fleet_load.cpp
 seek_add_benchmark(aggregator_bench SOURCES aggregator_bench.cpp
                    DEPS seek_aggregator seek_statistics seek_base seek_test_process SQLite::SQLite3)
 seek_add_benchmark(sim_bench SOURCES sim_bench.cpp DEPS seek_sim)
+seek_add_executable(scratch_postgres NO_INSTALL SOURCES scratch_postgres.cpp DEPS seek_test_process)

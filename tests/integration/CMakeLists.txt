@@ -56,7 +56,7 @@ if(SEEK_BUILD_BENCHMARKS)
   seek_add_test(dashboard_tests LABEL process
     SOURCES dashboard_test.cpp
     DEPS seek_aggregator seek_test_process seek_test_files seek_base seek_proto)
-  add_dependencies(dashboard_tests seek-aggregator seek-agent seek-sim fleet_load)
+  add_dependencies(dashboard_tests seek-aggregator seek-agent seek-sim seekctl fleet_load)
 endif()
 
 seek_add_test(fault_injection_tests LABEL process

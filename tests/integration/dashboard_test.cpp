@@ -6,7 +6,9 @@
 
 #include "services/aggregator/dashboard.h"
 
+#include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -25,6 +27,7 @@ namespace seek::aggregate {
 namespace {
 
 using namespace std::chrono_literals;
+using google::protobuf::util::MessageDifferencer;
 
 struct Http {
   int status = 0;
@@ -78,7 +81,7 @@ TEST(Dashboard, ItsJsonIsWhatTheGrpcServiceAnswersAndABadParameterIsNamed) {
   ASSERT_EQ(stats.status, 200) << stats.body;
   v1::StatsReply parsed;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(stats.body, &parsed).ok()) << stats.body;
-  EXPECT_EQ(parsed.SerializeAsString(), server.store().stats(request).SerializeAsString());
+  EXPECT_TRUE(MessageDifferencer::Equals(parsed, server.store().stats(request)));
   EXPECT_EQ(parsed.rows_size(), 2);
 
   const Http trials = get(base + "/api/trials?limit=5&planner=tshix");
@@ -93,6 +96,33 @@ TEST(Dashboard, ItsJsonIsWhatTheGrpcServiceAnswersAndABadParameterIsNamed) {
   EXPECT_NE(page.body.find("<title>seek fleet</title>"), std::string::npos);
   EXPECT_EQ(get(base + "/dashboard.js").status, 200);
   EXPECT_EQ(get(base + "/api/robots").status, 200);
+
+  // seekctl reads the same replies from the dashboard as from gRPC.
+  for (const std::vector<std::string>& command :
+       {std::vector<std::string>{"trials", "--planner", "tshix", "--robot", "cell-a", "-n", "7"},
+        std::vector<std::string>{"stats", "--by", "planner,samples", "--since", "1700000005"},
+        std::vector<std::string>{"robots"}}) {
+    auto run = [&](const std::string& flag, const std::string& address) {
+      std::vector<std::string> argv = {testing::binary("seekctl")};
+      argv.insert(argv.end(), command.begin(), command.end());
+      argv.insert(argv.end(), {"--format", "json", flag, address});
+      return testing::run_process(argv);
+    };
+    const auto over_grpc = run("--server", server.address());
+    const auto over_http = run("--dashboard", server.dashboard_address());
+    EXPECT_EQ(over_http.exit_code, 0) << command[0] << ": " << over_http.err;
+    // As JSON values: protobuf writes a map's entries in no fixed order.
+    google::protobuf::Struct from_http, from_grpc;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(over_http.out, &from_http).ok());
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(over_grpc.out, &from_grpc).ok());
+    EXPECT_TRUE(MessageDifferencer::Equals(from_http, from_grpc)) << command[0] << ":\n"
+                                                                  << over_http.out << "\n"
+                                                                  << over_grpc.out;
+  }
+  const auto nothing =
+      testing::run_process({testing::binary("seekctl"), "robots", "--dashboard", "127.0.0.1:1"});
+  EXPECT_EQ(nothing.exit_code, 1);
+  EXPECT_NE(nothing.err.find("is it running with --http?"), std::string::npos) << nothing.err;
 
   // Bad input: 400 naming the parameter; unknown pages and missing traces: 404 saying why.
   const Http samples = get(base + "/api/stats?samples=many");

@@ -32,6 +32,10 @@ TEST(Demo, RunsTheWholeLoopAndLeavesItsFiles) {
                            "figures/forces.svg", "demos", "plans", "traces", "sim/truth.jsonl"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
   }
+  EXPECT_THAT(demo.out, HasSubstr("dashboard: http://127.0.0.1:"));
+  if (std::filesystem::exists("/usr/bin/chromium")) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/figures/dashboard.png")) << demo.out;
+  }
 }
 
 TEST(Demo, BadFlagsSayWhatIsExpected) {

@@ -3,9 +3,10 @@
 #   1. ingest: 32 simulated agents (fleet_load, real Cyclone DDS on loopback) publishing outcomes
 #      at two offered rates into seek-aggregator with SQLite, then with PostgreSQL (a throwaway
 #      server): outcomes acknowledged per second, acknowledgement latency p50 and p99;
-#   2. the dashboard with 32 live robots: headless Chromium in real time (--timeout, no virtual
-#      time), the page's own measurements (first full render after navigation, mean update =
-#      fetch + draw), and each JSON endpoint's time as curl sees it (median of 20).
+#   2. the dashboard with 32 live robots: each JSON endpoint's time as curl sees it (median of
+#      20), and headless Chromium in real time (no virtual time), the page's own measurements
+#      read over the DevTools protocol (dashboard_timing.mjs, node 20): first contentful paint,
+#      first full render (data drawn), mean update (fetch + draw).
 # It measures and asserts nothing.
 #   tests/bench/store_figures.sh [BUILD_DIR] [SECONDS]
 set -euo pipefail
@@ -75,12 +76,16 @@ for endpoint in "/" "/api/robots" "/api/stats?group_by=planner,samples" "/api/tr
   bytes=$(curl -s "http://$dashboard$endpoint" | wc -c)
   printf '  %-40s median %.1f ms, %s bytes\n' "$endpoint" "$(awk "BEGIN{print $median*1000}")" "$bytes"
 done
-for i in 1 2 3; do
-  /usr/bin/chromium --headless --no-sandbox --disable-gpu --user-data-dir="$work/chromium-$i" \
-    --window-size=1300,1300 --timeout=8000 --dump-dom "http://$dashboard/" 2>/dev/null >"$work/dom-$i.html" || true
-  first=$(grep -o 'data-first-render-ms="[0-9.]*"' "$work/dom-$i.html" | grep -o '[0-9.]*' || echo "?")
-  update=$(grep -o 'data-update-mean-ms="[0-9.]*"' "$work/dom-$i.html" | grep -o '[0-9.]*' || echo "?")
-  updates=$(grep -o 'data-updates="[0-9]*"' "$work/dom-$i.html" | grep -o '[0-9]*' || echo "?")
-  robots=$(grep -o 'data-robot="live-' "$work/dom-$i.html" | wc -l)
-  echo "  browser run $i: first full render ${first} ms after navigation; ${updates} updates, mean ${update} ms each; ${robots} robots listed"
-done
+# The page's own timings after it has run 10 s in real time, read over the DevTools protocol.
+if command -v node >/dev/null; then
+  for i in 1 2 3; do
+    port=$((9300 + i))
+    /usr/bin/chromium --headless --no-sandbox --disable-gpu --user-data-dir="$work/chromium-$i" \
+      --remote-debugging-port=$port --window-size=1300,1300 "http://$dashboard/" >/dev/null 2>&1 &
+    browser=$!
+    echo "  browser run $i: $(node --experimental-websocket "$(dirname "$0")/dashboard_timing.mjs" $port 10 2>/dev/null)"
+    kill $browser; wait $browser 2>/dev/null || true
+  done
+else
+  echo "  browser timings skipped: they need node 20 or newer (Debian's nodejs) for the DevTools protocol"
+fi

@@ -12,6 +12,7 @@
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "services/aggregator/dashboard.h"
 #include "services/aggregator/fleet_listener.h"
+#include "services/aggregator/list_limits.h"
 #include "services/aggregator/skill_registry.h"
 #include "services/aggregator/trial_store.h"
 #include "services/rpc/call_metrics.h"
@@ -20,7 +21,6 @@
 namespace seek::aggregate {
 
 inline constexpr const char* kAggregatorServiceName = "seek.v1.Aggregator";
-inline constexpr std::uint32_t kDefaultListLimit = 20, kMaxListLimit = 1000;
 
 class AggregatorService final : public v1::Aggregator::Service {
  public:

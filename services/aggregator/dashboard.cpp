@@ -5,15 +5,13 @@
 #include <google/protobuf/util/json_util.h>
 #include <spdlog/spdlog.h>
 
-#include <charconv>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "clients/plot/figures.h"
 #include "robot_agent/agent/trace_csv.h"
-#include "services/aggregator/aggregator_server.h"
 #include "services/aggregator/dashboard_assets.h"
+#include "services/aggregator/dashboard_query.h"
 #include "services/aggregator/statistics.h"
 #include "services/base/error.h"
 
@@ -90,33 +88,7 @@ std::optional<std::string> parameter(mg_connection* connection, const std::strin
   return value;
 }
 
-template <class Number>
-Number number(const std::string& name, const std::string& text, const char* expected) {
-  Number value{};
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size())
-    throw InputError(name, std::string("expected ") + expected + ", got '" + text + "'");
-  return value;
-}
-
 }  // namespace
-
-v1::TrialFilter filter_from_query(
-    const std::function<std::optional<std::string>(const std::string&)>& get) {
-  v1::TrialFilter f;
-  if (auto v = get("skill")) f.set_skill_id(*v);
-  if (auto v = get("planner")) f.set_planner(*v);
-  if (auto v = get("robot")) f.set_robot_id(*v);
-  if (auto v = get("label")) f.set_label(*v);
-  if (auto v = get("family")) f.set_skill_family(*v);
-  if (auto v = get("samples"))
-    f.set_samples(number<std::uint32_t>("samples", *v, "a whole number"));
-  if (auto v = get("campaign"))
-    f.set_campaign(number<std::int64_t>("campaign", *v, "a whole number"));
-  if (auto v = get("since")) f.set_since(number<double>("since", *v, "unix seconds"));
-  if (auto v = get("until")) f.set_until(number<double>("until", *v, "unix seconds"));
-  return f;
-}
 
 struct Dashboard::Handlers {
   class Route : public CivetHandler {
@@ -170,26 +142,17 @@ struct Dashboard::Handlers {
   }
 
   Reply stats_json(mg_connection* connection) const {
-    auto get = [&](const std::string& name) { return parameter(connection, name); };
-    v1::StatsRequest request;
-    *request.mutable_filter() = filter_from_query(get);
-    if (auto keys = get("group_by"); keys && !keys->empty()) {
-      std::stringstream list(*keys);
-      for (std::string key; std::getline(list, key, ',');) request.add_group_by(key);
-    }
+    const v1::StatsRequest request = stats_request_from_query(
+        [&](const std::string& name) { return parameter(connection, name); });
     return {200, "application/json", json_of(store.stats(request))};
   }
 
   Reply trials_json(mg_connection* connection) const {
-    auto get = [&](const std::string& name) { return parameter(connection, name); };
-    std::uint32_t limit = kDefaultListLimit;
-    if (auto v = get("limit")) limit = number<std::uint32_t>("limit", *v, "a whole number");
-    if (limit == 0 || limit > kMaxListLimit) {
-      throw InputError("limit", "expected 1 to " + std::to_string(kMaxListLimit) + ", got " +
-                                    std::to_string(limit));
-    }
+    const v1::ListTrialsRequest request = trials_request_from_query(
+        [&](const std::string& name) { return parameter(connection, name); });
     v1::ListTrialsReply reply;
-    for (auto& r : store.select(filter_from_query(get), limit)) *reply.add_trials() = std::move(r);
+    for (auto& r : store.select(request.filter(), request.limit()))
+      *reply.add_trials() = std::move(r);
     return {200, "application/json", json_of(reply)};
   }
 

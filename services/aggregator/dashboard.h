@@ -51,9 +51,4 @@ class Dashboard {
   std::string address_;
 };
 
-// The query parameters of /api/stats and /api/trials as a TrialFilter. Throws InputError naming
-// the parameter. `get` returns a parameter's value, or nullopt if the query lacks it.
-v1::TrialFilter filter_from_query(
-    const std::function<std::optional<std::string>(const std::string&)>& get);
-
 }  // namespace seek::aggregate

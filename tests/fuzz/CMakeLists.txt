@@ -68,3 +68,9 @@ seek_add_fuzzer(refine_request_fuzzer
   SOURCE refine_request_fuzzer.cpp
   DEPS seek_convert seek_learn seek_base seek_proto
   SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/refine/refine_request.json)
+
+# The dashboard's query parameters, one per line; seeded with every parameter set.
+seek_add_fuzzer(dashboard_query_fuzzer
+  SOURCE dashboard_query_fuzzer.cpp
+  DEPS seek_dashboard_query seek_statistics seek_base seek_proto
+  SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/dashboard/query.txt)

@@ -21,7 +21,7 @@ packages=(
   libpqxx-dev postgresql libcivetweb-dev
   # tests: TLS certificates made at test time, the metrics endpoint read over HTTP, the
   # dashboard in a real browser
-  openssl curl chromium
+  openssl curl chromium fonts-liberation
   # nearest-neighbour search (itinerary candidate lists)
   libnanoflann-dev
   # tests and benchmarks

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <set>
 #include <thread>
 
@@ -132,6 +133,9 @@ TEST_F(SharedStore, KillingOneOfTwoAggregatorsLosesAndDuplicatesNothing) {
   EXPECT_TRUE(eventually([&] { return (stored = stored_ids(second.address())) == expected; }, 20s,
                          "every journalled outcome stored once"))
       << "stored " << stored.size() << ", journalled " << expected.size();
+  std::cout << "outcomes: " << expected.size() << " journalled, " << at_kill
+            << " stored when the first aggregator was killed, " << stored.size()
+            << " stored in the end\n";
   // Outcomes the survivor stored for the first time count under its own metric.
   const auto metrics =
       testing::run_process({"/usr/bin/curl", "-s", "http://" + second.metrics() + "/metrics"});

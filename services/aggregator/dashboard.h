@@ -43,9 +43,8 @@ class Dashboard {
   // HOST:PORT it listens on (the port it bound when asked for 0).
   const std::string& address() const { return address_; }
 
-  struct Handlers;
-
  private:
+  struct Handlers;  // the routes and what they read
   std::unique_ptr<Handlers> handlers_;
   std::unique_ptr<CivetServer> server_;
   std::string address_;

@@ -28,8 +28,10 @@ v1::TrialFilter filter_from_query(const QueryParameter& get) {
   if (auto v = get("robot")) f.set_robot_id(*v);
   if (auto v = get("label")) f.set_label(*v);
   if (auto v = get("family")) f.set_skill_family(*v);
-  if (auto v = get("samples")) f.set_samples(number<std::uint32_t>("samples", *v, "a whole number"));
-  if (auto v = get("campaign")) f.set_campaign(number<std::int64_t>("campaign", *v, "a whole number"));
+  if (auto v = get("samples"))
+    f.set_samples(number<std::uint32_t>("samples", *v, "a whole number"));
+  if (auto v = get("campaign"))
+    f.set_campaign(number<std::int64_t>("campaign", *v, "a whole number"));
   if (auto v = get("since")) f.set_since(number<double>("since", *v, "unix seconds"));
   if (auto v = get("until")) f.set_until(number<double>("until", *v, "unix seconds"));
   return f;

@@ -39,17 +39,17 @@ services:
     <<: *cell
     container_name: seek-cell-1
     command: ["--robot-id", "cell-1", "--planner", "seek-planner-1:50051,seek-planner-2:50051",
-                     "--planner-patience", "120", "--skill", "/etc/seek/skill.json", "--samples", "200"]
+                     "--planner-patience", "120", "--ack-wait", "30", "--skill", "/etc/seek/skill.json", "--samples", "200"]
     volumes: ["${SEEK_DATA:-./data}/cell-1:/var/lib/seek", "${SEEK_SKILL:-../../tests/fixtures/skills/example_skill.json}:/etc/seek/skill.json:ro"]
   seek-cell-2:
     <<: *cell
     container_name: seek-cell-2
     command: ["--robot-id", "cell-2", "--planner", "seek-planner-1:50051,seek-planner-2:50051",
-              "--planner-patience", "120", "--skill", "/etc/seek/skill.json", "--samples", "200"]
+              "--planner-patience", "120", "--ack-wait", "30", "--skill", "/etc/seek/skill.json", "--samples", "200"]
     volumes: ["${SEEK_DATA:-./data}/cell-2:/var/lib/seek", "${SEEK_SKILL:-../../tests/fixtures/skills/example_skill.json}:/etc/seek/skill.json:ro"]
   seek-cell-3:
     <<: *cell
     container_name: seek-cell-3
     command: ["--robot-id", "cell-3", "--planner", "seek-planner-1:50051,seek-planner-2:50051",
-              "--planner-patience", "120", "--skill", "/etc/seek/skill.json", "--samples", "200"]
+              "--planner-patience", "120", "--ack-wait", "30", "--skill", "/etc/seek/skill.json", "--samples", "200"]
     volumes: ["${SEEK_DATA:-./data}/cell-3:/var/lib/seek", "${SEEK_SKILL:-../../tests/fixtures/skills/example_skill.json}:/etc/seek/skill.json:ro"]

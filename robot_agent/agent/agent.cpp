@@ -67,6 +67,7 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
     t.journal = c.journal();
     t.state_rate = c.telemetry().state_rate();
     t.republish_seconds = c.telemetry().republish_period();
+    t.stop_grace_seconds = c.telemetry().ack_wait();
     telemetry_ = std::make_unique<TelemetryPublisher>(t);
   }
   if (journal_->torn_bytes_dropped() > 0) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "robot_agent/agent/plan_client.h"
+#include "robot_agent/agent/telemetry_publisher.h"
 #include "robot_agent/fri/udp.h"
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
@@ -126,6 +127,9 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
       or_default(telemetry->state_rate(), 50, 10, 100, "telemetry.state_rate", "Hz"));
   telemetry->set_republish_period(
       or_default(telemetry->republish_period(), 5, 0.1, 3600, "telemetry.republish_period", "s"));
+  if (!telemetry->has_ack_wait()) telemetry->set_ack_wait(TelemetrySettings{}.stop_grace_seconds);
+  if (!(telemetry->ack_wait() >= 0 && telemetry->ack_wait() <= 600))
+    throw InputError("telemetry.ack_wait", "must be 0 to 600 s");
 
   // Defaults are the settings structs' own; the ranges are what the command sanitiser accepts.
   const v1::ControllerConfig& k = c.controller();

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <optional>
 
 #include "robot_agent/agent/config.h"
 #include "services/base/error.h"
@@ -104,6 +105,11 @@ int main(int argc, char** argv) {
       "off without one");
   app.add_option("--state-rate", state_rate, "RobotState samples per second, 10-100 (default 50)")
       ->group("Fleet telemetry (Cyclone DDS)");
+  std::optional<double> ack_wait;
+  app.add_option("--ack-wait", ack_wait,
+                 "s to wait at a clean stop for the aggregator to acknowledge what is pending,\n"
+                 "0-600 (default 2); what is left is published again at the next start")
+      ->group("Fleet telemetry (Cyclone DDS)");
   app.add_flag("--realtime-priority", realtime, "SCHED_FIFO and locked memory for the FRI thread");
   unsigned fri_spin_us = 0;
   app.add_option("--fri-spin", fri_spin_us,
@@ -183,6 +189,7 @@ int main(int argc, char** argv) {
     if (fleet.domain != 0) config.mutable_telemetry()->set_domain(fleet.domain);
     if (!fleet.config.empty()) config.mutable_telemetry()->set_dds_config(fleet.config);
     if (state_rate != 0) config.mutable_telemetry()->set_state_rate(state_rate);
+    if (ack_wait) config.mutable_telemetry()->set_ack_wait(*ack_wait);
     if (realtime) config.set_realtime_priority(true);
     if (fri_spin_us > 0) config.set_fri_spin_us(fri_spin_us);
     if (fri_cpu >= 0) config.set_fri_cpu(fri_cpu);

@@ -47,11 +47,11 @@ add_dependencies(demo_tests seek-agent seek-sim seek-planner seek-aggregator see
 if(SEEK_BUILD_BENCHMARKS)
   seek_add_test(fleet_process_tests LABEL process
     SOURCES fleet_process_test.cpp
-    DEPS seek_test_process seek_test_files seek_journal seek_convert seek_proto gRPC::grpc++)
+    DEPS seek_test_process seek_test_files seek_test_aggregator_client seek_journal seek_convert seek_proto gRPC::grpc++)
   add_dependencies(fleet_process_tests seek-aggregator seek-agent seek-sim fleet_load)
   seek_add_test(shared_store_tests LABEL process
     SOURCES shared_store_test.cpp
-    DEPS seek_test_process seek_test_files seek_journal seek_proto gRPC::grpc++)
+    DEPS seek_test_process seek_test_files seek_test_aggregator_client seek_journal seek_proto gRPC::grpc++)
   add_dependencies(shared_store_tests seek-aggregator seekctl fleet_load)
   seek_add_test(dashboard_tests LABEL process
     SOURCES dashboard_test.cpp

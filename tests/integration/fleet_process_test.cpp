@@ -19,6 +19,7 @@
 #include "seek/v1/campaign.pb.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/refine_convert.h"
+#include "tests/support/aggregator_client.h"
 #include "tests/support/background_process.h"
 #include "tests/support/dds_config.h"
 #include "tests/support/eventually.h"
@@ -45,21 +46,6 @@ std::vector<std::string> aggregator_args(const std::string& db, const std::strin
           "fleet-test",
           "--dds-config",
           config};
-}
-
-// Every trial id the aggregator holds (ListTrials pages through by `until`).
-std::multiset<std::string> stored_ids(const std::string& address) {
-  auto stub =
-      v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + 5s);
-  v1::ListTrialsRequest request;
-  request.set_limit(1000);
-  v1::ListTrialsReply reply;
-  std::multiset<std::string> ids;
-  if (!stub->ListTrials(&context, request, &reply).ok()) return ids;
-  for (const auto& r : reply.trials()) ids.insert(r.trial_id());
-  return ids;
 }
 
 std::uint32_t stats_trials(const std::string& address) {
@@ -101,8 +87,8 @@ Journalled journalled(const std::vector<std::string>& journals) {
 // What the aggregator holds once it holds `want` trials; fails the test after 20 s.
 std::multiset<std::string> await_stored(const std::string& address, std::size_t want) {
   std::multiset<std::string> ids;
-  EXPECT_TRUE(eventually([&] { return (ids = stored_ids(address)).size() >= want; }, 20s,
-                         std::to_string(want) + " trials stored"));
+  EXPECT_TRUE(eventually([&] { return (ids = testing::stored_trial_ids(address)).size() >= want; },
+                         20s, std::to_string(want) + " trials stored"));
   return ids;
 }
 
@@ -136,7 +122,7 @@ TEST(FleetProcess, ManyAgentProcessesAndALateAggregatorCountEveryOutcomeOnce) {
   }
   const Journalled expected = journalled(journals);
   ASSERT_GE(expected.outcomes.size(), static_cast<std::size_t>(3 * kAgents));
-  EXPECT_EQ(stored_ids(aggregator.address()), expected.outcomes);
+  EXPECT_EQ(testing::stored_trial_ids(aggregator.address()), expected.outcomes);
   EXPECT_EQ(stats_trials(aggregator.address()), expected.outcomes.size());
   // Every agent's last status reached the late aggregator too (transient-local, keep-last 1).
   const auto heard = robots(aggregator.address());

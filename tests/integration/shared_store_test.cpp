@@ -15,6 +15,7 @@
 
 #include "robot_agent/agent/journal.h"
 #include "seek/v1/aggregator.grpc.pb.h"
+#include "tests/support/aggregator_client.h"
 #include "tests/support/background_process.h"
 #include "tests/support/dds_config.h"
 #include "tests/support/eventually.h"
@@ -78,21 +79,6 @@ std::multiset<std::string> journalled(const std::string& folder) {
   return ids;
 }
 
-// Every trial id the aggregator's store holds, as ListTrials gives them (at most 1000).
-std::multiset<std::string> stored_ids(const std::string& address) {
-  auto stub =
-      v1::Aggregator::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + 5s);
-  v1::ListTrialsRequest request;
-  request.set_limit(1000);
-  v1::ListTrialsReply reply;
-  std::multiset<std::string> ids;
-  if (!stub->ListTrials(&context, request, &reply).ok()) return ids;
-  for (const auto& r : reply.trials()) ids.insert(r.trial_id());
-  return ids;
-}
-
 bool healthy(const std::string& address) {
   return testing::run_process({testing::binary("seekctl"), "health", "--server", address,
                                "--service", "seek.v1.Aggregator", "--timeout", "2"})
@@ -119,19 +105,20 @@ TEST_F(SharedStore, KillingOneOfTwoAggregatorsLosesAndDuplicatesNothing) {
 
   BackgroundProcess load(load_args(dir + "/agents", 8, 6, config), dir + "/load.log");
   // Mid-campaign: once the first has stored some outcomes.
-  ASSERT_TRUE(eventually([&] { return stored_ids(first->address()).size() >= 40; }, 30s,
-                         "40 outcomes stored"))
+  ASSERT_TRUE(eventually([&] { return testing::stored_trial_ids(first->address()).size() >= 40; },
+                         30s, "40 outcomes stored"))
       << first->log();
   first->kill_now();
-  const std::size_t at_kill = stored_ids(second.address()).size();
+  const std::size_t at_kill = testing::stored_trial_ids(second.address()).size();
 
   // Every outcome acknowledged (fleet_load exits 1 otherwise): after the kill, by the second.
   EXPECT_EQ(load.wait(), 0) << load.log();
   const std::multiset<std::string> expected = journalled(dir + "/agents");
   ASSERT_GT(expected.size(), at_kill + 40) << "outcomes were published after the kill";
   std::multiset<std::string> stored;
-  EXPECT_TRUE(eventually([&] { return (stored = stored_ids(second.address())) == expected; }, 20s,
-                         "every journalled outcome stored once"))
+  EXPECT_TRUE(
+      eventually([&] { return (stored = testing::stored_trial_ids(second.address())) == expected; },
+                 20s, "every journalled outcome stored once"))
       << "stored " << stored.size() << ", journalled " << expected.size();
   std::cout << "outcomes: " << expected.size() << " journalled, " << at_kill
             << " stored when the first aggregator was killed, " << stored.size()
@@ -166,7 +153,7 @@ TEST_F(SharedStore, AnUnreachableServerIsNotServingAndAcknowledgesNothingUntilIt
   EXPECT_TRUE(eventually([&] { return healthy(aggregator.address()); }, 15s, "SERVING again"))
       << aggregator.log();
   EXPECT_EQ(load.wait(), 0) << load.log();  // every outcome acknowledged once stored
-  EXPECT_EQ(stored_ids(aggregator.address()), journalled(dir + "/agents"));
+  EXPECT_EQ(testing::stored_trial_ids(aggregator.address()), journalled(dir + "/agents"));
 }
 
 }  // namespace

@@ -63,6 +63,7 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
     t.fleet.fleet = c.telemetry().fleet();
     t.fleet.domain = c.telemetry().domain();
     t.fleet.config = c.telemetry().dds_config();
+    t.fleet.credentials = c.telemetry().credentials();
     t.robot_id = c.robot_id();
     t.journal = c.journal();
     t.state_rate = c.telemetry().state_rate();

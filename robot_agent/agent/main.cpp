@@ -188,6 +188,7 @@ int main(int argc, char** argv) {
     if (!fleet.fleet.empty()) config.mutable_telemetry()->set_fleet(fleet.fleet);
     if (fleet.domain != 0) config.mutable_telemetry()->set_domain(fleet.domain);
     if (!fleet.config.empty()) config.mutable_telemetry()->set_dds_config(fleet.config);
+    if (!fleet.credentials.empty()) config.mutable_telemetry()->set_credentials(fleet.credentials);
     if (state_rate != 0) config.mutable_telemetry()->set_state_rate(state_rate);
     if (ack_wait) config.mutable_telemetry()->set_ack_wait(*ack_wait);
     if (realtime) config.set_realtime_priority(true);

@@ -40,10 +40,25 @@ const char* quality_name(std::int16_t q) {
   }
 }
 
+std::unique_ptr<telemetry::OutcomeSigner> signer_for(const TelemetrySettings& settings) {
+  if (!settings.fleet.secure()) return nullptr;
+  const telemetry::FleetCredentials credentials(settings.fleet.credentials);
+  credentials.require_role("robot", "seek-agent");
+  if (credentials.name() != settings.robot_id) {
+    throw InputError(credentials.folder(),
+                     "holds robot " + credentials.name() + "'s credentials, but this agent is " +
+                         settings.robot_id + ": set robot_id to " + credentials.name() +
+                         " or give " + settings.robot_id + "'s folder (seek-pki robot PKI_DIR " +
+                         settings.robot_id + ")");
+  }
+  return std::make_unique<telemetry::OutcomeSigner>(credentials);
+}
+
 }  // namespace
 
 TelemetryPublisher::TelemetryPublisher(const TelemetrySettings& settings)
     : settings_(settings),
+      signer_(signer_for(settings)),
       participant_(settings.fleet),
       outcomes_(participant_),
       acks_(participant_),
@@ -93,7 +108,9 @@ void TelemetryPublisher::publish(const v1::TrialRecord& outcome) {
 void TelemetryPublisher::add_pending(v1::TrialRecord record) {
   const std::string id = record.trial_id();
   try {
-    pending_[id].sample = std::make_unique<telemetry::OutcomeSample>(std::move(record));
+    auto sample = std::make_unique<telemetry::OutcomeSample>(std::move(record));
+    if (signer_) sample->sign(*signer_);
+    pending_[id].sample = std::move(sample);
   } catch (const InputError& e) {
     pending_.erase(id);
     spdlog::error("telemetry: cannot publish trial {} ({}); it stays in the journal only", id,

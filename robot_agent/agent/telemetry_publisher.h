@@ -7,6 +7,8 @@
 //  - RobotState at a set rate, from the FRI thread's latest-value hand-off (never blocks it);
 //  - AgentStatus once a second (version, current trial, outcomes not yet acknowledged).
 // The ack file is appended to without fsync: losing its tail only causes a republication.
+// In a secure fleet the credentials must be a robot's whose CN is robot_id; each outcome is
+// signed with its key (services/telemetry/outcome_signature.h).
 
 #include <atomic>
 #include <condition_variable>
@@ -24,6 +26,7 @@
 #include "seek/v1/agent.pb.h"
 #include "services/telemetry/dds.h"
 #include "services/telemetry/outcome.h"
+#include "services/telemetry/outcome_signature.h"
 
 namespace seek::agent {
 
@@ -77,6 +80,7 @@ class TelemetryPublisher {
   void publish_status(double now);
 
   TelemetrySettings settings_;
+  std::unique_ptr<telemetry::OutcomeSigner> signer_;  // a secure fleet's; else null
   telemetry::Participant participant_;
   telemetry::Writer<seek_telemetry_TrialOutcome> outcomes_;
   telemetry::Reader<seek_telemetry_OutcomeAck> acks_;

@@ -18,12 +18,20 @@ prometheus::Counter& counter(prometheus::Registry& registry, const std::string& 
   return prometheus::BuildCounter().Name(name).Help(help).Register(registry).Add({});
 }
 
+std::unique_ptr<telemetry::OutcomeVerifier> verifier_for(const telemetry::FleetSettings& fleet) {
+  if (!fleet.secure()) return nullptr;
+  const telemetry::FleetCredentials credentials(fleet.credentials);
+  credentials.require_role("aggregator", "seek-aggregator");
+  return std::make_unique<telemetry::OutcomeVerifier>(credentials);
+}
+
 }  // namespace
 
 FleetListener::FleetListener(const ListenerSettings& settings, TrialStore& store,
                              prometheus::Registry& metrics)
     : settings_(settings),
       store_(store),
+      verifier_(verifier_for(settings.fleet)),
       participant_(settings.fleet),
       outcomes_(participant_),
       states_(participant_),
@@ -40,6 +48,11 @@ FleetListener::FleetListener(const ListenerSettings& settings, TrialStore& store
           counter(metrics, "seek_outcomes_rejected_total", "Malformed outcomes, not acknowledged")),
       states_metric_(
           counter(metrics, "seek_robot_states_received_total", "RobotState samples taken")),
+      refused_metric_(prometheus::BuildCounter()
+                          .Name("seek_outcomes_refused_total")
+                          .Help("Secure fleet: outcomes not signed by the robot they name, by "
+                                "reason; not stored, not acknowledged")
+                          .Register(metrics)),
       outcome_metric_(prometheus::BuildCounter()
                           .Name("seek_trial_outcomes_total")
                           .Help("Trials stored, by skill (its family if it follows one, else its "
@@ -74,6 +87,18 @@ void FleetListener::run() {
             ++received_;
             received_metric_.Increment();
             try {
+              if (verifier_) {
+                const telemetry::Verdict verdict = verifier_->verify(s);
+                if (verdict != telemetry::Verdict::kValid) {
+                  ++refused_;
+                  refused_metric_.Add({{"reason", telemetry::verdict_name(verdict)}}).Increment();
+                  spdlog::warn(
+                      "refused trial {} from robot '{}': {} (not stored, not acknowledged)",
+                      telemetry::text_of(s.trial_id), telemetry::text_of(s.robot_id),
+                      telemetry::verdict_name(verdict));
+                  return;
+                }
+              }
               batch_.push_back(telemetry::to_record(s));
               published.push_back(s.published_at);
             } catch (const InputError& e) {
@@ -181,8 +206,8 @@ std::vector<v1::RobotStatus> FleetListener::robots() const {
 }
 
 FleetListener::Counts FleetListener::counts() const {
-  return Counts{received_.load(), stored_.load(), duplicates_.load(), rejected_.load(),
-                states_count_.load()};
+  return Counts{received_.load(), stored_.load(),  duplicates_.load(),
+                rejected_.load(), refused_.load(), states_count_.load()};
 }
 
 }  // namespace seek::aggregate

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "services/base/error.h"
+#include "services/telemetry/fleet_credentials.h"
 
 namespace seek::telemetry {
 
@@ -77,9 +78,18 @@ std::shared_ptr<Entity> configured_domain(std::uint32_t id, const std::string& c
 
 Participant::Participant(const FleetSettings& settings) : settings_(settings) {
   if (!settings.config.empty()) domain_ = configured_domain(settings.domain, settings.config);
-  participant_ =
-      Entity(created(dds_create_participant(settings.domain, nullptr, nullptr),
-                     "creating a participant in domain " + std::to_string(settings.domain)));
+  Qos security(dds_create_qos());
+  if (settings.secure()) FleetCredentials(settings.credentials).apply_to(security.qos);
+  const dds_entity_t participant = dds_create_participant(settings.domain, security.qos, nullptr);
+  if (participant < 0 && settings.secure()) {
+    throw InputError(settings.credentials,
+                     std::string("Cyclone DDS Security refused these credentials (") +
+                         dds_strretcode(participant) +
+                         "; its message above says why: an expired or revoked certificate, or "
+                         "permissions not signed by the fleet's permissions CA)");
+  }
+  participant_ = Entity(
+      created(participant, "creating a participant in domain " + std::to_string(settings.domain)));
   Qos partition(dds_create_qos());
   dds_qset_partition1(partition.qos, settings.fleet.c_str());
   publisher_ = Entity(created(dds_create_publisher(participant_.get(), partition.qos, nullptr),

@@ -31,6 +31,10 @@ struct FleetSettings {
   std::string fleet = "seek";  // the DDS partition
   // Cyclone XML (inline, starting with '<') or a file path; empty: CYCLONEDDS_URI or defaults.
   std::string config;
+  // A member folder of deploy/pki/seek-pki: join with DDS Security (authenticated, access
+  // controlled, encrypted). Empty: a plain fleet, for one host on loopback.
+  std::string credentials;
+  bool secure() const { return !credentials.empty(); }
 };
 
 // Owns one entity handle; deletes it (and its children) on destruction.

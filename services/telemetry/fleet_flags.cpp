@@ -18,6 +18,12 @@ void add_fleet_flags(CLI::App& app, FleetSettings& fleet, const std::string& fle
                  "default: CYCLONEDDS_URI, else Cyclone's defaults")
       ->envname("SEEK_DDS_CONFIG")
       ->group(group);
+  app.add_option("--fleet-credentials", fleet.credentials,
+                 "Secure fleet: this member's folder from deploy/pki/seek-pki (DDS Security: "
+                 "authenticated, access controlled, encrypted; outcomes signed). Default: a "
+                 "plain fleet, for one host on loopback")
+      ->envname("SEEK_FLEET_CREDENTIALS")
+      ->group(group);
 }
 
 }  // namespace seek::telemetry

@@ -1,6 +1,7 @@
 #pragma once
-// --dds-domain, --fleet and --dds-config, shared by seek-agent and seek-aggregator (also from
-// SEEK_DDS_DOMAIN, SEEK_FLEET, SEEK_DDS_CONFIG), so both ends of a fleet are set up alike.
+// --dds-domain, --fleet, --dds-config and --fleet-credentials, shared by seek-agent and
+// seek-aggregator (also from SEEK_DDS_DOMAIN, SEEK_FLEET, SEEK_DDS_CONFIG,
+// SEEK_FLEET_CREDENTIALS), so both ends of a fleet are set up alike.
 
 #include <CLI/CLI.hpp>
 

@@ -4,6 +4,7 @@
 
 #include "services/base/error.h"
 #include "services/telemetry/dds.h"
+#include "services/telemetry/outcome_signature.h"
 
 namespace seek::telemetry {
 namespace {
@@ -78,6 +79,15 @@ OutcomeSample::OutcomeSample(v1::TrialRecord record, double published_at)
   s.plan_progress = r.plan_progress();
   s.skill_family = sample_string(r.skill_family());
   s.controller_error = sample_string(r.controller_error());
+  s.signer_certificate = sample_string(signer_certificate_);
+}
+
+void OutcomeSample::sign(const OutcomeSigner& signer) {
+  signature_ = signer.sign(signed_bytes(sample_));
+  signer_certificate_ = signer.certificate_pem();
+  sample_.signer_certificate = sample_string(signer_certificate_);
+  sample_.signature._length = sample_.signature._maximum = static_cast<uint32_t>(signature_.size());
+  sample_.signature._buffer = signature_.data();
 }
 
 v1::TrialRecord to_record(const seek_telemetry_TrialOutcome& s) {

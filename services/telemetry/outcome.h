@@ -9,6 +9,8 @@
 
 namespace seek::telemetry {
 
+class OutcomeSigner;
+
 // A TrialOutcome sample pointing into strings it owns: valid as long as this object.
 class OutcomeSample {
  public:
@@ -19,11 +21,15 @@ class OutcomeSample {
   const seek_telemetry_TrialOutcome& sample() const { return sample_; }
   const v1::TrialRecord& record() const { return record_; }
   void set_published_at(double unix_s) { sample_.published_at = unix_s; }
+  // A secure fleet's robot signs each outcome before its first publication.
+  void sign(const OutcomeSigner& signer);
 
  private:
   v1::TrialRecord record_;
   std::string options_json_;
   std::vector<char*> plan_ids_;
+  std::string signer_certificate_;
+  std::vector<unsigned char> signature_;
   seek_telemetry_TrialOutcome sample_{};
 };
 

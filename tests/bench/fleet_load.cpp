@@ -69,7 +69,18 @@ std::uint64_t states_received(seek::v1::Aggregator::Stub& stub, const std::strin
 
 }  // namespace
 
+int run(int argc, char** argv);
+
 int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fleet_load: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+int run(int argc, char** argv) {
   CLI::App app{
       "fleet_load: simulated seek-agents publishing telemetry to a fleet, and what seek-aggregator "
       "took.",
@@ -93,9 +104,28 @@ int main(int argc, char** argv) {
   app.add_option("--aggregator", aggregator,
                  "seek-aggregator's gRPC address, to read what it took");
   app.add_option("--aggregator-pid", aggregator_pid, "seek-aggregator's pid, to measure its CPU");
+  std::string members, claimed_robot;
+  bool forge_acks = false;
+  app.add_option("--members", members,
+                 "Secure fleet: each simulated robot joins with DIR/<its robot id>, a member "
+                 "folder of deploy/pki/seek-pki");
+  app.add_option("--claim-robot-id", claimed_robot,
+                 "Hostile: every outcome names this robot instead of its publisher (a secure "
+                 "aggregator refuses them)");
+  app.add_flag("--forge-acks", forge_acks,
+               "Hostile: also acknowledge every outcome published as if it were the aggregator "
+               "(a secure fleet's robots may not write acknowledgements)");
   seek::telemetry::add_fleet_flags(app, fleet);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
+  if (!members.empty() && agents > 1) {
+    // Cyclone 0.10: a second participant with another identity in the same process fails its
+    // peers' permission check ("Subject name is invalid").
+    std::fprintf(stderr,
+                 "fleet_load: error: --members takes one agent per process (--agents 1); run "
+                 "one fleet_load per robot (tests/bench/security_figures.sh does)\n");
+    return 2;
+  }
 
   std::filesystem::remove_all(folder);
   std::filesystem::create_directories(folder);
@@ -107,6 +137,7 @@ int main(int argc, char** argv) {
     seek::agent::TelemetrySettings s;
     s.fleet = fleet;
     s.robot_id = prefix + std::to_string(i);
+    if (!members.empty()) s.fleet.credentials = members + "/" + s.robot_id;
     s.journal = folder + "/" + s.robot_id + ".journal";
     s.state_rate = state_rate;
     s.on_acknowledged = [&](const std::string&, double first_published) {
@@ -115,6 +146,15 @@ int main(int argc, char** argv) {
     };
     journals.push_back(std::make_unique<seek::agent::Journal>(s.journal));
     publishers.push_back(std::make_unique<seek::agent::TelemetryPublisher>(s));
+  }
+  // The forger joins as the first robot (or, in a plain fleet, as nobody in particular).
+  std::unique_ptr<seek::telemetry::Participant> forger;
+  std::unique_ptr<seek::telemetry::Writer<seek_telemetry_OutcomeAck>> forged_acks;
+  if (forge_acks) {
+    seek::telemetry::FleetSettings as_robot = fleet;
+    if (!members.empty()) as_robot.credentials = members + "/" + prefix + "0";
+    forger = std::make_unique<seek::telemetry::Participant>(as_robot);
+    forged_acks = std::make_unique<seek::telemetry::Writer<seek_telemetry_OutcomeAck>>(*forger);
   }
   std::unique_ptr<seek::v1::Aggregator::Stub> stub;
   if (!aggregator.empty()) {
@@ -153,7 +193,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < agents; ++i) {
       seek::v1::JournalEntry e;
       seek::v1::TrialRecord* r = e.mutable_outcome();
-      r->set_robot_id(prefix + std::to_string(i));
+      r->set_robot_id(claimed_robot.empty() ? prefix + std::to_string(i) : claimed_robot);
       r->set_trial_id(seek::agent::trial_id(r->robot_id(), 1, round));
       r->set_campaign(1);
       r->set_trial(static_cast<std::uint32_t>(round));
@@ -166,6 +206,12 @@ int main(int argc, char** argv) {
       r->set_label("fleet_load");
       journals[static_cast<std::size_t>(i)]->append(e);  // fsynced, as the agent does
       publishers[static_cast<std::size_t>(i)]->publish(*r);
+      if (forged_acks) {
+        seek_telemetry_OutcomeAck ack{};
+        ack.trial_id = seek::telemetry::sample_string(r->trial_id());
+        ack.aggregator_id = seek::telemetry::sample_string("fleet_load --forge-acks");
+        forged_acks->write(ack);
+      }
       ++published;
     }
     next_outcome +=

@@ -57,6 +57,10 @@ if(SEEK_BUILD_BENCHMARKS)
     SOURCES dashboard_test.cpp
     DEPS seek_aggregator seek_test_process seek_test_files seek_base seek_proto)
   add_dependencies(dashboard_tests seek-aggregator seek-agent seek-sim seekctl fleet_load)
+  seek_add_test(secure_fleet_tests LABEL process
+    SOURCES secure_fleet_test.cpp
+    DEPS seek_test_process seek_test_files seek_test_aggregator_client seek_journal seek_proto gRPC::grpc++)
+  add_dependencies(secure_fleet_tests seek-aggregator fleet_load)
 endif()
 
 seek_add_test(fault_injection_tests LABEL process

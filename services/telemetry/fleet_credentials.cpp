@@ -12,17 +12,17 @@
 namespace seek::telemetry {
 namespace {
 
-constexpr const char* kMemberFiles[] = {"cert.pem",           "key.pem",
-                                        "permissions.p7s",    "identity_ca.pem",
-                                        "permissions_ca.pem", "governance.p7s",
-                                        "crl.pem",            "role"};
+constexpr const char* kMemberFiles[] = {
+    "cert.pem",           "key.pem",        "permissions.p7s", "identity_ca.pem",
+    "permissions_ca.pem", "governance.p7s", "crl.pem",         "role"};
 
 std::string common_name_of(const std::string& cert_file) {
   std::unique_ptr<FILE, int (*)(FILE*)> in(std::fopen(cert_file.c_str(), "r"), std::fclose);
   if (!in) throw InputError(cert_file, "cannot read this certificate");
   std::unique_ptr<X509, void (*)(X509*)> cert(PEM_read_X509(in.get(), nullptr, nullptr, nullptr),
                                               X509_free);
-  if (!cert) throw InputError(cert_file, "not a PEM certificate (make it with deploy/pki/seek-pki)");
+  if (!cert)
+    throw InputError(cert_file, "not a PEM certificate (make it with deploy/pki/seek-pki)");
   char name[256] = {};
   if (X509_NAME_get_text_by_NID(X509_get_subject_name(cert.get()), NID_commonName, name,
                                 sizeof name) <= 0) {

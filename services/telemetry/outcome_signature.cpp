@@ -26,7 +26,8 @@ constexpr auto kRecheck = std::chrono::minutes(1);
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot read it (fleet credentials, made by deploy/pki/seek-pki)");
+  if (!in)
+    throw InputError(path, "cannot read it (fleet credentials, made by deploy/pki/seek-pki)");
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -83,13 +84,20 @@ std::vector<unsigned char> OutcomeSigner::sign(const std::string& bytes) const {
 
 const char* verdict_name(Verdict verdict) {
   switch (verdict) {
-    case Verdict::kValid: return "valid";
-    case Verdict::kUnsigned: return "unsigned";
-    case Verdict::kUntrusted: return "untrusted";
-    case Verdict::kRevoked: return "revoked";
-    case Verdict::kExpired: return "expired";
-    case Verdict::kWrongRobot: return "wrong_robot";
-    case Verdict::kBadSignature: return "bad_signature";
+    case Verdict::kValid:
+      return "valid";
+    case Verdict::kUnsigned:
+      return "unsigned";
+    case Verdict::kUntrusted:
+      return "untrusted";
+    case Verdict::kRevoked:
+      return "revoked";
+    case Verdict::kExpired:
+      return "expired";
+    case Verdict::kWrongRobot:
+      return "wrong_robot";
+    case Verdict::kBadSignature:
+      return "bad_signature";
   }
   return "unknown";
 }
@@ -144,13 +152,13 @@ const OutcomeVerifier::Signer& OutcomeVerifier::signer_of(const std::string& pem
       signer.verdict = Verdict::kValid;
     } else {
       const int error = X509_STORE_CTX_get_error(context.get());
-      signer.verdict = error == X509_V_ERR_CERT_REVOKED        ? Verdict::kRevoked
+      signer.verdict = error == X509_V_ERR_CERT_REVOKED       ? Verdict::kRevoked
                        : error == X509_V_ERR_CERT_HAS_EXPIRED ? Verdict::kExpired
                                                               : Verdict::kUntrusted;
     }
     char name[256] = {};
-    if (X509_NAME_get_text_by_NID(X509_get_subject_name(signer.certificate.get()),
-                                  NID_commonName, name, sizeof name) > 0) {
+    if (X509_NAME_get_text_by_NID(X509_get_subject_name(signer.certificate.get()), NID_commonName,
+                                  name, sizeof name) > 0) {
       signer.name = name;
     }
   }

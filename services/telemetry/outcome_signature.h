@@ -47,12 +47,12 @@ class OutcomeSigner {
 
 enum class Verdict {
   kValid,
-  kUnsigned,            // no certificate or no signature
-  kUntrusted,           // unreadable, not issued by the fleet's CA, or not yet valid
-  kRevoked,             // on the fleet's CRL
-  kExpired,             // past its notAfter
-  kWrongRobot,          // valid, but for another robot id
-  kBadSignature,        // the signature does not match the record
+  kUnsigned,      // no certificate or no signature
+  kUntrusted,     // unreadable, not issued by the fleet's CA, or not yet valid
+  kRevoked,       // on the fleet's CRL
+  kExpired,       // past its notAfter
+  kWrongRobot,    // valid, but for another robot id
+  kBadSignature,  // the signature does not match the record
 };
 const char* verdict_name(Verdict verdict);  // "valid", "unsigned", ... (metric labels)
 

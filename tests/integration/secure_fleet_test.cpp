@@ -58,9 +58,9 @@ class SecureFleet : public ::testing::Test {
     testing::seek_pki("aggregator", pki_, {"aggregator"});
     for (const char* robot : {"robot-0", "borrower-0", "forger-0", "revoked-0"})
       testing::seek_pki("robot", pki_, {robot});
-    testing::seek_pki("robot", pki_,
-                      {"expired-0", "--valid-from", "20200101000000Z", "--valid-until",
-                       "20200102000000Z"});
+    testing::seek_pki(
+        "robot", pki_,
+        {"expired-0", "--valid-from", "20200101000000Z", "--valid-until", "20200102000000Z"});
     // The revoked robot keeps the CRL it was given before its revocation, as a stolen
     // robot would: it still joins locally, and the fleet must refuse it.
     const std::string stale_crl = dir_ + "/stale-crl.pem";
@@ -69,8 +69,8 @@ class SecureFleet : public ::testing::Test {
     std::filesystem::copy_file(stale_crl, pki_ + "/members/revoked-0/crl.pem",
                                std::filesystem::copy_options::overwrite_existing);
     aggregator_ = new ServiceProcess(
-        {testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--metrics",
-         "127.0.0.1:0", "--db", dir_ + "/trials.db", "--fleet", kFleet, "--dds-config", config_,
+        {testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--metrics", "127.0.0.1:0",
+         "--db", dir_ + "/trials.db", "--fleet", kFleet, "--dds-config", config_,
          "--fleet-credentials", pki_ + "/members/aggregator"},
         dir_ + "/aggregator.log");
   }
@@ -85,15 +85,24 @@ class SecureFleet : public ::testing::Test {
                                         double seconds, double ack_timeout,
                                         std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {testing::binary("fleet_load"),
-                                     "--agents", "1",
-                                     "--robot-prefix", prefix,
-                                     "--seconds", std::to_string(seconds),
-                                     "--outcome-period", "0.25",
-                                     "--state-rate", "20",
-                                     "--ack-timeout", std::to_string(ack_timeout),
-                                     "--folder", dir_ + "/" + folder,
-                                     "--fleet", kFleet,
-                                     "--dds-config", config_};
+                                     "--agents",
+                                     "1",
+                                     "--robot-prefix",
+                                     prefix,
+                                     "--seconds",
+                                     std::to_string(seconds),
+                                     "--outcome-period",
+                                     "0.25",
+                                     "--state-rate",
+                                     "20",
+                                     "--ack-timeout",
+                                     std::to_string(ack_timeout),
+                                     "--folder",
+                                     dir_ + "/" + folder,
+                                     "--fleet",
+                                     kFleet,
+                                     "--dds-config",
+                                     config_};
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   }
@@ -144,7 +153,8 @@ TEST_F(SecureFleet, AParticipantWithoutCredentialsStoresNothingAndCannotAcknowle
   // starts afterwards would never store it.
   const std::vector<std::string> domain = {"--dds-domain", "7"};
   BackgroundProcess real(secure("robot-", "acked-robot", 2, 60, domain), dir_ + "/real.log");
-  const auto forger = run_process(robot("robot-", "forger", 3, 1, {"--forge-acks", "--dds-domain", "7"}));
+  const auto forger =
+      run_process(robot("robot-", "forger", 3, 1, {"--forge-acks", "--dds-domain", "7"}));
   const std::set<std::string> forged = journalled(dir_ + "/forger");
   ServiceProcess late({testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--db",
                        dir_ + "/late.db", "--fleet", kFleet, "--dds-domain", "7", "--dds-config",

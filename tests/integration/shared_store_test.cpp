@@ -19,6 +19,7 @@
 #include "tests/support/background_process.h"
 #include "tests/support/dds_config.h"
 #include "tests/support/eventually.h"
+#include "tests/support/fleet_pki.h"
 #include "tests/support/postgres_server.h"
 #include "tests/support/process.h"
 
@@ -154,6 +155,54 @@ TEST_F(SharedStore, AnUnreachableServerIsNotServingAndAcknowledgesNothingUntilIt
       << aggregator.log();
   EXPECT_EQ(load.wait(), 0) << load.log();  // every outcome acknowledged once stored
   EXPECT_EQ(testing::stored_trial_ids(aggregator.address()), journalled(dir + "/agents"));
+}
+
+// The same kill in a secure fleet (deploy/pki/seek-pki credentials): each robot its own
+// fleet_load process, since Cyclone holds one DDS identity per process.
+TEST_F(SharedStore, InASecureFleetKillingOneOfTwoAggregatorsLosesAndDuplicatesNothing) {
+  const std::string dir = testing::scratch_directory("SharedStore.SecureKill");
+  const std::string config = testing::dds_test_config();
+  const std::string pki = dir + "/pki";
+  testing::seek_pki("init", pki, {"--fleet", "shared-store-test"});
+  for (const char* name : {"aggregator-a", "aggregator-b"})
+    testing::seek_pki("aggregator", pki, {name});
+  testing::PostgresServer postgres("secure_store");
+  const std::string uri = postgres.create_database("fleet");
+  const auto secure_aggregator = [&](const std::string& id) {
+    auto args = aggregator_args(uri, id, config);
+    args.insert(args.end(), {"--fleet-credentials", pki + "/members/" + id});
+    return args;
+  };
+  auto first = std::make_unique<ServiceProcess>(secure_aggregator("aggregator-a"), dir + "/a.log");
+  ServiceProcess second(secure_aggregator("aggregator-b"), dir + "/b.log");
+  ASSERT_FALSE(first->address().empty()) << first->log();
+  ASSERT_FALSE(second.address().empty()) << second.log();
+
+  std::vector<std::unique_ptr<BackgroundProcess>> robots;
+  for (const std::string prefix : {"robot-a", "robot-b", "robot-c"}) {
+    testing::seek_pki("robot", pki, {prefix + "0"});
+    auto args = load_args(dir + "/" + prefix, 1, 6, config);
+    args.insert(args.end(), {"--robot-prefix", prefix, "--members", pki + "/members"});
+    robots.push_back(std::make_unique<BackgroundProcess>(args, dir + "/" + prefix + ".log"));
+  }
+  ASSERT_TRUE(eventually([&] { return testing::stored_trial_ids(first->address()).size() >= 20; },
+                         30s, "20 outcomes stored"))
+      << first->log();
+  first->kill_now();
+  const std::size_t at_kill = testing::stored_trial_ids(second.address()).size();
+
+  std::multiset<std::string> expected;
+  for (auto& robot : robots) EXPECT_EQ(robot->wait(), 0) << robot->log();
+  for (const std::string prefix : {"robot-a", "robot-b", "robot-c"}) {
+    const auto ids = journalled(dir + "/" + prefix);
+    expected.insert(ids.begin(), ids.end());
+  }
+  ASSERT_GT(expected.size(), at_kill + 10) << "outcomes were published after the kill";
+  std::multiset<std::string> stored;
+  EXPECT_TRUE(
+      eventually([&] { return (stored = testing::stored_trial_ids(second.address())) == expected; },
+                 20s, "every journalled outcome stored once"))
+      << "stored " << stored.size() << ", journalled " << expected.size();
 }
 
 }  // namespace

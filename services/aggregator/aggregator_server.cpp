@@ -27,21 +27,23 @@ auto from_store(F&& read) {
 
 grpc::Status AggregatorService::GetStats(grpc::ServerContext* context,
                                          const v1::StatsRequest* request, v1::StatsReply* reply) {
-  return rpc::handle_call(&metrics_, context, rpc::CallRecord("GetStats", request->ByteSizeLong()),
-                          [&](rpc::CallRecord& record) {
-                            validate(*request);
-                            *reply = from_store([&] { return store_.stats(*request); });
-                            record.reply_bytes = reply->ByteSizeLong();
-                            record.details = fmt::format(" trials={} rows={}", reply->trials(),
-                                                         reply->rows_size());
-                          });
+  return rpc::handle_call(
+      shell_, context,
+      rpc::CallRecord("GetStats", rpc::CallClass::kStatistics, request->ByteSizeLong()),
+      [&](rpc::CallRecord& record) {
+        validate(*request);
+        *reply = from_store([&] { return store_.stats(*request); });
+        record.reply_bytes = reply->ByteSizeLong();
+        record.details = fmt::format(" trials={} rows={}", reply->trials(), reply->rows_size());
+      });
 }
 
 grpc::Status AggregatorService::ListTrials(grpc::ServerContext* context,
                                            const v1::ListTrialsRequest* request,
                                            v1::ListTrialsReply* reply) {
   return rpc::handle_call(
-      &metrics_, context, rpc::CallRecord("ListTrials", request->ByteSizeLong()),
+      shell_, context,
+      rpc::CallRecord("ListTrials", rpc::CallClass::kStatistics, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
         if (request->limit() > kMaxListLimit) {
           throw LimitError("limit", fmt::format("{} is over the maximum of {}; page with "
@@ -59,19 +61,21 @@ grpc::Status AggregatorService::ListTrials(grpc::ServerContext* context,
 grpc::Status AggregatorService::ListRobots(grpc::ServerContext* context,
                                            const v1::ListRobotsRequest* request,
                                            v1::ListRobotsReply* reply) {
-  return rpc::handle_call(&metrics_, context,
-                          rpc::CallRecord("ListRobots", request->ByteSizeLong()),
-                          [&](rpc::CallRecord& record) {
-                            for (auto& r : listener_.robots()) *reply->add_robots() = std::move(r);
-                            record.reply_bytes = reply->ByteSizeLong();
-                          });
+  return rpc::handle_call(
+      shell_, context,
+      rpc::CallRecord("ListRobots", rpc::CallClass::kStatistics, request->ByteSizeLong()),
+      [&](rpc::CallRecord& record) {
+        for (auto& r : listener_.robots()) *reply->add_robots() = std::move(r);
+        record.reply_bytes = reply->ByteSizeLong();
+      });
 }
 
 grpc::Status AggregatorService::PublishSkill(grpc::ServerContext* context,
                                              const v1::PublishSkillRequest* request,
                                              v1::SkillVersion* reply) {
   return rpc::handle_call(
-      &metrics_, context, rpc::CallRecord("PublishSkill", request->ByteSizeLong()),
+      shell_, context,
+      rpc::CallRecord("PublishSkill", rpc::CallClass::kAdmin, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
         *reply = from_store([&] { return skills_.publish(*request, unix_seconds()); });
         record.details = fmt::format(" family={} version={} skill={}", reply->family(),
@@ -83,7 +87,8 @@ grpc::Status AggregatorService::ListSkills(grpc::ServerContext* context,
                                            const v1::ListSkillsRequest* request,
                                            v1::ListSkillsReply* reply) {
   return rpc::handle_call(
-      &metrics_, context, rpc::CallRecord("ListSkills", request->ByteSizeLong()),
+      shell_, context,
+      rpc::CallRecord("ListSkills", rpc::CallClass::kStatistics, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
         for (auto& v : from_store([&] { return skills_.list(request->family()); }))
           *reply->add_versions() = std::move(v);
@@ -94,7 +99,8 @@ grpc::Status AggregatorService::ListSkills(grpc::ServerContext* context,
 grpc::Status AggregatorService::GetSkill(grpc::ServerContext* context,
                                          const v1::GetSkillRequest* request, v1::Skill* reply) {
   return rpc::handle_call(
-      &metrics_, context, rpc::CallRecord("GetSkill", request->ByteSizeLong()),
+      shell_, context,
+      rpc::CallRecord("GetSkill", rpc::CallClass::kStatistics, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
         if (request->family().empty()) throw InputError("family", "is missing");
         auto skill = from_store([&] { return skills_.get(request->family(), request->version()); });
@@ -118,7 +124,8 @@ AggregatorServer::AggregatorServer(const AggregatorOptions& options)
       store_(open_trial_store(options.database)),
       skills_(std::make_unique<SkillRegistry>(*store_)),
       listener_(std::make_unique<FleetListener>(options.listener, *store_, *metrics_.registry())),
-      service_(std::make_unique<AggregatorService>(*store_, *skills_, *listener_, metrics_)),
+      service_(std::make_unique<AggregatorService>(
+          *store_, *skills_, *listener_, rpc::CallShell{&metrics_, options.access_list.get()})),
       host_(std::make_unique<rpc::GrpcHost>(options, std::vector<grpc::Service*>{service_.get()},
                                             kAggregatorServiceName, metrics_.registry(),
                                             "seek-aggregator")) {

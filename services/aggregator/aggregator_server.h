@@ -15,6 +15,7 @@
 #include "services/aggregator/list_limits.h"
 #include "services/aggregator/skill_registry.h"
 #include "services/aggregator/trial_store.h"
+#include "services/rpc/call.h"
 #include "services/rpc/call_metrics.h"
 #include "services/rpc/grpc_host.h"
 
@@ -25,8 +26,8 @@ inline constexpr const char* kAggregatorServiceName = "seek.v1.Aggregator";
 class AggregatorService final : public v1::Aggregator::Service {
  public:
   AggregatorService(const TrialStore& store, SkillRegistry& skills, const FleetListener& listener,
-                    rpc::CallMetrics& metrics)
-      : store_(store), skills_(skills), listener_(listener), metrics_(metrics) {}
+                    rpc::CallShell shell)
+      : store_(store), skills_(skills), listener_(listener), shell_(shell) {}
   grpc::Status GetStats(grpc::ServerContext* context, const v1::StatsRequest* request,
                         v1::StatsReply* reply) override;
   grpc::Status ListTrials(grpc::ServerContext* context, const v1::ListTrialsRequest* request,
@@ -44,7 +45,7 @@ class AggregatorService final : public v1::Aggregator::Service {
   const TrialStore& store_;
   SkillRegistry& skills_;
   const FleetListener& listener_;
-  rpc::CallMetrics& metrics_;
+  rpc::CallShell shell_;
 };
 
 struct AggregatorOptions : rpc::HostOptions {

@@ -1,7 +1,8 @@
 #pragma once
-// One gRPC call as seek's services run it: seek's exceptions mapped to status codes one to
-// one, a log line, and the call counted in the metrics.
+// One gRPC call as seek's services run it: the caller checked against the access list, seek's
+// exceptions mapped to status codes one to one, a log line, and the call counted in the metrics.
 //
+//   not on the access list -> PERMISSION_DENIED (no client certificate: UNAUTHENTICATED)
 //   InputError -> INVALID_ARGUMENT     LimitError -> RESOURCE_EXHAUSTED
 //   CancelledError -> DEADLINE_EXCEEDED (past the deadline) or CANCELLED
 //   UnavailableError -> UNAVAILABLE     NotFoundError -> NOT_FOUND
@@ -15,6 +16,7 @@
 #include <string>
 
 #include "services/base/error.h"
+#include "services/rpc/access_list.h"
 #include "services/rpc/call_metrics.h"
 
 namespace seek::rpc {
@@ -31,11 +33,18 @@ class NotFoundError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What handle_call needs of a service: where its calls are counted, and who may make them.
+struct CallShell {
+  CallMetrics* metrics;
+  const AccessList* access = nullptr;  // null: every client the listener admits may call all
+};
+
 // What one call's log line says besides its method, status and duration.
 struct CallRecord {
-  explicit CallRecord(const char* name, std::size_t bytes = 0)
-      : method(name), request_bytes(bytes) {}
+  CallRecord(const char* name, CallClass of_class, std::size_t bytes = 0)
+      : method(name), call_class(of_class), request_bytes(bytes) {}
   const char* method;
+  CallClass call_class;
   std::size_t request_bytes;
   std::size_t reply_bytes = 0;
   std::string details;  // " key=value ..." of the service's choosing
@@ -46,33 +55,39 @@ inline bool past_deadline(const grpc::ServerContext* context) {
 }
 
 template <class Body>
-grpc::Status handle_call(CallMetrics* metrics, grpc::ServerContext* context, CallRecord record,
+grpc::Status handle_call(const CallShell& shell, grpc::ServerContext* context, CallRecord record,
                          Body&& body) {
   const auto start = std::chrono::steady_clock::now();
-  metrics->record_start(record.method);
-  grpc::Status status = grpc::Status::OK;
-  try {
-    body(record);
-  } catch (const LimitError& e) {
-    status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
-  } catch (const InputError& e) {
-    status = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, e.what());
-  } catch (const CancelledError&) {
-    status = past_deadline(context)
-                 ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
-                                "the deadline passed while working; no partial result is returned")
-                 : grpc::Status(grpc::StatusCode::CANCELLED, "the call was cancelled");
-  } catch (const UnavailableError& e) {
-    status = grpc::Status(grpc::StatusCode::UNAVAILABLE, e.what());
-  } catch (const NotFoundError& e) {
-    status = grpc::Status(grpc::StatusCode::NOT_FOUND, e.what());
-  } catch (const std::exception& e) {
-    status = grpc::Status(grpc::StatusCode::INTERNAL,
-                          std::string("internal error (a bug in seek): ") + e.what());
+  shell.metrics->record_start(record.method);
+  const std::string client = client_identity(*context);
+  if (!client.empty()) record.details += " client=" + client;
+  grpc::Status status = shell.access ? shell.access->check(client, record.call_class, record.method)
+                                     : grpc::Status::OK;
+  if (status.ok()) {
+    try {
+      body(record);
+    } catch (const LimitError& e) {
+      status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
+    } catch (const InputError& e) {
+      status = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, e.what());
+    } catch (const CancelledError&) {
+      status =
+          past_deadline(context)
+              ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                             "the deadline passed while working; no partial result is returned")
+              : grpc::Status(grpc::StatusCode::CANCELLED, "the call was cancelled");
+    } catch (const UnavailableError& e) {
+      status = grpc::Status(grpc::StatusCode::UNAVAILABLE, e.what());
+    } catch (const NotFoundError& e) {
+      status = grpc::Status(grpc::StatusCode::NOT_FOUND, e.what());
+    } catch (const std::exception& e) {
+      status = grpc::Status(grpc::StatusCode::INTERNAL,
+                            std::string("internal error (a bug in seek): ") + e.what());
+    }
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  metrics->record(record.method, status.error_code(), seconds);
+  shell.metrics->record(record.method, status.error_code(), seconds);
   if (!status.ok()) record.reply_bytes = 0;
   spdlog::info("method={} status={} ms={:.3f} request_bytes={} reply_bytes={}{}{}{}", record.method,
                status_code_name(status.error_code()), seconds * 1000, record.request_bytes,

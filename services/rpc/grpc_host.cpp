@@ -23,6 +23,10 @@ GrpcHost::GrpcHost(const HostOptions& options, const std::vector<grpc::Service*>
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
+  if (options.access_list && options.tls_client_ca_pem.empty()) {
+    throw std::invalid_argument(
+        "an access list needs client certificates (--tls-client-ca): identities come from them");
+  }
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!options.tls_certificate_pem.empty()) {
     grpc::SslServerCredentialsOptions ssl(

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "services/rpc/access_list.h"
+
 namespace seek::rpc {
 
 struct HostOptions {
@@ -21,7 +23,9 @@ struct HostOptions {
   std::string tls_certificate_pem;         // with the key: TLS instead of plaintext
   std::string tls_private_key_pem;
   std::string tls_client_ca_pem;  // if set: clients must present a certificate it signed
-  std::string metrics_listen;     // host:port of the Prometheus endpoint; empty: none
+  // Who may call what (needs tls_client_ca_pem: identities are client certificates); null: all.
+  std::shared_ptr<const AccessList> access_list;
+  std::string metrics_listen;  // host:port of the Prometheus endpoint; empty: none
 };
 
 class GrpcHost {

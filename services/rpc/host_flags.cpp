@@ -46,6 +46,10 @@ void add_host_flags(CLI::App& app, HostOptions& options, HostFlags& flags,
   app.add_option("--tls-client-ca", flags.tls_client_ca,
                  "CA (PEM) that client certificates must chain to (mTLS)")
       ->envname(env_prefix + "_TLS_CLIENT_CA");
+  app.add_option("--access-list", flags.access_list,
+                 "File of which client certificates (by CN) may make planning, statistics or "
+                 "admin calls; needs --tls-client-ca (format: services/rpc/access_list.h)")
+      ->envname(env_prefix + "_ACCESS_LIST");
   app.add_option("--metrics", options.metrics_listen,
                  "HOST:PORT of the Prometheus endpoint /metrics, or off")
       ->envname(env_prefix + "_METRICS")
@@ -67,6 +71,13 @@ void apply_host_flags(HostOptions& options, const HostFlags& flags) {
   options.tls_certificate_pem = read_pem(flags.tls_cert, "--tls-cert");
   options.tls_private_key_pem = read_pem(flags.tls_key, "--tls-key");
   options.tls_client_ca_pem = read_pem(flags.tls_client_ca, "--tls-client-ca");
+  if (!flags.access_list.empty()) {
+    if (options.tls_client_ca_pem.empty()) {
+      throw InputError("--access-list",
+                       "needs --tls-client-ca: the identities it names are client certificates");
+    }
+    options.access_list = std::make_shared<AccessList>(AccessList::load(flags.access_list));
+  }
   spdlog::set_level(spdlog::level::from_str(flags.log_level));
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
 }

@@ -1,5 +1,6 @@
 #pragma once
-// The command line every seek service shares: --listen, --threads, --max-message-mb, TLS,
+// The command line every seek service shares: --listen, --threads, --max-message-mb, TLS and
+// the --access-list of client identities,
 // --metrics, --grace and --log-level (each also from SEEK_<SERVICE>_<FLAG>), and a graceful
 // stop on SIGINT or SIGTERM.
 
@@ -21,6 +22,7 @@ namespace seek::rpc {
 
 struct HostFlags {
   std::string tls_cert, tls_key, tls_client_ca;  // PEM files
+  std::string access_list;                       // file (access_list.h); empty: none
   double grace_seconds = 10;
   int max_message_mb = 64;
   std::string log_level = "info";

@@ -28,6 +28,12 @@ seek_add_test(planner_process_tests LABEL process
   DEPS seek_test_process seek_proto seek_reflection_client_proto)
 add_dependencies(planner_process_tests seek-planner seekctl)
 
+# The RPC shell's access list, with seek-pki's certificates, on both gRPC services.
+seek_add_test(access_list_tests LABEL process
+  SOURCES access_list_test.cpp
+  DEPS seek_test_process seek_test_example_skill seek_test_files seek_convert seek_rpc seek_proto)
+add_dependencies(access_list_tests seek-planner seek-aggregator)
+
 seek_add_test(sim_process_tests LABEL process
   SOURCES sim_process_test.cpp
   DEPS seek_test_process seek_test_fri_remote seek_sim seek_fri)

@@ -34,7 +34,7 @@ seek_add_test(plan_tests LABEL unit
   DEPS seek_plan seek_learn seek_base seek_test_files seek_test_skills)
 
 seek_add_test(rpc_tests LABEL unit
-  SOURCES rpc/client_channel_test.cpp rpc/replicas_test.cpp
+  SOURCES rpc/access_list_test.cpp rpc/client_channel_test.cpp rpc/replicas_test.cpp
   DEPS seek_rpc seek_base seek_proto seek_test_process)
 
 seek_add_test(fri_tests LABEL unit

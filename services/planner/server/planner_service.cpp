@@ -41,7 +41,8 @@ v1::Skill fit(const std::vector<Demonstration>& demonstrations, const v1::FitOpt
 grpc::Status PlannerService::FitSkill(grpc::ServerContext* context,
                                       const v1::FitSkillRequest* request, v1::Skill* reply) {
   return rpc::handle_call(
-      metrics_, context, rpc::CallRecord("FitSkill", request->ByteSizeLong()),
+      shell_, context,
+      rpc::CallRecord("FitSkill", rpc::CallClass::kPlanning, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
         if (static_cast<std::size_t>(request->demonstrations_size()) > limits_.max_demonstrations) {
           throw LimitError("demonstrations", std::to_string(request->demonstrations_size()) +
@@ -63,7 +64,8 @@ grpc::Status PlannerService::UploadDemonstrations(
     grpc::ServerContext* context, grpc::ServerReader<v1::DemonstrationChunk>* reader,
     v1::Skill* reply) {
   return rpc::handle_call(
-      metrics_, context, rpc::CallRecord("UploadDemonstrations"), [&](rpc::CallRecord& record) {
+      shell_, context, rpc::CallRecord("UploadDemonstrations", rpc::CallClass::kPlanning),
+      [&](rpc::CallRecord& record) {
         v1::DemonstrationChunk chunk;
         std::vector<v1::Demonstration> assembled;
         v1::FitOptions options;
@@ -122,7 +124,8 @@ grpc::Status PlannerService::UploadDemonstrations(
 grpc::Status PlannerService::PlanSearch(grpc::ServerContext* context,
                                         const v1::PlanRequest* request, v1::SearchPlan* reply) {
   return rpc::handle_call(
-      metrics_, context, rpc::CallRecord("PlanSearch", request->ByteSizeLong()),
+      shell_, context,
+      rpc::CallRecord("PlanSearch", rpc::CallClass::kPlanning, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
         if (!request->has_skill())
           throw InputError("skill", "is missing: send the skill that `fit` returned");
@@ -144,7 +147,8 @@ grpc::Status PlannerService::PlanSearch(grpc::ServerContext* context,
 grpc::Status PlannerService::ScorePlan(grpc::ServerContext* context,
                                        const v1::ScoreRequest* request, v1::ScoreReply* reply) {
   return rpc::handle_call(
-      metrics_, context, rpc::CallRecord("ScorePlan", request->ByteSizeLong()),
+      shell_, context,
+      rpc::CallRecord("ScorePlan", rpc::CallClass::kPlanning, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
         if (!request->has_skill()) throw InputError("skill", "is missing");
         const learn::Skill skill = convert::from_proto(request->skill(), "skill");
@@ -183,7 +187,8 @@ grpc::Status PlannerService::ScorePlan(grpc::ServerContext* context,
 grpc::Status PlannerService::RefineSkill(grpc::ServerContext* context,
                                          const v1::RefineRequest* request, v1::Skill* reply) {
   return rpc::handle_call(
-      metrics_, context, rpc::CallRecord("RefineSkill", request->ByteSizeLong()),
+      shell_, context,
+      rpc::CallRecord("RefineSkill", rpc::CallClass::kPlanning, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
         *reply = convert::refine(*request);
         record.details += " parent=" + reply->lineage().parent_id() + " skill=" + reply->id() +

@@ -5,7 +5,7 @@
 #include <cstddef>
 
 #include "seek/v1/planner.grpc.pb.h"
-#include "services/rpc/call_metrics.h"
+#include "services/rpc/call.h"
 
 namespace seek::server {
 
@@ -18,8 +18,7 @@ struct ServiceLimits {
 
 class PlannerService final : public v1::Planner::Service {
  public:
-  PlannerService(rpc::CallMetrics* metrics, ServiceLimits limits)
-      : metrics_(metrics), limits_(limits) {}
+  PlannerService(rpc::CallShell shell, ServiceLimits limits) : shell_(shell), limits_(limits) {}
 
   grpc::Status FitSkill(grpc::ServerContext* context, const v1::FitSkillRequest* request,
                         v1::Skill* reply) override;
@@ -34,7 +33,7 @@ class PlannerService final : public v1::Planner::Service {
                            v1::Skill* reply) override;
 
  private:
-  rpc::CallMetrics* metrics_;
+  rpc::CallShell shell_;
   ServiceLimits limits_;
 };
 

@@ -182,8 +182,13 @@ Dashboard::Dashboard(const DashboardOptions& options, const TrialStore& store, R
     : handlers_(std::make_unique<Handlers>(options, store, std::move(robots))) {
   const std::vector<std::string> settings = {
       "listening_ports", options.listen, "num_threads", "4", "request_timeout_ms", "10000"};
+  CivetCallbacks callbacks;  // civetweb's own complaints go to the log, not nowhere
+  callbacks.log_message = [](const mg_connection*, const char* message) {
+    spdlog::warn("dashboard: {}", message);
+    return 1;
+  };
   try {
-    server_ = std::make_unique<CivetServer>(settings);
+    server_ = std::make_unique<CivetServer>(settings, &callbacks);
   } catch (const CivetException& e) {
     throw std::runtime_error("cannot serve the dashboard on " + options.listen + " (" + e.what() +
                              "); choose another address with --http");

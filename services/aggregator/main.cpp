@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 
 #include "services/aggregator/aggregator_server.h"
 #include "services/rpc/host_flags.h"
@@ -33,7 +34,8 @@ int main(int argc, char** argv) {
   app.add_option("--http", options.dashboard.listen,
                  "Serve the dashboard and its JSON (/api/robots, /api/stats, /api/trials) on\n"
                  "HOST:PORT, or on 127.0.0.1:PORT given a port alone; off by default. Anything\n"
-                 "but loopback shows the fleet to the network")
+                 "but loopback shows the fleet to the network; with --tls-cert, loopback only\n"
+                 "(the dashboard is plaintext)")
       ->envname("SEEK_AGGREGATOR_HTTP");
   app.add_option("--traces", options.dashboard.traces,
                  "The agents' trace folder (seek-agent --trace): the dashboard draws a trial's\n"
@@ -48,6 +50,20 @@ int main(int argc, char** argv) {
   if (!options.dashboard.listen.empty() &&
       options.dashboard.listen.find(':') == std::string::npos) {
     options.dashboard.listen = "127.0.0.1:" + options.dashboard.listen;
+  }
+  // Debian 12's civetweb cannot serve HTTPS (it calls SSL_get_peer_certificate, which OpenSSL 3
+  // no longer exports, and crashes at the first handshake): a secured aggregator keeps its
+  // plaintext dashboard off the network.
+  const std::string& http = options.dashboard.listen;
+  const bool loopback = http.rfind("127.", 0) == 0 || http.rfind("localhost:", 0) == 0 ||
+                        http.rfind("[::1]:", 0) == 0;
+  if (!flags.tls_cert.empty() && !http.empty() && !loopback) {
+    std::fprintf(stderr,
+                 "seek-aggregator: error: --http %s: the dashboard is plaintext HTTP, and with "
+                 "--tls-cert it is served on loopback only; use --http 127.0.0.1:PORT and reach "
+                 "it through an SSH tunnel (ssh -L PORT:127.0.0.1:PORT this-host)\n",
+                 http.c_str());
+    return 2;
   }
   using seek::aggregate::AggregatorServer;
   return seek::rpc::serve<AggregatorServer>(

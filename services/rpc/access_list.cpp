@@ -8,8 +8,7 @@
 namespace seek::rpc {
 namespace {
 
-constexpr CallClass kClasses[] = {CallClass::kPlanning, CallClass::kStatistics,
-                                  CallClass::kAdmin};
+constexpr CallClass kClasses[] = {CallClass::kPlanning, CallClass::kStatistics, CallClass::kAdmin};
 
 unsigned bit(CallClass call_class) { return 1u << static_cast<unsigned>(call_class); }
 
@@ -87,9 +86,8 @@ grpc::Status AccessList::check(const std::string& identity, CallClass call_class
                         "give the client one (--tls-cert and --tls-key)");
   }
   for (const Rule& rule : rules_) {
-    const bool matches =
-        rule.prefix ? identity.compare(0, rule.identity.size(), rule.identity) == 0
-                    : identity == rule.identity;
+    const bool matches = rule.prefix ? identity.compare(0, rule.identity.size(), rule.identity) == 0
+                                     : identity == rule.identity;
     if (!matches) continue;
     if (rule.classes & bit(call_class)) return grpc::Status::OK;
     return grpc::Status(grpc::StatusCode::PERMISSION_DENIED,

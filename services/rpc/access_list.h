@@ -30,8 +30,7 @@ class AccessList {
   static AccessList parse(const std::string& text, const std::string& source);
 
   // OK, UNAUTHENTICATED (no client certificate) or PERMISSION_DENIED, with what to do next.
-  grpc::Status check(const std::string& identity, CallClass call_class,
-                     const char* method) const;
+  grpc::Status check(const std::string& identity, CallClass call_class, const char* method) const;
 
  private:
   struct Rule {

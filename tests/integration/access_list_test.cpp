@@ -4,6 +4,7 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -43,11 +44,11 @@ class AccessListTest : public ::testing::Test {
     std::ofstream(dir_ + "/access.list") << kAccessList;
 
     planner_ = new ServiceProcess(with_tls("seek-planner", "planner", {}), dir_ + "/planner.log");
-    aggregator_ = new ServiceProcess(
-        with_tls("seek-aggregator", "aggregator",
-                 {"--db", dir_ + "/trials.db", "--fleet", "access-test", "--dds-config",
-                  testing::dds_test_config()}),
-        dir_ + "/aggregator.log");
+    aggregator_ =
+        new ServiceProcess(with_tls("seek-aggregator", "aggregator",
+                                    {"--db", dir_ + "/trials.db", "--fleet", "access-test",
+                                     "--dds-config", testing::dds_test_config()}),
+                           dir_ + "/aggregator.log");
   }
   static void TearDownTestSuite() {
     delete planner_;
@@ -141,8 +142,7 @@ TEST_F(AccessListTest, AClientWithoutPlanningIsDeniedAndTheRefusalSaysWhatToChan
   EXPECT_NE(status.error_message().find("'viewer' may not make planning calls (PlanSearch)"),
             std::string::npos)
       << status.error_message();
-  EXPECT_NE(status.error_message().find("add planning to the line for 'viewer'"),
-            std::string::npos)
+  EXPECT_NE(status.error_message().find("add planning to the line for 'viewer'"), std::string::npos)
       << status.error_message();
 }
 
@@ -182,11 +182,23 @@ TEST_F(AccessListTest, ACertificateFromAnotherCaDoesNotGetPastTheHandshake) {
 
 TEST_F(AccessListTest, AServiceRefusesToStartWithAnAccessListButNoClientCertificates) {
   const testing::ProcessResult result =
-      testing::run_process({testing::binary("seek-planner"), "--listen", "127.0.0.1:0",
-                            "--metrics", "off", "--access-list", dir_ + "/access.list"});
+      testing::run_process({testing::binary("seek-planner"), "--listen", "127.0.0.1:0", "--metrics",
+                            "off", "--access-list", dir_ + "/access.list"});
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.err.find("--access-list: needs --tls-client-ca"), std::string::npos)
       << result.err;
+}
+
+// Debian 12's civetweb cannot serve HTTPS, so a secured aggregator keeps its plaintext
+// dashboard on loopback.
+TEST_F(AccessListTest, ASecuredAggregatorKeepsItsPlaintextDashboardOffTheNetwork) {
+  const testing::ProcessResult result = testing::run_process(
+      with_tls("seek-aggregator", "aggregator",
+               {"--db", dir_ + "/open.db", "--http", "0.0.0.0:0", "--fleet", "access-test"}));
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("with --tls-cert it is served on loopback only"), std::string::npos)
+      << result.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/open.db"));
 }
 
 TEST_F(AccessListTest, ABadAccessListNamesItsFileLineAndField) {

@@ -20,7 +20,12 @@ struct HostOptions {
   std::string listen = "127.0.0.1:50051";  // port 0: any free port (see port())
   int threads = 0;                         // most concurrent handler threads; 0 = gRPC's default
   int max_message_bytes = 64 << 20;        // request and reply size limit
-  std::string tls_certificate_pem;         // with the key: TLS instead of plaintext
+  // gRPC 1.51 cannot cap connections; what each may hold is bounded instead: a connection that
+  // has not finished its TLS handshake and sent its HTTP/2 settings within the handshake
+  // timeout is closed, and one connection carries at most max_concurrent_streams calls.
+  int handshake_timeout_ms = 10000;
+  int max_concurrent_streams = 100;
+  std::string tls_certificate_pem;  // with the key: TLS instead of plaintext
   std::string tls_private_key_pem;
   std::string tls_client_ca_pem;  // if set: clients must present a certificate it signed
   // Who may call what (needs tls_client_ca_pem: identities are client certificates); null: all.

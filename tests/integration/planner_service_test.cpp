@@ -4,7 +4,12 @@
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -312,6 +317,98 @@ TEST_F(PlannerServiceTest, EveryValidationErrorNamesItsFieldWithTheRightCode) {
 }
 
 // RefineSkill over gRPC: a new version with its lineage; bad evidence names its field.
+// Each documented limit (ServiceLimits, the planner core's waypoints) is RESOURCE_EXHAUSTED
+// naming the field and the limit; the message size limit has its own test above.
+TEST_F(PlannerServiceTest, EveryRequestLimitIsResourceExhaustedNamingTheLimit) {
+  server::ServerOptions options;
+  options.limits.max_demonstrations = 2;
+  options.limits.max_samples = 5000;
+  start(options);
+  auto fit_status = [&](const v1::FitSkillRequest& request) {
+    grpc::ClientContext context;
+    context.set_deadline(in(30));
+    v1::Skill reply;
+    return stub_->FitSkill(&context, request, &reply);
+  };
+  const v1::FitSkillRequest three = example_fit_request();  // 3 demonstrations
+  grpc::Status status = fit_status(three);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(), StartsWith("demonstrations: 3 are above the limit of 2"));
+  v1::FitSkillRequest long_two = three;
+  long_two.mutable_demonstrations()->RemoveLast();
+  *long_two.mutable_demonstrations(1) = long_demonstration(6000);
+  status = fit_status(long_two);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(), HasSubstr("samples in all are above the limit of 5000"));
+
+  // Plan length: 0.1 ms waypoints over 200 s would be two million of them.
+  start();
+  v1::PlanRequest request = tshix_request(fit(), 100, 0);
+  request.mutable_options()->mutable_timing()->set_period(1e-4);
+  request.mutable_options()->mutable_timing()->set_duration(200);
+  v1::SearchPlan plan;
+  status = call_plan(request, &plan);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(), HasSubstr("above the limit of 1000000"));
+}
+
+// gRPC 1.51 cannot cap connections, so each is bounded instead: one that never completes its
+// HTTP/2 start within the handshake timeout is closed. Many such (silent, or sending the
+// preface a byte at a time) do not keep planning calls from getting through.
+TEST_F(PlannerServiceTest, IdleAndSlowConnectionsAreClosedAndPlanningGetsThrough) {
+  server::ServerOptions options;
+  options.threads = 4;
+  options.handshake_timeout_ms = 1000;
+  start(options);
+  const v1::Skill skill = fit();
+  constexpr int kConnections = 200;
+  std::vector<int> sockets;
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(server_->port()));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  for (int i = 0; i < kConnections; ++i) {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+    sockets.push_back(fd);
+  }
+  // Half of them start the HTTP/2 preface and stall, a byte every 100 ms.
+  std::atomic<bool> stop{false};
+  std::thread slow([&] {
+    const char preface[] = "PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n";
+    for (std::size_t byte = 0; byte < 8 && !stop; ++byte) {
+      for (int i = 0; i < kConnections; i += 2) send(sockets[i], preface + byte, 1, MSG_NOSIGNAL);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  std::vector<std::future<grpc::Status>> calls;  // fewer than the handler threads
+  for (int i = 0; i < 3; ++i) {
+    calls.push_back(std::async(std::launch::async, [&, i] {
+      v1::SearchPlan plan;
+      return call_plan(tshix_request(skill, 100, static_cast<std::uint64_t>(i)), &plan, 20);
+    }));
+  }
+  for (auto& call : calls) {
+    const grpc::Status status = call.get();
+    EXPECT_TRUE(status.ok()) << status.error_message();
+  }
+  stop = true;
+  slow.join();
+  const auto closed_by_server = [&] {
+    int closed = 0;
+    for (int fd : sockets) {
+      char byte;
+      const ssize_t n = recv(fd, &byte, 1, MSG_DONTWAIT);
+      if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK)) ++closed;
+    }
+    return closed == kConnections;
+  };
+  EXPECT_TRUE(testing::eventually(closed_by_server, std::chrono::seconds(10),
+                                  "every stalled connection closed by the server"));
+  for (int fd : sockets) close(fd);
+}
+
 TEST_F(PlannerServiceTest, RefinesASkillFromFoundPositions) {
   const v1::Skill skill = fit();
   v1::RefineRequest request;

@@ -49,6 +49,14 @@ grpc::Status PlannerService::FitSkill(grpc::ServerContext* context,
                                                  " are above the limit of " +
                                                  std::to_string(limits_.max_demonstrations));
         }
+        std::size_t samples = 0;
+        for (const v1::Demonstration& demonstration : request->demonstrations())
+          samples += static_cast<std::size_t>(demonstration.samples_size());
+        if (samples > limits_.max_samples) {
+          throw LimitError("demonstrations", std::to_string(samples) +
+                                                 " samples in all are above the limit of " +
+                                                 std::to_string(limits_.max_samples));
+        }
         std::vector<Demonstration> demonstrations;
         for (int i = 0; i < request->demonstrations_size(); ++i) {
           demonstrations.push_back(convert::from_proto(

@@ -2,6 +2,11 @@
 # stopped when the script ends however it ends. Set seek_name, seek_bin and seek_logs first.
 
 seek_children=()
+# Set by seek_secure_fleet: each program's TLS and fleet-credential flags (empty: plaintext, a
+# plain fleet).
+seek_planner_tls=() seek_aggregator_tls=() seek_client_tls=() seek_agent_tls=()
+# The fleet is named after this run, so two demos on one machine do not count each other's trials.
+seek_fleet="demo-$$"
 seek_sim_prefix=()  # a command to run seek-sim under (taskset), set by a script
 seek_cleanup() {
   for pid in "${seek_children[@]}"; do kill "$pid" 2>/dev/null || true; done
@@ -28,7 +33,7 @@ seek_fri_port() { echo $((20000 + RANDOM % 30000)); }
 
 # Starts seek-planner on a free port; sets seek_planner_address.
 seek_start_planner() {
-  "$seek_bin/seek-planner" --listen 127.0.0.1:0 --metrics off >"$seek_logs/planner.log" 2>&1 &
+  "$seek_bin/seek-planner" --listen 127.0.0.1:0 --metrics off "${seek_planner_tls[@]}" >"$seek_logs/planner.log" 2>&1 &
   seek_children+=($!)
   seek_planner_address=""
   for _ in $(seq 100); do
@@ -37,20 +42,21 @@ seek_start_planner() {
     sleep 0.05
   done
   [[ -n "$seek_planner_address" ]] || seek_fail "seek-planner did not start"
-  "$seek_bin/seekctl" health --server "$seek_planner_address" >/dev/null || seek_fail "seek-planner is not serving"
+  "$seek_bin/seekctl" health --server "$seek_planner_address" "${seek_client_tls[@]}" >/dev/null ||
+    seek_fail "seek-planner is not serving"
 }
 
 # seek_teach NAME DEMO_FOLDER SIM_ARGS...: a teaching campaign over FRI (seek-sim --teach)
 # recorded by seek-agent --record into DEMO_FOLDER.
-# seek-aggregator on loopback DDS (deploy/cyclonedds/loopback.xml) with its store in $1. The
-# fleet is named after this run, so two demos on one machine do not count each other's trials.
+# seek-aggregator on loopback DDS (deploy/cyclonedds/loopback.xml) with its store in $1, in
+# fleet $seek_fleet.
 seek_start_aggregator() {
   local db="$1" traces=()
   [[ -n "${2:-}" ]] && traces=(--traces "$2")
-  seek_fleet="demo-$$"
   seek_dds_config="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../deploy/cyclonedds" && pwd)/loopback.xml"
   "$seek_bin/seek-aggregator" --listen 127.0.0.1:0 --metrics off --db "$db" --fleet "$seek_fleet" \
-    --dds-config "$seek_dds_config" --http 127.0.0.1:0 "${traces[@]}" >"$seek_logs/aggregator.log" 2>&1 &
+    --dds-config "$seek_dds_config" --http 127.0.0.1:0 "${traces[@]}" "${seek_aggregator_tls[@]}" \
+    >"$seek_logs/aggregator.log" 2>&1 &
   seek_children+=($!)
   seek_aggregator_address=""
   for _ in $(seq 100); do
@@ -67,7 +73,7 @@ seek_await_aggregate() {
   local journal="$1" want have=0
   want=$(grep -c '"outcome"' "$journal" || true)
   for _ in $(seq 200); do
-    have=$("$seek_bin/seekctl" stats --server "$seek_aggregator_address" --format json \
+    have=$("$seek_bin/seekctl" stats --server "$seek_aggregator_address" --format json "${seek_client_tls[@]}" \
       | sed -n 's/^ *"trials": *\([0-9]*\).*/\1/p' | tail -1)
     [[ "${have:-0}" -ge "$want" ]] && return 0
     sleep 0.1
@@ -126,6 +132,31 @@ seek_campaign() {
   local sim=$!
   seek_children+=($sim)
   "$seek_bin/seek-agent" --fri-listen "127.0.0.1:$port" --planner "$seek_planner_address" --fri-spin 200 "${agent_args[@]}" \
+    "${seek_agent_tls[@]}" \
     >"$seek_logs/$name-agent.log" 2>&1 || seek_fail "seek-agent ($name) failed"
   wait "$sim" || true  # the pipeline's status is sed's: the trial lines were shown
+}
+
+# seek_secure_fleet PKI_DIR: the fleet's PKI made with deploy/pki/seek-pki (a planner and an
+# aggregator certificate, the robot robot-1, the operator running seekctl) and an access list;
+# sets every program's flags so that each link is authenticated: gRPC over mTLS with the
+# access list, DDS with the fleet's credentials, each outcome signed by robot-1.
+seek_secure_fleet() {
+  local pki="$1" pki_tool
+  pki_tool="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../deploy/pki" && pwd)/seek-pki"
+  "$pki_tool" init "$pki" --fleet "$seek_fleet" >"$seek_logs/pki.log" 2>&1 || seek_fail "seek-pki init failed"
+  for member in server:planner aggregator:aggregator robot:robot-1 client:operator; do
+    "$pki_tool" "${member%%:*}" "$pki" "${member#*:}" >>"$seek_logs/pki.log" 2>&1 ||
+      seek_fail "seek-pki ${member%%:*} ${member#*:} failed (see $seek_logs/pki.log)"
+  done
+  printf '%s\n' "operator  planning statistics admin" "robot-*   planning statistics" >"$pki/access.list"
+  local m="$pki/members"
+  seek_planner_tls=(--tls-cert "$m/planner/cert.pem" --tls-key "$m/planner/key.pem"
+    --tls-client-ca "$m/planner/identity_ca.pem" --access-list "$pki/access.list")
+  seek_aggregator_tls=(--tls-cert "$m/aggregator/cert.pem" --tls-key "$m/aggregator/key.pem"
+    --tls-client-ca "$m/aggregator/identity_ca.pem" --access-list "$pki/access.list"
+    --fleet-credentials "$m/aggregator")
+  seek_client_tls=(--tls-ca "$m/operator/identity_ca.pem" --tls-cert "$m/operator/cert.pem" --tls-key "$m/operator/key.pem")
+  seek_agent_tls=(--robot-id robot-1 --fleet-credentials "$m/robot-1" --planner-tls-ca "$m/robot-1/identity_ca.pem"
+    --planner-tls-cert "$m/robot-1/cert.pem" --planner-tls-key "$m/robot-1/key.pem")
 }

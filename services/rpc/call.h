@@ -60,7 +60,6 @@ grpc::Status handle_call(const CallShell& shell, grpc::ServerContext* context, C
   const auto start = std::chrono::steady_clock::now();
   shell.metrics->record_start(record.method);
   const std::string client = client_identity(*context);
-  if (!client.empty()) record.details += " client=" + client;
   grpc::Status status = shell.access ? shell.access->check(client, record.call_class, record.method)
                                      : grpc::Status::OK;
   if (status.ok()) {
@@ -89,10 +88,10 @@ grpc::Status handle_call(const CallShell& shell, grpc::ServerContext* context, C
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   shell.metrics->record(record.method, status.error_code(), seconds);
   if (!status.ok()) record.reply_bytes = 0;
-  spdlog::info("method={} status={} ms={:.3f} request_bytes={} reply_bytes={}{}{}{}", record.method,
-               status_code_name(status.error_code()), seconds * 1000, record.request_bytes,
-               record.reply_bytes, record.details,
-               status.ok() ? "" : " error=", status.error_message());
+  spdlog::info("method={} status={} ms={:.3f} request_bytes={} reply_bytes={}{}{}{}{}",
+               record.method, status_code_name(status.error_code()), seconds * 1000,
+               record.request_bytes, record.reply_bytes, client.empty() ? "" : " client=", client,
+               record.details, status.ok() ? "" : " error=", status.error_message());
   return status;
 }
 

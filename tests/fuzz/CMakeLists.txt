@@ -7,12 +7,14 @@ endif()
 
 add_custom_target(seek_fuzzers)
 
-# seek_add_fuzzer(name SOURCE file DEPS... SEEDS...): one fuzzer, its corpus seeded afresh at
-# configure time in the build tree, and a 20 s run of it as a test.
+# seek_add_fuzzer(name SOURCE file DEPS... SEEDS... [ARGS...]): one fuzzer, its corpus seeded
+# afresh at configure time in the build tree, and a 20 s run of it (with libFuzzer ARGS) as a
+# test.
 function(seek_add_fuzzer name)
-  cmake_parse_arguments(ARG "" "SOURCE" "DEPS;SEEDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "SOURCE" "DEPS;SEEDS;ARGS" ${ARGN})
   seek_add_executable(${name} NO_INSTALL SOURCES ${ARG_SOURCE} DEPS ${ARG_DEPS})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${name} PRIVATE SEEK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(seek_fuzzers ${name})
 
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/${name}_corpus)
@@ -22,7 +24,8 @@ function(seek_add_fuzzer name)
     file(COPY ${seed} DESTINATION ${corpus})
   endforeach()
   add_test(NAME fuzz.${name}
-           COMMAND ${name} -max_total_time=20 -seed=1 -max_len=4096 -timeout=5 ${corpus})
+           COMMAND ${name} -max_total_time=20 -seed=1 -max_len=4096 -timeout=5 ${ARG_ARGS}
+                   ${corpus})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 120)
 endfunction()
 
@@ -74,3 +77,28 @@ seek_add_fuzzer(dashboard_query_fuzzer
   SOURCE dashboard_query_fuzzer.cpp
   DEPS seek_dashboard_query seek_statistics seek_base seek_proto
   SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/dashboard/query.txt)
+
+# Every gRPC request type, over loopback to the real PlannerServer and AggregatorServer (a
+# SQLite file, a fleet of its own); seeded with one valid request per method. The servers'
+# threads outlive each input, so leaks are not judged per input.
+file(GLOB SEEK_SERVICE_REQUEST_SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/fuzz/service_requests/*)
+seek_add_fuzzer(service_request_fuzzer
+  SOURCE service_request_fuzzer.cpp
+  DEPS seek_planner_server seek_aggregator seek_convert seek_rpc seek_base seek_proto
+  SEEDS ${SEEK_SERVICE_REQUEST_SEEDS}
+  ARGS -timeout=15 -detect_leaks=0)
+
+# A secure fleet's outcome samples through the aggregator's signature check and conversion;
+# the fleet's PKI is made at start with deploy/pki/seek-pki.
+file(GLOB SEEK_OUTCOME_SAMPLE_SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/fuzz/outcome_sample/*)
+seek_add_fuzzer(outcome_sample_fuzzer
+  SOURCE outcome_sample_fuzzer.cpp
+  DEPS seek_telemetry seek_convert seek_base seek_proto
+  SEEDS ${SEEK_OUTCOME_SAMPLE_SEEDS})
+
+# seek-agent's configuration file through read_config and settle.
+seek_add_fuzzer(agent_config_fuzzer
+  SOURCE agent_config_fuzzer.cpp
+  DEPS seek_agent seek_convert seek_learn seek_base seek_proto
+  SEEDS ${PROJECT_SOURCE_DIR}/deploy/agent.example.json
+        ${PROJECT_SOURCE_DIR}/tests/fixtures/fuzz/agent_config/minimal.json)

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -104,8 +105,11 @@ int run(int argc, char** argv) {
   app.add_option("--aggregator", aggregator,
                  "seek-aggregator's gRPC address, to read what it took");
   app.add_option("--aggregator-pid", aggregator_pid, "seek-aggregator's pid, to measure its CPU");
-  std::string members, claimed_robot;
+  std::string members, claimed_robot, latency_file;
   bool forge_acks = false;
+  app.add_option("--latencies", latency_file,
+                 "Also write every acknowledgement latency (s), one per line, to this file (to "
+                 "merge many fleet_load processes)");
   app.add_option("--members", members,
                  "Secure fleet: each simulated robot joins with DIR/<its robot id>, a member "
                  "folder of deploy/pki/seek-pki");
@@ -131,6 +135,8 @@ int run(int argc, char** argv) {
   std::filesystem::create_directories(folder);
   std::mutex mutex;
   std::vector<double> latencies;
+  const auto joined = Clock::now();  // the participants are created below
+  std::optional<double> first_ack;   // s after `joined`
   std::vector<std::unique_ptr<seek::agent::Journal>> journals;
   std::vector<std::unique_ptr<seek::agent::TelemetryPublisher>> publishers;
   for (int i = 0; i < agents; ++i) {
@@ -143,6 +149,7 @@ int run(int argc, char** argv) {
     s.on_acknowledged = [&](const std::string&, double first_published) {
       std::lock_guard lock(mutex);
       latencies.push_back(seek::unix_seconds() - first_published);
+      if (!first_ack) first_ack = std::chrono::duration<double>(Clock::now() - joined).count();
     };
     journals.push_back(std::make_unique<seek::agent::Journal>(s.journal));
     publishers.push_back(std::make_unique<seek::agent::TelemetryPublisher>(s));
@@ -240,6 +247,13 @@ int run(int argc, char** argv) {
         "ms\n",
         1000 * percentile(latencies, 0.5), 1000 * percentile(latencies, 0.99),
         1000 * percentile(latencies, 1.0));
+    if (first_ack) {
+      std::printf("first acknowledgement: %.1f ms after joining the fleet\n", 1000 * *first_ack);
+    }
+    if (!latency_file.empty()) {
+      std::ofstream out(latency_file);
+      for (double latency : latencies) out << latency << '\n';
+    }
   }
   if (stub) {
     const double offered = agents * state_rate * publish_seconds;

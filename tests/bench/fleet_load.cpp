@@ -95,6 +95,11 @@ int run(int argc, char** argv) {
   app.add_option("--state-rate", state_rate, "RobotState per agent per second (10-100)")
       ->capture_default_str();
   app.add_option("--seconds", seconds, "How long to publish")->capture_default_str();
+  double warmup = 0;
+  app.add_option("--warmup", warmup,
+                 "s between joining the fleet and the first outcome, so that the figures are "
+                 "of a fleet already joined")
+      ->capture_default_str();
   app.add_option("--outcome-period", outcome_period, "s between one agent's outcomes")
       ->capture_default_str();
   app.add_option("--ack-timeout", ack_timeout, "s to wait for the last acknowledgements")
@@ -173,6 +178,7 @@ int run(int argc, char** argv) {
       "s\n",
       agents, state_rate, outcome_period, seconds);
 
+  std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
   const std::uint64_t states_before = stub ? states_received(*stub, prefix) : 0;
   const double cpu_before = aggregator_pid ? cpu_seconds(aggregator_pid) : 0;
   const auto start = Clock::now();
@@ -247,7 +253,7 @@ int run(int argc, char** argv) {
         "ms\n",
         1000 * percentile(latencies, 0.5), 1000 * percentile(latencies, 0.99),
         1000 * percentile(latencies, 1.0));
-    if (first_ack) {
+    if (first_ack && warmup == 0) {
       std::printf("first acknowledgement: %.1f ms after joining the fleet\n", 1000 * *first_ack);
     }
     if (!latency_file.empty()) {

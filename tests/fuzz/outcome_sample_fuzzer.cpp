@@ -90,10 +90,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Verdict verdict = fleet->verifier->verify(received);
     const std::string robot_id = seek::telemetry::text_of(received.robot_id);
     // Replaced options that mean the same record keep the signature valid.
-    const bool expected_valid =
-        mode % 4 == 1 && robot_id == "robot-0" &&
-        (mode < 4 || seek::telemetry::signed_bytes(received) ==
-                         seek::telemetry::signed_bytes(sample->sample()));
+    const bool expected_valid = mode % 4 == 1 && robot_id == "robot-0" &&
+                                (mode < 4 || seek::telemetry::signed_bytes(received) ==
+                                                 seek::telemetry::signed_bytes(sample->sample()));
     if ((verdict == Verdict::kValid) != expected_valid)
       fail(std::string("verdict ") + seek::telemetry::verdict_name(verdict) + " for mode " +
            std::to_string(mode) + ", robot '" + robot_id + "'");

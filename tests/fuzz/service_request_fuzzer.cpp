@@ -97,16 +97,16 @@ grpc::Status dispatch(const std::string& method, const std::string& text) {
     return call<StatsRequest, StatsReply>(aggregator, &Aggregator::Stub::GetStats, text);
   if (method == "ListTrials")
     return call<ListTrialsRequest, ListTrialsReply>(aggregator, &Aggregator::Stub::ListTrials,
-                                                     text);
+                                                    text);
   if (method == "ListRobots")
     return call<ListRobotsRequest, ListRobotsReply>(aggregator, &Aggregator::Stub::ListRobots,
-                                                     text);
+                                                    text);
   if (method == "PublishSkill")
     return call<PublishSkillRequest, SkillVersion>(aggregator, &Aggregator::Stub::PublishSkill,
                                                    text);
   if (method == "ListSkills")
     return call<ListSkillsRequest, ListSkillsReply>(aggregator, &Aggregator::Stub::ListSkills,
-                                                     text);
+                                                    text);
   if (method == "GetSkill")
     return call<GetSkillRequest, Skill>(aggregator, &Aggregator::Stub::GetSkill, text);
   return grpc::Status::OK;  // not a method of seek's

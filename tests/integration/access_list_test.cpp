@@ -3,6 +3,7 @@
 
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -33,7 +34,8 @@ constexpr const char* kAccessList =
 class AccessListTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = testing::scratch_directory("AccessList");
+    // ctest runs each test in its own process, in parallel: one folder per process.
+    dir_ = testing::scratch_directory("AccessList." + std::to_string(getpid()));
     pki_ = dir_ + "/pki";
     testing::seek_pki("init", pki_, {"--fleet", "access-test"});
     testing::seek_pki("server", pki_, {"planner"});

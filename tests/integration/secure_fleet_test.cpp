@@ -4,6 +4,7 @@
 // store holds afterwards.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -51,7 +52,8 @@ std::set<std::string> with_prefix(const std::multiset<std::string>& ids, const s
 class SecureFleet : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = testing::scratch_directory("SecureFleet");
+    // ctest runs each test in its own process, in parallel: one folder per process.
+    dir_ = testing::scratch_directory("SecureFleet." + std::to_string(getpid()));
     pki_ = dir_ + "/pki";
     config_ = testing::dds_test_config();
     testing::seek_pki("init", pki_, {"--fleet", kFleet});

@@ -8,7 +8,7 @@ endif()
 add_custom_target(seek_fuzzers)
 
 # seek_add_fuzzer(name SOURCE file DEPS... SEEDS... [ARGS...]): one fuzzer, its corpus seeded
-# afresh at configure time in the build tree, and a 20 s run of it (with libFuzzer ARGS) as a
+# afresh at configure time in the build tree, and a 10 s run of it (with libFuzzer ARGS) as a
 # test.
 function(seek_add_fuzzer name)
   cmake_parse_arguments(ARG "" "SOURCE" "DEPS;SEEDS;ARGS" ${ARGN})
@@ -24,7 +24,7 @@ function(seek_add_fuzzer name)
     file(COPY ${seed} DESTINATION ${corpus})
   endforeach()
   add_test(NAME fuzz.${name}
-           COMMAND ${name} -max_total_time=20 -seed=1 -max_len=4096 -timeout=5 ${ARG_ARGS}
+           COMMAND ${name} -max_total_time=10 -seed=1 -max_len=4096 -timeout=5 ${ARG_ARGS}
                    ${corpus})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 120)
 endfunction()

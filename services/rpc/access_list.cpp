@@ -45,14 +45,10 @@ AccessList AccessList::parse(const std::string& text, const std::string& source)
     Rule rule;
     if (!(words >> rule.identity)) continue;
     const std::string at = source + ":" + std::to_string(number);
-    if (rule.identity.back() == '*') {
-      rule.prefix = true;
-      rule.identity.pop_back();
-      if (rule.identity.find('*') != std::string::npos)
-        throw InputError(at + ": identity", "'*' may only end a prefix, as in robot-*");
-    } else if (rule.identity.find('*') != std::string::npos) {
+    rule.prefix = rule.identity.back() == '*';
+    if (rule.prefix) rule.identity.pop_back();
+    if (rule.identity.find('*') != std::string::npos)
       throw InputError(at + ": identity", "'*' may only end a prefix, as in robot-*");
-    }
     std::string word;
     while (words >> word) {
       bool known = false;

@@ -57,7 +57,7 @@ if(SEEK_BUILD_BENCHMARKS)
   add_dependencies(fleet_process_tests seek-aggregator seek-agent seek-sim fleet_load)
   seek_add_test(shared_store_tests LABEL process
     SOURCES shared_store_test.cpp
-    DEPS seek_test_process seek_test_files seek_test_aggregator_client seek_journal seek_proto gRPC::grpc++)
+    DEPS seek_test_process seek_test_files seek_test_aggregator_client seek_test_journals seek_proto gRPC::grpc++)
   add_dependencies(shared_store_tests seek-aggregator seekctl fleet_load)
   seek_add_test(dashboard_tests LABEL process
     SOURCES dashboard_test.cpp
@@ -65,7 +65,7 @@ if(SEEK_BUILD_BENCHMARKS)
   add_dependencies(dashboard_tests seek-aggregator seek-agent seek-sim seekctl fleet_load)
   seek_add_test(secure_fleet_tests LABEL process
     SOURCES secure_fleet_test.cpp
-    DEPS seek_test_process seek_test_files seek_test_aggregator_client seek_journal seek_proto gRPC::grpc++)
+    DEPS seek_test_process seek_test_files seek_test_aggregator_client seek_test_journals seek_proto gRPC::grpc++)
   add_dependencies(secure_fleet_tests seek-aggregator fleet_load)
 endif()
 

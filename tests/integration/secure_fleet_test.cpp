@@ -11,12 +11,12 @@
 #include <fstream>
 #include <set>
 
-#include "robot_agent/agent/journal.h"
 #include "tests/support/aggregator_client.h"
 #include "tests/support/background_process.h"
 #include "tests/support/dds_config.h"
 #include "tests/support/eventually.h"
 #include "tests/support/fleet_pki.h"
+#include "tests/support/journalled.h"
 #include "tests/support/process.h"
 
 namespace seek {
@@ -30,19 +30,9 @@ using testing::ServiceProcess;
 
 constexpr const char* kFleet = "secure-fleet-test";
 
-std::set<std::string> journalled(const std::string& folder) {
-  std::set<std::string> ids;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    if (entry.path().extension() != ".journal") continue;
-    for (const v1::JournalEntry& e : agent::read_journal(entry.path().string())) {
-      if (e.has_outcome()) ids.insert(e.outcome().trial_id());
-    }
-  }
-  return ids;
-}
-
-std::set<std::string> with_prefix(const std::multiset<std::string>& ids, const std::string& p) {
-  std::set<std::string> out;
+std::multiset<std::string> with_prefix(const std::multiset<std::string>& ids,
+                                       const std::string& p) {
+  std::multiset<std::string> out;
   for (const std::string& id : ids) {
     if (id.rfind(p, 0) == 0) out.insert(id);
   }
@@ -131,7 +121,7 @@ ServiceProcess* SecureFleet::aggregator_ = nullptr;
 TEST_F(SecureFleet, ARobotWithItsOwnCredentialsIsStoredExactlyOnce) {
   const auto result = run_process(secure("robot-", "robot", 2, 20));
   EXPECT_EQ(result.exit_code, 0) << result.out << result.err;  // every outcome acknowledged
-  const std::set<std::string> expected = journalled(dir_ + "/robot");
+  const std::multiset<std::string> expected = testing::journalled_trial_ids(dir_ + "/robot");
   ASSERT_FALSE(expected.empty());
   std::multiset<std::string> ids;
   EXPECT_TRUE(eventually(
@@ -157,19 +147,19 @@ TEST_F(SecureFleet, AParticipantWithoutCredentialsStoresNothingAndCannotAcknowle
   BackgroundProcess real(secure("robot-", "acked-robot", 2, 60, domain), dir_ + "/real.log");
   const auto forger =
       run_process(robot("robot-", "forger", 3, 1, {"--forge-acks", "--dds-domain", "7"}));
-  const std::set<std::string> forged = journalled(dir_ + "/forger");
+  const std::multiset<std::string> forged = testing::journalled_trial_ids(dir_ + "/forger");
   ServiceProcess late({testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--db",
                        dir_ + "/late.db", "--fleet", kFleet, "--dds-domain", "7", "--dds-config",
                        config_, "--fleet-credentials", pki_ + "/members/aggregator"},
                       dir_ + "/late.log");
   EXPECT_EQ(real.wait(), 0) << real.log();  // every outcome acknowledged, by `late`
-  const std::set<std::string> expected = journalled(dir_ + "/acked-robot");
+  const std::multiset<std::string> expected = testing::journalled_trial_ids(dir_ + "/acked-robot");
   ASSERT_FALSE(expected.empty());
   std::multiset<std::string> ids;
   EXPECT_TRUE(eventually(
       [&] {
         ids = testing::stored_trial_ids(late.address());
-        return std::set<std::string>(ids.begin(), ids.end()) == expected;
+        return ids == expected;
       },
       10s, "exactly the real robot's outcomes stored"));
   // The forger published 3 s of trials under robot-0's ids, the robot 2 s: none of the rest.

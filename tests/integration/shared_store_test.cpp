@@ -13,13 +13,13 @@
 #include <set>
 #include <thread>
 
-#include "robot_agent/agent/journal.h"
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "tests/support/aggregator_client.h"
 #include "tests/support/background_process.h"
 #include "tests/support/dds_config.h"
 #include "tests/support/eventually.h"
 #include "tests/support/fleet_pki.h"
+#include "tests/support/journalled.h"
 #include "tests/support/postgres_server.h"
 #include "tests/support/process.h"
 
@@ -69,17 +69,6 @@ std::vector<std::string> load_args(const std::string& folder, int agents, double
           "40"};
 }
 
-std::multiset<std::string> journalled(const std::string& folder) {
-  std::multiset<std::string> ids;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    if (entry.path().extension() != ".journal") continue;
-    for (const v1::JournalEntry& e : agent::read_journal(entry.path().string())) {
-      if (e.has_outcome()) ids.insert(e.outcome().trial_id());
-    }
-  }
-  return ids;
-}
-
 bool healthy(const std::string& address) {
   return testing::run_process({testing::binary("seekctl"), "health", "--server", address,
                                "--service", "seek.v1.Aggregator", "--timeout", "2"})
@@ -114,7 +103,7 @@ TEST_F(SharedStore, KillingOneOfTwoAggregatorsLosesAndDuplicatesNothing) {
 
   // Every outcome acknowledged (fleet_load exits 1 otherwise): after the kill, by the second.
   EXPECT_EQ(load.wait(), 0) << load.log();
-  const std::multiset<std::string> expected = journalled(dir + "/agents");
+  const std::multiset<std::string> expected = testing::journalled_trial_ids(dir + "/agents");
   ASSERT_GT(expected.size(), at_kill + 40) << "outcomes were published after the kill";
   std::multiset<std::string> stored;
   EXPECT_TRUE(
@@ -154,7 +143,8 @@ TEST_F(SharedStore, AnUnreachableServerIsNotServingAndAcknowledgesNothingUntilIt
   EXPECT_TRUE(eventually([&] { return healthy(aggregator.address()); }, 15s, "SERVING again"))
       << aggregator.log();
   EXPECT_EQ(load.wait(), 0) << load.log();  // every outcome acknowledged once stored
-  EXPECT_EQ(testing::stored_trial_ids(aggregator.address()), journalled(dir + "/agents"));
+  EXPECT_EQ(testing::stored_trial_ids(aggregator.address()),
+            testing::journalled_trial_ids(dir + "/agents"));
 }
 
 // The same kill in a secure fleet (deploy/pki/seek-pki credentials): each robot its own
@@ -194,7 +184,7 @@ TEST_F(SharedStore, InASecureFleetKillingOneOfTwoAggregatorsLosesAndDuplicatesNo
   std::multiset<std::string> expected;
   for (auto& robot : robots) EXPECT_EQ(robot->wait(), 0) << robot->log();
   for (const std::string prefix : {"robot-a", "robot-b", "robot-c"}) {
-    const auto ids = journalled(dir + "/" + prefix);
+    const auto ids = testing::journalled_trial_ids(dir + "/" + prefix);
     expected.insert(ids.begin(), ids.end());
   }
   ASSERT_GT(expected.size(), at_kill + 10) << "outcomes were published after the kill";

@@ -16,6 +16,12 @@ namespace {
 constexpr int kJoints = 6;  // x, y, z, rz, rx, ry
 constexpr double kStribeckLever =
     0.05;  // m: the angular Stribeck velocity is the linear one / this
+
+// Static friction at rest falling to sliding friction over the Stribeck velocity; `ratio` is
+// the speed over that velocity.
+double stribeck(double sliding, double breakaway, double ratio) {
+  return sliding + (breakaway - sliding) * std::exp(-ratio * ratio);
+}
 }  // namespace
 
 SimulationCell::SimulationCell(const Scene& scene) : scene_(scene) {
@@ -63,14 +69,25 @@ void SimulationCell::update_friction() {
   // The Stribeck curve as the friction constraint's bound: the constraint can only ever
   // dissipate, so a falling friction cannot feed an oscillation.
   const ToolParameters& tool = scene_.tool;
-  for (int joint = 0; joint < kJoints; ++joint) {
-    const bool translation = joint < 3;
-    const double sliding = translation ? tool.sliding_friction : tool.sliding_friction_rz;
-    const double breakaway = translation ? tool.static_friction : tool.static_friction_rz;
-    const double speed =
-        translation ? tool.stribeck_velocity : tool.stribeck_velocity / kStribeckLever;
-    const double v = data_->qvel[joint] / speed;
-    model_->dof_frictionloss[joint] = sliding + (breakaway - sliding) * std::exp(-v * v);
+  // Translation: one friction on the tool's velocity as a whole. Each axis' bound is the
+  // Stribeck force times that axis' share of the direction of motion, so a sliding tool meets
+  // friction F v/|v| (a cone: an axis that does not move meets none, and a small sideways
+  // correction only the spring and damping). At rest every joint of the arm sticks: each axis
+  // holds up to the static friction (the share blends to 1 below `rest_velocity`).
+  const Eigen::Vector3d v(data_->qvel[0], data_->qvel[1], data_->qvel[2]);
+  const double speed = v.norm();
+  const double magnitude = stribeck(tool.sliding_friction, tool.static_friction,
+                                    speed / tool.stribeck_velocity);
+  const double moving = speed * speed / (speed * speed + tool.rest_velocity * tool.rest_velocity);
+  for (int axis = 0; axis < 3; ++axis) {
+    const double share = speed > 0 ? std::abs(v[axis]) / speed : 0.0;
+    model_->dof_frictionloss[axis] = magnitude * (moving * share + (1 - moving));
+  }
+  // Rotation: each axis its own (the wrist's joints turn one at a time here).
+  for (int joint = 3; joint < kJoints; ++joint) {
+    const double w = data_->qvel[joint] / (tool.stribeck_velocity / kStribeckLever);
+    model_->dof_frictionloss[joint] =
+        stribeck(tool.sliding_friction_rz, tool.static_friction_rz, w);
   }
 }
 
@@ -102,6 +119,13 @@ void SimulationCell::step(const ImpedanceTarget& target, double duration) {
     apply(force, tilt_torque);
     mj_step2(model_, data_);
   }
+}
+
+void SimulationCell::rest(double duration) {
+  const int steps = std::max(1, static_cast<int>(std::lround(duration / model_->opt.timestep)));
+  for (int i = 0; i < kJoints; ++i) data_->qvel[i] = 0;
+  mj_forward(model_, data_);
+  data_->time += steps * model_->opt.timestep;
 }
 
 void SimulationCell::step_with_force(const ToolVector& force, double duration,

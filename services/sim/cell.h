@@ -7,7 +7,9 @@
 // axes), m the tool's apparent mass (inertia for rotations). The law runs between mj_step1 and
 // mj_step2, where MuJoCo expects user forces. The arm's friction acts on top, as MuJoCo's
 // frictionloss constraint whose bound follows the Stribeck curve: static friction at rest,
-// falling to sliding friction over the Stribeck velocity. Gravity is compensated (off).
+// falling to sliding friction over the Stribeck velocity, and, while the tool slides, directed
+// against its translational velocity as a whole (an axis that does not move meets none).
+// Gravity is compensated (off).
 
 #include <Eigen/Core>
 #include <string>
@@ -43,6 +45,10 @@ class SimulationCell {
   void reset(const ToolVector& pose, const Eigen::Vector2d& tilt = Eigen::Vector2d::Zero());
   // Advances by `duration` (a whole number of physics steps) under the impedance law.
   void step(const ImpedanceTarget& target, double duration);
+  // Advances the clock by `duration` with the tool exactly still where it is: a settled
+  // position hold while the robot program waits for the remote, so that how long the remote
+  // takes (wall-clock time in lockstep) never reaches the physics.
+  void rest(double duration);
   // With a hand's force on the tool instead (zero stiffness: gravity-compensation mode), the
   // tilt held upright by `tilt_stiffness`.
   void step_with_force(const ToolVector& force, double duration, double tilt_stiffness = 100);
@@ -61,7 +67,7 @@ class SimulationCell {
 
  private:
   void apply(const ToolVector& force, const Eigen::Vector2d& tilt_torque);
-  void update_friction();  // each joint's friction for its velocity (the Stribeck curve)
+  void update_friction();  // the friction bounds for the velocity (the Stribeck curve)
 
   Scene scene_;
   mjModel_* model_ = nullptr;

@@ -49,17 +49,21 @@ void RobotProgram::begin_move_to_next_start(KrcController& krc) {
   force_.reset();
   trial_time_ = 0;
   deep_time_ = 0;
+  settled_time_ = 0;
   state_ = fri::ProgramState::kIdle;  // moving, then settling; offered once still
   state_time_ = 0;
 }
 
 bool RobotProgram::move_to_start(KrcController& krc) {
   krc.move_hold(move_.at(state_time_));
-  const double still_for = state_time_ - move_.duration();
-  // Still: settled for the settle time, slower than 1 mm/s (or a second past the move's end,
-  // if the arm's friction keeps it creeping).
-  const bool still = krc.cell().velocity().head<3>().norm() < 0.001 || still_for > 1.0;
-  if (still_for < options_.settle_time || !still) return false;
+  const double since_move = state_time_ - move_.duration();
+  // Settled (at the commanded pose within the hold's tolerance, and still) for the settle
+  // time, all in simulated time; or a second past the move's end at the latest.
+  settled_time_ = since_move > 0 && krc.settled() ? settled_time_ + krc.period() : 0;
+  if (settled_time_ < options_.settle_time && since_move <= 1.0) return false;
+  // Offered: the tool rests exactly where it settled until the trial starts, however long
+  // the remote takes to get ready (in lockstep that is the planner's wall-clock time).
+  krc.set_resting(true);
   const ToolVector pose = krc.cell().pose();
   current_.start_offset = {pose[0] - scene_.hole[0], pose[1] - scene_.hole[1],
                            pose[3] - scene_.hole[2]};
@@ -90,6 +94,7 @@ void RobotProgram::track(KrcController& krc) {
 
 void RobotProgram::finish_trial(KrcController& krc, const std::string& override_reason) {
   krc.fri_stop();
+  krc.set_resting(false);
   krc.set_external_force(ToolVector::Zero());
   current_.duration = trial_time_;
   current_.agent_outcome =
@@ -197,6 +202,12 @@ void RobotProgram::tick(KrcController& krc) {
   out.ints[fri::krl::kTrial] = trial_;
   out.ints[fri::krl::kTrials] = options_.trials;
   out.ints[fri::krl::kCampaign] = options_.campaign_id;
+}
+
+void RobotProgram::end_campaign(KrcController& krc) {
+  if (state_ != fri::ProgramState::kTrialRunning) return;
+  finish_trial(krc, "campaign ended");
+  completed_.back().reason = "campaign ended";  // even if seated: the remote had no say
 }
 
 std::vector<TrialTruth> RobotProgram::take_completed() {

@@ -29,7 +29,7 @@ struct CampaignOptions {
   bool northern_half = false;
   double start_rz = 0.0;
   double start_height = 0.0005;         // m above the surface, held until command mode
-  double settle_time = 0.05;            // s held still after the move before offering the trial
+  double settle_time = 0.05;            // s settled (KrcController::settled) before offering
   MoveLimits move;                      // the program's move to each start (program_move.h)
   double good_link_before_start = 0.2;  // s of at least OK link quality before friStart
   double trial_time_limit = 900;        // s of simulated time: the program's own watchdog
@@ -82,6 +82,9 @@ class RobotProgram {
   bool finished() const { return state_ == fri::ProgramState::kStopped; }
   int trial() const { return trial_; }
   fri::ProgramState state() const { return state_; }
+  // The campaign ends now (seek-sim's --duration ran out): a trial under way is finished with
+  // the reason "campaign ended", so that it has a truth line that says so.
+  void end_campaign(KrcController& krc);
   // Trials completed since the last call (for the shell to write and report).
   std::vector<TrialTruth> take_completed();
 
@@ -99,6 +102,7 @@ class RobotProgram {
   double state_time_ = 0;  // s in the current state
   double trial_time_ = 0;  // s in command mode
   double deep_time_ = 0;   // s continuously past the insertion depth
+  double settled_time_ = 0;  // s the hold has been settled at the start
   double deep_since_ = 0;
   bool stopped_by_controller_ = false;  // left command mode on its own; awaiting the remote
   double stopped_at_ = 0;               // trial time it did

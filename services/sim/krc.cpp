@@ -1,16 +1,18 @@
 #include "services/sim/krc.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace seek::sim {
 namespace {
 
-// The KRC's own position hold in monitor mode.
+// The KRC's own position hold in monitor mode: a stiff spring, and integral action (in
+// advance()) that rests the tool where it is told against the arm's static friction.
 ImpedanceTarget hold_target(const ToolVector& pose) {
   ImpedanceTarget t;
   t.setpoint = pose;
-  t.stiffness = {4000, 4000, 4000, 200};
+  t.stiffness = {kHold.stiffness, kHold.stiffness, kHold.stiffness, kHold.stiffness_rz};
   t.damping_ratio = {0.8, 0.8, 0.8, 0.8};
   t.tilt_stiffness = 200;
   t.tilt_damping_ratio = 0.8;
@@ -34,6 +36,7 @@ KrcController::KrcController(SimulationCell& cell, double period, KrcLimits limi
 
 void KrcController::hold_at(const ToolVector& pose) {
   cell_.reset(pose);
+  hold_integral_.setZero();
   commanded_ = pose;
   target_ = hold_target(pose);
 }
@@ -187,13 +190,44 @@ void KrcController::advance(const fri::Command* command, double now) {
     }
   }
   ImpedanceTarget acting = target_;
+  if (state_ == fri::State::kMonitor) {
+    if (resting_) {
+      cell_.rest(period_);
+      return;
+    }
+    integrate_hold();
+    acting.added_wrench += hold_integral_;
+  }
   acting.added_wrench += external_force_;
   cell_.step(acting, period_);
+}
+
+void KrcController::integrate_hold() {
+  // Integral action with a dead band: it stops integrating once the tool is within the
+  // tolerance, so a tool held still by friction there stays still (no hunting).
+  const ToolVector error = commanded_ - cell_.pose();
+  for (int i = 0; i < 4; ++i) {
+    const bool rotation = i == 3;
+    const double tolerance = rotation ? kHold.tolerance_rz : kHold.tolerance;
+    if (std::abs(error[i]) <= tolerance) continue;
+    const double gain = (rotation ? kHold.stiffness_rz : kHold.stiffness) / kHold.integral_time;
+    const double limit = rotation ? kHold.integral_limit_rz : kHold.integral_limit;
+    hold_integral_[i] = std::clamp(hold_integral_[i] + gain * error[i] * period_, -limit, limit);
+  }
+}
+
+bool KrcController::settled() const {
+  const ToolVector error = commanded_ - cell_.pose();
+  return error.head<3>().cwiseAbs().maxCoeff() <= kHold.tolerance &&
+         std::abs(error[3]) <= kHold.tolerance_rz &&
+         cell_.velocity().head<3>().norm() < kHold.settled_speed;
 }
 
 bool KrcController::fri_start() {
   if (state_ != fri::State::kMonitor || quality_ < fri::Quality::kOk) return false;
   state_ = fri::State::kCommand;
+  resting_ = false;
+  hold_integral_.setZero();
   fault_ = fri::ControllerFault::kNone;
   missing_time_ = 0;
   commanded_step_.setZero();
@@ -207,6 +241,7 @@ void KrcController::fri_stop() {
     const ToolVector here = cell_.pose();
     commanded_ = here;
     target_ = hold_target(here);
+    hold_integral_.setZero();
   }
 }
 

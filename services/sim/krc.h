@@ -28,6 +28,23 @@
 
 namespace seek::sim {
 
+// The position hold of monitor mode. A KRC holds position with stiff joint servos with integral
+// action and rests where it is told; seek-sim's hold is a stiff spring with integral action
+// that stops integrating within `tolerance` (a fifth of the tightest part's radial clearance,
+// 10 um: services/sim/README.md "The parts"). The spring is stiff enough that the slip after a
+// breakaway, (static - sliding friction) / stiffness = 5 um, does not carry the tool far out of
+// that dead band again (hunting).
+struct HoldParameters {
+  double stiffness = 300000;    // N/m
+  double stiffness_rz = 200;    // Nm/rad
+  double integral_time = 0.05;  // s: the integral matches the spring's force in this time
+  double tolerance = 2e-6;      // m: no integration closer than this
+  double tolerance_rz = 1e-4;   // rad
+  double integral_limit = 10, integral_limit_rz = 1;  // N, Nm: anti-windup
+  double settled_speed = 1e-4;  // m/s: settled when within tolerance and slower than this
+};
+inline constexpr HoldParameters kHold{};
+
 struct KrcLimits {
   double max_step = 0.002;                                 // m of setpoint change per period
   double max_step_rz = 0.02;                               // rad per period
@@ -69,6 +86,11 @@ class KrcController {
   // at a time. Ignored in command mode, where the remote commands.
   void move_hold(const ToolVector& pose);
   const ToolVector& commanded() const { return commanded_; }
+  // Monitor mode: within the hold's tolerance of the commanded pose, and still.
+  bool settled() const;
+  // Monitor mode: the settled tool rests exactly still (SimulationCell::rest) until friStart
+  // or until this is cleared; the robot program sets it while it offers a trial.
+  void set_resting(bool resting) { resting_ = resting; }
   // A force on the tool from outside the controller (a teacher's hand), world axes.
   void set_external_force(const ToolVector& force) { external_force_ = force; }
   fri::State state() const { return state_; }
@@ -88,6 +110,7 @@ class KrcController {
 
  private:
   void drop_to_monitor(fri::ControllerFault fault);
+  void integrate_hold();
   fri::ControllerFault check(const fri::Command& command) const;
 
   SimulationCell& cell_;
@@ -102,6 +125,8 @@ class KrcController {
   std::uint16_t last_sequence_ = 0;
   double good_link_time_ = 0;
   ImpedanceTarget target_;  // what the servo tracks now
+  ToolVector hold_integral_ = ToolVector::Zero();  // monitor mode: the hold's integral force
+  bool resting_ = false;
   ToolVector external_force_ = ToolVector::Zero();
   ToolVector commanded_ = ToolVector::Zero();       // the commanded pose (cmdCartPos)
   ToolVector commanded_step_ = ToolVector::Zero();  // its change over the last answered period

@@ -54,6 +54,47 @@ TEST_F(KrcTest, MonitorModeUntilTheLinkIsGoodAndTheProgramStarts) {
   EXPECT_EQ(last_.robot.control, fri::ControlStrategy::kCartesianImpedance);
 }
 
+TEST_F(KrcTest, ThePositionHoldRestsWhereItIsToldAgainstTheArmsFriction) {
+  // A move of 7.3 mm in monitor mode: the integral action brings the tool to within the hold's
+  // tolerance (2 um, a tenth of the radial clearance of the tightest part, 10 um), where a
+  // spring alone stalls up to the static friction over its stiffness short of it. It stays.
+  krc_.hold_at(ToolVector(0.02, 0.01, 0.003, 0));
+  const ToolVector target(0.0273, 0.0062, 0.0005, 0.05);
+  for (int i = 0; i <= 400; ++i) {
+    const double s = std::min(1.0, i / 400.0);
+    const double blend = s * s * s * (10 - 15 * s + 6 * s * s);  // minimum jerk
+    krc_.move_hold(ToolVector(0.02, 0.01, 0.003, 0) +
+                   blend * (target - ToolVector(0.02, 0.01, 0.003, 0)));
+    run(1);
+  }
+  run(1000);
+  EXPECT_TRUE(krc_.settled());
+  EXPECT_LT((cell_.pose() - target).head<3>().cwiseAbs().maxCoeff(), kHold.tolerance);
+  EXPECT_LT(std::abs(cell_.pose()[3] - target[3]), kHold.tolerance_rz);
+  // It stays there: MuJoCo's soft friction creeps it to the dead band's edge, where the
+  // integral takes it back; no hunting out of twice the band.
+  for (int i = 0; i < 2000; ++i) {
+    run(1);
+    ASSERT_LT((cell_.pose() - target).head<3>().cwiseAbs().maxCoeff(), 2 * kHold.tolerance) << i;
+  }
+}
+
+TEST_F(KrcTest, ARestingToolIsExactlyStillHoweverLongTheRemoteTakes) {
+  krc_.hold_at(ToolVector(0.02, 0.01, 0.003, 0));
+  run(500);
+  ASSERT_TRUE(krc_.settled());
+  krc_.set_resting(true);
+  const ToolVector before = cell_.pose();
+  const double t = cell_.time();
+  run(3000);
+  EXPECT_EQ(cell_.pose(), before);
+  EXPECT_NEAR(cell_.time() - t, 3.0, 1e-9);  // the clock runs on
+  ASSERT_TRUE(krc_.fri_start());              // and command mode moves it again
+  run(1, [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[0] = 20; });
+  run(50);
+  EXPECT_NE(cell_.pose(), before);
+}
+
 TEST_F(KrcTest, CommandsMoveThePegOverTheHoleAndItInserts) {
   krc_.hold_at(ToolVector(0.0025, 0.0, 0.0005, 0));
   run(300);

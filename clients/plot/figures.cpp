@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -383,29 +384,38 @@ std::string success_time_figure(const std::vector<TimedGroup>& groups, const std
   return figure.svg();
 }
 
-std::string catch_map_figure(const std::vector<CatchCell>& cells) {
-  // Panels: force x feed-forward across, stiffness down; curves: speeds.
+std::string catch_map_figure(const std::vector<records::CatchCell>& cells, CatchCurves curves) {
+  // Panels: force x feed-forward across, stiffness down; curves: the chosen dimension.
+  auto curve_of = [curves](const records::CatchCell& c) {
+    return curves == CatchCurves::kSpeed       ? c.speed_mm_s
+           : curves == CatchCurves::kDirection ? c.direction_deg
+                                               : c.angle_deg;
+  };
   std::vector<std::pair<double, bool>> columns;
-  std::vector<double> rows, speeds;
+  std::vector<double> rows, lines;
   double widest = 0.5;
-  for (const CatchCell& c : cells) {
+  for (const records::CatchCell& c : cells) {
     if (std::find(columns.begin(), columns.end(), std::pair{c.force_n, c.feed_forward}) ==
         columns.end())
       columns.emplace_back(c.force_n, c.feed_forward);
     if (std::find(rows.begin(), rows.end(), c.stiffness_n_m) == rows.end())
       rows.push_back(c.stiffness_n_m);
-    if (std::find(speeds.begin(), speeds.end(), c.speed_mm_s) == speeds.end())
-      speeds.push_back(c.speed_mm_s);
+    if (std::find(lines.begin(), lines.end(), curve_of(c)) == lines.end())
+      lines.push_back(curve_of(c));
     widest = std::max(widest, c.offset_mm);
   }
   std::sort(columns.begin(), columns.end());
   std::sort(rows.begin(), rows.end());
-  std::sort(speeds.begin(), speeds.end());
+  std::sort(lines.begin(), lines.end());
+  const char* pooled = curves == CatchCurves::kSpeed       ? "directions and angles pooled"
+                       : curves == CatchCurves::kDirection ? "speeds and angles pooled"
+                                                           : "directions and speeds pooled";
+  const std::string part = cells.empty() ? "" : cells.front().scene + " " + cells.front().part;
   const double width = 230, height = 190, gap_x = 60, gap_y = 80;
   Figure figure(kLeft + static_cast<double>(columns.size()) * (width + gap_x),
                 kTop + static_cast<double>(rows.size()) * (height + gap_y) + 20,
-                "Catch map: P(seated) of a pass over the hole");
-  const double headroom = 1.0 + 0.09 * static_cast<double>(speeds.size());
+                "Catch map (" + part + "): P(seated) of a pass over the hole, " + pooled);
+  const double headroom = 1.0 + 0.09 * static_cast<double>(lines.size());
   for (std::size_t r = 0; r < rows.size(); ++r) {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       char title[96];
@@ -415,24 +425,24 @@ std::string catch_map_figure(const std::vector<CatchCell>& cells) {
                                       kTop + static_cast<double>(r) * (height + gap_y), width,
                                       height, {0, widest}, {0, headroom}, title,
                                       "offset from the axis (mm)", "P(seated)");
-      for (std::size_t v = 0; v < speeds.size(); ++v) {
-        std::vector<const CatchCell*> line;
-        for (const CatchCell& cell : cells) {
+      for (std::size_t v = 0; v < lines.size(); ++v) {
+        std::map<double, std::pair<int, int>> by_offset;  // offset -> caught, passes
+        for (const records::CatchCell& cell : cells) {
           if (cell.force_n == columns[c].first && cell.feed_forward == columns[c].second &&
-              cell.stiffness_n_m == rows[r] && cell.speed_mm_s == speeds[v])
-            line.push_back(&cell);
+              cell.stiffness_n_m == rows[r] && curve_of(cell) == lines[v]) {
+            by_offset[cell.offset_mm].first += cell.caught;
+            by_offset[cell.offset_mm].second += cell.passes;
+          }
         }
-        std::sort(line.begin(), line.end(), [](const CatchCell* a, const CatchCell* b) {
-          return a->offset_mm < b->offset_mm;
-        });
-        Eigen::VectorXd x(static_cast<Eigen::Index>(line.size())), y(x.size());
-        for (std::size_t i = 0; i < line.size(); ++i) {
-          x[static_cast<Eigen::Index>(i)] = line[i]->offset_mm;
-          y[static_cast<Eigen::Index>(i)] =
-              line[i]->passes ? static_cast<double>(line[i]->caught) / line[i]->passes : 0;
+        Eigen::VectorXd x(static_cast<Eigen::Index>(by_offset.size())), y(x.size());
+        Eigen::Index i = 0;
+        for (const auto& [offset, counts] : by_offset) {
+          x[i] = offset;
+          y[i++] = counts.second ? static_cast<double>(counts.first) / counts.second : 0;
         }
         char label[32];
-        std::snprintf(label, sizeof label, "%.0f mm/s", speeds[v]);
+        std::snprintf(label, sizeof label,
+                      curves == CatchCurves::kSpeed ? "%g mm/s" : "%g deg", lines[v]);
         const Style style{palette(static_cast<int>(v)), 1.8};
         panel.line(x, y, style, r == 0 && c == 0 ? label : "");
         panel.markers(x, y, style, 2.5);

@@ -10,6 +10,7 @@
 #include "services/planner/learn/skill.h"
 #include "services/planner/plan/score.h"
 #include "services/planner/plan/search_plan.h"
+#include "services/records/catch_map_file.h"
 
 namespace seek::plot {
 
@@ -53,14 +54,12 @@ struct TimedGroup {
 // The fraction of each group's trials seated by each time, as step curves.
 std::string success_time_figure(const std::vector<TimedGroup>& groups, const std::string& title);
 
-// One cell of seek-sim's catch map.
-struct CatchCell {
-  double offset_mm = 0, speed_mm_s = 0, force_n = 0, stiffness_n_m = 0;
-  bool feed_forward = false;
-  int passes = 0, caught = 0;
-};
-// P(caught) against the pass's offset from the hole's axis, a curve per speed, a panel per
-// pressing force, stiffness across the motion and feed-forward.
-std::string catch_map_figure(const std::vector<CatchCell>& cells);
+// What the curves of a catch-map figure tell apart.
+enum class CatchCurves { kSpeed, kDirection, kAngle };
+// P(caught) against the pass's offset from the hole's axis (services/records/catch_map_file.h),
+// a panel per pressing force, feed-forward and stiffness across the motion, a curve per speed,
+// direction or tool angle; the passes of the other dimensions pooled.
+std::string catch_map_figure(const std::vector<records::CatchCell>& cells,
+                             CatchCurves curves = CatchCurves::kSpeed);
 
 }  // namespace seek::plot

@@ -10,6 +10,7 @@
 #include "services/base/error.h"
 #include "services/base/files.h"
 #include "services/demonstration/demonstration_csv.h"
+#include "services/records/catch_map_file.h"
 
 namespace seek::cli {
 namespace {
@@ -19,6 +20,7 @@ struct PlotArguments {
   std::vector<std::string> demonstrations;
   std::string skill;
   std::string output;
+  std::string by = "speed";  // catch-map: what the curves tell apart
 };
 
 void write_figure(const std::string& output, const std::string& svg, const std::string& what) {
@@ -59,37 +61,12 @@ void plot_plan(const PlotArguments& args) {
 }
 
 void plot_catch_map(const PlotArguments& args) {
-  const std::string text = read_text_file(args.input);
-  const CsvTable table(text, args.input, "seek-sim --catch-map's columns");
-  const char* names[] = {"offset_mm",    "speed_mm_s", "force_n", "stiffness_n_m",
-                         "feed_forward", "passes",     "caught"};
-  int columns[7];
-  for (int i = 0; i < 7; ++i) {
-    columns[i] = table.find(names[i]);
-    if (columns[i] < 0) {
-      throw InputError(args.input + ":1", std::string("has no column ") + names[i] +
-                                              "; expected the CSV seek-sim --catch-map writes");
-    }
-  }
-  std::vector<plot::CatchCell> cells;
-  for (std::size_t row = 0; row < table.rows(); ++row) {
-    auto number = [&](int i) { return table.number(row, static_cast<std::size_t>(columns[i])); };
-    plot::CatchCell c{number(0),
-                      number(1),
-                      number(2),
-                      number(3),
-                      number(4) != 0,
-                      static_cast<int>(number(5)),
-                      static_cast<int>(number(6))};
-    if (c.passes < 0 || c.caught < 0 || c.caught > c.passes) {
-      throw InputError(
-          table.where(static_cast<std::ptrdiff_t>(row), static_cast<std::size_t>(columns[6])),
-          "caught must lie in 0..passes");
-    }
-    cells.push_back(c);
-  }
-  if (cells.empty()) throw InputError(args.input, "has no rows; expected a catch map");
-  write_figure(args.output, plot::catch_map_figure(cells), "catch map figure");
+  const std::vector<records::CatchCell> cells =
+      records::parse_catch_map(read_text_file(args.input), args.input);
+  const plot::CatchCurves curves = args.by == "direction" ? plot::CatchCurves::kDirection
+                                   : args.by == "angle"   ? plot::CatchCurves::kAngle
+                                                          : plot::CatchCurves::kSpeed;
+  write_figure(args.output, plot::catch_map_figure(cells, curves), "catch map figure");
 }
 
 void plot_trace(const PlotArguments& args) {
@@ -148,6 +125,12 @@ void add_plot_command(CLI::App& app, Action& run) {
       ->required()
       ->check(CLI::ExistingFile);
   catch_map->add_option("-o,--output", catch_args->output, "SVG file to write")->required();
+  catch_map
+      ->add_option("--by", catch_args->by,
+                   "What the curves tell apart: speed, direction (does the direction of a pass "
+                   "matter?) or angle (the socket's plug turned from the socket)")
+      ->check(CLI::IsMember({"speed", "direction", "angle"}))
+      ->capture_default_str();
   catch_map->callback([&run, catch_args] { run = [catch_args] { plot_catch_map(*catch_args); }; });
 }
 

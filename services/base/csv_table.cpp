@@ -44,18 +44,20 @@ std::vector<std::string_view> split_lines(std::string_view text) {
 
 }  // namespace
 
-CsvTable::CsvTable(std::string_view text, std::string source, std::string_view expected_header)
-    : source_(std::move(source)) {
+CsvTable::CsvTable(std::string_view text, std::string source, std::string_view expected_header,
+                   std::size_t lines_before)
+    : source_(std::move(source)), lines_before_(lines_before) {
   const std::vector<std::string_view> lines = split_lines(text);
   if (lines.empty() || trim(lines[0]).empty()) {
-    throw InputError(source_ + ":1", "no header row; expected " + std::string(expected_header));
+    throw InputError(source_ + ":" + std::to_string(lines_before + 1),
+                     "no header row; expected " + std::string(expected_header));
   }
   header_ = split_fields(lines[0]);
   size_t last = lines.size();
   while (last > 1 && trim(lines[last - 1]).empty()) --last;
   rows_.reserve(last - 1);
   for (size_t r = 1; r < last; ++r) {
-    const std::string where = source_ + ":" + std::to_string(r + 1);
+    const std::string where = source_ + ":" + std::to_string(r + 1 + lines_before_);
     if (trim(lines[r]).empty()) {
       throw InputError(where, "empty line; every row after the header needs " +
                                   std::to_string(header_.size()) + " values");
@@ -96,7 +98,8 @@ int CsvTable::find(std::string_view name) const {
 }
 
 std::string CsvTable::where(std::ptrdiff_t row, std::size_t column, std::string_view name) const {
-  return source_ + ":" + std::to_string(row + 2) + ": column " + std::to_string(column + 1) + " (" +
+  return source_ + ":" + std::to_string(row + 2 + static_cast<std::ptrdiff_t>(lines_before_)) +
+         ": column " + std::to_string(column + 1) + " (" +
          std::string(name) + ")";
 }
 

@@ -14,8 +14,10 @@ class CsvTable {
   // Splits `text` (which must outlive the table); `source` names it in errors. Throws
   // InputError at a missing header (saying `expected_header`), an empty line before the end,
   // or a ragged row.
+  // `lines_before`: lines of the file before `text` (a version line its format reads first),
+  // so that errors name the file's own line numbers.
   CsvTable(std::string_view text, std::string source,
-           std::string_view expected_header = "column names");
+           std::string_view expected_header = "column names", std::size_t lines_before = 0);
 
   const std::string& source() const { return source_; }
   const std::vector<std::string_view>& header() const { return header_; }
@@ -30,10 +32,11 @@ class CsvTable {
   std::string where(std::ptrdiff_t row, std::size_t column) const {
     return where(row, column, header_[column]);
   }
-  std::size_t line_of(std::size_t row) const { return row + 2; }
+  std::size_t line_of(std::size_t row) const { return row + 2 + lines_before_; }
 
  private:
   std::string source_;
+  std::size_t lines_before_ = 0;
   std::vector<std::string_view> header_;
   std::vector<std::vector<std::string_view>> rows_;
 };

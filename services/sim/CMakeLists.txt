@@ -6,6 +6,6 @@ seek_add_library(seek_sim
     program_move.h scene.h
   SOURCES contact.cpp scene.cpp cell.cpp catch_map.cpp krc.cpp program_move.cpp campaign.cpp
     krc_loop.cpp fault_injection.cpp demonstrator.cpp
-  DEPS seek_fri seek_demonstration seek_base Eigen3::Eigen
+  DEPS seek_fri seek_demonstration seek_records seek_base Eigen3::Eigen
   PRIVATE_DEPS mujoco::mujoco)
 seek_add_executable(seek-sim SOURCES main.cpp DEPS seek_sim seek_fri seek_demonstration seek_base seek_proto CLI11::CLI11)

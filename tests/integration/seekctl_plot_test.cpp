@@ -77,20 +77,25 @@ TEST(SeekctlPlot, DrawsTheCatchMapAndNamesABadOne) {
       run_process({binary("seekctl"), "plot", "catch-map", map, "-o", dir + "/catch.svg"});
   ASSERT_EQ(good.exit_code, 0) << good.err;
   EXPECT_THAT(read_file(dir + "/catch.svg"), HasSubstr("P(seated) of a pass over the hole"));
+  const auto by_direction = run_process({binary("seekctl"), "plot", "catch-map", map, "--by",
+                                         "direction", "-o", dir + "/direction.svg"});
+  ASSERT_EQ(by_direction.exit_code, 0) << by_direction.err;
+  EXPECT_THAT(read_file(dir + "/direction.svg"), HasSubstr("22.5 deg"));
   std::ofstream(dir + "/short.csv") << "offset_mm,speed_mm_s\n0,2\n";
-  const auto missing = run_process(
+  const auto unversioned = run_process(
       {binary("seekctl"), "plot", "catch-map", dir + "/short.csv", "-o", dir + "/x.svg"});
-  EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_THAT(missing.err, HasSubstr("short.csv:1"));
-  EXPECT_THAT(missing.err, HasSubstr("force_n"));
+  EXPECT_EQ(unversioned.exit_code, 2);
+  EXPECT_THAT(unversioned.err, HasSubstr("short.csv:1: is not a versioned catch map"));
   std::ofstream(dir + "/over.csv")
-      << "offset_mm,speed_mm_s,force_n,stiffness_n_m,feed_forward,passes,caught,p_caught\n"
-         "0,2,10,300,0,4,5,1.25\n";
+      << "# seek catch map, version 2\n"
+         "scene,part,direction_deg,offset_mm,angle_deg,speed_mm_s,force_n,stiffness_n_m,"
+         "feed_forward,passes,caught,p_caught\n"
+         "peg,h9-d9,0,0,0,2,10,300,0,4,5,1.25\n";
   const auto over = run_process(
       {binary("seekctl"), "plot", "catch-map", dir + "/over.csv", "-o", dir + "/x.svg"});
   EXPECT_EQ(over.exit_code, 2);
-  EXPECT_THAT(over.err, HasSubstr("over.csv:2"));
-  EXPECT_THAT(over.err, HasSubstr("caught must lie in 0..passes"));
+  EXPECT_THAT(over.err, HasSubstr("over.csv:3"));
+  EXPECT_THAT(over.err, HasSubstr("must be a whole number in 0..passes"));
 }
 
 }  // namespace

@@ -4,6 +4,10 @@ seek_add_test(base_tests LABEL unit
           base/files_test.cpp
   DEPS seek_base)
 
+seek_add_test(records_tests LABEL unit
+  SOURCES records/catch_map_file_test.cpp
+  DEPS seek_records seek_base)
+
 seek_add_test(demonstration_tests LABEL unit
   SOURCES demonstration/demonstration_csv_test.cpp
   DEPS seek_demonstration seek_base)

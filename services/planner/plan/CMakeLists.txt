@@ -5,4 +5,4 @@ seek_add_library(seek_plan
   SOURCES density.cpp continuation.cpp sampling.cpp nearest_neighbours.cpp itinerary.cpp savitzky_golay.cpp ergodic_metric.cpp
           time_parameterisation.cpp feed_forward.cpp paths.cpp ergodic.cpp score.cpp planner.cpp
   DEPS seek_learn seek_demonstration seek_base Eigen3::Eigen
-  PRIVATE_DEPS nanoflann::nanoflann NLopt::nlopt)
+  PRIVATE_DEPS seek_records nanoflann::nanoflann NLopt::nlopt)

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <map>
 
-#include "services/base/csv_table.h"
 #include "services/base/error.h"
+#include "services/records/catch_map_file.h"
 
 namespace seek::plan {
 namespace {
@@ -49,49 +49,42 @@ DetectionModel::DetectionModel(std::vector<double> offsets, std::vector<double> 
 
 DetectionModel DetectionModel::from_catch_map(std::string_view csv, const std::string& source,
                                               double force, double stiffness, bool feed_forward) {
-  const CsvTable table(csv, source, "offset_mm,speed_mm_s,force_n,stiffness_n_m,feed_forward,...");
-  const char* names[] = {"offset_mm",     "speed_mm_s",   "force_n",
-                         "stiffness_n_m", "feed_forward", "p_caught"};
-  std::array<std::size_t, 6> column{};
-  for (std::size_t i = 0; i < column.size(); ++i) {
-    const int c = table.find(names[i]);
-    if (c < 0)
-      throw InputError(source + ":1", std::string("no column '") + names[i] +
-                                          "'; expected seek-sim --catch-map output");
-    column[i] = static_cast<std::size_t>(c);
+  const std::vector<records::CatchCell> cells = records::parse_catch_map(csv, source);
+  // The measured force, cross stiffness and tool angle nearest the controller's (angle 0: the
+  // peg's only one, the socket's aligned plug).
+  double best_force = 0, best_stiffness = 0, best_angle = 0;
+  double force_gap = 1e300, stiffness_gap = 1e300, angle_gap = 1e300;
+  for (const records::CatchCell& c : cells) {
+    if (std::abs(c.force_n - force) < force_gap)
+      force_gap = std::abs(c.force_n - force), best_force = c.force_n;
+    if (std::abs(c.stiffness_n_m - stiffness) < stiffness_gap)
+      stiffness_gap = std::abs(c.stiffness_n_m - stiffness), best_stiffness = c.stiffness_n_m;
+    if (std::abs(c.angle_deg) < angle_gap) angle_gap = std::abs(c.angle_deg), best_angle = c.angle_deg;
   }
-  // The measured force and stiffness nearest the controller's.
-  double best_force = 0, best_stiffness = 0, force_gap = 1e300, stiffness_gap = 1e300;
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    const double f = table.number(r, column[2]), k = table.number(r, column[3]);
-    if (std::abs(f - force) < force_gap) force_gap = std::abs(f - force), best_force = f;
-    if (std::abs(k - stiffness) < stiffness_gap)
-      stiffness_gap = std::abs(k - stiffness), best_stiffness = k;
-  }
-  std::map<double, std::map<double, double>> by_speed;  // speed -> offset -> p
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    if (table.number(r, column[2]) != best_force || table.number(r, column[3]) != best_stiffness ||
-        (table.number(r, column[4]) != 0) != feed_forward)
+  // Passes in every direction pooled: the model is a function of offset and speed (the
+  // calibration sheet says how much the direction matters).
+  std::map<double, std::map<double, std::pair<int, int>>> by_speed;  // speed -> offset -> counts
+  for (const records::CatchCell& c : cells) {
+    if (c.force_n != best_force || c.stiffness_n_m != best_stiffness ||
+        c.angle_deg != best_angle || c.feed_forward != feed_forward)
       continue;
-    const double p = table.number(r, column[5]);
-    if (p < 0 || p > 1)
-      throw InputError(table.where(static_cast<std::ptrdiff_t>(r), column[5]), "must be in [0, 1]");
-    by_speed[table.number(r, column[1]) * 1e-3][table.number(r, column[0]) * 1e-3] = p;
+    auto& counts = by_speed[c.speed_mm_s * 1e-3][c.offset_mm * 1e-3];
+    counts.first += c.caught;
+    counts.second += c.passes;
   }
   if (by_speed.empty())
-    throw InputError(source, "has no rows with feed_forward " + std::to_string(feed_forward));
+    throw InputError(source, "has no cells with feed_forward " + std::to_string(feed_forward ? 1 : 0) +
+                                 "; measure them (seek-sim --catch-map)");
   std::vector<double> speeds, offsets;
-  for (const auto& [offset, p] : by_speed.begin()->second) offsets.push_back(offset);
+  for (const auto& [offset, counts] : by_speed.begin()->second) offsets.push_back(offset);
   Eigen::MatrixXd probability(static_cast<Eigen::Index>(by_speed.size()),
                               static_cast<Eigen::Index>(offsets.size()));
   for (const auto& [speed, row] : by_speed) {
-    if (row.size() != offsets.size())
-      throw InputError(source, "the speed " + std::to_string(speed * 1e3) +
-                                   " mm/s does not have every offset the others have");
     const auto i = static_cast<Eigen::Index>(speeds.size());
     speeds.push_back(speed);
     Eigen::Index j = 0;
-    for (const auto& [offset, p] : row) probability(i, j++) = p;
+    for (const auto& [offset, counts] : row)
+      probability(i, j++) = static_cast<double>(counts.first) / counts.second;
   }
   return DetectionModel(offsets, speeds, probability);
 }

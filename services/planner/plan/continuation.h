@@ -30,9 +30,9 @@ class DetectionModel {
   // offsets (m) and speeds (m/s) increasing; probability(speed, offset) in [0, 1].
   DetectionModel(std::vector<double> offsets, std::vector<double> speeds,
                  Eigen::MatrixXd probability);
-  // The rows of seek-sim's catch-map CSV (offset_mm, speed_mm_s, force_n, stiffness_n_m,
-  // feed_forward, passes, caught, p_caught) for the force and cross stiffness nearest those
-  // given and the feed-forward given. Throws InputError naming `source`, the line and column.
+  // seek-sim's catch map (services/records/catch_map_file.h): the cells for the force, cross
+  // stiffness and tool angle nearest those given (angle: nearest 0) and the feed-forward given,
+  // every direction's passes pooled. Throws InputError naming `source`, the line and column.
   static DetectionModel from_catch_map(std::string_view csv, const std::string& source,
                                        double force, double stiffness, bool feed_forward);
 

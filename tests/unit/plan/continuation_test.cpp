@@ -121,6 +121,8 @@ TEST(DetectionModel, ReadsTheCommittedCatchMap) {
   EXPECT_EQ(model.reach(), 0.002);
   EXPECT_THROW(DetectionModel::from_catch_map("offset_mm,speed\n0,1\n", "bad.csv", 10, 300, true),
                InputError);
+  // Every direction's passes pooled: at the axis every pass of every direction seats.
+  EXPECT_GT(model.probability(0.0003, 0.005), model.probability(0.0015, 0.005));
 }
 
 TEST(DensityPlans, TshixSamplesAGridDensityDeterministically) {

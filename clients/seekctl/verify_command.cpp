@@ -70,6 +70,13 @@ struct Pair {
 std::string disagreement(const Pair& p, double force_tolerance) {
   const v1::TrialRecord& r = p.record;
   const v1::TrialTruth& t = p.truth;
+  if (t.reason() == "campaign ended") {
+    // Cut short by seek-sim's --duration: the agent never gave a verdict the program saw, so
+    // only a success the simulator did not see is a disagreement.
+    if (r.success() && !t.inserted())
+      return "the journal says success, the simulator ended the campaign before any seating";
+    return {};
+  }
   if (r.success() != t.inserted()) {
     return std::string("the journal says ") + (r.success() ? "success" : r.outcome()) +
            ", the simulator says " + (t.inserted() ? "seated" : t.reason());

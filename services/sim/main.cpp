@@ -45,6 +45,8 @@ std::string truth_line(const seek::sim::TrialTruth& t, const seek::sim::Scene& s
   m.set_started_within_catch(t.started_within_catch);
   m.set_engagement_depth(scene.engagement_depth);
   m.set_scene(kind);
+  m.set_part(scene.part);
+  m.set_catch_radius(scene.catch_radius);
   m.set_campaign_seed(seed);
   for (int i = 0; i < 3; ++i) m.add_hole(scene.hole[i]);
   for (int i = 0; i < 3; ++i) m.add_start_offset(t.start_offset[i]);
@@ -185,6 +187,15 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->group(scene_group);
+  std::string part_list;
+  for (const seek::sim::PegPart& p : seek::sim::peg_parts())
+    part_list += std::string("\n  ") + p.name + ": " + p.description;
+  app.add_option("--part", scene_parameters.part,
+                 "peg: the part, a declared geometry and friction (services/sim/README.md \"The "
+                 "parts\"); the flags below override its values:" +
+                     part_list)
+      ->capture_default_str()
+      ->group(scene_group);
   seek::sim::PegParameters& peg = scene_parameters.peg;
   app.add_option("--peg-radius", peg.peg_radius, "peg: m")
       ->check(CLI::PositiveNumber)
@@ -229,6 +240,12 @@ int main(int argc, char** argv) {
   app.add_option("--seed", campaign.seed, "Seed of the start offsets")
       ->capture_default_str()
       ->group(campaign_group);
+  std::int64_t campaign_id = -1;
+  app.add_option("--campaign-id", campaign_id,
+                 "The campaign's id on the KRL and in the truth (default: the start time, s); "
+                 "give one to compare two runs' truth files byte for byte")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{2147483647}))
+      ->group(campaign_group);
   app.add_option("--start-centre", start_centre,
                  "Centre of the start region relative to the target, x,y m")
       ->delimiter(',')
@@ -258,12 +275,29 @@ int main(int argc, char** argv) {
   std::string catch_map_output;
   seek::sim::CatchMapOptions catch_map;
   app.add_option("--catch-map", catch_map_output,
-                 "Measure P(caught | offset, speed, force, stiffness) of passes over the hole, "
-                 "print it and write it to this CSV, then exit (seekctl plot catch-map draws it)")
+                 "Measure P(caught | direction, offset, angle, speed, force, stiffness) of passes "
+                 "over the hole (--scene peg with its --part, or socket) into this CSV, then exit "
+                 "(services/records/catch_map_file.h; seekctl plot catch-map draws it)")
       ->group(calibration_group);
-  app.add_option("--catch-passes", catch_map.passes, "Passes per catch-map cell")
+  app.add_option("--catch-passes", catch_map.passes,
+                 "Passes per catch-map cell, each with a longer run-up (default: 4 peg, 3 socket)")
       ->check(CLI::Range(1, 64))
-      ->capture_default_str()
+      ->group(calibration_group);
+  std::vector<double> catch_directions, catch_forces, catch_stiffnesses;
+  app.add_option("--catch-directions", catch_directions,
+                 "Directions of the passes, degrees from x (default: peg 0,22.5,45,180,202.5,225; "
+                 "socket 0,90,180,270)")
+      ->delimiter(',')
+      ->check(CLI::Range(-360.0, 360.0))
+      ->group(calibration_group);
+  app.add_option("--catch-forces", catch_forces, "Pressing forces, N (default: peg 10,20; socket 10)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 150.0))
+      ->group(calibration_group);
+  app.add_option("--catch-stiffnesses", catch_stiffnesses,
+                 "Stiffnesses across the motion, N/m (default: peg 300,1500; socket 300)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 5000.0))
       ->group(calibration_group);
   app.add_option("--threads", catch_map.threads, "Threads measuring the catch map")
       ->check(CLI::Range(1, 64))
@@ -317,6 +351,37 @@ int main(int argc, char** argv) {
   }
 
   scene_parameters.kind = seek::sim::parse_scene_kind(scene_name);
+  if (scene_parameters.kind == seek::sim::SceneKind::kPeg) {
+    // The part's values, then whichever of them a flag set.
+    try {
+      const seek::sim::PegPart& part = seek::sim::peg_part(scene_parameters.part);
+      const seek::sim::PegParameters given = scene_parameters.peg;
+      scene_parameters.peg = part.geometry;
+      bool modified = false;
+      auto keep = [&](const char* flag, double from, double& to) {
+        if (app.count(flag) == 0) return;
+        to = from;
+        modified = true;
+      };
+      keep("--peg-radius", given.peg_radius, scene_parameters.peg.peg_radius);
+      keep("--hole-radius", given.hole_radius, scene_parameters.peg.hole_radius);
+      keep("--peg-chamfer", given.peg_chamfer, scene_parameters.peg.peg_chamfer);
+      keep("--hole-chamfer", given.hole_chamfer, scene_parameters.peg.hole_chamfer);
+      if (app.count("--friction") == 0) {
+        scene_parameters.friction = part.friction;
+      } else if (scene_parameters.friction != part.friction) {
+        modified = true;
+      }
+      if (modified) scene_parameters.part += "-modified";
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "seek-sim: error: %s\n", e.what());
+      return 2;
+    }
+  } else if (app.count("--part")) {
+    std::fprintf(stderr, "seek-sim: error: --part: the socket scene has one part, the Europlug; "
+                         "--part is for --scene peg\n");
+    return 2;
+  }
   scene_parameters.solver.time_constant = 2 * scene_parameters.solver.timestep;
   if (engagement_depth > 0) {
     scene_parameters.peg.engagement_depth = engagement_depth;
@@ -346,30 +411,35 @@ int main(int argc, char** argv) {
 
   // ---- the catch map ----
   if (!catch_map_output.empty()) {
-    if (scene_parameters.kind != seek::sim::SceneKind::kPeg) {
-      std::fprintf(stderr,
-                   "seek-sim: error: --catch-map measures the peg scene; use --scene peg\n");
-      return 2;
-    }
+    const bool socket_scene = scene_parameters.kind == seek::sim::SceneKind::kSocket;
+    seek::sim::CatchMapOptions defaults =
+        socket_scene ? seek::sim::socket_catch_map_options() : seek::sim::CatchMapOptions{};
+    defaults.passes = app.count("--catch-passes") ? catch_map.passes : defaults.passes;
+    defaults.threads = catch_map.threads;
+    defaults.friction = scene_parameters.friction;
+    defaults.part = scene.part;
+    if (!catch_directions.empty()) defaults.directions = catch_directions;
+    if (!catch_forces.empty()) defaults.forces = catch_forces;
+    if (!catch_stiffnesses.empty()) defaults.stiffnesses = catch_stiffnesses;
+    catch_map = defaults;
     const auto started = Clock::now();
-    catch_map.friction = scene_parameters.friction;
-    const std::vector<seek::sim::CatchCell> cells =
+    const std::vector<seek::records::CatchCell> cells =
         seek::sim::measure_catch_map(scene_parameters, catch_map, [&](int done, int total) {
-          if (!quiet && (done % 12 == 0 || done == total)) {
+          if (!quiet && (done % 48 == 0 || done == total)) {
             std::printf("  catch map: %d/%d cells (%.0f s)\n", done, total, seconds_since(started));
             std::fflush(stdout);
           }
         });
-    const std::string csv = seek::sim::catch_map_csv(cells);
+    const std::string csv = seek::records::format_catch_map(cells);
     std::ofstream out(catch_map_output);
     out << csv;
     if (!out) {
       std::fprintf(stderr, "seek-sim: error: could not write %s\n", catch_map_output.c_str());
       return 1;
     }
-    std::printf("%s", csv.c_str());
-    std::printf("seek-sim: catch map of %zu cells x %d passes in %.0f s -> %s\n", cells.size(),
-                catch_map.passes, seconds_since(started), catch_map_output.c_str());
+    std::printf("seek-sim: catch map (%s %s) of %zu cells x %d passes in %.0f s -> %s\n",
+                scene_name.c_str(), scene.part.c_str(), cells.size(), catch_map.passes,
+                seconds_since(started), catch_map_output.c_str());
     return 0;
   }
 
@@ -427,16 +497,18 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   prctl(PR_SET_TIMERSLACK, 1UL);  // wake when asked, not up to 50 us later
 
-  campaign.campaign_id = static_cast<std::int32_t>(std::time(nullptr));
+  campaign.campaign_id =
+      static_cast<std::int32_t>(campaign_id >= 0 ? campaign_id : std::time(nullptr));
   seek::sim::KrcController krc(*cell, period, {}, link_model);
   seek::sim::RobotProgram program(scene, campaign);
   std::ofstream truth;
   if (!output.empty()) truth.open(output + "/truth.jsonl", std::ios::app);
   if (!quiet) {
     std::printf(
-        "seek-sim: %s scene (seated at %.0f mm), streaming FRI to %s every %.1f ms in %s mode; "
-        "%s\n",
-        scene_name.c_str(), scene.engagement_depth * 1000, remote.c_str(), period * 1000,
+        "seek-sim: %s scene, part %s (catch zone %.2f mm, seated at %.0f mm), streaming FRI to "
+        "%s every %.1f ms in %s mode; %s\n",
+        scene_name.c_str(), scene.part.c_str(), scene.catch_radius * 1000,
+        scene.engagement_depth * 1000, remote.c_str(), period * 1000,
         mode.c_str(),
         campaign.trials > 0 ? (std::to_string(campaign.trials) + " trials").c_str()
                             : "trials until stopped");
@@ -489,6 +561,7 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
+  program.end_campaign(krc);
   for (const seek::sim::TrialTruth& t : loop.take_completed()) {
     if (truth.is_open()) truth << truth_line(t, scene, scene_name, campaign.seed) << std::endl;
   }

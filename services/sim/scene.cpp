@@ -104,11 +104,53 @@ std::string document(const SceneParameters& p, const std::string& fixture,
   return out.str();
 }
 
-void require(bool condition, const char* what) {
+void require(bool condition, const std::string& what) {
   if (!condition) throw std::invalid_argument(what);
 }
 
+std::string mm(double metres) {
+  std::ostringstream out;
+  out << metres * 1000 << " mm";
+  return out.str();
+}
+
+PegParameters peg_geometry(double hole_radius, double hole_chamfer) {
+  PegParameters g;
+  g.hole_radius = hole_radius;
+  g.hole_chamfer = hole_chamfer;
+  return g;
+}
+
 }  // namespace
+
+const std::vector<PegPart>& peg_parts() {
+  static const std::vector<PegPart> parts = {
+      {"h9-d9", "loose running fit, 0.10 mm diametral clearance, 0.5 mm x 45 deg hole chamfer",
+       "ISO 286-2 H9/d9 at 10 mm: 0.040-0.112 mm clearance (0.10 at its loose end); edge "
+       "breaks 0.3 mm (peg) and 0.5 mm (hole), ISO 13715",
+       peg_geometry(0.00505, 0.0005), 0.3},
+      {"h7-g6", "locating fit, 0.02 mm diametral clearance, the same edge breaks",
+       "ISO 286-2 H7/g6 at 10 mm: 0.005-0.029 mm clearance (0.02 mid-range); the sliding fit "
+       "of a locating pin",
+       peg_geometry(0.00501, 0.0005), 0.3},
+      {"lead-in", "generous lead-in, 1.0 mm x 45 deg countersink, 0.10 mm clearance",
+       "a 1 mm x 45 deg lead-in chamfer, as design-for-assembly guides ask of insertions "
+       "(Boothroyd, Dewhurst, Knight, Product Design for Manufacture and Assembly, ch. 3); "
+       "H9/d9 clearance",
+       peg_geometry(0.00505, 0.001), 0.3},
+  };
+  return parts;
+}
+
+const PegPart& peg_part(const std::string& name) {
+  std::string known;
+  for (const PegPart& p : peg_parts()) {
+    if (p.name == name) return p;
+    known += (known.empty() ? "" : ", ") + std::string(p.name);
+  }
+  throw std::invalid_argument("--part: '" + name + "' is not a declared part; expected one of " +
+                              known);
+}
 
 SceneKind parse_scene_kind(const std::string& name) {
   if (name == "peg") return SceneKind::kPeg;
@@ -118,11 +160,14 @@ SceneKind parse_scene_kind(const std::string& name) {
 
 Scene build_scene(const SceneParameters& p) {
   require(p.tool.static_friction >= p.tool.sliding_friction && p.tool.sliding_friction >= 0,
-          "tool friction: static friction must be at least the sliding friction, both >= 0");
-  require(p.tool.mass > 0 && p.tool.stribeck_velocity > 0,
-          "tool: mass and Stribeck velocity must be positive");
+          "--sliding-friction: must lie in 0..--static-friction (static friction is at least "
+          "the sliding friction)");
+  require(p.tool.mass > 0 && p.tool.stribeck_velocity > 0 && p.tool.rest_velocity > 0,
+          "tool: mass, Stribeck velocity and rest velocity must be positive");
   require(p.solver.timestep > 0 && p.solver.time_constant >= 2 * p.solver.timestep,
           "solver: the contact time constant must be at least two timesteps");
+  require(p.friction >= 0 && p.friction <= 2,
+          "--friction: must lie in 0..2 (a Coulomb coefficient; steel on steel is 0.1-0.8)");
   Scene scene;
   scene.hole = {p.hole_position.x(), p.hole_position.y(), p.hole_angle};
   scene.home = {p.hole_position.x(), p.hole_position.y(), 0.05, p.hole_angle};
@@ -131,26 +176,52 @@ Scene build_scene(const SceneParameters& p) {
 
   if (p.kind == SceneKind::kPeg) {
     const PegParameters& g = p.peg;
-    require(g.peg_radius > 0 && g.hole_radius > g.peg_radius,
-            "peg: the hole radius must exceed the peg radius (a clearance)");
-    require(g.peg_chamfer >= 0 && g.peg_chamfer < g.peg_radius && g.hole_chamfer >= 0,
-            "peg: chamfers must be >= 0 and the peg's smaller than its radius");
-    require(g.engagement_depth > 0 && g.engagement_depth < g.hole_depth &&
-                g.engagement_depth < g.peg_length,
-            "peg: the engagement depth must be positive and less than hole depth and peg length");
+    require(g.peg_radius > 0, "--peg-radius: must be positive");
+    require(g.hole_radius > g.peg_radius,
+            "--hole-radius: " + mm(g.hole_radius) + " leaves no clearance around the " +
+                mm(g.peg_radius) + " peg radius; the hole must be larger than the peg");
+    require(g.peg_chamfer >= 0 && g.peg_chamfer < g.peg_radius,
+            "--peg-chamfer: " + mm(g.peg_chamfer) + " must lie in 0 up to the peg radius " +
+                mm(g.peg_radius) + " (a chamfer cannot be wider than the peg's end)");
+    // The plate is cut around the hole; its chamfer may not reach beyond the plate's
+    // neighbourhood that the contact model holds (the peg's diameter again around the bore).
+    require(g.hole_chamfer >= 0 && g.hole_chamfer < g.peg_radius,
+            "--hole-chamfer: " + mm(g.hole_chamfer) + " must lie in 0 up to " +
+                mm(g.peg_radius) + " (a chamfer wider than the wall around the hole)");
+    require(g.hole_chamfer < g.hole_depth,
+            "--hole-chamfer: " + mm(g.hole_chamfer) + " is deeper than the hole (" +
+                mm(g.hole_depth) + ")");
+    require(g.engagement_depth > 0 && g.engagement_depth < g.hole_depth,
+            "--engagement-depth: " + mm(g.engagement_depth) + " must be positive and less "
+            "than the hole's depth " + mm(g.hole_depth) + ", or the peg can never seat");
+    require(g.engagement_depth < g.peg_length,
+            "--engagement-depth: " + mm(g.engagement_depth) + " must be less than the peg's "
+            "length " + mm(g.peg_length));
     fixture = plate({{0, 0, g.hole_radius, g.hole_chamfer, g.hole_chamfer, g.hole_depth}});
     tool += pin("peg", 0, g.peg_radius, g.peg_chamfer, g.peg_length);
     scene.engagement_depth = g.engagement_depth;
     scene.hole_radius = g.hole_radius;
     scene.catch_radius = g.hole_radius + g.hole_chamfer - (g.peg_radius - g.peg_chamfer);
     scene.entry_depth = g.hole_chamfer + g.peg_chamfer;
+    scene.part = p.part;
   } else {
     const SocketParameters& g = p.socket;
     require(g.hole_radius_small > g.pin_radius && g.hole_radius_large >= g.hole_radius_small,
             "socket: the holes must be larger than the pins, the second no smaller");
-    require(
-        g.engagement_depth > 0 && g.engagement_depth < g.hole_depth && g.hole_depth < g.pin_length,
-        "socket: engagement depth < hole depth < pin length");
+    require(g.valley_width >= 0 &&
+                2 * (g.hole_radius_large + g.valley_width) < g.pin_spacing,
+            "--valley-width: " + mm(g.valley_width) +
+                " makes the two holes' valleys meet between the pins (" + mm(g.pin_spacing) +
+                " apart); the wall between them would vanish");
+    require(g.valley_depth >= 0 && g.valley_depth < g.hole_depth,
+            "--valley-depth: must lie in 0 up to the holes' depth " + mm(g.hole_depth));
+    require(g.engagement_depth > 0 && g.engagement_depth < g.hole_depth,
+            "--engagement-depth: " + mm(g.engagement_depth) +
+                " must be positive and less than the socket holes' depth " + mm(g.hole_depth) +
+                ", or the plug can never seat");
+    require(g.hole_depth < g.pin_length,
+            "socket: the holes (" + mm(g.hole_depth) + ") must be shallower than the pins are "
+            "long (" + mm(g.pin_length) + "), so the pins bottom out before the plug's body");
     const double half = g.pin_spacing / 2;
     fixture = plate({{-half, 0, g.hole_radius_small, g.valley_width, g.valley_depth, g.hole_depth},
                      {half, 0, g.hole_radius_large, g.valley_width, g.valley_depth, g.hole_depth}});
@@ -175,6 +246,7 @@ Scene build_scene(const SceneParameters& p) {
     scene.catch_radius = g.hole_radius_small + g.valley_width - (g.pin_radius - g.pin_chamfer);
     scene.entry_depth = g.valley_depth + g.pin_chamfer;
     scene.pins = 2;
+    scene.part = "europlug";
   }
   tool += "      <site name=\"tcp\" pos=\"0 0 0\" size=\"0.001\"/>\n";
   scene.mjcf = document(p, fixture, tool);

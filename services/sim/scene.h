@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 namespace seek::sim {
 
@@ -22,12 +23,14 @@ struct ToolParameters {
   double mass = 2.5;            // kg: apparent Cartesian mass at the tool
   double inertia_z = 0.002;     // kg m^2 about the tool axis
   double inertia_tilt = 0.005;  // kg m^2 about the tilt axes through the TCP
-  // Cartesian friction of the arm (joint friction seen at the tool), per translation:
-  // static friction above sliding friction, falling from one to the other over the Stribeck
-  // velocity (a friction the wrist's F/T sensor does not see).
+  // Cartesian friction of the arm (joint friction seen at the tool) on the translation as a
+  // whole: opposing the tool's velocity while it slides, static friction above sliding
+  // friction, falling from one to the other over the Stribeck velocity; at rest each axis sticks
+  // up to the static friction (a friction the wrist's F/T sensor does not see). cell.cpp.
   double static_friction = 3.0;       // N
   double sliding_friction = 1.5;      // N
   double stribeck_velocity = 0.002;   // m/s
+  double rest_velocity = 0.0002;      // m/s below which the arm's joints count as stuck
   double viscous_friction = 30.0;     // N s/m
   double static_friction_rz = 0.05;   // Nm, about z and each tilt axis
   double sliding_friction_rz = 0.03;  // Nm
@@ -72,8 +75,23 @@ struct SolverParameters {
   int iterations = 50;
 };
 
+// A peg-in-hole part as a declared parameter: its geometry and its contact friction, with
+// where they come from (services/sim/README.md "The parts" has the table).
+struct PegPart {
+  const char* name;
+  const char* description;
+  const char* source;
+  PegParameters geometry;
+  double friction;
+};
+// h9-d9 (the default and the paper tables' part), h7-g6, lead-in.
+const std::vector<PegPart>& peg_parts();
+// The part of that name; std::invalid_argument naming the known ones otherwise.
+const PegPart& peg_part(const std::string& name);
+
 struct SceneParameters {
   SceneKind kind = SceneKind::kPeg;
+  std::string part = "h9-d9";  // the peg part's name (the socket is always the Europlug)
   Eigen::Vector2d hole_position{0.0, 0.0};  // m, world x-y of the hole (socket: its centre)
   double hole_angle = 0.0;                  // rad, the socket's orientation about z
   double friction = 0.3;                    // Coulomb friction between tool and fixture
@@ -98,8 +116,12 @@ struct Scene {
   // first measurement reports it, and the program moves from it to the first start.
   Eigen::Vector4d home{0, 0, 0.05, 0};
   ToolParameters tool;
+  std::string part;  // the part's name ("europlug" for the socket)
 };
 
+// Builds the scene; std::invalid_argument naming the field and the reason when the part
+// cannot be built (no clearance, a chamfer wider than the wall it is cut into, an engagement
+// deeper than the hole or the pin, ...).
 Scene build_scene(const SceneParameters& parameters);
 
 // Parses "peg" or "socket"; throws std::invalid_argument otherwise.

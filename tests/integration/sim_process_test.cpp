@@ -227,3 +227,52 @@ TEST(SimProcess, TheFirstPacketIsTheCellsStateAndNoPeriodTeleports) {
 
 }  // namespace
 }  // namespace seek
+
+namespace seek {
+namespace {
+
+// A part that cannot be built is refused at start, naming the field and the reason.
+TEST(SimProcess, APartThatCannotBeBuiltIsRefusedNamingTheField) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string field, reason;
+  };
+  const std::vector<Case> cases = {
+      {{"--hole-radius", "0.0049"}, "--hole-radius", "leaves no clearance"},
+      {{"--peg-chamfer", "0.006"}, "--peg-chamfer", "wider than the peg's end"},
+      {{"--hole-chamfer", "0.0055"}, "--hole-chamfer", "wider than the wall"},
+      {{"--engagement-depth", "0.03"}, "--engagement-depth", "can never seat"},
+      {{"--part", "h11-c11"}, "--part", "expected one of h9-d9, h7-g6, lead-in"},
+      {{"--scene", "socket", "--valley-width", "0.008"}, "--valley-width", "valleys meet"},
+      {{"--scene", "socket", "--part", "h7-g6"}, "--part", "one part, the Europlug"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> argv = {testing::binary("seek-sim"), "--catch-map", "/dev/null"};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    const testing::ProcessResult r = testing::run_process(argv);
+    EXPECT_EQ(r.exit_code, 2) << c.field;
+    EXPECT_THAT(r.err, HasSubstr(c.field)) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.reason)) << r.err;
+  }
+}
+
+// Every trial has a truth line, naming the part: one cut short by --duration says so.
+TEST(SimProcess, ATrialCutShortByTheCampaignsEndHasATruthLineThatSaysSo) {
+  const std::string dir = testing::scratch_directory("SimProcess.CutShort");
+  FriTestRemote remote;
+  SimProcess sim({"--remote", "127.0.0.1:" + std::to_string(remote.port()), "--trials", "0",
+                  "--duration", "3", "--part", "lead-in", "-o", dir, "-q"});
+  enter_command_mode(remote, 1);
+  // Mirror the commanded pose until seek-sim stops sending.
+  while (remote.cycle({}, true, std::chrono::milliseconds(500))) {
+  }
+  EXPECT_EQ(sim.wait(), 0);
+  const std::vector<std::string> truth = read_lines(dir + "/truth.jsonl");
+  ASSERT_EQ(truth.size(), 1u);
+  EXPECT_THAT(truth[0], HasSubstr("\"reason\":\"campaign ended\""));
+  EXPECT_THAT(truth[0], HasSubstr("\"part\":\"lead-in\""));
+  EXPECT_THAT(truth[0], HasSubstr("\"catch_radius\":0.0013"));
+}
+
+}  // namespace
+}  // namespace seek

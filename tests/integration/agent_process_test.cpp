@@ -332,3 +332,41 @@ TEST(AgentProcess, RecordingModeRecordsTheTeacherOverFri) {
 
 }  // namespace
 }  // namespace seek
+
+namespace seek {
+namespace {
+
+// The same seeded lockstep campaign twice, the second while other processes load both cores:
+// the truth files are byte for byte the same (no wall-clock time reaches simulated time: the
+// arm rests still while the agent fetches its plan).
+TEST(AgentProcess, TheSameSeededLockstepCampaignGivesTheSameTruthHoweverBusyTheMachine) {
+  const std::string dir = testing::scratch_directory("AgentProcess.Determinism");
+  const auto planner = start_planner(dir + "/planner.log");
+  auto campaign = [&](const std::string& name) {
+    AgentProcess agent({"--planner", planner->address(), "--skill", skill_file(), "--journal",
+                        dir + "/" + name + ".jsonl", "--samples", "100", "--seed", "5",
+                        "--max-continuations", "0"},
+                       dir + "/" + name + "-agent.log");
+    std::vector<std::string> args =
+        sim_args(agent.fri_port(), 3, 0.0, 0.004, 0.003, dir + "/" + name);
+    args.insert(args.end(), {"--seed", "11", "--campaign-id", "4242", "--answer-timeout", "2"});
+    Process sim(args, dir + "/" + name + "-sim.log");
+    EXPECT_EQ(sim.wait(), 0) << read_file(dir + "/" + name + "-sim.log");
+    EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/" + name + "-agent.log");
+    return read_file(dir + "/" + name + "/truth.jsonl");
+  };
+  const std::string quiet = campaign("quiet");
+  std::vector<std::unique_ptr<Process>> load;
+  for (int i = 0; i < 3; ++i) {
+    load.push_back(std::make_unique<Process>(
+        std::vector<std::string>{"/usr/bin/sha256sum", "/dev/zero"}, dir + "/load.log"));
+  }
+  const std::string busy = campaign("busy");
+  load.clear();
+  ASSERT_FALSE(quiet.empty());
+  EXPECT_EQ(std::count(quiet.begin(), quiet.end(), '\n'), 3);
+  EXPECT_EQ(quiet, busy);
+}
+
+}  // namespace
+}  // namespace seek

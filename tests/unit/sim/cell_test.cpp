@@ -308,6 +308,65 @@ TEST_F(CellTest, AFasterPassSlidesPastMoreOften) {
   EXPECT_GT(caught(0.005), caught(0.02));
 }
 
+// Where the tool's own path runs during a catch-map pass (the map's offset is the commanded
+// line's, as a plan's path is): the tool's offset from the hole's axis across the pass when it
+// is 2 mm short of the axis, and when it starts to drop (1 if it never does); and whether the
+// pass seated.
+struct PassPath {
+  double lateral_before = 1, lateral_at_drop = 1;
+  bool seated = false;
+};
+PassPath pass_path(SimulationCell& cell, double offset, double direction, double force) {
+  const CatchMapOptions o;
+  const double speed = 0.01, stiffness = 300;
+  const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
+  const Eigen::Vector2d across(-along.y(), along.x());
+  const Eigen::Vector2d start = -along * (o.chord / 2) + across * offset;
+  cell.reset(ToolVector(start.x(), start.y(), 0, 0));
+  ImpedanceTarget t;  // as catch_pass commands it, with the feed-forward
+  const double extra = o.stiffness_along - stiffness;
+  t.stiffness = {stiffness + extra * along.x() * along.x(),
+                 stiffness + extra * along.y() * along.y(), o.stiffness_z, o.stiffness_rz};
+  t.damping_ratio = {0.7, 0.7, 0.7, 0.7};
+  t.setpoint = ToolVector(start.x(), start.y(), -force / o.stiffness_z, 0);
+  t.added_wrench.head<2>() = along * (0.3 * force);
+  PassPath path;
+  for (int i = 0; i < 2500; ++i) {
+    t.setpoint.head<2>() = start + along * std::min(i * 0.001 * speed, o.chord);
+    cell.step(t, 0.001);
+    const Eigen::Vector2d at = cell.pose().head<2>();
+    if (path.lateral_before == 1 && at.dot(along) >= -0.002)
+      path.lateral_before = std::abs(at.dot(across));
+    if (path.lateral_at_drop == 1 && cell.pose()[2] < -0.00002) path.lateral_at_drop = at.norm();
+  }
+  path.seated = -cell.pose()[2] >= cell.scene().engagement_depth;
+  return path;
+}
+
+TEST_F(CellTest, AtTwentyNewtonsALineOneMillimetreOffSeatsOnlyOnceTheToolIsInsideTheZone) {
+  // The catch map's 20 N catches at 1.0 mm lie beyond the 0.85 mm geometric catch zone of a
+  // level peg only in the commanded line's offset. In the last millimetre before the axis the
+  // tool moves 0.15-0.2 mm towards it (300 N/m across resists with 0.3 N at 1 mm, and the arm's
+  // friction no longer holds an idle axis), and it starts to drop only inside the zone.
+  SimulationCell& cell = make();
+  const PassPath path = pass_path(cell, 0.001, 0, 20);
+  EXPECT_TRUE(path.seated);
+  EXPECT_GT(path.lateral_before, 0.0009);
+  EXPECT_LT(path.lateral_at_drop, cell.scene().catch_radius);
+}
+
+TEST_F(CellTest, APassAtAnAngleToTheAxesRunsOffItsCommandedLine) {
+  // FRI's Cartesian stiffness is diagonal in the base frame, so stiff-along, compliant-across
+  // can only be projected onto x and y (search_controller.h). Along 0 and 45 degrees the
+  // friction's lag lies along the motion; at 22.5 degrees it shears the tool sideways off the
+  // commanded line (the arm's 1.5 N the feed-forward does not cancel: about 0.7 mm).
+  SimulationCell& cell = make();
+  const double degree = std::numbers::pi / 180;
+  EXPECT_LT(pass_path(cell, 0, 0, 10).lateral_before, 0.0001);
+  EXPECT_LT(pass_path(cell, 0, 45 * degree, 10).lateral_before, 0.0001);
+  EXPECT_GT(pass_path(cell, 0, 22.5 * degree, 10).lateral_before, 0.0003);
+}
+
 TEST_F(CellTest, APegThatEntersTiltedSticksPartwayIn) {
   // Held at 20 mrad by a stiff wrist, the peg wedges between the bore's two sides before the
   // engagement depth (the clearance over the tilt: 0.1 mm / 0.02 = 5 mm of entry); a

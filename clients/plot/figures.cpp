@@ -2,10 +2,10 @@
 
 #include <Eigen/LU>
 #include <algorithm>
-#include <map>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numbers>
 
 #include "clients/plot/svg.h"
@@ -441,8 +441,8 @@ std::string catch_map_figure(const std::vector<records::CatchCell>& cells, Catch
           y[i++] = counts.second ? static_cast<double>(counts.first) / counts.second : 0;
         }
         char label[32];
-        std::snprintf(label, sizeof label,
-                      curves == CatchCurves::kSpeed ? "%g mm/s" : "%g deg", lines[v]);
+        std::snprintf(label, sizeof label, curves == CatchCurves::kSpeed ? "%g mm/s" : "%g deg",
+                      lines[v]);
         const Style style{palette(static_cast<int>(v)), 1.8};
         panel.line(x, y, style, r == 0 && c == 0 ? label : "");
         panel.markers(x, y, style, 2.5);

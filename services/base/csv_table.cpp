@@ -99,8 +99,7 @@ int CsvTable::find(std::string_view name) const {
 
 std::string CsvTable::where(std::ptrdiff_t row, std::size_t column, std::string_view name) const {
   return source_ + ":" + std::to_string(row + 2 + static_cast<std::ptrdiff_t>(lines_before_)) +
-         ": column " + std::to_string(column + 1) + " (" +
-         std::string(name) + ")";
+         ": column " + std::to_string(column + 1) + " (" + std::string(name) + ")";
 }
 
 }  // namespace seek

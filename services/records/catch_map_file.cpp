@@ -15,7 +15,7 @@ namespace {
 
 constexpr std::string_view kVersionLine = "# seek catch map, version ";
 constexpr std::array<const char*, 12> kColumns = {
-    "scene",  "part",          "direction_deg", "offset_mm", "angle_deg", "speed_mm_s",
+    "scene",   "part",          "direction_deg", "offset_mm", "angle_deg", "speed_mm_s",
     "force_n", "stiffness_n_m", "feed_forward",  "passes",    "caught",    "p_caught"};
 
 std::string header() {
@@ -34,8 +34,8 @@ Key key_of(const CatchCell& c) {
 }  // namespace
 
 std::string format_catch_map(const std::vector<CatchCell>& cells) {
-  std::string out = std::string(kVersionLine) + std::to_string(kCatchMapVersion) + "\n" + header() +
-                    "\n";
+  std::string out =
+      std::string(kVersionLine) + std::to_string(kCatchMapVersion) + "\n" + header() + "\n";
   char line[256];
   for (const CatchCell& c : cells) {
     std::snprintf(line, sizeof line, "%s,%s,%.1f,%.3f,%.1f,%.1f,%.1f,%.0f,%d,%d,%d,%.4f\n",
@@ -68,8 +68,8 @@ std::vector<CatchCell> parse_catch_map(std::string_view text, const std::string&
   for (std::size_t i = 0; i < kColumns.size(); ++i) {
     const int c = table.find(kColumns[i]);
     if (c < 0) {
-      throw InputError(source + ":2", std::string("has no column '") + kColumns[i] +
-                                          "'; expected " + header());
+      throw InputError(source + ":2",
+                       std::string("has no column '") + kColumns[i] + "'; expected " + header());
     }
     column[i] = static_cast<std::size_t>(c);
   }
@@ -119,8 +119,8 @@ std::vector<CatchCell> parse_catch_map(std::string_view text, const std::string&
     c.caught = static_cast<int>(caught);
     if (std::abs(p - c.probability()) > 5e-4) throw fail(11, "is not caught / passes");
     if (!seen.insert(key_of(c)).second) throw fail(3, "repeats a cell of an earlier row");
-    const std::array<double, 6> coordinates = {c.direction_deg, c.offset_mm,     c.angle_deg,
-                                               c.speed_mm_s,    c.force_n,       c.stiffness_n_m};
+    const std::array<double, 6> coordinates = {c.direction_deg, c.offset_mm, c.angle_deg,
+                                               c.speed_mm_s,    c.force_n,   c.stiffness_n_m};
     for (std::size_t i = 0; i < values.size(); ++i) values[i].insert(coordinates[i]);
     feed_forward_values.insert(c.feed_forward);
     cells.push_back(std::move(c));
@@ -143,8 +143,8 @@ std::vector<CatchCell> parse_catch_map(std::string_view text, const std::string&
                                 "misses the cell direction %g deg, offset %g mm, angle %g deg, "
                                 "speed %g mm/s, force %g N, stiffness %g N/m, feed-forward %d",
                                 d, b, a, v, f, k, ff ? 1 : 0);
-                  throw InputError(source, std::string(what) +
-                                               "; a catch map is a whole grid (remeasure it)");
+                  throw InputError(
+                      source, std::string(what) + "; a catch map is a whole grid (remeasure it)");
                 }
   }
   return cells;

@@ -99,9 +99,9 @@ class RobotProgram {
   Random random_;
   fri::ProgramState state_ = fri::ProgramState::kIdle;
   int trial_ = 0;
-  double state_time_ = 0;  // s in the current state
-  double trial_time_ = 0;  // s in command mode
-  double deep_time_ = 0;   // s continuously past the insertion depth
+  double state_time_ = 0;    // s in the current state
+  double trial_time_ = 0;    // s in command mode
+  double deep_time_ = 0;     // s continuously past the insertion depth
   double settled_time_ = 0;  // s the hold has been settled at the start
   double deep_since_ = 0;
   bool stopped_by_controller_ = false;  // left command mode on its own; awaiting the remote

@@ -30,8 +30,8 @@ CatchMapOptions socket_catch_map_options() {
 }
 
 bool catch_pass(SimulationCell& cell, const CatchMapOptions& o, double offset, double speed,
-                double force, double stiffness, bool feed_forward, double direction,
-                double run_up, double angle) {
+                double force, double stiffness, bool feed_forward, double direction, double run_up,
+                double angle) {
   const Scene& scene = cell.scene();
   const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
   const Eigen::Vector2d across(-along.y(), along.x());

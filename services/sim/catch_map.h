@@ -23,7 +23,7 @@ namespace seek::sim {
 struct CatchMapOptions {
   std::vector<double> directions{0, 22.5, 45, 180, 202.5, 225};  // degrees from the x axis
   std::vector<double> offsets{0, 0.00025, 0.0005, 0.00075, 0.001, 0.00125, 0.0015, 0.002};  // m
-  std::vector<double> angles{0};                        // degrees (the socket's defaults below)
+  std::vector<double> angles{0};                         // degrees (the socket's defaults below)
   std::vector<double> speeds{0.002, 0.005, 0.01, 0.02};  // m/s
   std::vector<double> forces{10, 20};                    // N
   std::vector<double> stiffnesses{300, 1500};            // N/m across the motion
@@ -37,7 +37,7 @@ struct CatchMapOptions {
   double run_up = 0.00037;        // m added per repeated pass
   double dwell = 0.5;             // s held at the chord's end
   int threads = 2;
-  std::string part;               // the part's name, for the file
+  std::string part;  // the part's name, for the file
 };
 
 // The socket's map: passes along and across the pins, and reversed; offsets out past its

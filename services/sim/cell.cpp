@@ -76,8 +76,8 @@ void SimulationCell::update_friction() {
   // holds up to the static friction (the share blends to 1 below `rest_velocity`).
   const Eigen::Vector3d v(data_->qvel[0], data_->qvel[1], data_->qvel[2]);
   const double speed = v.norm();
-  const double magnitude = stribeck(tool.sliding_friction, tool.static_friction,
-                                    speed / tool.stribeck_velocity);
+  const double magnitude =
+      stribeck(tool.sliding_friction, tool.static_friction, speed / tool.stribeck_velocity);
   const double moving = speed * speed / (speed * speed + tool.rest_velocity * tool.rest_velocity);
   for (int axis = 0; axis < 3; ++axis) {
     const double share = speed > 0 ? std::abs(v[axis]) / speed : 0.0;

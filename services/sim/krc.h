@@ -124,7 +124,7 @@ class KrcController {
   fri::LinkSummary link_summary_;
   std::uint16_t last_sequence_ = 0;
   double good_link_time_ = 0;
-  ImpedanceTarget target_;  // what the servo tracks now
+  ImpedanceTarget target_;                         // what the servo tracks now
   ToolVector hold_integral_ = ToolVector::Zero();  // monitor mode: the hold's integral force
   bool resting_ = false;
   ToolVector external_force_ = ToolVector::Zero();

@@ -290,7 +290,8 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::Range(-360.0, 360.0))
       ->group(calibration_group);
-  app.add_option("--catch-forces", catch_forces, "Pressing forces, N (default: peg 10,20; socket 10)")
+  app.add_option("--catch-forces", catch_forces,
+                 "Pressing forces, N (default: peg 10,20; socket 10)")
       ->delimiter(',')
       ->check(CLI::Range(0.0, 150.0))
       ->group(calibration_group);
@@ -378,8 +379,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   } else if (app.count("--part")) {
-    std::fprintf(stderr, "seek-sim: error: --part: the socket scene has one part, the Europlug; "
-                         "--part is for --scene peg\n");
+    std::fprintf(stderr,
+                 "seek-sim: error: --part: the socket scene has one part, the Europlug; "
+                 "--part is for --scene peg\n");
     return 2;
   }
   scene_parameters.solver.time_constant = 2 * scene_parameters.solver.timestep;
@@ -508,8 +510,7 @@ int main(int argc, char** argv) {
         "seek-sim: %s scene, part %s (catch zone %.2f mm, seated at %.0f mm), streaming FRI to "
         "%s every %.1f ms in %s mode; %s\n",
         scene_name.c_str(), scene.part.c_str(), scene.catch_radius * 1000,
-        scene.engagement_depth * 1000, remote.c_str(), period * 1000,
-        mode.c_str(),
+        scene.engagement_depth * 1000, remote.c_str(), period * 1000, mode.c_str(),
         campaign.trials > 0 ? (std::to_string(campaign.trials) + " trials").c_str()
                             : "trials until stopped");
     std::fflush(stdout);

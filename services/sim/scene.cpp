@@ -186,17 +186,20 @@ Scene build_scene(const SceneParameters& p) {
     // The plate is cut around the hole; its chamfer may not reach beyond the plate's
     // neighbourhood that the contact model holds (the peg's diameter again around the bore).
     require(g.hole_chamfer >= 0 && g.hole_chamfer < g.peg_radius,
-            "--hole-chamfer: " + mm(g.hole_chamfer) + " must lie in 0 up to " +
-                mm(g.peg_radius) + " (a chamfer wider than the wall around the hole)");
-    require(g.hole_chamfer < g.hole_depth,
-            "--hole-chamfer: " + mm(g.hole_chamfer) + " is deeper than the hole (" +
-                mm(g.hole_depth) + ")");
+            "--hole-chamfer: " + mm(g.hole_chamfer) + " must lie in 0 up to " + mm(g.peg_radius) +
+                " (a chamfer wider than the wall around the hole)");
+    require(g.hole_chamfer < g.hole_depth, "--hole-chamfer: " + mm(g.hole_chamfer) +
+                                               " is deeper than the hole (" + mm(g.hole_depth) +
+                                               ")");
     require(g.engagement_depth > 0 && g.engagement_depth < g.hole_depth,
-            "--engagement-depth: " + mm(g.engagement_depth) + " must be positive and less "
-            "than the hole's depth " + mm(g.hole_depth) + ", or the peg can never seat");
-    require(g.engagement_depth < g.peg_length,
-            "--engagement-depth: " + mm(g.engagement_depth) + " must be less than the peg's "
-            "length " + mm(g.peg_length));
+            "--engagement-depth: " + mm(g.engagement_depth) +
+                " must be positive and less "
+                "than the hole's depth " +
+                mm(g.hole_depth) + ", or the peg can never seat");
+    require(g.engagement_depth < g.peg_length, "--engagement-depth: " + mm(g.engagement_depth) +
+                                                   " must be less than the peg's "
+                                                   "length " +
+                                                   mm(g.peg_length));
     fixture = plate({{0, 0, g.hole_radius, g.hole_chamfer, g.hole_chamfer, g.hole_depth}});
     tool += pin("peg", 0, g.peg_radius, g.peg_chamfer, g.peg_length);
     scene.engagement_depth = g.engagement_depth;
@@ -208,8 +211,7 @@ Scene build_scene(const SceneParameters& p) {
     const SocketParameters& g = p.socket;
     require(g.hole_radius_small > g.pin_radius && g.hole_radius_large >= g.hole_radius_small,
             "socket: the holes must be larger than the pins, the second no smaller");
-    require(g.valley_width >= 0 &&
-                2 * (g.hole_radius_large + g.valley_width) < g.pin_spacing,
+    require(g.valley_width >= 0 && 2 * (g.hole_radius_large + g.valley_width) < g.pin_spacing,
             "--valley-width: " + mm(g.valley_width) +
                 " makes the two holes' valleys meet between the pins (" + mm(g.pin_spacing) +
                 " apart); the wall between them would vanish");
@@ -219,9 +221,11 @@ Scene build_scene(const SceneParameters& p) {
             "--engagement-depth: " + mm(g.engagement_depth) +
                 " must be positive and less than the socket holes' depth " + mm(g.hole_depth) +
                 ", or the plug can never seat");
-    require(g.hole_depth < g.pin_length,
-            "socket: the holes (" + mm(g.hole_depth) + ") must be shallower than the pins are "
-            "long (" + mm(g.pin_length) + "), so the pins bottom out before the plug's body");
+    require(g.hole_depth < g.pin_length, "socket: the holes (" + mm(g.hole_depth) +
+                                             ") must be shallower than the pins are "
+                                             "long (" +
+                                             mm(g.pin_length) +
+                                             "), so the pins bottom out before the plug's body");
     const double half = g.pin_spacing / 2;
     fixture = plate({{-half, 0, g.hole_radius_small, g.valley_width, g.valley_depth, g.hole_depth},
                      {half, 0, g.hole_radius_large, g.valley_width, g.valley_depth, g.hole_depth}});

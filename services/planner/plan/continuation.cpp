@@ -59,21 +59,23 @@ DetectionModel DetectionModel::from_catch_map(std::string_view csv, const std::s
       force_gap = std::abs(c.force_n - force), best_force = c.force_n;
     if (std::abs(c.stiffness_n_m - stiffness) < stiffness_gap)
       stiffness_gap = std::abs(c.stiffness_n_m - stiffness), best_stiffness = c.stiffness_n_m;
-    if (std::abs(c.angle_deg) < angle_gap) angle_gap = std::abs(c.angle_deg), best_angle = c.angle_deg;
+    if (std::abs(c.angle_deg) < angle_gap)
+      angle_gap = std::abs(c.angle_deg), best_angle = c.angle_deg;
   }
   // Passes in every direction pooled: the model is a function of offset and speed (the
   // calibration sheet says how much the direction matters).
   std::map<double, std::map<double, std::pair<int, int>>> by_speed;  // speed -> offset -> counts
   for (const records::CatchCell& c : cells) {
-    if (c.force_n != best_force || c.stiffness_n_m != best_stiffness ||
-        c.angle_deg != best_angle || c.feed_forward != feed_forward)
+    if (c.force_n != best_force || c.stiffness_n_m != best_stiffness || c.angle_deg != best_angle ||
+        c.feed_forward != feed_forward)
       continue;
     auto& counts = by_speed[c.speed_mm_s * 1e-3][c.offset_mm * 1e-3];
     counts.first += c.caught;
     counts.second += c.passes;
   }
   if (by_speed.empty())
-    throw InputError(source, "has no cells with feed_forward " + std::to_string(feed_forward ? 1 : 0) +
+    throw InputError(source, "has no cells with feed_forward " +
+                                 std::to_string(feed_forward ? 1 : 0) +
                                  "; measure them (seek-sim --catch-map)");
   std::vector<double> speeds, offsets;
   for (const auto& [offset, counts] : by_speed.begin()->second) offsets.push_back(offset);

@@ -89,7 +89,7 @@ TEST_F(KrcTest, ARestingToolIsExactlyStillHoweverLongTheRemoteTakes) {
   run(3000);
   EXPECT_EQ(cell_.pose(), before);
   EXPECT_NEAR(cell_.time() - t, 3.0, 1e-9);  // the clock runs on
-  ASSERT_TRUE(krc_.fri_start());              // and command mode moves it again
+  ASSERT_TRUE(krc_.fri_start());             // and command mode moves it again
   run(1, [](const fri::Measurement&, fri::Command& c) { c.additional_wrench[0] = 20; });
   run(50);
   EXPECT_NE(cell_.pose(), before);

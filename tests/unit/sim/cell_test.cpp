@@ -108,36 +108,32 @@ TEST_F(CellTest, OnceSlidingTheArmNeedsLessForceThanToBreakAway) {
   EXPECT_GT(cell.pose()[0] - shoved, 0.005) << "stopped although above sliding friction";
 }
 
-TEST_F(CellTest, AToolSlidingAlongXMovesSidewaysUnderASmallLateralForce) {
-  // The arm's friction acts on the motion as a whole: while the tool slides along x, a 0.5 N
-  // sideways force (a sixth of the static friction) meets only the damping and moves it. The
-  // same force on a tool at rest (next test) does not.
-  SimulationCell& cell = make();
+// How far a 0.5 N sideways force (a sixth of the static friction) moves the tool in y in a
+// second, while the setpoint drags it along x at 10 mm/s or holds it still.
+double sideways_under_half_a_newton(SimulationCell& cell, bool sliding) {
   const ToolVector start(0.02, 0.0, 0.003, 0.0);
   cell.reset(start);
-  ImpedanceTarget drag;
-  drag.setpoint = start;
-  drag.stiffness = {1500, 0, 2000, 50};
-  drag.damping_ratio = {0.7, 0, 0.7, 0.7};
-  drag.added_wrench = {0, 0.5, 0, 0};
+  ImpedanceTarget target;
+  target.setpoint = start;
+  target.stiffness = {1500, 0, 2000, 50};
+  target.damping_ratio = {0.7, 0, 0.7, 0.7};
+  target.added_wrench = {0, 0.5, 0, 0};
   for (int i = 0; i < 1000; ++i) {
-    drag.setpoint[0] = start[0] + 0.01 * 0.001 * i;  // 10 mm/s
-    cell.step(drag, 0.001);
+    if (sliding) target.setpoint[0] = start[0] + 0.01 * 0.001 * i;
+    cell.step(target, 0.001);
   }
-  EXPECT_GT(cell.pose()[1] - start[1], 0.002) << "sideways, while sliding along x";
+  return cell.pose()[1] - start[1];
+}
+
+TEST_F(CellTest, AToolSlidingAlongXMovesSidewaysUnderASmallLateralForce) {
+  // The arm's friction acts on the motion as a whole: while the tool slides along x, the
+  // sideways force meets only the damping and moves it.
+  EXPECT_GT(sideways_under_half_a_newton(make(), true), 0.002);
 }
 
 TEST_F(CellTest, AToolAtRestHoldsTheSameSmallLateralForce) {
-  SimulationCell& cell = make();
-  const ToolVector start(0.02, 0.0, 0.003, 0.0);
-  cell.reset(start);
-  ImpedanceTarget hold;
-  hold.setpoint = start;
-  hold.stiffness = {1500, 0, 2000, 50};
-  hold.damping_ratio = {0.7, 0, 0.7, 0.7};
-  hold.added_wrench = {0, 0.5, 0, 0};
-  for (int i = 0; i < 1000; ++i) cell.step(hold, 0.001);
-  EXPECT_LT(std::abs(cell.pose()[1] - start[1]), 5e-5) << "at rest every joint sticks";
+  // At rest every joint of the arm sticks.
+  EXPECT_LT(std::abs(sideways_under_half_a_newton(make(), false)), 5e-5);
 }
 
 TEST_F(CellTest, TheWristReadingBalancesThePressAndPenetrationIsFarBelowTheClearance) {

@@ -86,3 +86,32 @@ TEST(SeekctlVerify, MissingAndMalformedTruthAreNamed) {
 
 }  // namespace
 }  // namespace seek
+
+namespace seek {
+namespace {
+
+// A trial seek-sim's --duration cut short: whatever the agent journalled pairs with it, except
+// a success the simulator did not see; it is counted as its own failure class.
+TEST(SeekctlVerify, ATrialTheCampaignsEndCutShortPairsUnlessTheJournalClaimsASeating) {
+  const std::string dir = testing::scratch_directory("SeekctlVerify.CutShort");
+  std::string text = read_text_file(kTruth);
+  const std::size_t line = text.find("{\"trial\":2,");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from, line);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("\"reason\":\"inserted\"", "\"reason\":\"campaign ended\"");
+  replace("\"agent_outcome\":\"success\"", "\"agent_outcome\":\"none\"");
+  write_text_file(dir + "/seated.jsonl", text);
+  const auto seated = verify(kJournal, dir + "/seated.jsonl");
+  EXPECT_EQ(seated.exit_code, 0) << seated.err;  // seated before the end: the journal may say so
+  replace("\"inserted\":true", "\"inserted\":false");
+  write_text_file(dir + "/not-seated.jsonl", text);
+  const auto claimed = verify(kJournal, dir + "/not-seated.jsonl");
+  EXPECT_EQ(claimed.exit_code, 2);
+  EXPECT_THAT(claimed.err, HasSubstr("simulator ended the campaign before any seating"));
+}
+
+}  // namespace
+}  // namespace seek

@@ -163,7 +163,8 @@ int main(int argc, char** argv) {
       ->group(scene_group);
   app.add_option("--hole-angle", scene_parameters.hole_angle, "Socket orientation about z, rad")
       ->group(scene_group);
-  app.add_option("--friction", scene_parameters.friction, "Coulomb friction tool-fixture")
+  app.add_option("--friction", scene_parameters.friction,
+                 "Coulomb friction tool-fixture (default: the part's)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str()
       ->group(scene_group);
@@ -173,7 +174,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->group(scene_group);
   app.add_option("--static-friction", tool.static_friction,
-                 "The arm's static friction per translation at the tool, N")
+                 "The arm's static friction of the translation at the tool, N (while sliding the "
+                 "friction opposes the velocity as a whole; at rest each axis holds this much)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str()
       ->group(scene_group);

@@ -95,7 +95,8 @@ TEST(TrialRunner, AContinuationStartsWhereThePlanEnded) {
   ControlLoop loop(campaign_from(-0.012), settings);
   auto first = straight_plan(ToolVector(0.004, 0, 0, 0), 1.0);  // not far enough
   loop.io.offer(first.get());
-  for (int i = 0; i < 3000 && loop.io.requests < 2; ++i) loop.cycle();
+  // The move to the start, the hold settling at it (to 2 um), the touch and the plan's second.
+  for (int i = 0; i < 6000 && loop.io.requests < 2; ++i) loop.cycle();
   ASSERT_EQ(loop.io.requests, 2);
   EXPECT_EQ(loop.io.last_request.continuation, 1);
   EXPECT_NEAR(loop.io.last_request.start[0], 0.004, 1e-3);  // where it ended, search frame

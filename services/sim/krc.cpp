@@ -202,10 +202,16 @@ void KrcController::advance(const fri::Command* command, double now) {
   cell_.step(acting, period_);
 }
 
+ToolVector KrcController::hold_error() const {
+  ToolVector error = commanded_ - cell_.pose();
+  error[3] = std::remainder(error[3], 2 * std::numbers::pi);  // the short way round
+  return error;
+}
+
 void KrcController::integrate_hold() {
   // Integral action with a dead band: it stops integrating once the tool is within the
   // tolerance, so a tool held still by friction there stays still (no hunting).
-  const ToolVector error = commanded_ - cell_.pose();
+  const ToolVector error = hold_error();
   for (int i = 0; i < 4; ++i) {
     const bool rotation = i == 3;
     const double tolerance = rotation ? kHold.tolerance_rz : kHold.tolerance;
@@ -217,7 +223,7 @@ void KrcController::integrate_hold() {
 }
 
 bool KrcController::settled() const {
-  const ToolVector error = commanded_ - cell_.pose();
+  const ToolVector error = hold_error();
   return error.head<3>().cwiseAbs().maxCoeff() <= kHold.tolerance &&
          std::abs(error[3]) <= kHold.tolerance_rz &&
          cell_.velocity().head<3>().norm() < kHold.settled_speed;

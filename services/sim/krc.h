@@ -111,6 +111,7 @@ class KrcController {
  private:
   void drop_to_monitor(fri::ControllerFault fault);
   void integrate_hold();
+  ToolVector hold_error() const;  // commanded - measured, rz the short way round
   fri::ControllerFault check(const fri::Command& command) const;
 
   SimulationCell& cell_;

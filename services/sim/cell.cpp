@@ -123,8 +123,14 @@ void SimulationCell::step(const ImpedanceTarget& target, double duration) {
 
 void SimulationCell::rest(double duration) {
   const int steps = std::max(1, static_cast<int>(std::lround(duration / model_->opt.timestep)));
-  for (int i = 0; i < kJoints; ++i) data_->qvel[i] = 0;
-  mj_forward(model_, data_);
+  // Stopped once, at the first period of rest; after that the state, and so everything
+  // mj_forward would compute from it, stays as it is.
+  bool moving = false;
+  for (int i = 0; i < kJoints; ++i) moving = moving || data_->qvel[i] != 0;
+  if (moving) {
+    for (int i = 0; i < kJoints; ++i) data_->qvel[i] = 0;
+    mj_forward(model_, data_);
+  }
   data_->time += steps * model_->opt.timestep;
 }
 

@@ -351,16 +351,26 @@ std::string success_figure(const std::vector<SuccessGroup>& groups, const std::s
   return figure.svg();
 }
 
-std::string success_time_figure(const std::vector<TimedGroup>& groups, const std::string& title) {
+std::string success_time_figure(const std::vector<TimedGroup>& groups, const std::string& title,
+                                const std::vector<BoundCurve>& bounds) {
   double longest = 1;
   for (const TimedGroup& g : groups) {
     for (double t : g.times_to_success) longest = std::max(longest, t);
   }
   const Range time{0, longest * 1.05};
   Figure figure(figure_width(1), kFigureHeight, title);
-  Panel& panel = figure.add_panel(panel_left(0), kTop, kPanelWidth, kPanelHeight, time,
-                                  {0, 1.0 + 0.07 * static_cast<double>(groups.size())}, "",
-                                  "time from the trial's start (s)", "fraction seated");
+  Panel& panel =
+      figure.add_panel(panel_left(0), kTop, kPanelWidth, kPanelHeight, time,
+                       {0, 1.0 + 0.07 * static_cast<double>(groups.size() + bounds.size())}, "",
+                       "time from the trial's start (s)", "fraction seated");
+  for (std::size_t i = 0; i < bounds.size(); ++i) {
+    constexpr Eigen::Index kPoints = 200;
+    Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(kPoints, 0, time.hi), y(kPoints);
+    for (Eigen::Index k = 0; k < kPoints; ++k) y[k] = bounds[i].fraction(x[k]);
+    Style style{i == 0 ? kGrey : "#555555", 1.5};
+    style.dashed = true;
+    panel.line(x, y, style, bounds[i].label);
+  }
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const TimedGroup& g = groups[i];
     std::vector<double> times = g.times_to_success;

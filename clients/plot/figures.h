@@ -2,6 +2,7 @@
 // seek's figures, as SVG text: what a skill learned, what a plan will do, and what a trial felt.
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,8 +52,15 @@ struct TimedGroup {
   unsigned trials = 0;
   std::vector<double> times_to_success;  // s, one per success
 };
-// The fraction of each group's trials seated by each time, as step curves.
-std::string success_time_figure(const std::vector<TimedGroup>& groups, const std::string& title);
+// A reference curve of success against time: the bound of optimal search, say.
+struct BoundCurve {
+  std::string label;
+  std::function<double(double)> fraction;  // by time t (s)
+};
+// The fraction of each group's trials seated by each time, as step curves, and the bounds as
+// dashed curves.
+std::string success_time_figure(const std::vector<TimedGroup>& groups, const std::string& title,
+                                const std::vector<BoundCurve>& bounds = {});
 
 // What the curves of a catch-map figure tell apart.
 enum class CatchCurves { kSpeed, kDirection, kAngle };

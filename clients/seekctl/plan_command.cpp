@@ -47,6 +47,11 @@ struct PlanArguments {
   double max_radius = 0;
   double step_length = 0;
   double length = 0;
+  double sweep_width = 0;
+  bool at_sweep_width = false;
+  bool optimal_effort = false;
+  double coverage_mass = 0.99;
+  double coverage_length = 0;
   std::string output;
   bool quiet = false;
   RemoteOptions remote;
@@ -71,7 +76,10 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"ergodic.match_samples", "--match-samples"},
     {"ergodic.steps", "--steps"},
     {"ergodic.iterations", "--iterations"},
-    {"ergodic", "--planner ergodic"}};
+    {"ergodic", "--planner ergodic"},
+    {"sweep_width", "--sweep-width"},
+    {"coverage.mass", "--coverage-mass"},
+    {"coverage.length", "--coverage-length"}};
 
 [[noreturn]] void rethrow_as_option(const InputError& e) {
   const auto option = kOptionOfField.find(e.where());
@@ -96,6 +104,7 @@ plan::PlanRequest request_from(const PlanArguments& args) {
                                                  : plan::SmoothingEdge::kInterp;
     o.resample_by_arc_length = args.arc_length;
     o.solver_kicks = args.kicks;
+    o.at_sweep_width = args.at_sweep_width;
     request.planner = o;
   } else if (kind == PlannerKind::kErgodic) {
     plan::ErgodicOptions o;
@@ -111,9 +120,12 @@ plan::PlanRequest request_from(const PlanArguments& args) {
     o.match_samples = args.match_samples;
     o.steps = args.steps;
     o.iterations = args.iterations;
+    o.optimal_effort = args.optimal_effort;
     request.planner = o;
   } else if (kind == PlannerKind::kSpiral) {
     request.planner = plan::SpiralOptions{args.pitch, args.max_radius};
+  } else if (kind == PlannerKind::kCoverage) {
+    request.planner = plan::CoverageOptions{args.coverage_mass, args.coverage_length};
   } else {
     plan::RandomWalkOptions o;
     o.step_length = args.step_length;
@@ -124,6 +136,7 @@ plan::PlanRequest request_from(const PlanArguments& args) {
   request.feed_forward = !args.no_feed_forward;
   request.include_itinerary = args.include_itinerary;
   request.seed = args.seed;
+  request.sweep_width = args.sweep_width;
   request.start = Eigen::Map<const Eigen::VectorXd>(args.start.data(),
                                                     static_cast<Eigen::Index>(args.start.size()));
   return request;
@@ -138,6 +151,15 @@ void print_summary(const v1::SearchPlan& message, double seconds) {
   if (message.planner() == planner_name(PlannerKind::kTshix))
     std::printf(" (itinerary through the samples %.1f mm)", s.itinerary_length() * 1000);
   std::printf("\n  ergodic metric %.4g against the exploration distribution\n", s.ergodic_metric());
+  if (s.forecast_time_size() > 0) {
+    // The forecast at a quarter, half and the whole of the plan, and the time to half found.
+    const int n = s.forecast_time_size();
+    std::printf(
+        "  at sweep width %.2f mm: P(found) %.2f by %.0f s, %.2f by %.0f s, %.2f by the "
+        "end (%.0f s)\n",
+        message.options().sweep_width() * 1000, s.forecast_found(n / 4), s.forecast_time(n / 4),
+        s.forecast_found(n / 2), s.forecast_time(n / 2), s.covered_mass(), s.forecast_time(n - 1));
+  }
   std::printf("  planned in %.2f ms\n", seconds * 1000);
 }
 
@@ -193,10 +215,13 @@ void run_plan(const PlanArguments& args) {
 void add_plan_command(CLI::App& app, Action& run) {
   auto args = std::make_shared<PlanArguments>();
   CLI::App* plan = app.add_subcommand(
-      "plan", "Plan a search from a skill: TSHIX, or a spiral or random-walk baseline.");
+      "plan",
+      "Plan a search from a skill: TSHIX, ergodic or coverage at a sweep width, or a spiral or "
+      "random-walk baseline.");
   plan->add_option("skill", args->skill, "Skill JSON written by `seekctl fit`")->required();
   plan->add_option("--planner", args->planner,
-                   "tshix or ergodic (the paper's two), spiral or random_walk (baselines)")
+                   "tshix or ergodic (the paper's two), coverage (at --sweep-width), spiral or "
+                   "random_walk (baselines)")
       ->check(CLI::IsMember(planner_names()))
       ->capture_default_str();
   plan->add_option("--seed", args->seed,
@@ -232,6 +257,10 @@ void add_plan_command(CLI::App& app, Action& run) {
   plan->add_option("--kicks", args->kicks,
                    "Itinerary solver budget (iterated local search kicks); 0 = one per sample")
       ->capture_default_str()
+      ->group(tshix);
+  plan->add_flag("--at-sweep-width", args->at_sweep_width,
+                 "Sample as many points as a tour at --sweep-width spacing over the "
+                 "distribution's 90 % ellipse needs, instead of --samples")
       ->group(tshix);
   plan->add_flag("--include-itinerary", args->include_itinerary,
                  "Keep the sampled points and visit order in plan.json (for plots)")
@@ -271,6 +300,26 @@ void add_plan_command(CLI::App& app, Action& run) {
   plan->add_option("--iterations", args->iterations, "Budget: pto iterations or direct evaluations")
       ->capture_default_str()
       ->group(ergodic);
+  plan->add_flag("--optimal-effort", args->optimal_effort,
+                 "Track Stone's optimal search effort at --sweep-width for the path's length, "
+                 "not the distribution itself")
+      ->group(ergodic);
+
+  const std::string search = "Search at a sweep width";
+  plan->add_option("--sweep-width", args->sweep_width,
+                   "m: twice the catch radius at the plan's speed (a seek-sim catch map's); "
+                   "needed by coverage, --at-sweep-width and --optimal-effort, and with it every "
+                   "plan forecasts P(found by t)")
+      ->check(kPositive)
+      ->group(search);
+  plan->add_option("--coverage-mass", args->coverage_mass,
+                   "coverage: the distribution's ellipse of this mass is swept, (0, 1)")
+      ->capture_default_str()
+      ->group(search);
+  plan->add_option("--coverage-length", args->coverage_length,
+                   "coverage: m of path at most; 0 = until --coverage-mass")
+      ->capture_default_str()
+      ->group(search);
 
   const std::string baselines = "Baselines";
   plan->add_option("--pitch", args->pitch, "spiral: m per turn; 0 = from the skill")

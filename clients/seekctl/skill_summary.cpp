@@ -142,6 +142,21 @@ std::string format_skill_summary(const learn::Skill& skill) {
          t.sample_period * 1000, t.speed_median * 1000, t.speed_p10 * 1000, t.speed_p90 * 1000,
          t.moving_speed_median * 1000, t.duration_mean, t.path_length_mean * 1000);
 
+  // Press: what seek-agent presses with by default, and its reflex.
+  const learn::PressStatistics& press = skill.press;
+  if (press.search > 0) {
+    append(out, "\npress: %.1f N on the surface (seek-agent's default press)", press.search);
+    if (press.seat > 0) {
+      append(out, "; %.1f N once dipped into the hole's edge (%u samples)%s", press.seat,
+             press.seat_samples,
+             press.seat > 1.2 * press.search ? ": the reflex presses this hard" : "");
+    }
+    out += "\n";
+  } else {
+    out +=
+        "\npress: not measured (no fz in the demonstrations); seek-agent presses its "
+        "configured controller.pressing_force (default 10 N)\n";
+  }
   out += "\ndemonstrations:\n";
   for (const learn::DemonstrationSummary& d : skill.demonstrations) {
     append(out, "  %-56s %7u samples %8.2f s%s\n", d.name.c_str(), d.samples, d.duration,

@@ -17,12 +17,14 @@
 
 #include "clients/plot/figures.h"
 #include "clients/seekctl/commands.h"
+#include "clients/seekctl/documents.h"
 #include "clients/seekctl/tables.h"
 #include "robot_agent/agent/journal.h"
 #include "seek/v1/campaign.pb.h"
 #include "services/aggregator/statistics.h"
 #include "services/base/error.h"
 #include "services/base/files.h"
+#include "services/planner/plan/optimal_search.h"
 
 namespace seek::cli {
 namespace {
@@ -33,7 +35,43 @@ struct VerifyArguments {
   std::string format = "table";
   std::string curves;            // SVG of success against time
   double force_tolerance = 0.5;  // N between the two peak forces
+  // The bound of optimal search (services/planner/plan/optimal_search.h), drawn and compared
+  // with when a sweep width is given: for holes uniform in the campaign's disc, and under the
+  // skill's prior.
+  double sweep_width_mm = 0;
+  double speed_mm_s = 10;
+  double disc_radius_mm = 0;
+  std::string skill;
 };
+
+// P*(t) of the distributions asked for, each with its name.
+struct Bound {
+  std::string name;
+  plan::OptimalSearchBound bound;
+};
+std::vector<Bound> bounds_of(const VerifyArguments& args) {
+  std::vector<Bound> bounds;
+  if (args.sweep_width_mm <= 0) return bounds;
+  if (args.disc_radius_mm > 0) {
+    char name[96];
+    std::snprintf(name, sizeof name, "holes uniform in %.0f mm", args.disc_radius_mm);
+    bounds.push_back({name, plan::OptimalSearchBound::of_disc(args.disc_radius_mm / 1000)});
+  }
+  if (!args.skill.empty()) {
+    const LoadedSkill skill = load_skill(args.skill);
+    try {
+      bounds.push_back({"the skill's prior",
+                        plan::OptimalSearchBound::of_mixture(skill.skill.exploration.mixture)});
+    } catch (const InputError& e) {
+      throw InputError(args.skill + ": " + e.where(), e.detail());
+    }
+  }
+  if (bounds.empty()) {
+    throw InputError("--sweep-width",
+                     "needs a distribution to bound: --disc-radius (the campaign's) or --skill");
+  }
+  return bounds;
+}
 
 using TrialKey = std::pair<std::int64_t, std::uint32_t>;  // campaign, trial
 
@@ -92,6 +130,35 @@ std::string disagreement(const Pair& p, double force_tolerance) {
                   r.max_force(), t.max_force());
     return text;
   }
+  // Each trigger of the hole-found reflex lies in a dip the simulator saw, and seated exactly
+  // when the tool seated in that dip. The two clocks both start at command mode, a period or
+  // two apart.
+  constexpr double kClockTolerance = 0.02;  // s
+  for (const v1::ReflexTrigger& trigger : r.triggers()) {
+    const v1::Dip* dip = nullptr;
+    for (const v1::Dip& d : t.dips()) {
+      if (trigger.time() >= d.start() - kClockTolerance &&
+          trigger.time() <= d.end() + kClockTolerance) {
+        dip = &d;
+        break;
+      }
+    }
+    char text[200];
+    if (!dip) {
+      std::snprintf(text, sizeof text,
+                    "the reflex triggered at %.3f s, %.2f mm below the contact height, where the "
+                    "simulator saw the tool on the surface",
+                    trigger.time(), 1000 * trigger.depth());
+      return text;
+    }
+    if (trigger.seated() != dip->inserted()) {
+      std::snprintf(text, sizeof text,
+                    "the reflex's trigger at %.3f s %s, the simulator says it %s", trigger.time(),
+                    trigger.seated() ? "seated" : "did not seat",
+                    dip->inserted() ? "seated" : "did not seat");
+      return text;
+    }
+  }
   return {};
 }
 
@@ -104,8 +171,10 @@ std::string rate(unsigned k, unsigned n) {
 
 struct LabelSummary {
   unsigned trials = 0, seated = 0, within_catch = 0, seated_within_catch = 0;
-  std::map<std::string, unsigned> failures;  // truth reason -> count
-  std::vector<double> times;                 // s to success
+  unsigned triggers = 0, seated_triggers = 0;  // the hole-found reflex's
+  std::map<std::string, unsigned> failures;    // truth reason -> count
+  std::vector<double> times;                   // s to success
+  double longest = 0;                          // s, the longest trial (the time limit reached)
 };
 
 std::string failure_text(const LabelSummary& s) {
@@ -118,6 +187,39 @@ std::string failure_text(const LabelSummary& s) {
     text += (text.empty() ? "" : ", ") + reason + " " + std::to_string(n);
   }
   return text.empty() ? "-" : text;
+}
+
+std::string reflex_text(const LabelSummary& s) {
+  if (s.triggers == 0) return "-";
+  return std::to_string(s.triggers) + ": " + std::to_string(s.seated_triggers) + ", " +
+         std::to_string(s.triggers - s.seated_triggers);
+}
+
+// Seated by t over P*(t), at the median time to seat and at the longest trial.
+std::string bound_ratios(const LabelSummary& s, const plan::OptimalSearchBound& bound,
+                         double sweep_rate) {
+  if (s.trials == 0) return "-";
+  auto seated_by = [&](double t) {
+    return static_cast<double>(
+               std::count_if(s.times.begin(), s.times.end(), [t](double x) { return x <= t; })) /
+           s.trials;
+  };
+  auto ratio = [&](double t) {
+    const double best = bound.by(t, sweep_rate);
+    return best > 0 ? seated_by(t) / best : 0.0;
+  };
+  char text[96];
+  if (s.times.empty()) {
+    std::snprintf(text, sizeof text, "- , 0.00 (P* %.2f at %.0f s)",
+                  bound.by(s.longest, sweep_rate), s.longest);
+    return text;
+  }
+  std::vector<double> times = s.times;
+  std::sort(times.begin(), times.end());
+  const double median = aggregate::quantile(times, 0.5);
+  std::snprintf(text, sizeof text, "%.2f, %.2f (P* %.2f at %.0f s)", ratio(median),
+                ratio(s.longest), bound.by(s.longest, sweep_rate), s.longest);
+  return text;
 }
 
 std::string median_time(std::vector<double> times) {
@@ -189,6 +291,9 @@ void run_verify(const VerifyArguments& args) {
     ++s.trials;
     const bool within = p.truth.started_within_catch();
     s.within_catch += within;
+    s.longest = std::max(s.longest, p.record.duration());
+    s.triggers += p.record.reflex_triggers();
+    for (const v1::ReflexTrigger& t : p.record.triggers()) s.seated_triggers += t.seated();
     if (p.truth.inserted()) {
       ++s.seated;
       s.seated_within_catch += within;
@@ -198,15 +303,32 @@ void run_verify(const VerifyArguments& args) {
     }
   }
 
+  const std::vector<Bound> bounds = bounds_of(args);
+  const double sweep_rate = args.sweep_width_mm * args.speed_mm_s * 1e-6;  // m^2/s
   Table table;
-  table.header({"label", "seated", "starts within catch", "seated, other starts",
-                "median s to seat [95 %]", "half seated by s [95 %]", "failures"});
+  std::vector<std::string> header{"label",
+                                  "seated",
+                                  "starts within catch",
+                                  "seated, other starts",
+                                  "median s to seat [95 %]",
+                                  "half seated by s [95 %]",
+                                  "failures",
+                                  "reflex triggers: seated, false"};
+  for (const Bound& b : bounds)
+    header.push_back("seated / P*, at the median and the limit (" + b.name + ")");
+  table.header(header);
   for (const auto& [label, s] : labels) {
-    table.row(
-        {label, rate(s.seated, s.trials),
-         std::to_string(s.within_catch) + " (" + std::to_string(s.seated_within_catch) + " seated)",
-         rate(s.seated - s.seated_within_catch, s.trials - s.within_catch), median_time(s.times),
-         half_seated_by(s.times, s.trials), failure_text(s)});
+    std::vector<std::string> row{
+        label,
+        rate(s.seated, s.trials),
+        std::to_string(s.within_catch) + " (" + std::to_string(s.seated_within_catch) + " seated)",
+        rate(s.seated - s.seated_within_catch, s.trials - s.within_catch),
+        median_time(s.times),
+        half_seated_by(s.times, s.trials),
+        failure_text(s),
+        reflex_text(s)};
+    for (const Bound& b : bounds) row.push_back(bound_ratios(s, b.bound, sweep_rate));
+    table.row(row);
   }
   if (args.format == "csv") {
     std::printf("%s", table.csv().c_str());
@@ -218,7 +340,14 @@ void run_verify(const VerifyArguments& args) {
   if (!args.curves.empty()) {
     std::vector<plot::TimedGroup> groups;
     for (const auto& [label, s] : labels) groups.push_back({label, s.trials, s.times});
-    write_text_file(args.curves, plot::success_time_figure(groups, "Success against time"));
+    std::vector<plot::BoundCurve> curves;
+    for (const Bound& b : bounds) {
+      char name[160];
+      std::snprintf(name, sizeof name, "P*(t), %s, W %.2f mm at %.0f mm/s", b.name.c_str(),
+                    args.sweep_width_mm, args.speed_mm_s);
+      curves.push_back({name, [b, sweep_rate](double t) { return b.bound.by(t, sweep_rate); }});
+    }
+    write_text_file(args.curves, plot::success_time_figure(groups, "Success against time", curves));
   }
 
   if (!problems.empty()) {
@@ -256,6 +385,21 @@ void add_verify_command(CLI::App& app, Action& run) {
                    "N the two peak forces may differ by (or 5 %)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  verify
+      ->add_option("--sweep-width", args->sweep_width_mm,
+                   "mm: twice the catch radius at --speed (the catch map's), for the bound of "
+                   "optimal search P*(t) = M(W v t), drawn on --curves and compared with")
+      ->check(CLI::PositiveNumber);
+  verify->add_option("--speed", args->speed_mm_s, "mm/s the plans search at, for the bound")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  verify
+      ->add_option("--disc-radius", args->disc_radius_mm,
+                   "mm: the campaign's holes lie uniform in a disc this wide about the start "
+                   "(seek-sim --start-radius): bound them")
+      ->check(CLI::PositiveNumber);
+  verify->add_option("--skill", args->skill, "Bound under this skill's prior as well")
+      ->check(CLI::ExistingFile);
   verify->callback([&run, args] { run = [args] { run_verify(*args); }; });
 }
 

@@ -267,6 +267,16 @@ void Agent::handle(const AgentEvent& event) {
   }
   r->set_plan_progress(e.plan_time);
   r->set_skill_family(c.skill_family());
+  r->set_reflex_triggers(static_cast<std::uint32_t>(e.triggers));
+  for (int i = 0; i < std::min(e.triggers, control::kMaxRecordedTriggers); ++i) {
+    const control::ReflexTrigger& t = e.trigger[static_cast<std::size_t>(i)];
+    v1::ReflexTrigger* out = r->add_triggers();
+    out->set_time(t.time);
+    out->set_depth(t.depth);
+    out->set_seated(t.seated);
+    for (double v : plans_ ? plans_->motion_coordinates(t.position) : std::vector<double>{})
+      out->add_position(v);
+  }
   v1::LoopTiming* timing = r->mutable_timing();
   timing->set_cycles(event.timing.cycles);
   timing->set_missed(event.timing.missed);

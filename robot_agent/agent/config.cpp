@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -183,6 +184,18 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
       or_default(t.touch_force(), td.touch_force, 0.1, 30, "trial.touch_force", "N");
   s.trial.touch_travel =
       or_default(t.touch_travel(), td.touch_travel, 0.0005, 0.1, "trial.touch_travel", "m");
+  const v1::ReflexConfig& r = c.reflex();
+  control::ReflexSettings& reflex = s.trial.reflex;
+  reflex.enabled = !r.disabled();
+  const double chamfer = or_default(r.chamfer(), 0.0005, 0.00005, 0.005, "reflex.chamfer", "m");
+  // Deeper than the engagement depth, the trial would already count as seated.
+  reflex.trigger_depth = or_default(r.trigger_depth(), 0.4 * chamfer, 0.00005,
+                                    s.trial.success_depth, "reflex.trigger_depth", "m");
+  reflex.lateral_stiffness = or_default(r.lateral_stiffness(), reflex.lateral_stiffness, 1, 1500,
+                                        "reflex.lateral_stiffness", "N/m");
+  reflex.press_force =
+      or_default(r.press_force(), 0, 0.1, s.trial.force_limit, "reflex.press_force", "N");
+  reflex.seat_time = or_default(r.seat_time(), reflex.seat_time, 0.05, 10, "reflex.seat_time", "s");
   s.trial.recording = !c.record_demonstrations().empty();
   s.trial.recording_period =
       or_default(c.recording_period(), td.recording_period, 0.001, 1, "recording_period", "s");
@@ -224,6 +237,13 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
       throw InputError(source + ": " + e.where(), e.detail());
     }
     s.skill_id = skill->id;
+    // The demonstrators' press, where the configuration leaves it: the press while searching,
+    // and the reflex's when they pressed harder once they felt the hole (within the limits the
+    // configuration would be held to).
+    if (k.pressing_force() == 0 && skill->press.search > 0)
+      s.controller.pressing_force = std::min(skill->press.search, 60.0);
+    if (r.press_force() == 0 && skill->press.seat > 1.2 * s.controller.pressing_force)
+      reflex.press_force = std::min(skill->press.seat, 0.8 * s.trial.force_limit);
     // The plan options are checked against the skill now, not at the first trial.
     try {
       const plan::PlanRequest request = convert::from_proto(c.plan(), "plan");

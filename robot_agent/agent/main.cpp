@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       trace, plan_folder, label;
   int samples = 0, match_samples = 0, max_trials = -1, max_continuations = -1;
   long long seed = -1;
-  bool no_feed_forward = false, realtime = false, constant_stiffness = false,
+  bool no_feed_forward = false, no_reflex = false, realtime = false, constant_stiffness = false,
        walk_unconfined = false;
   app.add_option("-c,--config", config_path,
                  "Configuration file (JSON of seek.v1.AgentConfig, proto/seek/v1/agent.proto)");
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
                  "seek-planner HOST:PORT, several replicas joined by commas (called in turn; a "
                  "failed call goes to the next), or a gRPC target such as dns:///planner:50051 "
                  "resolving to several (balanced round robin); default: plan in-process");
-  double planner_timeout = 0, planner_patience = 0;
+  double planner_timeout = 0, planner_patience = 0, chamfer = 0, sweep_width = 0;
   app.add_option("--planner-timeout", planner_timeout, "s per PlanSearch call (default 10)")
       ->check(CLI::Range(0.01, 3600.0));
   app.add_option("--planner-patience", planner_patience,
@@ -81,6 +81,15 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Base of the per-trial seeds");
   app.add_flag("--no-feed-forward", no_feed_forward,
                "No superposed wrench (the paper's controller analysis)");
+  app.add_option("--sweep-width", sweep_width,
+                 "m: twice the catch radius at the plans' speed; coverage, TSHIX at_sweep_width "
+                 "and optimal-effort ergodic plans need it, every plan then forecasts P(found)");
+  app.add_flag("--no-reflex", no_reflex,
+               "Run every plan to its end without the hole-found reflex (the paper's robot; "
+               "config reflex.disabled)");
+  app.add_option("--chamfer", chamfer,
+                 "m, the hole's edge chamfer: the reflex triggers 0.4 of it below the surface "
+                 "(default 0.0005, h9-d9)");
   app.add_flag("--constant-stiffness", constant_stiffness,
                "The same planar stiffness in every direction");
   app.add_option("--journal", journal, "Outcome journal file (default seek-agent.journal)");
@@ -198,6 +207,8 @@ int main(int argc, char** argv) {
     if (fri_busy_poll) config.set_fri_busy_poll(true);
     if (fri_wake_early > 0) config.set_fri_wake_early_us(fri_wake_early);
     if (constant_stiffness) config.mutable_controller()->set_motion_aligned_stiffness(false);
+    if (no_reflex) config.mutable_reflex()->set_disabled(true);
+    if (chamfer != 0) config.mutable_reflex()->set_chamfer(chamfer);
     if (no_feed_forward) config.mutable_plan()->set_without_feed_forward(true);
     if (const auto kind = seek::planner_kind(planner_type))
       seek::convert::select_planner(*kind, config.mutable_plan());
@@ -223,6 +234,7 @@ int main(int argc, char** argv) {
         plan->mutable_random_walk()->set_match_samples(static_cast<std::uint32_t>(match_samples));
       }
     }
+    if (sweep_width != 0) config.mutable_plan()->set_sweep_width(sweep_width);
     if (walk_unconfined) {
       if (!config.plan().has_random_walk()) {
         throw seek::InputError("--walk-unconfined", "applies to random-walk plans only");

@@ -29,6 +29,8 @@ const char* to_string(Phase phase) {
       return "touching";
     case Phase::kRunning:
       return "running";
+    case Phase::kSeating:
+      return "seating";
     case Phase::kContinuing:
       return "continuing";
     case Phase::kRampDown:
@@ -61,6 +63,7 @@ void TrialRunner::begin_trial(const RobotState& state) {
   outcome_pending_ = true;
   force_.reset();
   continuations_ = 0;
+  reflex_armed_ = true;
   outcome_ = fri::TrialOutcome::kNone;
   phase_time_ = 0;
   if (settings_.recording) {
@@ -123,6 +126,10 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
       phase_ != Phase::kTouching && contact_z_ - state.pose[2] >= settings_.success_depth;
   deep_time_ = seated ? deep_time_ + dt : 0;
   if (deep_time_ >= settings_.success_hold) {
+    // Seated from the last trigger if the tool has not risen out since (seating, or the plan
+    // resumed and dragged it in further).
+    if (record_.triggers > 0 && !reflex_armed_ && record_.triggers <= kMaxRecordedTriggers)
+      record_.trigger[static_cast<std::size_t>(record_.triggers - 1)].seated = true;
     record_.time_to_success = trial_time_;
     record_.found = true;
     record_.found_position = controller_.to_search(state.pose);
@@ -179,6 +186,47 @@ ImpedanceCommand TrialRunner::touching_command(const RobotState& state) {
     finish(fri::TrialOutcome::kNoContact, true);
   }
   return c;
+}
+
+bool TrialRunner::reflex_triggers(const RobotState& state) {
+  const ReflexSettings& reflex = settings_.reflex;
+  if (!reflex.enabled) return false;
+  const double depth = contact_z_ - state.pose[2];
+  // Armed again once the tool is back near the surface: a dip it could not seat into does not
+  // trigger again while the plan drags it out.
+  if (depth < 0.5 * reflex.trigger_depth) reflex_armed_ = true;
+  if (!reflex_armed_ || depth < reflex.trigger_depth) return false;
+  begin_seating(state);
+  return true;
+}
+
+void TrialRunner::begin_seating(const RobotState& state) {
+  const ReflexSettings& reflex = settings_.reflex;
+  if (record_.triggers < kMaxRecordedTriggers) {
+    record_.trigger[static_cast<std::size_t>(record_.triggers)] = {
+        trial_time_, contact_z_ - state.pose[2], false, controller_.to_search(state.pose)};
+  }
+  ++record_.triggers;
+  reflex_armed_ = false;
+  risen_time_ = 0;
+  phase_ = Phase::kSeating;
+  phase_time_ = 0;
+  // Where the tool is, not where the plan was: the setpoint leads the tool by its lag, and
+  // would pull it over the hole. Compliant in the plane, so the chamfer's slope centres it.
+  ImpedanceCommand c = last_command_;
+  c.setpoint.head<2>() = state.pose.head<2>();
+  c.setpoint[3] = state.pose[3];
+  if (reflex.press_force > 0) c.setpoint[2] = contact_z_ - reflex.press_force / c.stiffness[2];
+  c.stiffness[0] = c.stiffness[1] = reflex.lateral_stiffness;
+  c.wrench.setZero();
+  seating_command_ = c;
+}
+
+bool TrialRunner::seating_ends(const RobotState& state, double dt) {
+  const ReflexSettings& reflex = settings_.reflex;
+  const double depth = contact_z_ - state.pose[2];
+  risen_time_ = depth < 0.5 * reflex.trigger_depth ? risen_time_ + dt : 0;
+  return phase_time_ > reflex.seat_time || risen_time_ > reflex.rise_time;
 }
 
 void TrialRunner::connection_lost() {
@@ -271,6 +319,7 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
 
     case Phase::kTouching:
     case Phase::kRunning:
+    case Phase::kSeating:
     case Phase::kContinuing:
       remote = fri::RemoteState::kRunning;
       trial_time_ += dt;
@@ -291,6 +340,15 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
         } else if (io_.planner_gave_up(trial_)) {
           finish(fri::TrialOutcome::kPlanExhausted, true);
         }
+        break;
+      }
+      if (phase_ == Phase::kSeating) {
+        command = seating_command_;
+        if (!seating_ends(state, dt)) break;
+        phase_ = Phase::kRunning;  // not seated: the plan goes on where it paused
+        phase_time_ = 0;
+      } else if (reflex_triggers(state)) {
+        command = seating_command_;
         break;
       }
       command = running_command(dt);
@@ -361,8 +419,8 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
     }
   }
 
-  const bool searching =
-      phase_ == Phase::kTouching || phase_ == Phase::kRunning || phase_ == Phase::kContinuing;
+  const bool searching = phase_ == Phase::kTouching || phase_ == Phase::kRunning ||
+                         phase_ == Phase::kSeating || phase_ == Phase::kContinuing;
   // The rate limit counts from the setpoint the controller holds, not the last one sent: after
   // answers it missed (bridged by holding or extrapolating) the two differ, and a step from the
   // agent's own would be a jump to the controller.

@@ -15,6 +15,11 @@
 //                time), force (fri::PeakForce's low-pass),
 //                deviation from the setpoint, link quality, timeout; at the plan's end a
 //                continuation plan from where it ended, or the end    -> ramp down
+//                the hole-found reflex: the tool falls the trigger depth below the contact
+//                height                                                          -> seating
+//   seating      the plan pauses; the lateral setpoint freezes where the tool is, compliant,
+//                no feed-forward, pressing; seated ends the trial (success); not seated within
+//                the seat time, or risen back out, resumes the plan where it paused
 //   continuing   holding (still pressing, still watching for success) until the next plan
 //   ramp down    the superposed wrench fades out and the setpoint settles on the tool
 //   finishing    remote kDone(n, outcome) until the controller is back in monitor mode
@@ -34,6 +39,30 @@
 #include "robot_agent/fri/peak_force.h"
 
 namespace seek::control {
+
+// The hole-found reflex (ConnTact's "z fell below the surface", vendors' position-conditioned
+// search end): what a trial does when the tool dips into the hole's chamfer.
+struct ReflexSettings {
+  bool enabled = true;
+  // m below the contact height that says the tool is over the hole. Default: 0.4 of the hole's
+  // chamfer (TrialSettings from the part's chamfer, agent config reflex.chamfer), so that the
+  // tool is on the chamfer's slope (a dip of 0.85 mm less its distance from the axis), and
+  // twenty times a flat surface's give under the press (0.01 mm, services/sim/README.md).
+  double trigger_depth = 0.0002;
+  double lateral_stiffness = 100;  // N/m in the plane while seating: the chamfer centres the tool
+  double press_force = 0;          // N onto the surface while seating; 0: the trial's own press
+  double seat_time = 1.0;          // s to seat before the plan resumes
+  double rise_time = 0.05;         // s back above half the trigger depth: risen out, resume
+};
+
+// One trigger of the reflex, for the trial's record.
+struct ReflexTrigger {
+  double time = 0;   // s into the trial
+  double depth = 0;  // m below the contact height at the trigger
+  bool seated = false;
+  ToolVector position = ToolVector::Zero();  // search frame, where the lateral setpoint froze
+};
+inline constexpr int kMaxRecordedTriggers = 16;  // a trial's first; TrialEvent counts them all
 
 struct TrialSettings {
   // m along the insertion axis (-z) below the contact height: seated (the engagement depth)
@@ -57,6 +86,7 @@ struct TrialSettings {
   bool recording = false;          // recording mode: zero stiffness, samples out
   double recording_period = 0.01;  // s between recorded (or traced) samples
   bool trace = false;  // trace every trial: samples out, each before the trial's outcome
+  ReflexSettings reflex;
 };
 
 enum class Phase {
@@ -65,6 +95,7 @@ enum class Phase {
   kReady,
   kTouching,
   kRunning,
+  kSeating,
   kContinuing,
   kRampDown,
   kFinishing,
@@ -104,6 +135,9 @@ struct TrialEvent {
   double plan_time = 0;  // s into the last plan when the trial ended
   // The controller's error when it left command mode on its own (fri/controller_fault.h).
   std::uint16_t controller_error = 0;
+  // The hole-found reflex: how often it triggered, and the first kMaxRecordedTriggers.
+  int triggers = 0;
+  std::array<ReflexTrigger, kMaxRecordedTriggers> trigger{};
 };
 
 struct RecordingSample {
@@ -166,7 +200,10 @@ class TrialRunner {
   void emit_outcome(const RobotState& state);
   ImpedanceCommand running_command(double dt);
   ImpedanceCommand touching_command(const RobotState& state);
-  ToolVector recorded_wrench(const RobotState& state);  // the mean since the last sample
+  bool reflex_triggers(const RobotState& state);  // true: seating begins (its command is set)
+  void begin_seating(const RobotState& state);
+  bool seating_ends(const RobotState& state, double dt);  // true: the plan resumes
+  ToolVector recorded_wrench(const RobotState& state);    // the mean since the last sample
 
   SearchController controller_;
   CommandFilter filter_;
@@ -197,6 +234,9 @@ class TrialRunner {
   double bad_link_time_ = 0;
   fri::PeakForce force_;
   ImpedanceCommand last_command_;
+  ImpedanceCommand seating_command_;
+  bool reflex_armed_ = true;  // re-armed once the tool is back near the surface
+  double risen_time_ = 0;
   double next_recording_ = 0;
   ToolVector wrench_sum_ = ToolVector::Zero();
   int wrench_count_ = 0;

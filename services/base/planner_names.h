@@ -12,10 +12,10 @@
 
 namespace seek {
 
-enum class PlannerKind { kTshix, kErgodic, kSpiral, kRandomWalk };
+enum class PlannerKind { kTshix, kErgodic, kSpiral, kRandomWalk, kCoverage };
 
-inline constexpr std::array<std::string_view, 4> kPlannerNames = {"tshix", "ergodic", "spiral",
-                                                                  "random_walk"};
+inline constexpr std::array<std::string_view, 5> kPlannerNames = {"tshix", "ergodic", "spiral",
+                                                                  "random_walk", "coverage"};
 
 // TSHIX's samples per plan when a request leaves them out. A record's planner options may leave
 // them unset (records older than the agent's filled-in defaults); every reader takes this one.
@@ -24,7 +24,7 @@ inline constexpr int kDefaultTshixSamples = 300;
 std::string_view planner_name(PlannerKind kind);
 // nullopt for a name not in the table.
 std::optional<PlannerKind> planner_kind(std::string_view name);
-// "tshix, ergodic, spiral, random_walk": for help texts and error messages.
+// "tshix, ergodic, spiral, random_walk, coverage": for help texts and error messages.
 std::string planner_name_list();
 // The names as strings: what CLI::IsMember takes.
 std::vector<std::string> planner_names();

@@ -50,6 +50,7 @@ void RobotProgram::begin_move_to_next_start(KrcController& krc) {
   trial_time_ = 0;
   deep_time_ = 0;
   settled_time_ = 0;
+  in_dip_ = false;
   state_ = fri::ProgramState::kIdle;  // moving, then settling; offered once still
   state_time_ = 0;
 }
@@ -80,12 +81,24 @@ void RobotProgram::track(KrcController& krc) {
                                    std::hypot(pose[0] - scene_.hole[0], pose[1] - scene_.hole[1]));
   force_.add(krc.measured_force(), krc.period());
   current_.max_force = force_.peak();
+  const double distance = std::hypot(pose[0] - scene_.hole[0], pose[1] - scene_.hole[1]);
+  if (depth >= kDipDepth) {
+    if (!in_dip_) current_.dips.push_back({trial_time_, trial_time_, depth, distance, false});
+    in_dip_ = true;
+    Dip& dip = current_.dips.back();
+    dip.end = trial_time_;
+    dip.depth = std::max(dip.depth, depth);
+    dip.distance = std::min(dip.distance, distance);
+  } else {
+    in_dip_ = false;
+  }
   if (depth >= scene_.engagement_depth) {
     if (deep_time_ == 0) deep_since_ = trial_time_;
     deep_time_ += krc.period();
     if (!current_.inserted && deep_time_ >= 0.05) {
       current_.inserted = true;
       current_.time_to_insertion = deep_since_;
+      if (!current_.dips.empty()) current_.dips.back().inserted = true;
     }
   } else {
     deep_time_ = 0;

@@ -55,6 +55,15 @@ struct TrialLink {
   std::string injected;           // the fault specifications in force
 };
 
+// The TCP below the surface by more than kDipDepth, once (campaign.proto Dip).
+struct Dip {
+  double start = 0, end = 0;
+  double depth = 0;
+  double distance = 0;
+  bool inserted = false;
+};
+inline constexpr double kDipDepth = 0.0001;  // m: ten times a flat surface's give under 10 N
+
 // Why a trial ended as it did, from what only the simulator knows (campaign.proto TrialTruth).
 struct TrialTruth {
   int trial = 0;
@@ -71,6 +80,7 @@ struct TrialTruth {
   fri::TrialOutcome agent_outcome = fri::TrialOutcome::kNone;
   fri::ControllerFault controller_fault = fri::ControllerFault::kNone;
   TrialLink link;
+  std::vector<Dip> dips;
 };
 
 class RobotProgram {
@@ -104,6 +114,7 @@ class RobotProgram {
   double deep_time_ = 0;     // s continuously past the insertion depth
   double settled_time_ = 0;  // s the hold has been settled at the start
   double deep_since_ = 0;
+  bool in_dip_ = false;
   bool stopped_by_controller_ = false;  // left command mode on its own; awaiting the remote
   double stopped_at_ = 0;               // trial time it did
   TrialTruth current_;

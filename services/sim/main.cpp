@@ -69,6 +69,14 @@ std::string truth_line(const seek::sim::TrialTruth& t, const seek::sim::Scene& s
   link->set_max_measured_step(t.link.max_measured_step);
   link->set_max_commanded_step(t.link.max_commanded_step);
   link->set_injected(t.link.injected);
+  for (const seek::sim::Dip& d : t.dips) {
+    seek::v1::Dip* dip = m.add_dips();
+    dip->set_start(d.start);
+    dip->set_end(d.end);
+    dip->set_depth(d.depth);
+    dip->set_distance(d.distance);
+    dip->set_inserted(d.inserted);
+  }
   std::string line;
   google::protobuf::util::JsonPrintOptions options;
   options.preserve_proto_field_names = true;

@@ -37,6 +37,11 @@ OutcomeSample::OutcomeSample(v1::TrialRecord record, double published_at)
   google::protobuf::util::JsonPrintOptions compact;
   compact.preserve_proto_field_names = true;
   (void)google::protobuf::util::MessageToJsonString(record_.options(), &options_json_, compact);
+  if (record_.triggers_size() > 0) {
+    v1::TrialRecord triggers;
+    *triggers.mutable_triggers() = record_.triggers();
+    (void)google::protobuf::util::MessageToJsonString(triggers, &triggers_json_, compact);
+  }
   const v1::TrialRecord& r = record_;
   for (const std::string& id : r.plan_ids()) plan_ids_.push_back(sample_string(id));
   seek_telemetry_TrialOutcome& s = sample_;
@@ -79,6 +84,8 @@ OutcomeSample::OutcomeSample(v1::TrialRecord record, double published_at)
   s.plan_progress = r.plan_progress();
   s.skill_family = sample_string(r.skill_family());
   s.controller_error = sample_string(r.controller_error());
+  s.reflex_triggers = r.reflex_triggers();
+  s.triggers_json = sample_string(triggers_json_);
   s.signer_certificate = sample_string(signer_certificate_);
 }
 
@@ -133,6 +140,16 @@ v1::TrialRecord to_record(const seek_telemetry_TrialOutcome& s) {
   r.set_plan_progress(s.plan_progress);
   r.set_skill_family(text_of(s.skill_family));
   r.set_controller_error(text_of(s.controller_error));
+  r.set_reflex_triggers(s.reflex_triggers);
+  const std::string triggers = text_of(s.triggers_json);
+  if (!triggers.empty()) {
+    v1::TrialRecord parsed;
+    if (!google::protobuf::util::JsonStringToMessage(triggers, &parsed).ok()) {
+      throw InputError("TrialOutcome " + r.trial_id() + ": triggers_json",
+                       "not the reflex triggers of a seek.v1.TrialRecord: " + triggers);
+    }
+    *r.mutable_triggers() = parsed.triggers();
+  }
   return r;
 }
 

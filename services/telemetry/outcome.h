@@ -27,6 +27,7 @@ class OutcomeSample {
  private:
   v1::TrialRecord record_;
   std::string options_json_;
+  std::string triggers_json_;
   std::vector<char*> plan_ids_;
   std::string signer_certificate_;
   std::vector<unsigned char> signature_;

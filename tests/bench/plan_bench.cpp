@@ -65,6 +65,44 @@ void BM_PlanTshix3D(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanTshix3D)->Arg(600)->Unit(benchmark::kMillisecond);
 
+// ---- search at a sweep width: coverage and optimal-effort ergodic, 2-D, default settings ----
+
+// Arg: 0 coverage, 1 ergodic tracking the optimal effort, 2 plain ergodic (the reference), 3
+// TSHIX at the sweep width. W = 1.9 mm (the peg's, services/sim/README.md).
+void BM_PlanAtSweepWidth(benchmark::State& state) {
+  plan::PlanRequest request;
+  switch (state.range(0)) {
+    case 0:
+      request.planner = plan::CoverageOptions{};
+      break;
+    case 1: {
+      plan::ErgodicOptions o;
+      o.optimal_effort = true;
+      request.planner = o;
+      break;
+    }
+    case 2:
+      request.planner = plan::ErgodicOptions{};
+      break;
+    default: {
+      plan::TshixOptions o;
+      o.at_sweep_width = true;
+      request.planner = o;
+    }
+  }
+  request.sweep_width = 0.0019;
+  plan::SearchPlan plan;
+  for (auto _ : state) {
+    ++request.seed;
+    plan = plan::make_plan(testing::example_skill(), request);
+    benchmark::DoNotOptimize(plan);
+  }
+  state.counters["waypoints"] = static_cast<double>(plan.t.size());
+  state.counters["covered_mass"] = plan.statistics.forecast.covered_mass;
+  state.counters["path_mm"] = 1000 * plan.statistics.path_length;
+}
+BENCHMARK(BM_PlanAtSweepWidth)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
 // ---- coverage: the ergodic metric of TSHIX plans by sampling target and smoothing ----
 
 // Args: samples, sampling (0 paper, 1 coverage-matched), smoothing window, arc-length resampling.

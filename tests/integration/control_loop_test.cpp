@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "robot_agent/control/trial_runner.h"
 
 namespace seek::control {
@@ -106,6 +108,85 @@ TEST(TrialRunner, AContinuationStartsWhereThePlanEnded) {
   EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kSuccess);
   EXPECT_EQ(loop.io.outcome()->plans, 2);
   expect_clean(loop);
+}
+
+// A pass at 10 mm/s whose chord misses the hole's axis by 0.6 mm: beyond the 0.37 mm catch
+// radius a plan alone has at that speed (services/sim/README.md, catch map), within the 0.85 mm
+// geometric catch zone. Without the reflex the plan drags the tool over the chamfer and out
+// (slid past); with it the tool is let in where it dipped.
+struct ChordPass {
+  TrialEvent outcome;
+  sim::TrialTruth truth;
+};
+ChordPass chord_pass(const TrialSettings& settings, double offset = 0.0006) {
+  sim::CampaignOptions campaign = campaign_from(-0.006);
+  campaign.start_centre.y() = offset;
+  ControlLoop loop(campaign, settings);
+  auto plan = straight_plan(ToolVector(0.012, 0, 0, 0), 1.2);
+  loop.io.offer(plan.get());
+  EXPECT_TRUE(loop.run_trial(20000));
+  for (int i = 0; i < 100; ++i) loop.cycle();
+  auto truth = loop.program.take_completed();
+  EXPECT_EQ(truth.size(), 1u);
+  expect_clean(loop);
+  return {*loop.io.outcome(), truth.empty() ? sim::TrialTruth{} : truth[0]};
+}
+
+TEST(TrialRunner, WithoutTheReflexAPassBeyondTheCatchRadiusSlidesPast) {
+  TrialSettings settings;
+  settings.max_continuations = 0;
+  settings.reflex.enabled = false;
+  const ChordPass pass = chord_pass(settings);
+  EXPECT_EQ(pass.outcome.outcome, fri::TrialOutcome::kPlanExhausted);
+  EXPECT_EQ(pass.outcome.triggers, 0);
+  EXPECT_FALSE(pass.truth.inserted);
+  EXPECT_EQ(pass.truth.reason, "slid past");
+  ASSERT_FALSE(pass.truth.dips.empty());  // it dipped into the chamfer, and came out again
+  EXPECT_FALSE(pass.truth.dips[0].inserted);
+}
+
+TEST(TrialRunner, TheReflexSeatsAPassBeyondTheCatchRadius) {
+  TrialSettings settings;
+  settings.max_continuations = 0;
+  // 0.85 mm: the edge of the geometric catch zone.
+  for (double offset : {0.0004, 0.0006, 0.00085}) {
+    SCOPED_TRACE(offset);
+    const ChordPass pass = chord_pass(settings, offset);
+    EXPECT_EQ(pass.outcome.outcome, fri::TrialOutcome::kSuccess);
+    ASSERT_EQ(pass.outcome.triggers, 1);
+    const ReflexTrigger& trigger = pass.outcome.trigger[0];
+    EXPECT_TRUE(trigger.seated);
+    EXPECT_GE(trigger.depth, settings.reflex.trigger_depth);
+    EXPECT_LT(trigger.depth, 0.00085);  // on the chamfer, not yet in the bore
+    // Frozen where the tool dipped: within the chamfer's rim of the hole's axis, which is at
+    // (6 mm, -offset) in the search frame.
+    EXPECT_LT(std::hypot(trigger.position[0] - 0.006, trigger.position[1] + offset), 0.00085);
+    EXPECT_TRUE(pass.truth.inserted);
+    ASSERT_FALSE(pass.truth.dips.empty());
+    EXPECT_TRUE(pass.truth.dips.back().inserted);
+    EXPECT_GE(trigger.time, pass.truth.dips.back().start - 0.02);
+    EXPECT_LE(trigger.time, pass.truth.dips.back().end);
+  }
+}
+
+TEST(TrialRunner, ATriggerThatDoesNotSeatResumesThePlanWhereItPaused) {
+  // Held stiffly where it dipped and barely pressed, the tool cannot slide down the chamfer's
+  // slope: it stays on the rim for the seat time, and the plan goes on.
+  TrialSettings settings;
+  settings.max_continuations = 0;
+  settings.reflex.press_force = 0.1;
+  settings.reflex.lateral_stiffness = 1500;
+  settings.reflex.seat_time = 0.3;
+  const ChordPass pass = chord_pass(settings);
+  EXPECT_EQ(pass.outcome.outcome, fri::TrialOutcome::kPlanExhausted);
+  ASSERT_GE(pass.outcome.triggers, 1);
+  EXPECT_FALSE(pass.outcome.trigger[0].seated);
+  // The whole plan ran: it paused, it did not skip.
+  EXPECT_GT(pass.outcome.plan_time, 1.2);
+  EXPECT_GT(pass.outcome.duration, 1.2 + settings.reflex.seat_time);
+  EXPECT_FALSE(pass.truth.inserted);
+  ASSERT_FALSE(pass.truth.dips.empty());
+  EXPECT_FALSE(pass.truth.dips[0].inserted);
 }
 
 TEST(TrialRunner, EveryAbortPathEndsTheTrialSafely) {

@@ -234,5 +234,33 @@ TEST(RealTime, TheProductionFriCycleAllocatesNothingOverAWholeTrial) {
   EXPECT_GT(taken.load(), 0);
 }
 
+// The hole-found reflex's trigger, seating and the trial's success, on a pass that only the
+// reflex seats (control_loop_test.cpp's chord beyond the catch radius).
+TEST(RealTime, TheHoleFoundReflexAllocatesNothing) {
+  sim::CampaignOptions campaign;
+  campaign.trials = 1;
+  campaign.start_centre = {-0.006, 0.0006};
+  campaign.start_radius = 0;
+  TrialSettings settings;
+  settings.max_continuations = 0;
+  seek::testing::ControlLoop loop(campaign, settings);
+  auto plan = seek::testing::straight_plan(ToolVector(0.012, 0, 0, 0), 1.2);
+  loop.io.offer(plan.get());
+  long heap_operations = 0, seating = 0;
+  for (int i = 0; i < 20000 && loop.outcomes() == 0; ++i) {
+    loop.cycle_around([&](auto&& runner_cycle) {
+      AllocationGuard guard;
+      runner_cycle();
+      heap_operations += guard.release();
+    });
+    seating += loop.runner.phase() == Phase::kSeating;
+  }
+  ASSERT_EQ(loop.outcomes(), 1);
+  EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kSuccess);
+  EXPECT_EQ(loop.io.outcome()->triggers, 1);
+  EXPECT_GT(seating, 10);
+  EXPECT_EQ(heap_operations, 0);
+}
+
 }  // namespace
 }  // namespace seek::control

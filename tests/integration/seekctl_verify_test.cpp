@@ -115,3 +115,77 @@ TEST(SeekctlVerify, ATrialTheCampaignsEndCutShortPairsUnlessTheJournalClaimsASea
 
 }  // namespace
 }  // namespace seek
+
+namespace seek {
+namespace {
+
+// The hole-found reflex's triggers, as the journal has them, against the dips the simulator
+// saw: a trigger where the tool never left the surface, or a seating the two disagree on, is
+// named; agreeing ones are counted in the table.
+TEST(SeekctlVerify, EachReflexTriggerMustBeADipTheSimulatorSaw) {
+  const std::string dir = testing::scratch_directory("SeekctlVerify.Reflex");
+  std::string journal = read_text_file(kJournal);
+  const std::size_t outcome = journal.find("{\"outcome\":{\"trial_id\":\"robot-1/1797442251/2\"");
+  ASSERT_NE(outcome, std::string::npos);
+  journal.insert(outcome + std::string("{\"outcome\":{").size(),
+                 "\"reflex_triggers\":2,\"triggers\":[{\"time\":3.0,\"depth\":0.0002},"
+                 "{\"time\":5.0,\"depth\":0.0003,\"seated\":true}],");
+  write_text_file(dir + "/journal", journal);
+  const std::string truth = read_text_file(kTruth);
+  const auto with_dips = [&](const std::string& dips) {
+    std::string text = truth;
+    const std::size_t line = text.find("{\"trial\":2,");
+    text.insert(line + 1, "\"dips\":[" + dips + "],");
+    const std::string path = dir + "/truth.jsonl";
+    write_text_file(path, text);
+    return path;
+  };
+  const std::string both =
+      "{\"start\":2.9,\"end\":3.4,\"depth\":0.0004},"
+      "{\"start\":4.99,\"end\":5.5,\"depth\":0.01,\"inserted\":true}";
+  const auto agree = verify(dir + "/journal", with_dips(both));
+  ASSERT_EQ(agree.exit_code, 0) << agree.err;
+  EXPECT_THAT(agree.out, HasSubstr("2: 1, 1"));  // triggers: seated, false
+
+  const auto flat = verify(
+      dir + "/journal", with_dips("{\"start\":4.99,\"end\":5.5,\"depth\":0.01,\"inserted\":true}"));
+  EXPECT_EQ(flat.exit_code, 2);
+  EXPECT_THAT(flat.err, HasSubstr("robot-1/1797442251/2"));
+  EXPECT_THAT(flat.err, HasSubstr("triggered at 3.000 s, 0.20 mm below"));
+
+  const auto unseated =
+      verify(dir + "/journal", with_dips("{\"start\":2.9,\"end\":3.4,\"depth\":0.0004},{\"start\":"
+                                         "4.99,\"end\":5.5,\"depth\":0.01}"));
+  EXPECT_EQ(unseated.exit_code, 2);
+  EXPECT_THAT(unseated.err, HasSubstr("trigger at 5.000 s seated, the simulator says it did not"));
+}
+
+}  // namespace
+}  // namespace seek
+
+namespace seek {
+namespace {
+
+// The bound of optimal search on the table and the figure: for the campaign's disc of starts
+// and the skill's prior; a sweep width with nothing to bound is refused.
+TEST(SeekctlVerify, TheBoundOfOptimalSearchIsTabulatedAndDrawn) {
+  const std::string dir = testing::scratch_directory("SeekctlVerify.Bound");
+  const std::string skill =
+      std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json";
+  const auto result = verify(kJournal, kTruth,
+                             {"--sweep-width", "1.7", "--speed", "10", "--disc-radius", "15",
+                              "--skill", skill, "--curves", dir + "/time.svg"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_THAT(result.out,
+              HasSubstr("seated / P*, at the median and the limit (holes uniform in 15 mm)"));
+  EXPECT_THAT(result.out, HasSubstr("(the skill's prior)"));
+  const std::string svg = read_text_file(dir + "/time.svg");
+  EXPECT_THAT(svg, HasSubstr("P*(t), holes uniform in 15 mm, W 1.70 mm at 10 mm/s"));
+  EXPECT_THAT(svg, HasSubstr("stroke-dasharray"));
+  const auto nothing = verify(kJournal, kTruth, {"--sweep-width", "1.7"});
+  EXPECT_EQ(nothing.exit_code, 2);
+  EXPECT_THAT(nothing.err, HasSubstr("--disc-radius"));
+}
+
+}  // namespace
+}  // namespace seek

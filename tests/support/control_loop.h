@@ -75,11 +75,17 @@ struct ControlLoop {
 
   // One period; `answer` false drops the remote's answer.
   void cycle(bool answer = true) {
+    cycle_around([](auto&& runner_cycle) { runner_cycle(); }, answer);
+  }
+  // One period, the runner's own cycle called through `around` (which may, say, count the
+  // allocations in it).
+  template <typename Around>
+  void cycle_around(Around&& around, bool answer = true) {
     fri::Measurement m;
     krc.measure(&m, ++sequence, time);
     state = control::robot_state_of(m);
     fri::Command c;
-    runner.cycle(state, 0.001, &c);
+    around([&] { runner.cycle(state, 0.001, &c); });
     c.header.reflected_sequence = m.header.send_sequence;
     // Jumps matter in command mode (in monitor mode the controller ignores the setpoint).
     const control::ToolVector setpoint = control::tool_pose_of(c.cartesian_pose);

@@ -35,6 +35,7 @@ seek_add_test(plan_tests LABEL unit
     plan/planner_test.cpp
     plan/ergodic_test.cpp
     plan/continuation_test.cpp
+    plan/optimal_search_test.cpp
   DEPS seek_plan seek_learn seek_base seek_test_files seek_test_skills)
 
 seek_add_test(rpc_tests LABEL unit

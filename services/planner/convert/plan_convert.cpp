@@ -114,6 +114,7 @@ plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& 
       if (m.has_control_weight()) o.weights.control = m.control_weight();
       if (m.has_speed_weight()) o.weights.speed = m.speed_weight();
       if (m.has_barrier_weight()) o.weights.barrier = m.barrier_weight();
+      o.optimal_effort = m.optimal_effort();
       request.planner = o;
       break;
     }
@@ -121,6 +122,13 @@ plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& 
       plan::SpiralOptions o;
       o.pitch = message.spiral().pitch();
       o.max_radius = message.spiral().max_radius();
+      request.planner = o;
+      break;
+    }
+    case v1::PlanOptions::kCoverage: {
+      plan::CoverageOptions o;
+      if (message.coverage().mass() != 0) o.mass = message.coverage().mass();
+      o.length = message.coverage().length();
       request.planner = o;
       break;
     }
@@ -150,6 +158,7 @@ plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& 
       o.smoothing_edge = edge_from_proto(m.smoothing_edge());
       o.resample_by_arc_length = m.resample_by_arc_length();
       o.solver_kicks = checked_count(m.solver_kicks(), at + ".solver_kicks");
+      o.at_sweep_width = m.at_sweep_width();
       request.planner = o;
     }
   }
@@ -161,6 +170,7 @@ plan::PlanRequest from_proto(const v1::PlanOptions& message, const std::string& 
   request.feed_forward = !message.without_feed_forward();
   request.include_itinerary = message.include_itinerary();
   request.seed = message.seed();
+  request.sweep_width = message.sweep_width();
   request.start = matrix_from(message.start(), message.start_size(), 1, path + ".start");
   if (message.has_density()) {
     const v1::SearchDensity& density = message.density();
@@ -202,6 +212,7 @@ v1::PlanOptions to_proto(const plan::PlanRequest& request) {
     m->set_smoothing_edge(edge_to_proto(o->smoothing_edge));
     m->set_resample_by_arc_length(o->resample_by_arc_length);
     m->set_solver_kicks(static_cast<std::uint32_t>(o->solver_kicks));
+    m->set_at_sweep_width(o->at_sweep_width);
   } else if (const auto* e = std::get_if<plan::ErgodicOptions>(&request.planner)) {
     v1::ErgodicOptions* m = out.mutable_ergodic();
     m->set_algorithm(e->algorithm == plan::ErgodicAlgorithm::kSmc ? v1::ERGODIC_ALGORITHM_SMC
@@ -221,6 +232,7 @@ v1::PlanOptions to_proto(const plan::PlanRequest& request) {
     m->set_control_weight(e->weights.control);
     m->set_speed_weight(e->weights.speed);
     m->set_barrier_weight(e->weights.barrier);
+    m->set_optimal_effort(e->optimal_effort);
   } else if (const auto* s = std::get_if<plan::SpiralOptions>(&request.planner)) {
     out.mutable_spiral()->set_pitch(s->pitch);
     out.mutable_spiral()->set_max_radius(s->max_radius);
@@ -230,6 +242,9 @@ v1::PlanOptions to_proto(const plan::PlanRequest& request) {
     out.mutable_random_walk()->set_turn_std(w->turn_std);
     out.mutable_random_walk()->set_match_samples(static_cast<std::uint32_t>(w->match_samples));
     out.mutable_random_walk()->set_unconfined(!w->confined);
+  } else if (const auto* c = std::get_if<plan::CoverageOptions>(&request.planner)) {
+    out.mutable_coverage()->set_mass(c->mass);
+    out.mutable_coverage()->set_length(c->length);
   }
   v1::TimingOptions* t = out.mutable_timing();
   t->set_speed(request.timing.speed);
@@ -239,6 +254,7 @@ v1::PlanOptions to_proto(const plan::PlanRequest& request) {
   out.set_without_feed_forward(!request.feed_forward);
   out.set_include_itinerary(request.include_itinerary);
   out.set_seed(request.seed);
+  out.set_sweep_width(request.sweep_width);
   for (Eigen::Index i = 0; i < request.start.size(); ++i) out.add_start(request.start[i]);
   if (request.density.kind == plan::SearchDensity::Kind::kMixture) {
     mixture_to_proto(request.density.mixture, out.mutable_density()->mutable_mixture());
@@ -278,6 +294,14 @@ v1::SearchPlan to_proto(const plan::SearchPlan& plan) {
   s->set_duration(plan.statistics.duration);
   s->set_ergodic_metric(plan.statistics.ergodic_metric);
   s->set_waypoint_count(static_cast<std::uint32_t>(plan.t.size()));
+  const plan::DetectionForecast& forecast = plan.statistics.forecast;
+  if (forecast.time.size() > 0) {
+    s->set_covered_mass(forecast.covered_mass);
+    for (Eigen::Index i = 0; i < forecast.time.size(); ++i) {
+      s->add_forecast_time(forecast.time[i]);
+      s->add_forecast_found(forecast.found[i]);
+    }
+  }
   if (plan.itinerary_points.rows() > 0) {
     append_row_major(plan.itinerary_points, out.mutable_itinerary()->mutable_points());
     for (int index : plan.itinerary_order)
@@ -313,7 +337,14 @@ plan::SearchPlan from_proto(const v1::SearchPlan& message, const std::string& pa
       matrix_from(message.feed_forward(), n, static_cast<Eigen::Index>(plan.wrench.size()),
                   path + ".feed_forward");
   const v1::PlanStatistics& s = message.statistics();
-  plan.statistics = {s.itinerary_length(), s.path_length(), s.duration(), s.ergodic_metric()};
+  plan.statistics = {s.itinerary_length(), s.path_length(), s.duration(), s.ergodic_metric(), {}};
+  if (s.forecast_time_size() != s.forecast_found_size())
+    throw InputError(path + ".statistics.forecast_found", "needs one value per forecast_time");
+  plan.statistics.forecast.covered_mass = s.covered_mass();
+  plan.statistics.forecast.time =
+      matrix_from(s.forecast_time(), s.forecast_time_size(), 1, path + ".statistics.forecast_time");
+  plan.statistics.forecast.found = matrix_from(s.forecast_found(), s.forecast_found_size(), 1,
+                                               path + ".statistics.forecast_found");
   if (message.has_itinerary() && message.itinerary().points_size() > 0) {
     const auto d = static_cast<Eigen::Index>(plan.motion.size());
     const Eigen::Index count = message.itinerary().points_size() / d;
@@ -348,6 +379,9 @@ void select_planner(PlannerKind kind, v1::PlanOptions* options) {
       return;
     case PlannerKind::kRandomWalk:
       options->mutable_random_walk();
+      return;
+    case PlannerKind::kCoverage:
+      options->mutable_coverage();
       return;
   }
 }

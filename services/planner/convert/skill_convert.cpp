@@ -208,6 +208,12 @@ v1::Skill to_proto(const learn::Skill& skill) {
   timing->set_moving_speed_median(t.moving_speed_median);
   timing->set_duration_mean(t.duration_mean);
   timing->set_path_length_mean(t.path_length_mean);
+  if (skill.press.search > 0 || skill.press.seat > 0) {
+    v1::PressStatistics* press = out.mutable_press();
+    press->set_search(skill.press.search);
+    press->set_seat(skill.press.seat);
+    press->set_seat_samples(skill.press.seat_samples);
+  }
 
   v1::Provenance* provenance = out.mutable_provenance();
   for (const learn::DemonstrationSummary& d : skill.demonstrations) {
@@ -322,6 +328,16 @@ learn::Skill from_proto(const v1::Skill& message, const std::string& path) {
   skill.timing.moving_speed_median = non_negative(t.moving_speed_median(), "moving_speed_median");
   skill.timing.duration_mean = non_negative(t.duration_mean(), "duration_mean");
   skill.timing.path_length_mean = non_negative(t.path_length_mean(), "path_length_mean");
+  // A press beyond what an LWR4+ and its 80 N default force limit take is a corrupt file.
+  auto press = [&](double value, const char* field) {
+    const std::string at = path + ".press." + field;
+    require_finite(value, at);
+    if (value < 0 || value > 200) throw InputError(at, "must be 0 to 200 N");
+    return value;
+  };
+  skill.press.search = press(message.press().search(), "search");
+  skill.press.seat = press(message.press().seat(), "seat");
+  skill.press.seat_samples = message.press().seat_samples();
 
   const v1::Provenance& provenance = message.provenance();
   for (const v1::DemonstrationSummary& summary : provenance.demonstrations()) {

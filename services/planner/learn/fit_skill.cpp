@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 #include "services/base/content_hash.h"
 #include "services/base/error.h"
@@ -161,6 +163,44 @@ double effective_sample_count(const std::vector<Eigen::MatrixXd>& motion_blocks)
   return std::max(total, 2.0);
 }
 
+// The press: fz in contact, on each demonstration's surface (the median height of its contact
+// samples) and dipped kDippedDepth or more below it, pooled over the demonstrations.
+PressStatistics press_statistics(const std::vector<Demonstration>& demonstrations) {
+  std::vector<double> surface_press, dipped_press;
+  for (const Demonstration& demo : demonstrations) {
+    const std::optional<Eigen::Index> fz = demo.column(Channel::kFz);
+    const std::optional<Eigen::Index> z = demo.column(Channel::kZ);
+    if (!fz || !z) continue;
+    std::vector<double> heights;
+    for (Eigen::Index s = 0; s < demo.samples(); ++s) {
+      if (demo.values(s, *fz) >= kContactForce) heights.push_back(demo.values(s, *z));
+    }
+    if (heights.empty()) continue;
+    std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+    const double surface = heights[heights.size() / 2];
+    for (Eigen::Index s = 0; s < demo.samples(); ++s) {
+      const double force = demo.values(s, *fz);
+      if (force < kContactForce) continue;
+      (surface - demo.values(s, *z) >= kDippedDepth ? dipped_press : surface_press)
+          .push_back(force);
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  PressStatistics press;
+  press.search = median(surface_press);
+  // A few samples dipped are the tool crossing a rim, not a press.
+  constexpr std::size_t kEnoughDipped = 10;
+  if (dipped_press.size() >= kEnoughDipped) {
+    press.seat = median(dipped_press);
+    press.seat_samples = static_cast<std::uint32_t>(dipped_press.size());
+  }
+  return press;
+}
+
 }  // namespace
 
 Demonstration prepare_demonstration(const Demonstration& demo, const FitSettings& settings,
@@ -272,6 +312,7 @@ Skill fit_skill(const std::vector<Demonstration>& demonstrations, const FitOptio
   }
 
   skill.timing = timing_statistics(prepared, motion_blocks, skill.length_scales());
+  skill.press = press_statistics(prepared);
   return skill;
 }
 

@@ -39,6 +39,17 @@ struct TimingStatistics {
   double path_length_mean = 0;
 };
 
+// The press the demonstrators used: the surface's reaction fz while in contact, on the surface
+// and once the tool had dipped into the hole's edge (the harder press a person gives when they
+// feel the hole). 0: not measured (no fz channel, or no such samples).
+struct PressStatistics {
+  double search = 0;  // N, median fz in contact at the surface
+  double seat = 0;    // N, median fz in contact kDippedDepth or more below it
+  std::uint32_t seat_samples = 0;
+};
+inline constexpr double kContactForce = 1.0;    // N of fz that is contact
+inline constexpr double kDippedDepth = 0.0002;  // m below a demonstration's surface: dipped
+
 struct DemonstrationSummary {
   std::string name;
   std::uint32_t samples = 0;
@@ -90,7 +101,8 @@ struct Lineage {
 };
 
 // Bumped whenever fitting changes what it computes from the same demonstrations.
-inline constexpr std::uint32_t kFitAlgorithmVersion = 1;
+// 2: the press (PressStatistics) is measured.
+inline constexpr std::uint32_t kFitAlgorithmVersion = 2;
 
 struct Skill {
   std::string id;  // content hash of everything else, assigned where the skill is serialised
@@ -100,6 +112,7 @@ struct Skill {
   ExplorationDistribution exploration;
   DynamicsModel dynamics;
   TimingStatistics timing;
+  PressStatistics press;
   std::vector<DemonstrationSummary> demonstrations;
   FitSettings settings;
   std::uint32_t fit_algorithm_version = kFitAlgorithmVersion;

@@ -1,12 +1,15 @@
 #include "services/planner/plan/planner.h"
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 
 #include "services/base/error.h"
 #include "services/base/number_format.h"
 #include "services/planner/plan/ergodic.h"
 #include "services/planner/plan/ergodic_metric.h"
 #include "services/planner/plan/feed_forward.h"
+#include "services/planner/plan/optimal_search.h"
 #include "services/planner/plan/paths.h"
 #include "services/planner/plan/savitzky_golay.h"
 #include "services/planner/plan/time_parameterisation.h"
@@ -68,6 +71,71 @@ void validate_ergodic(const learn::Skill& skill, const ErgodicOptions& o) {
 
 double default_speed(const learn::Skill& skill) { return skill.timing.moving_speed_median; }
 
+// The sweep width against the distribution it searches: positive, finite, and narrower than
+// the distribution's own extent (a width that catches everything at once is not a search).
+void validate_sweep_width(const learn::Skill& skill, const PlanRequest& request) {
+  const double w = request.sweep_width;
+  require(std::isfinite(w) && w >= 0, "sweep_width",
+          "must be a positive width in m (twice the catch radius at the plan's speed)");
+  const bool needed = std::holds_alternative<CoverageOptions>(request.planner) ||
+                      (std::holds_alternative<TshixOptions>(request.planner) &&
+                       std::get<TshixOptions>(request.planner).at_sweep_width) ||
+                      (std::holds_alternative<ErgodicOptions>(request.planner) &&
+                       std::get<ErgodicOptions>(request.planner).optimal_effort);
+  if (needed) {
+    require(w > 0, "sweep_width",
+            std::string("is needed by ") + std::string(planner_name(request.planner)) +
+                " at a sweep width: twice the catch radius at the plan's speed, from a catch map "
+                "(seek-sim --catch-map), e.g. 0.0013 m");
+  }
+  if (w > 0) {
+    const PlaneEllipse e = plane_ellipse(skill, "sweep_width");
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "%.4g m is wider than the distribution it searches (3 sigma = %.4g m across "
+                  "its narrow axis): give the catch width, not the search region",
+                  w, 3 * e.sigma_minor);
+    require(w <= 3 * e.sigma_minor, "sweep_width", text);
+  }
+}
+
+// Stone's optimal search effort for a Gaussian at sweep width W and path length L: effort
+// phi*(m) = (r^2 - m^2) / 2 at Mahalanobis distance m < r, where its integral pi sigma_1
+// sigma_2 r^4 / 4 is the area W L the path sweeps. As a grid over the plane (other
+// coordinates held at the mean), for the ergodic planner to track.
+DensityGrid optimal_effort_grid(const learn::Skill& skill, double sweep_width, double length) {
+  const PlaneEllipse e = plane_ellipse(skill, "ergodic.optimal_effort");
+  const double r =
+      std::pow(4 * sweep_width * length / (std::numbers::pi * e.sigma_major * e.sigma_minor), 0.25);
+  const auto d = e.mean.size();
+  constexpr int kCells = 24;  // per plane axis: the effort varies smoothly, a cell is r sigma / 12
+  DensityGrid grid;
+  grid.lower = grid.upper = e.mean;
+  grid.cells.assign(static_cast<std::size_t>(d), 1);
+  // The grid's box in the plane's own axes: it holds the ellipse of radius r.
+  const Eigen::Vector2d half =
+      r * Eigen::Vector2d(std::hypot(e.sigma_major * e.major.x(), e.sigma_minor * e.major.y()),
+                          std::hypot(e.sigma_major * e.major.y(), e.sigma_minor * e.major.x()));
+  for (int a = 0; a < 2; ++a) {
+    grid.lower[e.plane[a]] = e.centre[a] - half[a];
+    grid.upper[e.plane[a]] = e.centre[a] + half[a];
+    grid.cells[static_cast<std::size_t>(e.plane[a])] = kCells;
+  }
+  grid.mass = Eigen::VectorXd::Zero(grid.size());
+  const Eigen::Vector2d minor(-e.major.y(), e.major.x());
+  for (Eigen::Index i = 0; i < grid.size(); ++i) {
+    const Eigen::VectorXd x = grid.centre(i);
+    const Eigen::Vector2d offset = Eigen::Vector2d(x[e.plane[0]], x[e.plane[1]]) - e.centre;
+    const double m2 = std::pow(offset.dot(e.major) / e.sigma_major, 2) +
+                      std::pow(offset.dot(minor) / e.sigma_minor, 2);
+    grid.mass[i] = std::max(0.0, 0.5 * (r * r - m2));
+  }
+  const double total = grid.mass.sum();
+  if (!(total > 0)) throw InputError("sweep_width", "leaves the optimal effort no cell to search");
+  grid.mass /= total;
+  return grid;
+}
+
 }  // namespace
 
 std::string_view planner_name(const PlannerOptions& options) {
@@ -78,6 +146,7 @@ std::string_view planner_name(const PlannerOptions& options) {
 void validate_plan_request(const learn::Skill& skill, const PlanRequest& request) {
   const auto d = static_cast<Eigen::Index>(skill.motion.size());
   require(d > 0, "skill.motion", "the skill has no motion coordinates");
+  validate_sweep_width(skill, request);
   std::visit(Overloaded{[](const TshixOptions& o) { validate_tshix(o); },
                         [&skill](const ErgodicOptions& o) { validate_ergodic(skill, o); },
                         [](const SpiralOptions& o) {
@@ -95,6 +164,12 @@ void validate_plan_request(const learn::Skill& skill, const PlanRequest& request
                                   "must be >= 0 rad");
                           require(o.match_samples >= 2 && o.match_samples <= kMaxTshixSamples,
                                   "random_walk.match_samples", "must be in 2..20000");
+                        },
+                        [](const CoverageOptions& o) {
+                          require(o.mass > 0 && o.mass < 1, "coverage.mass",
+                                  "must be a probability in (0, 1), e.g. 0.99");
+                          require(finite_non_negative(o.length), "coverage.length",
+                                  "must be >= 0 m (0 = until the mass)");
                         }},
              request.planner);
 
@@ -147,6 +222,31 @@ SearchPlan make_plan(const learn::Skill& skill, const PlanRequest& request,
   const Eigen::VectorXd start = request.start.size() ? request.start : Eigen::VectorXd::Zero(d);
   const Eigen::VectorXd scales = skill.length_scales();
 
+  if (const auto* ergodic = std::get_if<ErgodicOptions>(&request.planner);
+      ergodic && ergodic->optimal_effort) {
+    // Plan the optimal effort as the searched density, at the length the plan would have had.
+    ErgodicOptions inner_options = *ergodic;
+    inner_options.optimal_effort = false;
+    if (inner_options.length == 0) {
+      inner_options.length =
+          reference_tshix_length(skill, ergodic->match_samples, start, request.seed, cancelled);
+    }
+    PlanRequest inner = request;
+    inner.planner = inner_options;
+    inner.density.kind = SearchDensity::Kind::kGrid;
+    inner.density.grid = optimal_effort_grid(skill, request.sweep_width, inner_options.length);
+    SearchPlan plan = make_plan(skill, inner, cancelled);
+    plan.request = request;
+    plan.statistics.ergodic_metric = ergodic_metric(skill.exploration.mixture, plan.t, plan.pose);
+    plan.statistics.forecast =
+        forecast_detection(skill.exploration.mixture, search_plane(skill, "sweep_width"), plan.t,
+                           plan.pose, request.sweep_width);
+    return plan;
+  }
+  PlannerOptions planner = request.planner;
+  if (auto* tshix = std::get_if<TshixOptions>(&planner); tshix && tshix->at_sweep_width)
+    tshix->samples = tshix_samples_for_sweep_width(skill, request.sweep_width);
+
   const GeometricPath geometry =
       std::visit(Overloaded{[&](const TshixOptions& o) {
                               return tshix_path(skill, o, start, request.seed, cancelled);
@@ -157,8 +257,11 @@ SearchPlan make_plan(const learn::Skill& skill, const PlanRequest& request,
                             [&](const SpiralOptions& o) { return spiral_path(skill, o, start); },
                             [&](const RandomWalkOptions& o) {
                               return random_walk_path(skill, o, start, request.seed, cancelled);
+                            },
+                            [&](const CoverageOptions& o) {
+                              return coverage_path(skill, o, start, request.sweep_width);
                             }},
-                 request.planner);
+                 planner);
   throw_if_cancelled(cancelled);
 
   // Timing: the speed, or the speed that takes the requested duration.
@@ -198,6 +301,11 @@ SearchPlan make_plan(const learn::Skill& skill, const PlanRequest& request,
   plan.statistics.path_length = timed.path_length;
   plan.statistics.duration = timed.duration;
   plan.statistics.ergodic_metric = ergodic_metric(skill.exploration.mixture, timed.t, timed.pose);
+  if (request.sweep_width > 0) {
+    plan.statistics.forecast =
+        forecast_detection(skill.exploration.mixture, search_plane(skill, "sweep_width"), timed.t,
+                           timed.pose, request.sweep_width);
+  }
   return plan;
 }
 

@@ -33,6 +33,15 @@ struct TshixOptions {
   SmoothingEdge smoothing_edge = SmoothingEdge::kInterp;
   bool resample_by_arc_length = false;  // uniform spacing along the path before smoothing
   int solver_kicks = 0;                 // iterated local search budget; 0 = the default for N
+  // The sample count from the request's sweep width instead of `samples`: a tour that sweeps
+  // the distribution's 90 % ellipse at spacing W (paths.h tshix_samples_for_sweep_width).
+  bool at_sweep_width = false;
+};
+
+// Coverage at the request's sweep width (paths.h coverage_path): the mode first, outwards.
+struct CoverageOptions {
+  double mass = 0.99;  // of the distribution's ellipse the spiral reaches out to, (0, 1)
+  double length = 0;   // m; 0 = until `mass`
 };
 
 // Archimedean spiral r = pitch * theta / (2 pi) from the start, in the first two translations.
@@ -72,6 +81,10 @@ struct ErgodicOptions {
   int steps = 0;         // path discretisation; 0 = enough for the basis
   int iterations = 100;  // PTO descent iterations / direct objective evaluations
   ErgodicWeights weights;
+  // Track the optimal search effort instead of the distribution itself (Stone's allocation
+  // for detection at the request's sweep width: phi*(x) = max(0, ln(p(x) / lambda)), lambda
+  // set by the path's budget W L). Needs sweep_width.
+  bool optimal_effort = false;
 };
 
 // How a path becomes waypoints in time.
@@ -82,7 +95,8 @@ struct TimingOptions {
   double max_acceleration = 0.1;  // m/s^2 (scaled) at start and end
 };
 
-using PlannerOptions = std::variant<TshixOptions, ErgodicOptions, SpiralOptions, RandomWalkOptions>;
+using PlannerOptions =
+    std::variant<TshixOptions, ErgodicOptions, SpiralOptions, RandomWalkOptions, CoverageOptions>;
 static_assert(
     std::is_same_v<
         std::variant_alternative_t<static_cast<size_t>(PlannerKind::kTshix), PlannerOptions>,
@@ -95,7 +109,10 @@ static_assert(
             SpiralOptions> &&
         std::is_same_v<std::variant_alternative_t<static_cast<size_t>(PlannerKind::kRandomWalk),
                                                   PlannerOptions>,
-                       RandomWalkOptions>,
+                       RandomWalkOptions> &&
+        std::is_same_v<
+            std::variant_alternative_t<static_cast<size_t>(PlannerKind::kCoverage), PlannerOptions>,
+            CoverageOptions>,
     "PlannerOptions holds its alternatives in PlannerKind's order");
 
 std::string_view planner_name(const PlannerOptions& options);
@@ -108,13 +125,25 @@ struct PlanRequest {
   std::uint64_t seed = 0;
   Eigen::VectorXd start;  // search-frame start; empty = the origin (continuations set it)
   SearchDensity density;  // what to search; the skill's exploration unless set
+  // m: the width a pass catches the hole within (twice the catch radius at the plan's speed,
+  // from a catch map); 0 = not known. Coverage, TSHIX at_sweep_width and optimal-effort ergodic
+  // plan with it; every plan's statistics then forecast its detection.
+  double sweep_width = 0;
+};
+
+// A plan's P(found by t) under the skill's distribution at the request's sweep width.
+struct DetectionForecast {
+  double covered_mass = 0;  // P(found) by the plan's end
+  Eigen::VectorXd time;     // s
+  Eigen::VectorXd found;    // P(found by time[i])
 };
 
 struct PlanStatistics {
   double itinerary_length = 0;  // m (scaled) through the sampled points, before smoothing
   double path_length = 0;       // m (scaled) of the waypoints
   double duration = 0;          // s
-  double ergodic_metric = 0;  // coverage of the skill's exploration distribution (lower is better)
+  double ergodic_metric = 0;   // coverage of the skill's exploration distribution (lower is better)
+  DetectionForecast forecast;  // with a sweep width only
 };
 
 struct SearchPlan {

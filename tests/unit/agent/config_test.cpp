@@ -65,6 +65,32 @@ TEST(AgentConfig, PlannerReplicasAreCheckedAtStartByReplica) {
   EXPECT_EQ(error_of(c), "reuse_last_plan");
 }
 
+TEST(AgentConfig, TheReflexDerivesItsTriggerFromTheChamferAndRefusesTheUnphysical) {
+  learn::Skill skill;
+  v1::AgentConfig c = example();
+  AgentSettings s = settle(c, &skill);
+  EXPECT_TRUE(s.trial.reflex.enabled);
+  EXPECT_DOUBLE_EQ(s.trial.reflex.trigger_depth, 0.0002);  // 0.4 of h9-d9's 0.5 mm chamfer
+  c.mutable_reflex()->set_chamfer(0.001);                  // the lead-in part
+  EXPECT_DOUBLE_EQ(settle(c, &skill).trial.reflex.trigger_depth, 0.0004);
+  c.mutable_reflex()->set_disabled(true);
+  EXPECT_FALSE(settle(c, &skill).trial.reflex.enabled);
+  // A trigger deeper than the engagement depth: the trial would count as seated first.
+  c = example();
+  c.mutable_reflex()->set_trigger_depth(0.02);
+  EXPECT_EQ(error_of(c), "reflex.trigger_depth");
+  c = example();
+  c.mutable_trial()->set_force_limit(30);
+  c.mutable_reflex()->set_press_force(40);  // above the force limit: the trial would abort
+  EXPECT_EQ(error_of(c), "reflex.press_force");
+  c = example();
+  c.mutable_reflex()->set_lateral_stiffness(-5);
+  EXPECT_EQ(error_of(c), "reflex.lateral_stiffness");
+  c = example();
+  c.mutable_reflex()->set_seat_time(60);
+  EXPECT_EQ(error_of(c), "reflex.seat_time");
+}
+
 TEST(AgentConfig, PlanDefaultsAreWrittenOutSoRecordsSayWhatRan) {
   v1::AgentConfig c = example();
   c.mutable_plan()->mutable_tshix()->clear_samples();

@@ -15,7 +15,7 @@ TEST(PlannerNames, EveryNameMapsToItsKindAndBack) {
   }
   EXPECT_FALSE(planner_kind("genetic").has_value());
   EXPECT_FALSE(planner_kind("").has_value());
-  EXPECT_EQ(planner_name_list(), "tshix, ergodic, spiral, random_walk");
+  EXPECT_EQ(planner_name_list(), "tshix, ergodic, spiral, random_walk, coverage");
   EXPECT_EQ(planner_names().size(), kPlannerNames.size());
 }
 

@@ -80,6 +80,37 @@ Demonstration linear_dynamics_demo(Random& random, double gain) {
   return demo;
 }
 
+// A teacher's press: 12 N searching the surface, 25 N held once the tool dipped into the
+// hole's edge, nothing once it fell in. The fit measures both presses.
+TEST(FitSkill, MeasuresThePressOnTheSurfaceAndTheHarderPressOnceDipped) {
+  Demonstration demo;
+  demo.name = "press";
+  demo.channels = {Channel::kX, Channel::kY, Channel::kZ, Channel::kFx, Channel::kFy, Channel::kFz};
+  const int n = 400;
+  demo.t = Eigen::VectorXd::LinSpaced(n, 0, 0.01 * (n - 1));
+  demo.values.resize(n, 6);
+  Random random(4);
+  Eigen::Vector2d p(0, 0);
+  for (int i = 0; i < n; ++i) {
+    p += Eigen::Vector2d(random.normal(), random.normal()) * 0.0001;
+    const double fx = random.normal(), fy = random.normal();
+    if (i < 300) {
+      demo.values.row(i) << p.x(), p.y(), 0.00001 * (i % 3), fx, fy, 12.0 + 0.1 * (i % 5);
+    } else if (i < 350) {
+      demo.values.row(i) << p.x(), p.y(), -0.0005, fx, fy, 25.0;  // felt: held and pressed
+    } else {
+      demo.values.row(i) << p.x(), p.y(), -0.002 - 0.0002 * (i - 350), fx, fy, 0;  // falling in
+    }
+  }
+  const Skill skill = fit_skill({demo}, planar_options());
+  EXPECT_NEAR(skill.press.search, 12.2, 0.11);
+  EXPECT_DOUBLE_EQ(skill.press.seat, 25.0);
+  EXPECT_EQ(skill.press.seat_samples, 50u);
+  // The bundled demonstrations press about 12 N; the example ones never dip.
+  const Skill bundled = fit_skill(example_demonstrations(), planar_options());
+  EXPECT_NEAR(bundled.press.search, 12, 1.5);
+}
+
 TEST(FitSkill, FitsTheBundledExampleDemonstrations) {
   const std::vector<Demonstration> demos = example_demonstrations();
   ASSERT_EQ(demos.size(), 3u);

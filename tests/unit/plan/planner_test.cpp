@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "services/base/error.h"
 #include "services/planner/learn/gaussian.h"
 #include "services/planner/plan/paths.h"
@@ -208,6 +210,118 @@ TEST(Planner, BadRequestsNameTheField) {
     EXPECT_THAT(e.detail, HasSubstr(c.detail)) << e.where;
     EXPECT_EQ(e.limit, c.limit) << e.where << ": " << e.detail;
   }
+}
+
+// ---- search at a sweep width ----
+
+PlanRequest at_sweep_width(PlannerOptions planner, double width = 0.0013) {
+  PlanRequest request;
+  request.planner = std::move(planner);
+  request.seed = 5;
+  request.sweep_width = width;
+  return request;
+}
+
+TEST(Planner, CoverageSpiralsOutFromTheModeOneSweepWidthApart) {
+  const learn::Skill skill = testing::planar_skill();
+  const SearchPlan plan = make_plan(skill, at_sweep_width(CoverageOptions{}));
+  expect_valid_timing(plan, skill.timing.moving_speed_median, skill.timing.sample_period);
+  EXPECT_EQ(plan.pose.row(0), Eigen::RowVector2d(0, 0));  // the transit from the start is in it
+  // Every point of the distribution's 2-sigma ellipse lies within W / 2 of the path (plus the
+  // 1 ms waypoint spacing): no gaps between the turns.
+  const PlaneEllipse e = plane_ellipse(skill, "test");
+  const learn::PreparedGaussian gaussian(skill.exploration.mixture.components[0].mean,
+                                         skill.exploration.mixture.components[0].covariance);
+  int inside = 0, covered = 0;
+  for (int k = 0; k < 625; ++k) {
+    const Eigen::Vector2d grid(k % 25 - 12, k / 25 - 12);
+    const Eigen::Vector2d x = e.centre + grid * (2.2 * e.sigma_major / 12);
+    if (gaussian.mahalanobis_squared(x) > 4) continue;
+    ++inside;
+    const double nearest = (plan.pose.rowwise() - x.transpose()).rowwise().norm().minCoeff();
+    covered += nearest <= 0.0013 / 2 + 1e-4;
+  }
+  ASSERT_GT(inside, 50);
+  EXPECT_EQ(covered, inside);
+  // It reaches out to the 99 % ellipse, and forecasts about that much.
+  EXPECT_GT(plan.statistics.forecast.covered_mass, 0.96);
+  EXPECT_LE(plan.statistics.forecast.covered_mass, 1.0);
+  // Mode first: half the mass is found within the first third of the plan.
+  const DetectionForecast& f = plan.statistics.forecast;
+  const auto third = static_cast<Eigen::Index>(f.time.size() / 3);
+  EXPECT_GT(f.found[third], 0.5);
+  // Deterministic: the same request, the same plan.
+  const SearchPlan again = make_plan(skill, at_sweep_width(CoverageOptions{}));
+  EXPECT_EQ(plan.pose, again.pose);
+  EXPECT_EQ(plan.statistics.forecast.found, again.statistics.forecast.found);
+}
+
+TEST(Planner, CoverageFindsMoreBySameTimeThanThePapersTshix) {
+  const learn::Skill skill = testing::planar_skill();
+  PlanRequest paper = tshix_request(300, 5);
+  paper.sweep_width = 0.0013;
+  const SearchPlan tshix = make_plan(skill, paper);
+  const SearchPlan coverage = make_plan(skill, at_sweep_width(CoverageOptions{}));
+  // P(found) of the coverage plan by the time the TSHIX plan ends, against TSHIX's at its end.
+  const DetectionForecast& f = coverage.statistics.forecast;
+  const double end = tshix.statistics.duration;
+  Eigen::Index i = 0;
+  while (i + 1 < f.time.size() && f.time[i + 1] <= end) ++i;
+  EXPECT_GT(f.found[i], tshix.statistics.forecast.covered_mass);
+}
+
+TEST(Planner, TshixAtASweepWidthSamplesAsDenselyAsTheWidthNeeds) {
+  const learn::Skill skill = testing::planar_skill();
+  TshixOptions options;
+  options.at_sweep_width = true;
+  const SearchPlan wide = make_plan(skill, at_sweep_width(options, 0.004));
+  const SearchPlan narrow = make_plan(skill, at_sweep_width(options, 0.002));
+  // Half the width: four times the samples, about twice the path.
+  EXPECT_NEAR(tshix_samples_for_sweep_width(skill, 0.002),
+              4 * tshix_samples_for_sweep_width(skill, 0.004), 3);
+  EXPECT_GT(narrow.statistics.path_length, 1.6 * wide.statistics.path_length);
+  // Denser finds more; a tour's legs are not evenly spaced, so it leaves gaps a spiral does not.
+  EXPECT_GT(narrow.statistics.forecast.covered_mass, wide.statistics.forecast.covered_mass);
+  EXPECT_GT(narrow.statistics.forecast.covered_mass, 0.7);
+}
+
+TEST(Planner, OptimalEffortErgodicTracksStonesAllocation) {
+  const learn::Skill skill = testing::planar_skill();
+  ErgodicOptions options;
+  options.optimal_effort = true;
+  options.iterations = 30;
+  const SearchPlan plan = make_plan(skill, at_sweep_width(options));
+  expect_valid_timing(plan, skill.timing.moving_speed_median, skill.timing.sample_period);
+  ErgodicOptions plain = options;
+  plain.optimal_effort = false;
+  const SearchPlan prior = make_plan(skill, at_sweep_width(plain));
+  // The same length, a different target: phi* is flatter than the prior and cut off at its
+  // budget's ellipse, so the plans differ; the statistics still score against the prior.
+  EXPECT_NEAR(plan.statistics.path_length, prior.statistics.path_length,
+              0.1 * prior.statistics.path_length);
+  EXPECT_NE(plan.pose.rows() == prior.pose.rows() ? (plan.pose - prior.pose).norm() : 1.0, 0.0);
+  EXPECT_GT(plan.statistics.forecast.covered_mass, 0.1);
+}
+
+TEST(Planner, ASweepWidthOutsideItsRangeIsRefusedNamingTheField) {
+  const learn::Skill skill = testing::planar_skill();
+  auto field_of = [&](const PlanRequest& request) {
+    try {
+      make_plan(skill, request);
+    } catch (const InputError& e) {
+      return e.where() + ": " + e.detail();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(field_of(at_sweep_width(CoverageOptions{}, -0.001)), HasSubstr("sweep_width:"));
+  EXPECT_THAT(field_of(at_sweep_width(CoverageOptions{}, std::nan(""))), HasSubstr("sweep_width:"));
+  EXPECT_THAT(field_of(at_sweep_width(CoverageOptions{}, 0.5)),
+              HasSubstr("wider than the distribution"));
+  EXPECT_THAT(field_of(at_sweep_width(CoverageOptions{}, 0)), HasSubstr("is needed by coverage"));
+  EXPECT_THAT(field_of(at_sweep_width(CoverageOptions{0.0, 0})), HasSubstr("coverage.mass"));
+  ErgodicOptions effort;
+  effort.optimal_effort = true;
+  EXPECT_THAT(field_of(at_sweep_width(effort, 0)), HasSubstr("is needed by ergodic"));
 }
 
 }  // namespace

@@ -94,6 +94,14 @@ v1::TrialRecord full_record(int trial) {
   r.set_controller_error("answers lost for longer than extrapolation bridges");
   r.mutable_timing()->set_dropped(2);
   r.mutable_timing()->set_stale(1);
+  r.set_reflex_triggers(2);
+  for (bool seated : {false, true}) {
+    v1::ReflexTrigger* t = r.add_triggers();
+    t->set_time(seated ? 9.25 : 3.125);
+    t->set_depth(0.00021);
+    t->set_seated(seated);
+    for (double v : {0.0031, -0.0012}) t->add_position(v);
+  }
   return r;
 }
 

@@ -256,6 +256,16 @@ std::string half_seated_by(std::vector<double> times, unsigned trials) {
   return text;
 }
 
+// The time by which 90 % of all trials had seated (the ceil(0.9 n)-th seating), or never.
+std::string ninety_seated_by(std::vector<double> times, unsigned trials) {
+  const auto needed = static_cast<std::size_t>(std::ceil(0.9 * trials));
+  if (trials == 0 || times.size() < needed) return "never";
+  std::sort(times.begin(), times.end());
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", times[needed - 1]);
+  return text;
+}
+
 void run_verify(const VerifyArguments& args) {
   std::map<TrialKey, v1::TrialTruth> truths = read_truths(args.truths);
   std::vector<Pair> pairs;
@@ -312,6 +322,7 @@ void run_verify(const VerifyArguments& args) {
                                   "seated, other starts",
                                   "median s to seat [95 %]",
                                   "half seated by s [95 %]",
+                                  "90 % seated by s",
                                   "failures",
                                   "reflex triggers: seated, false"};
   for (const Bound& b : bounds)
@@ -325,6 +336,7 @@ void run_verify(const VerifyArguments& args) {
         rate(s.seated - s.seated_within_catch, s.trials - s.within_catch),
         median_time(s.times),
         half_seated_by(s.times, s.trials),
+        ninety_seated_by(s.times, s.trials),
         failure_text(s),
         reflex_text(s)};
     for (const Bound& b : bounds) row.push_back(bound_ratios(s, b.bound, sweep_rate));

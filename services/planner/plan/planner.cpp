@@ -235,6 +235,7 @@ SearchPlan make_plan(const learn::Skill& skill, const PlanRequest& request,
     inner.planner = inner_options;
     inner.density.kind = SearchDensity::Kind::kGrid;
     inner.density.grid = optimal_effort_grid(skill, request.sweep_width, inner_options.length);
+    inner.sweep_width = 0;  // scored and forecast once, below, against the skill's distribution
     SearchPlan plan = make_plan(skill, inner, cancelled);
     plan.request = request;
     plan.statistics.ergodic_metric = ergodic_metric(skill.exploration.mixture, plan.t, plan.pose);

@@ -12,6 +12,7 @@
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
 #include "services/planner/plan/planner.h"
+#include "services/rpc/bounded_call.h"
 #include "services/rpc/call_metrics.h"
 
 namespace seek::agent {
@@ -82,10 +83,11 @@ v1::Skill fetch_skill_version(v1::Aggregator::Stub& registry, const std::string&
                               double timeout) {
   v1::GetSkillRequest request;
   request.set_family(family);
-  grpc::ClientContext context;
-  rpc::set_deadline(context, timeout);
   v1::Skill skill;
-  const grpc::Status status = registry.GetSkill(&context, request, &skill);
+  const grpc::Status status = rpc::bounded_call(
+      timeout, std::move(request), &skill, [&](auto* context, auto* req, auto* rep, auto done) {
+        registry.async()->GetSkill(context, req, rep, std::move(done));
+      });
   if (!status.ok()) {
     throw std::runtime_error("the skill registry answers " +
                              std::string(rpc::status_code_name(status.error_code())) + ": " +
@@ -204,10 +206,12 @@ v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request, std::size_
   v1::PlanRequest message;
   *message.mutable_skill() = options_.skill_message;
   *message.mutable_options() = options;
-  grpc::ClientContext context;
-  rpc::set_deadline(context, deadline);
   v1::SearchPlan reply;
-  const grpc::Status status = planner_stubs_[replica]->PlanSearch(&context, message, &reply);
+  v1::Planner::Stub& stub = *planner_stubs_[replica];
+  const grpc::Status status = rpc::bounded_call(
+      deadline, std::move(message), &reply, [&](auto* context, auto* req, auto* rep, auto done) {
+        stub.async()->PlanSearch(context, req, rep, std::move(done));
+      });
   if (!status.ok()) {
     // A request every replica would refuse will not get better by trying again.
     if (!rpc::worth_another_replica(status.error_code()))

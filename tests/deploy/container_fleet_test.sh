@@ -29,7 +29,9 @@ fail() {
   keep_logs
   for container in seek-planner-1 seek-planner-2 seek-aggregator "${cells[@]}"; do
     echo "--- $container (log tail; whole in $work/$container.log)"
-    grep -v 'method=ListTrials' "$work/$container.log" | tail -n 12
+    # Without the periodic lines (the planners' ListTrials, seek-sim's progress), which would
+    # hide what a stuck program said last.
+    grep -v -E 'method=ListTrials|^ +[0-9.]+ s simulated \(' "$work/$container.log" | tail -n 16
   done >&2
   exit 1
 }
@@ -117,8 +119,18 @@ kill_and_restart seek-aggregator 4
 await_journalled 4 cell-3
 kill_and_restart seek-cell-3 2
 
+# Every campaign to its end. A cell whose journal stands still for 300 s (a trial takes seconds,
+# and a plan at most the agents' 120 s of patience) is stuck: fail then, not at a long timeout.
 for container in "${cells[@]}"; do
-  timeout 900 podman wait "$container" >/dev/null || fail "$container did not finish its campaign"
+  journal=$work/${container#seek-}/agent.journal
+  lines=-1
+  since=$SECONDS
+  while [[ $(podman inspect -f '{{.State.Running}}' "$container" 2>/dev/null) == true ]]; do
+    now=$(wc -l <"$journal" 2>/dev/null || echo 0)
+    ((now == lines)) || { lines=$now; since=$SECONDS; }
+    ((SECONDS - since < 300)) || fail "$container's journal has stood still for 300 s: its campaign is stuck"
+    sleep 1
+  done
 done
 step "every campaign ended"
 

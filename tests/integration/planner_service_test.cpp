@@ -23,6 +23,7 @@
 #include "services/planner/convert/skill_convert.h"
 #include "services/planner/plan/planner.h"
 #include "services/planner/server/planner_server.h"
+#include "services/rpc/bounded_call.h"
 #include "tests/support/eventually.h"
 #include "tests/support/process.h"
 #include "tests/support/tls_certificates.h"
@@ -407,6 +408,40 @@ TEST_F(PlannerServiceTest, IdleAndSlowConnectionsAreClosedAndPlanningGetsThrough
   EXPECT_TRUE(testing::eventually(closed_by_server, std::chrono::seconds(10),
                                   "every stalled connection closed by the server"));
   for (int fd : sockets) close(fd);
+}
+
+TEST_F(PlannerServiceTest, ABoundedCallGetsThePlanAndEndsOnAPeerThatNeverSpeaks) {
+  const v1::Skill skill = fit();
+  const v1::PlanRequest request = tshix_request(skill, 100, 3);
+  v1::SearchPlan direct, bounded;
+  ASSERT_TRUE(call_plan(request, &direct).ok());
+  const grpc::Status served = rpc::bounded_call(
+      30.0, request, &bounded, [&](auto* context, auto* req, auto* rep, auto done) {
+        stub_->async()->PlanSearch(context, req, rep, std::move(done));
+      });
+  ASSERT_TRUE(served.ok()) << served.error_message();
+  EXPECT_EQ(bounded.SerializeAsString(), direct.SerializeAsString());
+
+  // A listener that completes the TCP handshake and then says nothing, as a peer that froze.
+  const int mute = socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(mute, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(mute, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(listen(mute, 4), 0);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(getsockname(mute, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  auto frozen = v1::Planner::NewStub(grpc::CreateChannel(
+      "127.0.0.1:" + std::to_string(ntohs(address.sin_port)), grpc::InsecureChannelCredentials()));
+  v1::SearchPlan none;
+  const grpc::Status status =
+      rpc::bounded_call(0.3, request, &none, [&](auto* context, auto* req, auto* rep, auto done) {
+        frozen->async()->PlanSearch(context, req, rep, std::move(done));
+      });
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << status.error_message();
+  EXPECT_EQ(none.t_size(), 0);
+  close(mute);
 }
 
 TEST_F(PlannerServiceTest, RefinesASkillFromFoundPositions) {

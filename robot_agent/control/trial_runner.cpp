@@ -105,6 +105,17 @@ void TrialRunner::emit_outcome(const RobotState&) {
   last_campaign_ = campaign_;
 }
 
+void TrialRunner::succeed(const RobotState& state) {
+  // Seated from the last trigger if the tool has not risen out since (seating, or the plan
+  // resumed and dragged it in further).
+  if (record_.triggers > 0 && !reflex_armed_ && record_.triggers <= kMaxRecordedTriggers)
+    record_.trigger[static_cast<std::size_t>(record_.triggers - 1)].seated = true;
+  record_.time_to_success = trial_time_;
+  record_.found = true;
+  record_.found_position = controller_.to_search(state.pose);
+  finish(fri::TrialOutcome::kSuccess, true);
+}
+
 bool TrialRunner::watch(const RobotState& state, double dt) {
   // Bookkeeping for the record.
   const ToolVector step = state.pose - last_pose_;
@@ -126,18 +137,17 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
       phase_ != Phase::kTouching && contact_z_ - state.pose[2] >= settings_.success_depth;
   deep_time_ = seated ? deep_time_ + dt : 0;
   if (deep_time_ >= settings_.success_hold) {
-    // Seated from the last trigger if the tool has not risen out since (seating, or the plan
-    // resumed and dragged it in further).
-    if (record_.triggers > 0 && !reflex_armed_ && record_.triggers <= kMaxRecordedTriggers)
-      record_.trigger[static_cast<std::size_t>(record_.triggers - 1)].seated = true;
-    record_.time_to_success = trial_time_;
-    record_.found = true;
-    record_.found_position = controller_.to_search(state.pose);
-    finish(fri::TrialOutcome::kSuccess, true);
+    succeed(state);
     return true;
   }
   if (force_.filtered() > settings_.force_limit) {
-    finish(fri::TrialOutcome::kForceLimit, true);
+    // Past the engagement depth the force is the part landing on the bore's bottom: the hole
+    // holds it, so the trial has succeeded. The ramp takes the force off at once either way.
+    if (seated) {
+      succeed(state);
+    } else {
+      finish(fri::TrialOutcome::kForceLimit, true);
+    }
     return true;
   }
   const double deviation = (last_command_.setpoint.head<2>() - state.pose.head<2>()).norm();

@@ -12,7 +12,8 @@
 //                which the program places within that depth of the surface)
 //   running      the plan, through SearchController and CommandFilter; monitors:
 //                success (seated to the engagement depth below the contact height for the hold
-//                time), force (fri::PeakForce's low-pass),
+//                time), force (fri::PeakForce's low-pass; past the engagement depth the force
+//                is the part landing on the bore's bottom, a success),
 //                deviation from the setpoint, link quality, timeout; at the plan's end a
 //                continuation plan from where it ended, or the end    -> ramp down
 //                the hole-found reflex: the tool falls the trigger depth below the contact
@@ -195,6 +196,7 @@ class TrialRunner {
  private:
   void begin_trial(const RobotState& state);
   void finish(fri::TrialOutcome outcome, bool ramp);
+  void succeed(const RobotState& state);  // seated: record where, and end with the ramp
   void start_plan(ExecutablePlan* plan);
   bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
   void emit_outcome(const RobotState& state);

@@ -69,6 +69,27 @@ TEST(TrialRunner, AStartOverTheHoleSeatsWhileTouching) {
   expect_clean(loop);
 }
 
+TEST(TrialRunner, AForceOnTheBoresBottomPastTheEngagementDepthIsASuccess) {
+  // The press on the bottom of the bore exceeds this force limit before the success hold ends:
+  // the part is in the hole, and journal and truth must both say so.
+  TrialSettings settings;
+  settings.force_limit = 3;
+  settings.success_hold = 0.5;
+  ControlLoop loop(campaign_from(0.0), settings);
+  auto plan = straight_plan(ToolVector(0.005, 0, 0, 0), 2.0);
+  loop.io.offer(plan.get());
+  ASSERT_TRUE(loop.run_trial(10000));
+  const TrialEvent* outcome = loop.io.outcome();
+  EXPECT_EQ(outcome->outcome, fri::TrialOutcome::kSuccess);
+  EXPECT_GT(outcome->max_force, settings.force_limit);
+  for (int i = 0; i < 100; ++i) loop.cycle();
+  const auto truth = loop.program.take_completed();
+  ASSERT_EQ(truth.size(), 1u);
+  EXPECT_TRUE(truth[0].inserted);
+  EXPECT_EQ(loop.krc.state(), fri::State::kMonitor);
+  expect_clean(loop);
+}
+
 TEST(TrialRunner, NoSurfaceWithinTheTouchTravelEndsTheTrial) {
   sim::CampaignOptions campaign = campaign_from(-0.012);
   campaign.start_height = 0.05;  // 50 mm up: the touch gives up after 30 mm

@@ -316,6 +316,7 @@ void PlanClient::run() {
       gave_up_trial_ = request.trial;
       continue;
     }
+    plan->trial = request.trial;
     plan->continuation = request.continuation;
     spdlog::info(
         "trial {}: plan {} ({:.1f} s{})", request.trial, plan->plan_id.data(), plan->duration(),

@@ -30,6 +30,7 @@ struct ExecutablePlan {
   std::array<char, 40> plan_id{};
   std::array<char, 40> skill_id{};  // the skill (version) it was planned from
   std::uint64_t seed = 0;
+  int trial = 0;  // the request it answers: a trial ended since drops it
   int continuation = 0;
 
   struct Sample {

@@ -74,11 +74,25 @@ void TrialRunner::begin_trial(const RobotState& state) {
   }
 }
 
+ExecutablePlan* TrialRunner::take_plan(int continuation) {
+  // A plan asked for by a trial that has ended (its prefetched continuation) is dropped here.
+  while (ExecutablePlan* plan = io_.take_plan()) {
+    if (plan->trial == trial_ && plan->continuation == continuation) return plan;
+    io_.retire_plan(plan);
+  }
+  return nullptr;
+}
+
 void TrialRunner::start_plan(ExecutablePlan* plan) {
   if (plan_) io_.retire_plan(plan_);
   plan_ = plan;
   cursor_ = 0;
   plan_time_ = 0;
+  // The next continuation is asked for now, from this plan's end: it is planned while this one
+  // runs, so the robot does not hold, pressing, while a planner thinks, and what it is asked
+  // for does not depend on how long planning took.
+  if (continuations_ < settings_.max_continuations)
+    io_.request_plan({trial_, continuations_ + 1, plan->end_pose()});
   if (record_.plans == 0) {
     record_.skill_id = plan->skill_id;
     record_.seed = plan->seed;
@@ -297,7 +311,7 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
 
     case Phase::kAwaitingPlan:
       filter_.reset(state.commanded);
-      if (ExecutablePlan* plan = io_.take_plan()) {
+      if (ExecutablePlan* plan = take_plan(0)) {
         start_plan(plan);
         phase_ = Phase::kReady;
       } else if (io_.planner_gave_up(trial_) || stop_requested_ ||
@@ -344,7 +358,7 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       }
       if (phase_ == Phase::kContinuing) {
         command = last_command_;  // hold, still pressing
-        if (ExecutablePlan* plan = io_.take_plan()) {
+        if (ExecutablePlan* plan = take_plan(continuations_)) {
           start_plan(plan);
           phase_ = Phase::kRunning;
         } else if (io_.planner_gave_up(trial_)) {
@@ -364,9 +378,7 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       command = running_command(dt);
       if (plan_time_ > plan_->duration() + settings_.plan_end_settle) {
         if (continuations_ < settings_.max_continuations) {
-          ++continuations_;
-          io_.request_plan(
-              {trial_, continuations_, controller_.to_search(filter_.last_setpoint())});
+          ++continuations_;  // asked for when this plan started
           phase_ = Phase::kContinuing;
         } else {
           finish(fri::TrialOutcome::kPlanExhausted, true);

@@ -15,7 +15,8 @@
 //                time), force (fri::PeakForce's low-pass; past the engagement depth the force
 //                is the part landing on the bore's bottom, a success),
 //                deviation from the setpoint, link quality, timeout; at the plan's end a
-//                continuation plan from where it ended, or the end    -> ramp down
+//                continuation plan from where it ended (asked for when the plan began, so
+//                it is planned while the plan runs), or the end    -> ramp down
 //                the hole-found reflex: the tool falls the trigger depth below the contact
 //                height                                                          -> seating
 //   seating      the plan pauses; the lateral setpoint freezes where the tool is, compliant,
@@ -197,7 +198,8 @@ class TrialRunner {
   void begin_trial(const RobotState& state);
   void finish(fri::TrialOutcome outcome, bool ramp);
   void succeed(const RobotState& state);  // seated: record where, and end with the ramp
-  void start_plan(ExecutablePlan* plan);
+  ExecutablePlan* take_plan(int continuation);  // this trial's, or nullptr; drops stale ones
+  void start_plan(ExecutablePlan* plan);  // and asks for the next continuation
   bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
   void emit_outcome(const RobotState& state);
   ImpedanceCommand running_command(double dt);

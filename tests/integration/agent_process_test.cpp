@@ -337,15 +337,16 @@ namespace seek {
 namespace {
 
 // The same seeded lockstep campaign twice, the second while other processes load both cores:
-// the truth files are byte for byte the same (no wall-clock time reaches simulated time: the
-// arm rests still while the agent fetches its plan).
+// the truth files are byte for byte the same. No wall-clock time reaches simulated time: the
+// arm rests still while the agent fetches its first plan, and each continuation is fetched
+// while the plan before it runs, so the robot never holds, pressing, while the planner thinks.
 TEST(AgentProcess, TheSameSeededLockstepCampaignGivesTheSameTruthHoweverBusyTheMachine) {
   const std::string dir = testing::scratch_directory("AgentProcess.Determinism");
   const auto planner = start_planner(dir + "/planner.log");
   auto campaign = [&](const std::string& name) {
     AgentProcess agent({"--planner", planner->address(), "--skill", skill_file(), "--journal",
                         dir + "/" + name + ".jsonl", "--samples", "100", "--seed", "5",
-                        "--max-continuations", "0"},
+                        "--max-continuations", "2"},
                        dir + "/" + name + "-agent.log");
     std::vector<std::string> args =
         sim_args(agent.fri_port(), 3, 0.0, 0.004, 0.003, dir + "/" + name);
@@ -366,6 +367,8 @@ TEST(AgentProcess, TheSameSeededLockstepCampaignGivesTheSameTruthHoweverBusyTheM
   ASSERT_FALSE(quiet.empty());
   EXPECT_EQ(std::count(quiet.begin(), quiet.end(), '\n'), 3);
   EXPECT_EQ(quiet, busy);
+  // The campaign did run continuations, so they are what the comparison covers.
+  EXPECT_THAT(read_file(dir + "/quiet.jsonl"), HasSubstr("\"plans\":2"));
 }
 
 }  // namespace

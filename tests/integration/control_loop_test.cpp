@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "robot_agent/control/trial_runner.h"
 
@@ -46,7 +47,9 @@ TEST(TrialRunner, AStraightPlanOverTheHoleSucceedsMeasuredFromTheTouchedSurface)
   EXPECT_NEAR(outcome->contact_height, 0.0, 2e-5);
   EXPECT_GT(outcome->max_force, 5.0);  // the press, low-passed
   EXPECT_EQ(loop.io.events[0].kind, TrialEvent::Kind::kBegin);
-  EXPECT_EQ(loop.io.last_request.continuation, 0);
+  // The first plan, then its continuation, asked for as that plan arrived and never needed.
+  EXPECT_EQ(loop.io.requests, 2);
+  EXPECT_EQ(loop.io.last_request.continuation, 1);
   for (int i = 0; i < 100; ++i) loop.cycle();
   const auto truth = loop.program.take_completed();
   ASSERT_EQ(truth.size(), 1u);
@@ -118,16 +121,39 @@ TEST(TrialRunner, AContinuationStartsWhereThePlanEnded) {
   ControlLoop loop(campaign_from(-0.012), settings);
   auto first = straight_plan(ToolVector(0.004, 0, 0, 0), 1.0);  // not far enough
   loop.io.offer(first.get());
-  // The move to the start, the hold settling at it (to 2 um), the touch and the plan's second.
+  // The continuation is asked for as soon as the first plan arrives, before the robot moves,
+  // from where that plan will end, in the search frame.
   for (int i = 0; i < 6000 && loop.io.requests < 2; ++i) loop.cycle();
   ASSERT_EQ(loop.io.requests, 2);
+  EXPECT_EQ(loop.runner.phase(), Phase::kReady);
   EXPECT_EQ(loop.io.last_request.continuation, 1);
-  EXPECT_NEAR(loop.io.last_request.start[0], 0.004, 1e-3);  // where it ended, search frame
+  EXPECT_DOUBLE_EQ(loop.io.last_request.start[0], 0.004);
   auto second = straight_plan(ToolVector(0.02, 0, 0, 0), 2.0, loop.io.last_request.start);
   loop.io.offer(second.get());
   ASSERT_TRUE(loop.run_trial(10000));
   EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kSuccess);
   EXPECT_EQ(loop.io.outcome()->plans, 2);
+  EXPECT_EQ(loop.io.requests, 2);  // the second plan asks for nothing: it is the last allowed
+  expect_clean(loop);
+}
+
+TEST(TrialRunner, APlanLeftFromAnEndedTrialIsDroppedNotRun) {
+  // A continuation prefetched for a trial that seated before needing it arrives late: it is
+  // retired, and the plan this trial asked for runs.
+  ControlLoop loop(campaign_from(-0.006), {});
+  auto stale = straight_plan(ToolVector(-0.03, 0, 0, 0), 1.0);  // away from the hole
+  stale->trial = 99;
+  stale->continuation = 1;
+  std::strcpy(stale->plan_id.data(), "stale");
+  auto plan = straight_plan(ToolVector(0.012, 0, 0, 0), 4.0);
+  std::strcpy(plan->plan_id.data(), "wanted");
+  loop.io.offer(stale.get());
+  loop.io.offer(plan.get());
+  ASSERT_TRUE(loop.run_trial(10000));
+  EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kSuccess);
+  EXPECT_EQ(loop.io.outcome()->plans, 1);
+  EXPECT_STREQ(loop.io.outcome()->plan_ids[0].data(), "wanted");
+  EXPECT_GE(loop.io.retired, 1);
   expect_clean(loop);
 }
 

@@ -16,9 +16,15 @@ class FixedIo : public control::TrialIo {
     last_request = request;
     ++requests;
   }
+  // A plan offered without a trial answers the latest request, as a plan client's would.
   control::ExecutablePlan* take_plan() override {
     if (next >= count) return nullptr;
-    return plans[static_cast<size_t>(next++)];
+    control::ExecutablePlan* plan = plans[static_cast<size_t>(next++)];
+    if (plan->trial == 0) {
+      plan->trial = last_request.trial;
+      plan->continuation = last_request.continuation;
+    }
+    return plan;
   }
   bool planner_gave_up(int) override { return gave_up; }
   void retire_plan(control::ExecutablePlan*) override { ++retired; }

@@ -244,6 +244,11 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
       s.controller.pressing_force = std::min(skill->press.search, 60.0);
     if (r.press_force() == 0 && skill->press.seat > 1.2 * s.controller.pressing_force)
       reflex.press_force = std::min(skill->press.seat, 0.8 * s.trial.force_limit);
+    // Told the part's sweep width and no planner, the robot sweeps at that width: on table I's
+    // starts coverage seated 30/30 [89 %, 100 %], TSHIX with continuations 22/30 [56 %, 86 %]
+    // (docs/experiments/planners.md). Without a width it has nothing to space its sweeps by.
+    if (c.plan().planner_case() == v1::PlanOptions::PLANNER_NOT_SET && c.plan().sweep_width() > 0)
+      convert::select_planner(PlannerKind::kCoverage, c.mutable_plan());
     // The plan options are checked against the skill now, not at the first trial.
     try {
       const plan::PlanRequest request = convert::from_proto(c.plan(), "plan");

@@ -83,7 +83,9 @@ int main(int argc, char** argv) {
                "No superposed wrench (the paper's controller analysis)");
   app.add_option("--sweep-width", sweep_width,
                  "m: twice the catch radius at the plans' speed; coverage, TSHIX at_sweep_width "
-                 "and optimal-effort ergodic plans need it, every plan then forecasts P(found)");
+                 "and optimal-effort ergodic plans need it, every plan then forecasts P(found).\n"
+                 "With no planner named (--planner-type, the config's plan), the plans are "
+                 "coverage at this width");
   app.add_flag("--no-reflex", no_reflex,
                "Run every plan to its end without the hole-found reflex (the paper's robot; "
                "config reflex.disabled)");

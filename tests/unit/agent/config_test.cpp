@@ -98,5 +98,16 @@ TEST(AgentConfig, PlanDefaultsAreWrittenOutSoRecordsSayWhatRan) {
   EXPECT_EQ(settle(c, &skill).config.plan().tshix().samples(), 300u);
 }
 
+TEST(AgentConfig, ToldThePartsSweepWidthAndNoPlannerTheRobotSweepsWithCoverage) {
+  v1::AgentConfig c = example();
+  c.clear_plan();
+  learn::Skill skill;
+  EXPECT_EQ(settle(c, &skill).planner_name, "tshix");  // no width: the paper's planner
+  c.mutable_plan()->set_sweep_width(0.0019);
+  EXPECT_EQ(settle(c, &skill).planner_name, "coverage");
+  c.mutable_plan()->mutable_tshix();  // a planner named is the planner run
+  EXPECT_EQ(settle(c, &skill).planner_name, "tshix");
+}
+
 }  // namespace
 }  // namespace seek::agent

@@ -53,6 +53,12 @@ CREATE TABLE skills (
 );
 )sql";
 
+// Version 2: the hole-found reflex's counts (filled from the stored records by fill_reflex_counts).
+constexpr const char* kSchemaV2 = R"sql(
+ALTER TABLE trials ADD COLUMN reflex_triggers BIGINT NOT NULL DEFAULT 0,
+                   ADD COLUMN reflex_seated BIGINT NOT NULL DEFAULT 0;
+)sql";
+
 // Any number; the key of the advisory lock aggregators migrate under.
 constexpr long kMigrationLock = 0x5eec;
 
@@ -113,6 +119,18 @@ StoredSkill skill_row(const pqxx::row& row) {
   return {row[0].c_str(), row[1].as<std::uint32_t>(), row[2].as<double>(), bytes_of(row[3])};
 }
 
+void fill_reflex_counts(pqxx::work& tx) {
+  for (const pqxx::row& row : tx.exec("SELECT trial_id, record FROM trials")) {
+    v1::TrialRecord r;
+    const pqxx::binarystring bytes(row[1]);
+    if (!r.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())))
+      throw std::runtime_error("a stored record is corrupt; migration to version 2 stopped");
+    tx.exec_params("UPDATE trials SET reflex_triggers = $1, reflex_seated = $2 WHERE trial_id = $3",
+                   static_cast<std::int64_t>(r.reflex_triggers()),
+                   static_cast<std::int64_t>(reflex_seated(r)), row[0].c_str());
+  }
+}
+
 // Applies the migrations the database lacks, under an advisory lock.
 void migrate(pqxx::connection& connection, const std::string& store) {
   pqxx::work tx(connection);
@@ -128,9 +146,10 @@ void migrate(pqxx::connection& connection, const std::string& store) {
         store, found, PostgresTrialStore::kSchemaVersion));
   }
   // Migration N is applied to a schema at N - 1, in the same transaction as its record.
-  const std::vector<std::string> migrations = {std::string(kSchemaV1) + sql::kIndexes};
+  const std::vector<std::string> migrations = {std::string(kSchemaV1) + sql::kIndexes, kSchemaV2};
   for (int version = found + 1; version <= PostgresTrialStore::kSchemaVersion; ++version) {
     tx.exec(migrations[static_cast<std::size_t>(version - 1)]);
+    if (version == 2) fill_reflex_counts(tx);
     tx.exec_params("INSERT INTO seek_schema (version, applied_at) VALUES ($1, $2)", version,
                    fmt::format("{}", unix_seconds()));
     spdlog::info("PostgreSQL {}: schema migrated to version {}", store, version);
@@ -197,10 +216,9 @@ PostgresTrialStore::~PostgresTrialStore() = default;
 
 std::vector<bool> PostgresTrialStore::insert(const std::vector<v1::TrialRecord>& records,
                                              double received_at) {
-  const std::string statement =
-      std::string("INSERT INTO trials (") + sql::kInsertColumns +
-      ") VALUES ($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14,$15,$16,$17) "
-      "ON CONFLICT (trial_id) DO NOTHING";
+  const std::string statement = std::string("INSERT INTO trials (") + sql::kInsertColumns +
+                                ") VALUES " + sql::kInsertParameters +
+                                " ON CONFLICT (trial_id) DO NOTHING";
   return with_connection([&](pqxx::connection& c) {
     pqxx::work tx(c);
     std::vector<bool> added;
@@ -248,6 +266,8 @@ v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const 
       g.successes = row[keys + 1].as<std::uint32_t>();
       g.duration_mean = number(row[keys + 2]);
       g.time_to_success_mean = number(row[keys + 3]);
+      g.reflex_triggers = static_cast<std::uint32_t>(number(row[keys + 4]));
+      g.reflex_seated = static_cast<std::uint32_t>(number(row[keys + 5]));
     }
     for (const pqxx::row& row : run(tx, outcomes))
       groups.group(key_of(row, keys)).outcomes[row[keys].c_str()] =

@@ -30,6 +30,8 @@ CREATE TABLE IF NOT EXISTS trials (
   max_force       REAL NOT NULL DEFAULT 0,
   finished_at     REAL NOT NULL,
   received_at     REAL NOT NULL,
+  reflex_triggers INTEGER NOT NULL DEFAULT 0,
+  reflex_seated   INTEGER NOT NULL DEFAULT 0,
   record          BLOB NOT NULL
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS skills (
@@ -146,6 +148,25 @@ void SqliteTrialStore::migrate(int found) {
       update.reset();
     }
   }
+  if (found < 4) {
+    // The hole-found reflex's counts, filled from each stored record once.
+    db_->exec(
+        "ALTER TABLE trials ADD COLUMN reflex_triggers INTEGER NOT NULL DEFAULT 0;"
+        "ALTER TABLE trials ADD COLUMN reflex_seated INTEGER NOT NULL DEFAULT 0;");
+    SQLite::Statement records(*db_, "SELECT record FROM trials");
+    SQLite::Statement update(
+        *db_, "UPDATE trials SET reflex_triggers = $1, reflex_seated = $2 WHERE trial_id = $3");
+    while (records.executeStep()) {
+      const SQLite::Column blob = records.getColumn(0);
+      v1::TrialRecord r;
+      if (!r.ParseFromArray(blob.getBlob(), blob.getBytes()))
+        throw std::runtime_error("a stored record is corrupt; migration to version 4 stopped");
+      bind_all(update,
+               {std::int64_t{r.reflex_triggers()}, std::int64_t{reflex_seated(r)}, r.trial_id()});
+      update.exec();
+      update.reset();
+    }
+  }
 }
 
 std::vector<bool> SqliteTrialStore::insert(const std::vector<v1::TrialRecord>& records,
@@ -155,9 +176,7 @@ std::vector<bool> SqliteTrialStore::insert(const std::vector<v1::TrialRecord>& r
     // Rolled back by the destructor unless committed.
     SQLite::Transaction transaction(*db_, SQLite::TransactionBehavior::IMMEDIATE);
     SQLite::Statement insert(*db_, std::string("INSERT OR IGNORE INTO trials (") +
-                                       sql::kInsertColumns +
-                                       ") VALUES ($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,"
-                                       "$14,$15,$16,$17)");
+                                       sql::kInsertColumns + ") VALUES " + sql::kInsertParameters);
     std::vector<bool> added;
     for (const v1::TrialRecord& r : records) {
       const std::vector<sql::Value> values = sql::insert_values(r, received_at);
@@ -208,6 +227,8 @@ v1::StatsReply SqliteTrialStore::stats(const v1::StatsRequest& request) const {
       g.successes = static_cast<std::uint32_t>(t.getColumn(keys + 1).getInt64());
       g.duration_mean = t.getColumn(keys + 2).getDouble();
       g.time_to_success_mean = t.getColumn(keys + 3).getDouble();  // NULL reads as 0
+      g.reflex_triggers = static_cast<std::uint32_t>(t.getColumn(keys + 4).getInt64());
+      g.reflex_seated = static_cast<std::uint32_t>(t.getColumn(keys + 5).getInt64());
     }
     const sql::Query outcomes = sql::group_outcomes(request);
     SQLite::Statement o(*db_, outcomes.text);

@@ -87,6 +87,12 @@ void validate(const v1::StatsRequest& request) {
   }
 }
 
+std::uint32_t reflex_seated(const v1::TrialRecord& r) {
+  return static_cast<std::uint32_t>(
+      std::count_if(r.triggers().begin(), r.triggers().end(),
+                    [](const v1::ReflexTrigger& t) { return t.seated(); }));
+}
+
 std::uint32_t tshix_samples(const v1::TrialRecord& r) {
   if (r.planner() != planner_name(PlannerKind::kTshix)) return 0;
   return r.options().tshix().samples() ? r.options().tshix().samples()
@@ -161,6 +167,8 @@ v1::StatsReply reply_of(const v1::StatsRequest& request, std::vector<GroupTotals
     row->set_duration_mean(g.duration_mean);
     row->set_max_force_median(g.max_force_median);
     for (const auto& [outcome, n] : g.outcomes) (*row->mutable_outcomes())[outcome] = n;
+    row->set_reflex_triggers(g.reflex_triggers);
+    row->set_reflex_seated(g.reflex_seated);
     total += g.trials;
   }
   reply.set_trials(total);
@@ -197,6 +205,8 @@ v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records,
       forces.push_back(r->max_force());
       duration += r->duration();
       ++g.outcomes[r->outcome().empty() ? "unknown" : r->outcome()];
+      g.reflex_triggers += r->reflex_triggers();
+      g.reflex_seated += reflex_seated(*r);
     }
     g.trials = static_cast<std::uint32_t>(members[i].size());
     std::sort(times.begin(), times.end());

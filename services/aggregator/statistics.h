@@ -43,6 +43,8 @@ bool matches(const v1::TrialRecord& record, const v1::TrialFilter& filter);
 // TSHIX samples of a record: its options', or the planner's default where they are unset; 0 for
 // other planners. The trial store's `samples` column and the statistics both use it.
 std::uint32_t tshix_samples(const v1::TrialRecord& record);
+// The record's reflex triggers that seated (of the first 16 it keeps).
+std::uint32_t reflex_seated(const v1::TrialRecord& record);
 
 // A record's value of a group key ("tshix", "300", "on", ...).
 std::string key_value(const v1::TrialRecord& record, const std::string& key);
@@ -56,6 +58,7 @@ struct GroupTotals {
          time_to_success_mean = 0;  // over the successes; 0 without any
   double max_force_median = 0;
   std::map<std::string, std::uint32_t> outcomes;  // "unknown" for an outcome not named
+  std::uint32_t reflex_triggers = 0, reflex_seated = 0;
 };
 
 // The reply for these groups: sorted by key (numbers as numbers), rates with Wilson intervals.

@@ -57,7 +57,9 @@ CREATE INDEX IF NOT EXISTS trials_by_family ON trials (skill_family, finished_at
 const char* const kInsertColumns =
     "trial_id, robot_id, campaign, skill_id, planner, samples, label, skill_family, success, "
     "outcome, feed_forward, time_to_success, duration, max_force, finished_at, received_at, "
-    "record";
+    "reflex_triggers, reflex_seated, record";
+const char* const kInsertParameters =
+    "($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14,$15,$16,$17,$18,$19)";
 
 std::vector<Value> insert_values(const v1::TrialRecord& r, double received_at) {
   return {r.trial_id(),
@@ -76,6 +78,8 @@ std::vector<Value> insert_values(const v1::TrialRecord& r, double received_at) {
           r.max_force(),
           r.finished_at(),
           received_at,
+          static_cast<std::int64_t>(r.reflex_triggers()),
+          static_cast<std::int64_t>(reflex_seated(r)),
           r.SerializeAsString()};
 }
 
@@ -115,7 +119,8 @@ Query select_records(const v1::TrialFilter& filter, std::uint32_t limit) {
 Query group_totals(const v1::StatsRequest& request) {
   Query q{"SELECT " + key_columns(request) +
               "count(*), sum(success), avg(duration), "
-              "avg(CASE WHEN success = 1 THEN time_to_success END) FROM trials",
+              "avg(CASE WHEN success = 1 THEN time_to_success END), sum(reflex_triggers), "
+              "sum(reflex_seated) FROM trials",
           {}};
   add_filter(q, request.filter());
   q.text += group_by(request.group_by_size());

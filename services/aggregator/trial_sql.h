@@ -33,8 +33,9 @@ struct Query {
 extern const char* const kIndexes;
 
 // The stored columns besides `record`, in insert order, and their values for a record; the
-// record's bytes are the last parameter ($13).
+// record's bytes are the last parameter ($19).
 extern const char* const kInsertColumns;
+extern const char* const kInsertParameters;  // "($1, ..., $19)", one per column
 std::vector<Value> insert_values(const v1::TrialRecord& record, double received_at);
 
 // " WHERE ..." for the filter's set fields and `also` (nothing when there are none).
@@ -44,7 +45,8 @@ void add_filter(Query& query, const v1::TrialFilter& filter, const std::string& 
 Query select_records(const v1::TrialFilter& filter, std::uint32_t limit);
 
 // Per group: the keys (k0, k1, ...), trials, successes, mean duration, mean time to success
-// (NULL without successes); groups with no trial are not returned.
+// (NULL without successes), reflex triggers, seated triggers; groups with no trial are not
+// returned.
 Query group_totals(const v1::StatsRequest& request);
 // Per group and outcome: the keys, the outcome ("unknown" when empty), trials.
 Query group_outcomes(const v1::StatsRequest& request);

@@ -215,6 +215,12 @@ int run(int argc, char** argv) {
       r->set_success(round % 4 != 0);
       r->set_outcome(r->success() ? "success" : "plan exhausted");
       r->set_time_to_success(r->success() ? 5.0 + round % 7 : 0);
+      // As the reflex reports: a success every other round after a trigger that did not seat.
+      if (r->success()) {
+        r->set_reflex_triggers(static_cast<std::uint32_t>(1 + round % 2));
+        for (std::uint32_t k = 0; k < r->reflex_triggers(); ++k)
+          r->add_triggers()->set_seated(k + 1 == r->reflex_triggers());
+      }
       r->set_finished_at(seek::unix_seconds());
       r->set_label("fleet_load");
       journals[static_cast<std::size_t>(i)]->append(e);  // fsynced, as the agent does

@@ -223,6 +223,17 @@ TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampa
   EXPECT_LT(low, high);
   EXPECT_NE(dom.out.find("class=\"interval\""), std::string::npos);
   EXPECT_TRUE(std::regex_search(dom.out, std::regex("[0-9]+ % \\[[0-9]+, [0-9]+\\] of [0-9]+")));
+  // The reflex's counts (fleet_load's successes each seat after one or two triggers).
+  const std::regex counts("data-triggers=\"([0-9]+)\" data-seated=\"([0-9]+)\"");
+  int triggers = 0, seated = 0;
+  for (auto it = std::sregex_iterator(dom.out.begin(), dom.out.end(), counts);
+       it != std::sregex_iterator(); ++it) {
+    triggers += std::stoi((*it)[1]);
+    seated += std::stoi((*it)[2]);
+  }
+  EXPECT_GT(seated, 0);
+  EXPECT_LT(seated, triggers);
+  EXPECT_TRUE(std::regex_search(dom.out, std::regex("reflex [0-9]+, [0-9]+ seated")));
   // The real trials open their trace figures.
   std::smatch link;
   ASSERT_TRUE(

@@ -78,6 +78,12 @@ function renderRobots(robots) {
 
 function groupName(row) { return row.key.length ? row.key.join(" · ") : "all trials"; }
 
+// The hole-found reflex's triggers, and how many seated (zero counts are absent from the JSON).
+function reflexNote(row) {
+  const triggers = row.reflex_triggers || 0;
+  return triggers ? ` · reflex ${triggers}, ${row.reflex_seated || 0} seated` : "";
+}
+
 // One line per group: the rate as a dot on [0, 1] and its 95 % Wilson interval as a bar.
 function renderRates(stats) {
   const figure = document.getElementById("rates");
@@ -86,7 +92,7 @@ function renderRates(stats) {
     figure.appendChild(element("p", { class: "empty" }, "no trials yet"));
     return;
   }
-  const left = 220, width = 520, right = 220, line = 26, top = 24;
+  const left = 220, width = 520, right = 330, line = 26, top = 24;
   const svg = svgElement("svg", { width: left + width + right,
                                   height: top + line * stats.rows.length + 10,
                                   role: "img", "aria-label": "success rates" });
@@ -102,7 +108,9 @@ function renderRates(stats) {
     const g = svg.appendChild(svgElement("g", { class: "rate", "data-group": groupName(row),
                                                 "data-rate": row.success_rate,
                                                 "data-low": row.rate_low,
-                                                "data-high": row.rate_high }));
+                                                "data-high": row.rate_high,
+                                                "data-triggers": row.reflex_triggers || 0,
+                                                "data-seated": row.reflex_seated || 0 }));
     g.appendChild(svgElement("text", { x: left - 10, y: y + 4, "text-anchor": "end" },
                              groupName(row)));
     g.appendChild(svgElement("line", { class: "interval", x1: left + row.rate_low * width,
@@ -111,7 +119,7 @@ function renderRates(stats) {
                                          cy: y, r: 4.5 }));
     g.appendChild(svgElement("text", { class: "label", x: left + width + 10, y: y + 4 },
                              `${percent(row.success_rate)} % [${percent(row.rate_low)}, ` +
-                             `${percent(row.rate_high)}] of ${row.trials}`));
+                             `${percent(row.rate_high)}] of ${row.trials}` + reflexNote(row)));
   });
   figure.appendChild(svg);
 }

@@ -187,6 +187,9 @@ std::vector<v1::TrialRecord> varied_records(int n) {
     r.set_time_to_success(r.success() ? 0.5 + hundredths(10000) : 0);
     r.set_duration(10 + hundredths(7000));
     r.set_max_force(5 + hundredths(4000));
+    r.set_reflex_triggers(static_cast<std::uint32_t>(random() % 4));
+    for (std::uint32_t k = 0; k < r.reflex_triggers(); ++k)
+      r.add_triggers()->set_seated(r.success() && k + 1 == r.reflex_triggers());
     r.set_finished_at(1.7e9 + i * 3.25);
     records.push_back(std::move(r));
   }
@@ -246,6 +249,8 @@ TEST_P(EveryStore, StatisticsInTheDatabaseEqualSummariseOverTheRecords) {
       EXPECT_NEAR(a.time_to_success_mean(), e.time_to_success_mean(), 1e-9) << where;
       EXPECT_NEAR(a.duration_mean(), e.duration_mean(), 1e-9) << where;
       EXPECT_NEAR(a.max_force_median(), e.max_force_median(), 1e-9) << where;
+      EXPECT_EQ(a.reflex_triggers(), e.reflex_triggers()) << where;
+      EXPECT_EQ(a.reflex_seated(), e.reflex_seated()) << where;
       EXPECT_EQ((std::map<std::string, std::uint32_t>(a.outcomes().begin(), a.outcomes().end())),
                 (std::map<std::string, std::uint32_t>(e.outcomes().begin(), e.outcomes().end())))
           << where;
@@ -366,6 +371,9 @@ TEST(SqliteTrialStore, AVersionOneFileIsMigratedAndItsStatisticsComeFromItsRecor
   old.set_time_to_success(4.5);
   old.set_max_force(21);
   old.mutable_options()->set_without_feed_forward(true);
+  old.set_reflex_triggers(2);
+  old.add_triggers();
+  old.add_triggers()->set_seated(true);
   const std::string bytes = old.SerializeAsString();
   sqlite3_stmt* insert = nullptr;
   sqlite3_prepare_v2(db,
@@ -396,6 +404,8 @@ TEST(SqliteTrialStore, AVersionOneFileIsMigratedAndItsStatisticsComeFromItsRecor
   EXPECT_EQ(stats.rows(0).time_to_success_median(), 4.5);
   EXPECT_EQ(stats.rows(0).max_force_median(), 21);
   EXPECT_EQ(stats.rows(0).outcomes().at("success"), 1u);
+  EXPECT_EQ(stats.rows(0).reflex_triggers(), 2u);
+  EXPECT_EQ(stats.rows(0).reflex_seated(), 1u);
   EXPECT_EQ(stats.SerializeAsString(), expected.SerializeAsString());
 }
 
@@ -421,6 +431,27 @@ TEST_F(PostgresStore, ANewerSchemaIsRefusedWithWhatToDo) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("newer seek-aggregator"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(PostgresStore, AVersionOneDatabaseGetsTheReflexCountsFromItsRecords) {
+  const std::string uri = postgres().create_database("reflex_migration");
+  v1::TrialRecord r = record("a", 1, "tshix", 300, true, 5);
+  r.set_reflex_triggers(3);
+  r.add_triggers();
+  r.add_triggers();
+  r.add_triggers()->set_seated(true);
+  { PostgresTrialStore(uri).insert({r}, 1); }
+  // Back to version 1 as it was: without the columns, without the migration's record.
+  ASSERT_EQ(testing::run_process({"/usr/bin/psql", uri, "-q", "-c",
+                                  "ALTER TABLE trials DROP COLUMN reflex_triggers, DROP COLUMN "
+                                  "reflex_seated; DELETE FROM seek_schema WHERE version = 2"})
+                .exit_code,
+            0);
+  PostgresTrialStore store(uri);
+  const v1::StatsReply stats = store.stats({});
+  ASSERT_EQ(stats.rows_size(), 1);
+  EXPECT_EQ(stats.rows(0).reflex_triggers(), 3u);
+  EXPECT_EQ(stats.rows(0).reflex_seated(), 1u);
 }
 
 TEST_F(PostgresStore, AggregatorsStartingTogetherMigrateOnce) {

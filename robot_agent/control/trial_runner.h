@@ -197,9 +197,9 @@ class TrialRunner {
  private:
   void begin_trial(const RobotState& state);
   void finish(fri::TrialOutcome outcome, bool ramp);
-  void succeed(const RobotState& state);  // seated: record where, and end with the ramp
-  ExecutablePlan* take_plan(int continuation);  // this trial's, or nullptr; drops stale ones
-  void start_plan(ExecutablePlan* plan);  // and asks for the next continuation
+  void succeed(const RobotState& state);           // seated: record where, and end with the ramp
+  ExecutablePlan* take_plan(int continuation);     // this trial's, or nullptr; drops stale ones
+  void start_plan(ExecutablePlan* plan);           // and asks for the next continuation
   bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
   void emit_outcome(const RobotState& state);
   ImpedanceCommand running_command(double dt);

@@ -132,8 +132,14 @@ TEST_F(SharedStore, AnUnreachableServerIsNotServingAndAcknowledgesNothingUntilIt
   EXPECT_TRUE(eventually([&] { return !healthy(aggregator.address()); }, 10s, "NOT_SERVING"))
       << aggregator.log();
   BackgroundProcess load(load_args(dir + "/agents", 2, 2, config), dir + "/load.log");
-  // Published while the server is down: journalled, none acknowledged.
-  std::this_thread::sleep_for(3s);
+  // Published while the server is down (the agents journal each outcome before publishing
+  // it): most of the 16 journalled, none acknowledged.
+  const auto journalled = [&] {
+    return std::filesystem::exists(dir + "/agents") &&
+           testing::journalled_trial_ids(dir + "/agents").size() >= 12;
+  };
+  ASSERT_TRUE(eventually(journalled, 20s, "12 outcomes journalled while the server is down"))
+      << load.log();
   for (const auto& entry : std::filesystem::directory_iterator(dir + "/agents")) {
     if (entry.path().extension() == ".acked") {
       EXPECT_EQ(testing::read_file(entry.path().string()), "") << entry.path();

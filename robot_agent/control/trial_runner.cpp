@@ -109,7 +109,7 @@ void TrialRunner::finish(fri::TrialOutcome outcome, bool ramp) {
   phase_ = ramp ? Phase::kRampDown : Phase::kFinishing;
 }
 
-void TrialRunner::emit_outcome(const RobotState&) {
+void TrialRunner::emit_outcome() {
   record_.kind = TrialEvent::Kind::kOutcome;
   record_.outcome = outcome_;
   record_.duration = trial_time_;
@@ -258,11 +258,7 @@ void TrialRunner::connection_lost() {
   if (outcome_pending_) {
     if (outcome_ == fri::TrialOutcome::kNone || phase_ != Phase::kFinishing)
       outcome_ = fri::TrialOutcome::kLinkQuality;
-    record_.kind = TrialEvent::Kind::kOutcome;
-    record_.outcome = outcome_;
-    record_.duration = trial_time_;
-    io_.event(record_);
-    outcome_pending_ = false;
+    emit_outcome();
   }
   last_trial_ = trial_;
   last_campaign_ = campaign_;
@@ -411,7 +407,7 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       } else {
         filter_.reset(state.commanded);
         // The controller is back in monitor mode: the trial is over.
-        if (outcome_pending_) emit_outcome(state);
+        if (outcome_pending_) emit_outcome();
         const bool same_trial_offered =
             state.program == fri::ProgramState::kTrialReady && state.trial == trial_;
         if (state.program != fri::ProgramState::kTrialRunning && !same_trial_offered)

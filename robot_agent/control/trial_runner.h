@@ -201,7 +201,7 @@ class TrialRunner {
   ExecutablePlan* take_plan(int continuation);     // this trial's, or nullptr; drops stale ones
   void start_plan(ExecutablePlan* plan);           // and asks for the next continuation
   bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
-  void emit_outcome(const RobotState& state);
+  void emit_outcome();
   ImpedanceCommand running_command(double dt);
   ImpedanceCommand touching_command(const RobotState& state);
   bool reflex_triggers(const RobotState& state);  // true: seating begins (its command is set)

@@ -53,7 +53,7 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
     v1::TrialRecord* r = entry.mutable_outcome();
     *r = record_of(begin);
     r->set_success(false);
-    r->set_outcome("interrupted (agent restarted)");
+    r->set_outcome(fri::to_string(fri::TrialOutcome::kInterrupted));  // the log says why
     r->set_finished_at(unix_seconds());
     journal_->append(entry);
     spdlog::warn("trial {} was interrupted by a restart; recorded as such", begin.trial_id());

@@ -155,7 +155,7 @@ for cell in 1 2 3; do
   ((begins == outcomes)) || fail "cell-$cell began $begins trials and recorded $outcomes outcomes"
   ! grep -q '"outcome":"planner unavailable"' "$journal" || fail "cell-$cell gave a trial up for want of a plan"
 done
-grep -q 'interrupted (agent restarted)' "$work/cell-3/agent.journal" \
+grep -q '"outcome":"interrupted"' "$work/cell-3/agent.journal" \
   && step "cell-3's killed trial is recorded as interrupted" \
   || step "cell-3 was killed between trials (no trial to record as interrupted)"
 keep_logs

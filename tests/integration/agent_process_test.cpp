@@ -198,7 +198,7 @@ TEST(AgentProcess, TheJournalSurvivesAKillWithoutDuplicates) {
   const Outcomes after = read_outcomes(dir + "/journal.jsonl");
   ASSERT_EQ(after.records.size(), 3u) << read_file(dir + "/agent2.log");
   for (const auto& [id, n] : after.count) EXPECT_EQ(n, 1) << id;
-  EXPECT_EQ(after.records[1].outcome(), "interrupted (agent restarted)");
+  EXPECT_EQ(after.records[1].outcome(), "interrupted");
   EXPECT_THAT(read_file(dir + "/agent2.log"), HasSubstr("was interrupted by a restart"));
   // The restarted agent ended the orphaned trial on the controller too, not by its timeout.
   EXPECT_THAT(read_file(dir + "/sim/truth.jsonl"), HasSubstr("\"agent_outcome\":\"interrupted\""));

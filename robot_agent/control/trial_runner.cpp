@@ -150,18 +150,15 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
   const bool seated =
       phase_ != Phase::kTouching && contact_z_ - state.pose[2] >= settings_.success_depth;
   deep_time_ = seated ? deep_time_ + dt : 0;
-  if (deep_time_ >= settings_.success_hold) {
+  // Past the engagement depth a force over the limit is the part landing on the bore's bottom:
+  // the hole holds it, so that is a success too. The ramp takes the force off at once.
+  const bool over_force = force_.filtered() > settings_.force_limit;
+  if (deep_time_ >= settings_.success_hold || (seated && over_force)) {
     succeed(state);
     return true;
   }
-  if (force_.filtered() > settings_.force_limit) {
-    // Past the engagement depth the force is the part landing on the bore's bottom: the hole
-    // holds it, so the trial has succeeded. The ramp takes the force off at once either way.
-    if (seated) {
-      succeed(state);
-    } else {
-      finish(fri::TrialOutcome::kForceLimit, true);
-    }
+  if (over_force) {
+    finish(fri::TrialOutcome::kForceLimit, true);
     return true;
   }
   const double deviation = (last_command_.setpoint.head<2>() - state.pose.head<2>()).norm();

@@ -64,7 +64,30 @@ struct RefineArguments {
   v1::RefineOptions options;
   std::uint32_t limit = 1000;
   bool publish = false;
+  std::string catch_map;
+  double catch_force = 10, catch_stiffness = 300;  // seek-agent's default press and cross spring
 };
+
+// The family's versions that `outcomes` ran with, from the registry (a miss is regenerated
+// from its own version).
+void add_tried_skills(const RemoteOptions& registry, const std::string& family,
+                      v1::RefineRequest& request) {
+  v1::ListSkillsRequest list;
+  list.set_family(family);
+  const v1::ListSkillsReply versions =
+      call<v1::Aggregator>(registry, &v1::Aggregator::Stub::ListSkills, list, "ListSkills");
+  for (const v1::SkillVersion& v : versions.versions()) {
+    if (v.skill_id() == request.skill().id()) continue;
+    bool ran = false;
+    for (const v1::TrialRecord& r : request.outcomes()) ran = ran || r.skill_id() == v.skill_id();
+    if (!ran) continue;
+    v1::GetSkillRequest get;
+    get.set_family(family);
+    get.set_version(v.version());
+    *request.add_tried_skills() =
+        call<v1::Aggregator>(registry, &v1::Aggregator::Stub::GetSkill, get, "GetSkill");
+  }
+}
 
 void run_refine(RefineArguments& args) {
   v1::RefineRequest request;
@@ -83,6 +106,12 @@ void run_refine(RefineArguments& args) {
   *request.mutable_outcomes() = trials.trials();
   *request.mutable_options() = args.options;
   if (request.options().family().empty()) request.mutable_options()->set_family(args.family);
+  if (!args.catch_map.empty()) {
+    *request.mutable_options()->mutable_detection() = convert::to_proto(
+        plan::DetectionModel::from_catch_map(read_text_file(args.catch_map), args.catch_map,
+                                             args.catch_force, args.catch_stiffness, true));
+    add_tried_skills(args.aggregator, args.family, request);
+  }
 
   v1::Skill refined;
   if (args.planner.remote()) {
@@ -93,10 +122,10 @@ void run_refine(RefineArguments& args) {
   }
   const v1::Evidence& e = refined.lineage().evidence();
   std::fprintf(stderr,
-               "%s generation %u from %u outcomes (%u found positions, weight %.1f; prior %.1f, "
-               "half-life %.0f)\n  before: %s\n  after:  %s\n",
+               "%s generation %u from %u outcomes (%u found positions, %u misses, weight %.1f; "
+               "prior %.1f, half-life %.0f)\n  before: %s\n  after:  %s\n",
                refined.id().c_str(), refined.lineage().generation(), e.outcomes(),
-               e.found_positions(), e.weight(), e.prior_strength(), e.half_life(),
+               e.found_positions(), e.misses(), e.weight(), e.prior_strength(), e.half_life(),
                spread(request.skill()).c_str(), spread(refined).c_str());
   if (!args.output.empty()) {
     write_text_file(args.output, convert::to_json(refined) + "\n");
@@ -129,8 +158,8 @@ void run_list(const SkillsArguments& args) {
     return;
   }
   Table table;
-  table.header({"family", "version", "skill", "parent", "outcomes", "found", "weight", "prior",
-                "half-life", "published"});
+  table.header({"family", "version", "skill", "parent", "outcomes", "found", "misses", "weight",
+                "prior", "half-life", "published"});
   for (const v1::SkillVersion& v : reply.versions()) {
     const v1::Evidence& e = v.evidence();
     const bool refined = !v.parent_id().empty();
@@ -138,6 +167,7 @@ void run_list(const SkillsArguments& args) {
                refined ? v.parent_id() : "- (demonstrations)",
                refined ? std::to_string(e.outcomes()) : "-",
                refined ? std::to_string(e.found_positions()) : "-",
+               refined ? std::to_string(e.misses()) : "-",
                refined ? format_fixed(e.weight(), 1) : "-",
                refined ? format_fixed(e.prior_strength(), 1) : "-",
                refined ? format_fixed(e.half_life(), 0) : "-", utc(v.published_at())});
@@ -177,8 +207,9 @@ void add_refine_command(CLI::App& app, Action& run) {
       "refine",
       "A new version of a skill family from the fleet's outcomes: the demonstrations' exploration "
       "distribution\nupdated (Normal-Inverse-Wishart, services/planner/learn/refine.h) with the "
-      "positions at which\ntrials found the hole. Outcomes come from seek-aggregator (--server), "
-      "the newest --limit of them.");
+      "positions at which\ntrials found the hole, and with --catch-map where the trials that ran "
+      "their plans out did not.\nOutcomes come from seek-aggregator (--server), the newest "
+      "--limit of them.");
   refine
       ->add_option("--family", args->family,
                    "The skill family: its newest version is refined, its trials are the "
@@ -200,8 +231,25 @@ void add_refine_command(CLI::App& app, Action& run) {
       ->check(kPositive);
   refine->add_option_function<double>(
       "--half-life", [options](double v) { options->set_half_life(v); },
-      "Found positions after which an outcome counts half, newest first (default 100; "
-      "negative: never forget)");
+      "Outcomes used (found positions and misses) after which one counts half, newest first "
+      "(default 100; negative: never forget)");
+  refine
+      ->add_option("--catch-map", args->catch_map,
+                   "Fold in the misses too: trials that ran their plans out, each first plan "
+                   "regenerated from\nits version, options and seed, with this catch map "
+                   "(seek-sim --catch-map) as the detection\nmodel. Without it only found "
+                   "positions are data")
+      ->check(CLI::ExistingFile);
+  refine
+      ->add_option("--catch-force", args->catch_force,
+                   "N: the catch map's cells at the press nearest this (seek-agent's press)")
+      ->check(kPositive)
+      ->capture_default_str();
+  refine
+      ->add_option("--catch-stiffness", args->catch_stiffness,
+                   "N/m: ... and at the cross stiffness nearest this (seek-agent's)")
+      ->check(kPositive)
+      ->capture_default_str();
   refine->add_option("-o,--output", args->output, "Write the new version here (skill JSON)");
   refine->add_flag("--publish", args->publish,
                    "Publish the new version to the registry: agents following the family "

@@ -285,5 +285,44 @@ TEST(FleetProcess, AnAgentTakesUpANewSkillVersionBetweenTrials) {
   EXPECT_GE(found_positions, 1);
 }
 
+// A real agent's misses are evidence the refinement can use: each trial that ran its plan out
+// (the hole 60 mm from every start, beyond the skill's reach) is regenerated from its version,
+// options and seed to the very plan the agent ran (refine refuses a plan id that differs), and
+// the misses widen the family's belief.
+TEST(FleetProcess, ARealAgentsMissesAreRegeneratedToThePlansItRan) {
+  const std::string dir = testing::scratch_directory("FleetProcess.Misses");
+  const std::string skill_file =
+      std::string(SEEK_SOURCE_DIR) + "/tests/fixtures/skills/example_skill.json";
+  v1::Skill skill;
+  convert::from_json(testing::read_file(skill_file), "example_skill.json", &skill);
+  const std::string journal = dir + "/journal.jsonl";
+  AgentProcess agent(
+      {"--skill", skill_file, "--journal", journal, "--samples", "60", "--max-continuations", "0"},
+      dir + "/agent.log");
+  BackgroundProcess sim(testing::sim_args(agent.fri_port(), 2, 0.06, 0.0, 0.0, dir + "/sim"),
+                        dir + "/sim.log");
+  EXPECT_EQ(agent.wait(), 0) << testing::read_file(dir + "/agent.log");
+  EXPECT_EQ(sim.wait(), 0) << testing::read_file(dir + "/sim.log");
+
+  v1::RefineRequest request;
+  *request.mutable_skill() = skill;
+  for (const v1::JournalEntry& e : agent::read_journal(journal)) {
+    if (e.has_outcome()) *request.add_outcomes() = e.outcome();
+  }
+  ASSERT_EQ(request.outcomes_size(), 2);
+  for (const v1::TrialRecord& r : request.outcomes()) ASSERT_EQ(r.outcome(), "plan exhausted");
+  const std::string catch_map = std::string(SEEK_SOURCE_DIR) + "/docs/figures/catch-map.csv";
+  *request.mutable_options()->mutable_detection() =
+      convert::to_proto(plan::DetectionModel::from_catch_map(testing::read_file(catch_map),
+                                                             catch_map, 10, 300, true));
+  const v1::Skill refined = convert::refine(request);
+  EXPECT_EQ(refined.lineage().evidence().misses(), 2u);
+  EXPECT_EQ(refined.lineage().evidence().found_positions(), 0u);
+  v1::RefineRequest without = request;
+  without.mutable_options()->clear_detection();
+  const v1::Skill found_only = convert::refine(without);
+  EXPECT_NE(refined.id(), found_only.id());
+}
+
 }  // namespace
 }  // namespace seek

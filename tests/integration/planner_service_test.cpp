@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <Eigen/LU>
 #include <atomic>
 #include <cerrno>
 #include <filesystem>
@@ -489,6 +490,69 @@ TEST_F(PlannerServiceTest, RefinesASkillFromFoundPositions) {
   const grpc::Status status = stub_->RefineSkill(&context, request, &refined);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("outcomes[1].found_position"));
+}
+
+// Misses over gRPC: a trial that ran its plan out is regenerated from its version, options and
+// seed, and where that plan passed is evidence of where the hole is not; one whose plan cannot
+// be regenerated is refused, naming its field.
+TEST_F(PlannerServiceTest, RefinesWithMissesRegeneratedFromTheirPlans) {
+  const v1::Skill skill = fit();
+  v1::SearchPlan plan;
+  ASSERT_TRUE(call_plan(tshix_request(skill, 100, 7), &plan).ok());
+  v1::RefineRequest request;
+  *request.mutable_skill() = skill;
+  for (int i = 0; i < 3; ++i) {
+    v1::TrialRecord* miss = request.add_outcomes();
+    miss->set_trial_id("r/1/" + std::to_string(i));
+    miss->set_outcome("plan exhausted");
+    miss->set_finished_at(100 + i);
+    miss->set_skill_id(skill.id());
+    *miss->mutable_options() = plan.options();
+    miss->set_seed(7);
+    miss->add_plan_ids(plan.id());
+    miss->set_plans(1);
+    miss->set_plan_progress(plan.statistics().duration());
+  }
+  auto refine = [&](const v1::RefineRequest& r, v1::Skill* out) {
+    grpc::ClientContext context;
+    context.set_deadline(in(60));
+    return stub_->RefineSkill(&context, r, out);
+  };
+  v1::Skill found_only, with_misses;
+  ASSERT_TRUE(refine(request, &found_only).ok());
+  EXPECT_EQ(found_only.lineage().evidence().misses(), 0u);
+  // A catch within 1 mm of the path, 0.9 on it.
+  v1::DetectionTable* d = request.mutable_options()->mutable_detection();
+  d->add_offsets(0);
+  d->add_offsets(0.001);
+  d->add_speeds(0.01);
+  d->add_probability(0.9);
+  d->add_probability(0);
+  const grpc::Status status = refine(request, &with_misses);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(with_misses.lineage().evidence().misses(), 3u);
+  EXPECT_EQ(with_misses.lineage().evidence().outcomes(), 3u);
+  // The plans searched the prior's centre and missed: the belief moves out of it, so it widens.
+  const learn::Skill a = convert::from_proto(found_only, "a");
+  const learn::Skill b = convert::from_proto(with_misses, "b");
+  EXPECT_GT(b.exploration.mixture.covariance().determinant(),
+            1.1 * a.exploration.mixture.covariance().determinant());
+
+  auto refused = [&](v1::RefineRequest bad, const std::string& field) {
+    v1::Skill out;
+    const grpc::Status s = refine(bad, &out);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << field;
+    EXPECT_THAT(s.error_message(), HasSubstr(field));
+  };
+  v1::RefineRequest bad = request;
+  bad.mutable_outcomes(1)->set_plan_ids(0, "0123456789abcdef");
+  refused(bad, "outcomes[1].plan_ids[0]");
+  bad = request;
+  bad.mutable_outcomes(2)->set_skill_id("another-version");
+  refused(bad, "outcomes[2].skill_id");
+  bad = request;
+  bad.mutable_options()->mutable_detection()->add_probability(0.5);
+  refused(bad, "options.detection.probability");
 }
 
 TEST_F(PlannerServiceTest, ALongErgodicPlanStopsAtItsDeadline) {

@@ -246,6 +246,7 @@ v1::Skill to_proto(const learn::Skill& skill) {
       v1::Evidence* e = lineage->mutable_evidence();
       e->set_outcomes(l.evidence.outcomes);
       e->set_found_positions(l.evidence.found_positions);
+      e->set_misses(l.evidence.misses);
       e->set_weight(l.evidence.weight);
       e->set_prior_strength(l.evidence.prior_strength);
       e->set_half_life(l.evidence.half_life);
@@ -375,6 +376,7 @@ learn::Skill from_proto(const v1::Skill& message, const std::string& path) {
     lineage.evidence = {
         e.outcomes(),
         e.found_positions(),
+        e.misses(),
         require_finite(e.weight(), at + ".evidence.weight"),
         require_finite(e.prior_strength(), at + ".evidence.prior_strength"),
         require_finite(e.half_life(), at + ".evidence.half_life"),

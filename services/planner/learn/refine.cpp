@@ -8,19 +8,43 @@ namespace seek::learn {
 namespace {
 
 constexpr int kMaxIterations = 200;
-constexpr double kConvergence = 1e-10;  // largest change of a responsibility
+constexpr double kConvergence = 1e-10;  // largest change of a responsibility or a miss's share
 
-// The refined mixture for given responsibilities (n x K).
-GaussianMixture update(const GaussianMixture& prior, const Eigen::MatrixXd& x,
-                       const Eigen::VectorXd& w, const Eigen::MatrixXd& r, double strength,
-                       int moving) {
+// Weighted sufficient statistics of one component: sum w r, sum w r x, sum w r x x^T.
+struct Statistics {
+  double count = 0;
+  Eigen::VectorXd sum;
+  Eigen::MatrixXd second;
+};
+
+std::vector<Statistics> zero_statistics(std::size_t components, Eigen::Index d) {
+  return std::vector<Statistics>(components,
+                                 {0.0, Eigen::VectorXd::Zero(d), Eigen::MatrixXd::Zero(d, d)});
+}
+
+// The found positions' statistics for given responsibilities (n x K).
+std::vector<Statistics> found_statistics(const Eigen::MatrixXd& x, const Eigen::VectorXd& w,
+                                         const Eigen::MatrixXd& r) {
+  std::vector<Statistics> out = zero_statistics(static_cast<std::size_t>(r.cols()), x.cols());
+  for (Eigen::Index k = 0; k < r.cols(); ++k) {
+    const Eigen::VectorXd wr = w.cwiseProduct(r.col(k));
+    Statistics& s = out[static_cast<std::size_t>(k)];
+    s.count = wr.sum();
+    s.sum = x.transpose() * wr;
+    s.second = x.transpose() * wr.asDiagonal() * x;
+  }
+  return out;
+}
+
+// The refined mixture for given statistics: the law of refine.h per component.
+GaussianMixture update(const GaussianMixture& prior, const std::vector<Statistics>& stats,
+                       double total_weight, double strength, int moving) {
   GaussianMixture out;
-  const double total = strength + w.sum();
+  const double total = strength + total_weight;
   for (std::size_t k = 0; k < prior.components.size(); ++k) {
     const GaussianComponent& p = prior.components[k];
     const double a = strength * p.weight;
-    const Eigen::VectorXd wr = w.cwiseProduct(r.col(static_cast<Eigen::Index>(k)));
-    const double n = wr.sum();
+    const double n = stats[k].count;
     GaussianComponent c;
     c.weight = (a + n) / total;
     if (a + n <= 0) {  // a component the prior gives no weight and no data reached
@@ -32,9 +56,8 @@ GaussianMixture update(const GaussianMixture& prior, const Eigen::MatrixXd& x,
     Eigen::VectorXd xbar = Eigen::VectorXd::Zero(p.mean.size());
     Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(p.mean.size(), p.mean.size());
     if (n > 0) {
-      xbar = (x.transpose() * wr) / n;
-      const Eigen::MatrixXd centred = x.rowwise() - xbar.transpose();
-      scatter = centred.transpose() * wr.asDiagonal() * centred;
+      xbar = stats[k].sum / n;
+      scatter = stats[k].second - n * xbar * xbar.transpose();
     }
     const double kappa = a + n;
     const double nu = a + moving + 1 + n;
@@ -57,16 +80,97 @@ Eigen::MatrixXd responsibilities(const GaussianMixture& mixture, const Eigen::Ma
   return r;
 }
 
+// The E-step for the misses: adds each miss's expected statistics, weighted, to `stats`. Under
+// the mixture q, a_k(g) = pi_k N_k(x_g) vol_g; a miss's posterior is a_k(g) L(g) / Z. Its
+// totals are the quadrature's over all points less the corrections (1 - L) where L < 1, so a
+// miss costs only the points its path came near. Returns each miss's share of the
+// quadrature's mass under q (Z / sum a), for the convergence test.
+Eigen::VectorXd add_miss_statistics(const GaussianMixture& q, const MissEvidence& evidence,
+                                    const Eigen::VectorXd& miss_weights,
+                                    std::vector<Statistics>& stats) {
+  const Eigen::MatrixXd& x = evidence.points;
+  const auto components = q.components.size();
+  const Eigen::Index d = x.cols();
+  Eigen::MatrixXd a(x.rows(), static_cast<Eigen::Index>(components));
+  for (std::size_t k = 0; k < components; ++k) {
+    const GaussianComponent& c = q.components[k];
+    GaussianMixture single;
+    single.components.push_back({1.0, c.mean, c.covariance});
+    const MixtureDensity density(single);
+    for (Eigen::Index g = 0; g < x.rows(); ++g) {
+      a(g, static_cast<Eigen::Index>(k)) =
+          c.weight * std::exp(density.log_density(x.row(g).transpose())) * evidence.volume[g];
+    }
+  }
+  const std::vector<Statistics> whole = found_statistics(x, Eigen::VectorXd::Ones(x.rows()), a);
+  double whole_mass = 0;
+  for (const Statistics& s : whole) whole_mass += s.count;
+  Eigen::VectorXd share(static_cast<Eigen::Index>(evidence.misses.size()));
+  std::vector<Statistics> miss = zero_statistics(components, d);
+  for (std::size_t j = 0; j < evidence.misses.size(); ++j) {
+    for (std::size_t k = 0; k < components; ++k) miss[k] = whole[k];
+    for (const auto& [g, likelihood] : evidence.misses[j].below_one) {
+      const Eigen::VectorXd point = x.row(g).transpose();
+      for (std::size_t k = 0; k < components; ++k) {
+        const double removed = a(g, static_cast<Eigen::Index>(k)) * (1 - likelihood);
+        miss[k].count -= removed;
+        miss[k].sum -= removed * point;
+        miss[k].second -= removed * point * point.transpose();
+      }
+    }
+    double z = 0;
+    for (const Statistics& s : miss) z += s.count;
+    if (!(z > 0) || !(whole_mass > 0)) {
+      throw InputError("misses[" + std::to_string(j) + "]",
+                       "leaves the hole nowhere on the quadrature: its path covered all of it");
+    }
+    share[static_cast<Eigen::Index>(j)] = z / whole_mass;
+    const double scale = miss_weights[static_cast<Eigen::Index>(j)] / z;
+    for (std::size_t k = 0; k < components; ++k) {
+      stats[k].count += scale * miss[k].count;
+      stats[k].sum += scale * miss[k].sum;
+      stats[k].second += scale * miss[k].second;
+    }
+  }
+  return share;
+}
+
+void check_misses(const MissEvidence& evidence, Eigen::Index d, Eigen::Index found) {
+  if (evidence.misses.empty()) return;
+  if (evidence.points.cols() != d || evidence.volume.size() != evidence.points.rows() ||
+      evidence.points.rows() == 0) {
+    throw InputError("misses", "need a quadrature with " + std::to_string(d) +
+                                   " coordinates per point and a volume for each");
+  }
+  for (std::size_t j = 0; j < evidence.misses.size(); ++j) {
+    const MissEvidence::Miss& m = evidence.misses[j];
+    const std::string at = "misses[" + std::to_string(j) + "]";
+    if (m.found_before < 0 || m.found_before > found ||
+        (j > 0 && m.found_before < evidence.misses[j - 1].found_before))
+      throw InputError(at + ".found_before", "must count the found positions before it, in order");
+    for (const auto& [g, l] : m.below_one) {
+      if (g < 0 || g >= evidence.points.rows())
+        throw InputError(at, "names a quadrature point that does not exist");
+      if (!(l >= 0 && l <= 1)) throw InputError(at, "has a likelihood outside [0, 1]");
+    }
+  }
+}
+
 }  // namespace
+
+const GaussianMixture& refinement_prior(const Skill& current) {
+  return current.lineage.generation > 0 ? current.lineage.prior : current.exploration.mixture;
+}
 
 RefinedExploration refine_exploration(const GaussianMixture& prior, const Eigen::MatrixXd& found,
                                       const std::vector<bool>& moving,
-                                      const RefineSettings& settings) {
+                                      const RefineSettings& settings, const MissEvidence& misses) {
   if (!(settings.prior_strength > 0) || !std::isfinite(settings.prior_strength))
     throw InputError("prior_strength", "must be a positive number of found positions");
   const Eigen::Index d = prior.dimension();
   if (found.rows() > 0 && found.cols() != d)
     throw InputError("found positions", "need " + std::to_string(d) + " coordinates each");
+  check_misses(misses, d, found.rows());
   Eigen::MatrixXd x = found;
   int moving_count = 0;
   for (Eigen::Index j = 0; j < d; ++j) {
@@ -80,39 +184,59 @@ RefinedExploration refine_exploration(const GaussianMixture& prior, const Eigen:
     if (!x.row(i).allFinite())
       throw InputError("found positions[" + std::to_string(i) + "]", "must be finite");
   }
+  // Ages over found positions and misses together: the outcomes after each.
   const Eigen::Index n = x.rows();
-  Eigen::VectorXd w(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double age = static_cast<double>(n - 1 - i);
-    w[i] = settings.half_life > 0 ? std::exp2(-age / settings.half_life) : 1.0;
+  const auto m = static_cast<Eigen::Index>(misses.misses.size());
+  auto weight_of = [&](Eigen::Index age) {
+    return settings.half_life > 0 ? std::exp2(-static_cast<double>(age) / settings.half_life) : 1.0;
+  };
+  Eigen::VectorXd w(n), miss_weights(m);
+  for (Eigen::Index i = 0, j = 0; i < n; ++i) {
+    while (j < m && misses.misses[static_cast<std::size_t>(j)].found_before <= i) ++j;
+    w[i] = weight_of((n - 1 - i) + (m - j));  // later found positions, then later misses
+  }
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::Index before = misses.misses[static_cast<std::size_t>(j)].found_before;
+    miss_weights[j] = weight_of((n - before) + (m - 1 - j));
   }
 
   RefinedExploration out;
-  out.weight = w.sum();
+  out.miss_weight = miss_weights.sum();
+  out.weight = w.sum() + out.miss_weight;
   const auto k = static_cast<Eigen::Index>(prior.components.size());
+  // E-step under `q`, M-step from the prior: the refined mixture and what it was made from.
   Eigen::MatrixXd r = k == 1 ? Eigen::MatrixXd::Ones(n, 1) : responsibilities(prior, x);
-  out.mixture = update(prior, x, w, r, settings.prior_strength, moving_count);
-  for (out.iterations = 1; k > 1 && n > 0 && out.iterations < kMaxIterations; ++out.iterations) {
-    const Eigen::MatrixXd next = responsibilities(out.mixture, x);
-    const double change = (next - r).cwiseAbs().maxCoeff();
-    r = next;
-    out.mixture = update(prior, x, w, r, settings.prior_strength, moving_count);
+  Eigen::VectorXd share = Eigen::VectorXd::Ones(m);
+  auto step = [&](const GaussianMixture& q) {
+    std::vector<Statistics> stats = found_statistics(x, w, r);
+    if (m > 0) share = add_miss_statistics(q, misses, miss_weights, stats);
+    return update(prior, stats, out.weight, settings.prior_strength, moving_count);
+  };
+  out.mixture = step(prior);
+  const bool iterate = (k > 1 && n > 0) || m > 0;
+  for (out.iterations = 1; iterate && out.iterations < kMaxIterations; ++out.iterations) {
+    const Eigen::MatrixXd next_r = k == 1 ? r : responsibilities(out.mixture, x);
+    const Eigen::VectorXd last_share = share;
+    double change = n > 0 ? (next_r - r).cwiseAbs().maxCoeff() : 0.0;
+    r = next_r;
+    out.mixture = step(out.mixture);
+    if (m > 0) change = std::max(change, (share - last_share).cwiseAbs().maxCoeff());
     if (change < kConvergence) break;
   }
   return out;
 }
 
 Skill refine_skill(const Skill& current, const Eigen::MatrixXd& found, Evidence evidence,
-                   const RefineSettings& settings, const std::string& family) {
+                   const RefineSettings& settings, const std::string& family,
+                   const MissEvidence& misses) {
   const bool refined_before = current.lineage.generation > 0;
-  const GaussianMixture& prior =
-      refined_before ? current.lineage.prior : current.exploration.mixture;
+  const GaussianMixture& prior = refinement_prior(current);
   std::vector<bool> moving(current.motion.size(), true);
   for (std::size_t j = 0; j < current.motion.size(); ++j) {
     for (Channel c : current.exploration.degenerate)
       moving[j] = moving[j] && c != current.motion[j];
   }
-  const RefinedExploration refined = refine_exploration(prior, found, moving, settings);
+  const RefinedExploration refined = refine_exploration(prior, found, moving, settings, misses);
 
   Skill next = current;
   next.id.clear();
@@ -128,6 +252,7 @@ Skill refine_skill(const Skill& current, const Eigen::MatrixXd& found, Evidence 
   lineage.prior_id = refined_before ? current.lineage.prior_id : current.id;
   lineage.prior = prior;
   evidence.found_positions = static_cast<std::uint32_t>(found.rows());
+  evidence.misses = static_cast<std::uint32_t>(misses.misses.size());
   evidence.weight = refined.weight;
   evidence.prior_strength = settings.prior_strength;
   evidence.half_life = std::max(0.0, settings.half_life);

@@ -19,10 +19,15 @@
 // are iterated to convergence (a weighted refit that the prior keeps near the demonstrations).
 // Degenerate coordinates stay degenerate: plans never move along them, whatever was found.
 //
-// Only successes are data here: a failure says where the hole was not, which the Bayesian
-// continuation (plan/continuation.h) uses within a trial. Refining from successes alone
-// favours holes the current distribution already finds (they are found more often); the
-// forgetting half-life bounds how long that lasts.
+// Misses are data too. A trial that ran its plans out says where the hole was not: its
+// likelihood L_j(x) = P(missed | hole at x) is the Bayesian continuation's (plan/continuation.h)
+// along the path it travelled. Its hole x_j is then a censored observation, and the update is
+// EM: the E-step takes each miss's posterior q(x, k) L_j(x) / Z_j under the refined mixture q
+// (on a quadrature shared by all misses), and its weighted expected counts, sums and second
+// moments join the found positions' in the law above (the scatter C_k from the second moments,
+// so the misses' own spread counts). Iterated to convergence. Without misses, refining from
+// successes alone favours holes the current distribution already finds (they are found more
+// often); the misses correct that, and the forgetting half-life bounds how long it lasts.
 
 #include <Eigen/Core>
 #include <vector>
@@ -33,26 +38,47 @@ namespace seek::learn {
 
 struct RefineSettings {
   double prior_strength = 4;  // the prior's weight, in found positions (> 0)
-  double half_life = 100;     // found positions; <= 0: nothing is forgotten
+  double half_life = 100;     // outcomes used (found and missed); <= 0: nothing forgotten
+};
+
+// Trials that searched and did not find the hole: each one's likelihood P(missed | hole at x)
+// on a quadrature they share (points in the mixture's coordinates, each with its cell's volume).
+struct MissEvidence {
+  Eigen::MatrixXd points;  // one per row
+  Eigen::VectorXd volume;
+  struct Miss {
+    // (point, likelihood) where the likelihood is below 1; 1 at every point not listed.
+    std::vector<std::pair<Eigen::Index, double>> below_one;
+    int found_before = 0;  // found positions older than this miss (for forgetting)
+  };
+  std::vector<Miss> misses;  // oldest first
 };
 
 struct RefinedExploration {
   GaussianMixture mixture;
-  double weight = 0;  // sum of the found positions' weights
+  double weight = 0;       // sum of the found positions' and misses' weights
+  double miss_weight = 0;  // the misses' part of it
   int iterations = 0;
 };
 
 // `found`: one found position per row, oldest first, in the mixture's coordinates; `moving`
-// marks the coordinates that are not degenerate. Throws InputError on a non-finite position.
+// marks the coordinates that are not degenerate. Throws InputError on a non-finite position or
+// a miss that the quadrature cannot hold (a point out of range, a likelihood outside [0, 1],
+// or one whose likelihood leaves no mass under the prior).
 RefinedExploration refine_exploration(const GaussianMixture& prior, const Eigen::MatrixXd& found,
                                       const std::vector<bool>& moving,
-                                      const RefineSettings& settings);
+                                      const RefineSettings& settings,
+                                      const MissEvidence& misses = {});
+
+// What every refinement of `current`'s lineage starts from: the demonstrations' distribution.
+const GaussianMixture& refinement_prior(const Skill& current);
 
 // The new version of `current`: its exploration refined from its lineage's prior (the
 // demonstrations' distribution, so that evidence counts once however many versions came
 // before), generation + 1, `current` as parent. `evidence` describes `found`. The id is left
 // empty (assigned where the skill is serialised).
 Skill refine_skill(const Skill& current, const Eigen::MatrixXd& found, Evidence evidence,
-                   const RefineSettings& settings, const std::string& family);
+                   const RefineSettings& settings, const std::string& family,
+                   const MissEvidence& misses = {});
 
 }  // namespace seek::learn

@@ -82,7 +82,8 @@ struct FitSettings {
 struct Evidence {
   std::uint32_t outcomes = 0;         // trial records offered
   std::uint32_t found_positions = 0;  // successes with a found position: the update's data
-  double weight = 0;                  // their total weight after forgetting
+  std::uint32_t misses = 0;           // trials that ran their plans out, folded in as misses
+  double weight = 0;                  // their total weight (with the misses') after forgetting
   double prior_strength = 0;
   double half_life = 0;  // found positions; 0: nothing forgotten
   std::string outcomes_hash;

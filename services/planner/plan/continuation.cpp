@@ -103,15 +103,13 @@ double DetectionModel::probability(double offset, double speed) const {
   return (1 - s) * low + s * high;
 }
 
-Posterior non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
-                                  const std::vector<TravelledPath>& travelled,
-                                  const DetectionModel& detection,
-                                  const PosteriorGridOptions& options) {
-  const auto d = static_cast<Eigen::Index>(skill.motion.size());
-  const Eigen::VectorXd mean = prior.mean();
-  const Eigen::MatrixXd covariance = prior.covariance();
-  std::vector<Eigen::Index> moving;  // coordinates with variance: translations only
-  for (Eigen::Index j = 0; j < d; ++j) {
+namespace {
+
+// The coordinates with variance, which must be translations.
+std::vector<Eigen::Index> moving_translations(const learn::Skill& skill,
+                                              const Eigen::MatrixXd& covariance) {
+  std::vector<Eigen::Index> moving;
+  for (Eigen::Index j = 0; j < covariance.rows(); ++j) {
     if (covariance(j, j) <= 0) continue;
     if (!is_translation(skill.motion[static_cast<std::size_t>(j)])) {
       throw InputError("continuation",
@@ -123,12 +121,31 @@ Posterior non_detection_posterior(const learn::Skill& skill, const learn::Gaussi
   }
   if (moving.empty() || moving.size() > 3)
     throw InputError("continuation", "needs 1 to 3 moving coordinates");
-  const auto m = static_cast<int>(moving.size());
+  return moving;
+}
 
+// The grid over the prior's mean +- extent standard deviations, and its subsample points
+// (cell by cell, the midpoint rule in each).
+struct Quadrature {
   DensityGrid grid;
+  std::vector<Eigen::Index> moving;
+  Eigen::MatrixXd points;             // one per row, the skill's motion coordinates
+  std::vector<Eigen::Index> cell_of;  // each point's grid cell
+  double volume = 0;                  // each point's share of a cell's volume
+};
+
+Quadrature quadrature(const learn::Skill& skill, const learn::GaussianMixture& prior,
+                      const PosteriorGridOptions& options) {
+  const auto d = static_cast<Eigen::Index>(skill.motion.size());
+  const Eigen::VectorXd mean = prior.mean();
+  const Eigen::MatrixXd covariance = prior.covariance();
+  Quadrature q;
+  q.moving = moving_translations(skill, covariance);
+  const auto m = static_cast<int>(q.moving.size());
+  DensityGrid& grid = q.grid;
   grid.lower = grid.upper = Eigen::VectorXd::Zero(d);
   grid.cells.assign(static_cast<std::size_t>(d), 1);
-  for (Eigen::Index j : moving) {
+  for (Eigen::Index j : q.moving) {
     const double half = options.extent * std::sqrt(covariance(j, j));
     grid.lower[j] = mean[j] - half;
     grid.upper[j] = mean[j] + half;
@@ -137,104 +154,177 @@ Posterior non_detection_posterior(const learn::Skill& skill, const learn::Gaussi
   for (Eigen::Index j = 0; j < d; ++j) {
     if (grid.cells[static_cast<std::size_t>(j)] == 1) grid.lower[j] = grid.upper[j] = mean[j];
   }
+  const int sub = std::max(1, options.subsamples);
+  const auto subpoints = static_cast<int>(std::pow(sub, m));
+  const Eigen::Index cells = grid.size();
+  q.points.resize(cells * subpoints, d);
+  q.cell_of.resize(static_cast<std::size_t>(cells * subpoints));
+  q.volume = 1.0 / subpoints;
+  for (Eigen::Index j : q.moving) q.volume *= grid.cell_width(j);
+  for (Eigen::Index c = 0, row = 0; c < cells; ++c) {
+    const Eigen::VectorXd centre = grid.centre(c);
+    for (int s = 0; s < subpoints; ++s, ++row) {
+      Eigen::VectorXd x = centre;
+      for (int i = 0, rest = s; i < m; ++i, rest /= sub) {
+        const Eigen::Index j = q.moving[static_cast<std::size_t>(i)];
+        x[j] += ((rest % sub + 0.5) / sub - 0.5) * grid.cell_width(j);
+      }
+      q.points.row(row) = x.transpose();
+      q.cell_of[static_cast<std::size_t>(row)] = c;
+    }
+  }
+  return q;
+}
 
-  // Segments of every path, bucketed by position (buckets the detection reach wide, each
-  // segment in every bucket its reach touches), so that a point looks at nearby ones only.
-  const double reach = detection.reach();
+}  // namespace
+
+struct NonDetectionLikelihood::Index {
   struct Segment {
     Eigen::Vector3d a, b;
     double speed;
     int path;
   };
+  std::vector<Eigen::Index> moving;
+  DetectionModel detection;
   std::vector<Segment> segments;
   std::map<BucketKey, std::vector<int>> buckets;
-  auto point3 = [&](const Eigen::MatrixXd& pose, Eigen::Index row) {
+
+  Eigen::Vector3d point3(const Eigen::VectorXd& x) const {
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    for (int i = 0; i < m; ++i) p[i] = pose(row, moving[static_cast<std::size_t>(i)]);
+    for (std::size_t i = 0; i < moving.size(); ++i) p[static_cast<Eigen::Index>(i)] = x[moving[i]];
     return p;
-  };
-  auto key_of = [&](const Eigen::Vector3d& p) {
+  }
+  BucketKey key_of(const Eigen::Vector3d& p) const {
     BucketKey k{0, 0, 0};
-    for (int i = 0; i < m; ++i)
-      k[static_cast<std::size_t>(i)] = std::lround(std::floor(p[i] / reach));
+    for (std::size_t i = 0; i < moving.size(); ++i)
+      k[i] = std::lround(std::floor(p[static_cast<Eigen::Index>(i)] / detection.reach()));
     return k;
-  };
+  }
+};
+
+NonDetectionLikelihood::NonDetectionLikelihood(std::vector<Eigen::Index> moving,
+                                               const std::vector<TravelledPath>& travelled,
+                                               const DetectionModel& detection)
+    : index_(std::make_unique<Index>(Index{std::move(moving), detection, {}, {}})) {
+  Index& ix = *index_;
+  const double reach = detection.reach();
   for (std::size_t n = 0; n < travelled.size() && reach > 0; ++n) {
     const TravelledPath& path = travelled[n];
-    if (path.pose.cols() != d || path.t.size() != path.pose.rows())
+    if (path.t.size() != path.pose.rows())
       throw InputError("travelled[" + std::to_string(n) + "]",
                        "needs a time and a pose per waypoint");
     for (Eigen::Index r = 0; r + 1 < path.pose.rows(); ++r) {
-      Segment s{point3(path.pose, r), point3(path.pose, r + 1), 0, static_cast<int>(n)};
+      Index::Segment s{ix.point3(path.pose.row(r).transpose()),
+                       ix.point3(path.pose.row(r + 1).transpose()), 0, static_cast<int>(n)};
       const double dt = path.t[r + 1] - path.t[r];
       s.speed = dt > 0 ? (s.b - s.a).norm() / dt : 0;
-      const auto index = static_cast<int>(segments.size());
-      segments.push_back(s);
+      const auto index = static_cast<int>(ix.segments.size());
+      ix.segments.push_back(s);
       const Eigen::Vector3d low = s.a.cwiseMin(s.b).array() - reach;
       const Eigen::Vector3d high = s.a.cwiseMax(s.b).array() + reach;
-      const BucketKey k0 = key_of(low), k1 = key_of(high);
+      const BucketKey k0 = ix.key_of(low), k1 = ix.key_of(high);
       for (long x = k0[0]; x <= k1[0]; ++x)
         for (long y = k0[1]; y <= k1[1]; ++y)
-          for (long z = k0[2]; z <= k1[2]; ++z) buckets[{x, y, z}].push_back(index);
+          for (long z = k0[2]; z <= k1[2]; ++z) ix.buckets[{x, y, z}].push_back(index);
     }
   }
+}
 
-  // Not found along the paths: the product over passes, a pass being a run of consecutive
-  // segments within reach.
-  auto likelihood = [&](const Eigen::Vector3d& x) {
-    const auto found = buckets.find(key_of(x));
-    if (found == buckets.end()) return 1.0;
-    double l = 1;
-    int previous = -2;
-    double closest = 1e300, speed = 0;
-    auto close_pass = [&] {
-      if (closest < reach) l *= 1 - detection.probability(closest, speed);
-      closest = 1e300;
-    };
-    for (int index : found->second) {
-      const Segment& s = segments[static_cast<std::size_t>(index)];
-      const Eigen::Vector3d ab = s.b - s.a;
-      const double length2 = ab.squaredNorm();
-      const double u = length2 > 0 ? std::clamp((x - s.a).dot(ab) / length2, 0.0, 1.0) : 0.0;
-      const double distance = (s.a + u * ab - x).norm();
-      if (distance >= reach) continue;
-      const bool same_pass =
-          index == previous + 1 && segments[static_cast<std::size_t>(previous)].path == s.path;
-      if (!same_pass) close_pass();
-      if (distance < closest) closest = distance, speed = s.speed;
-      previous = index;
-    }
-    close_pass();
-    return l;
+NonDetectionLikelihood::~NonDetectionLikelihood() = default;
+NonDetectionLikelihood::NonDetectionLikelihood(NonDetectionLikelihood&&) noexcept = default;
+
+// A pass is a run of consecutive segments of one path within reach.
+double NonDetectionLikelihood::operator()(const Eigen::VectorXd& point) const {
+  const Index& ix = *index_;
+  const Eigen::Vector3d x = ix.point3(point);
+  if (!(ix.detection.reach() > 0)) return 1.0;
+  const auto found = ix.buckets.find(ix.key_of(x));
+  if (found == ix.buckets.end()) return 1.0;
+  const double reach = ix.detection.reach();
+  double l = 1;
+  int previous = -2;
+  double closest = 1e300, speed = 0;
+  auto close_pass = [&] {
+    if (closest < reach) l *= 1 - ix.detection.probability(closest, speed);
+    closest = 1e300;
   };
+  for (int index : found->second) {
+    const Index::Segment& s = ix.segments[static_cast<std::size_t>(index)];
+    const Eigen::Vector3d ab = s.b - s.a;
+    const double length2 = ab.squaredNorm();
+    const double u = length2 > 0 ? std::clamp((x - s.a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+    const double distance = (s.a + u * ab - x).norm();
+    if (distance >= reach) continue;
+    const bool same_pass =
+        index == previous + 1 && ix.segments[static_cast<std::size_t>(previous)].path == s.path;
+    if (!same_pass) close_pass();
+    if (distance < closest) closest = distance, speed = s.speed;
+    previous = index;
+  }
+  close_pass();
+  return l;
+}
 
+namespace {
+
+void check_paths(const learn::Skill& skill, const std::vector<TravelledPath>& travelled,
+                 const std::string& at) {
+  const auto d = static_cast<Eigen::Index>(skill.motion.size());
+  for (std::size_t n = 0; n < travelled.size(); ++n) {
+    if (travelled[n].pose.cols() != d || travelled[n].t.size() != travelled[n].pose.rows())
+      throw InputError(at + "[" + std::to_string(n) + "]", "needs a time and a pose per waypoint");
+  }
+}
+
+}  // namespace
+
+Posterior non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
+                                  const std::vector<TravelledPath>& travelled,
+                                  const DetectionModel& detection,
+                                  const PosteriorGridOptions& options) {
+  check_paths(skill, travelled, "travelled");
+  Quadrature q = quadrature(skill, prior, options);
+  const NonDetectionLikelihood likelihood(q.moving, travelled, detection);
   const learn::MixtureDensity density(prior);
-  const Eigen::Index cells = grid.size();
-  grid.mass.resize(cells);
-  const int sub = std::max(1, options.subsamples);
-  const auto subpoints = static_cast<int>(std::pow(sub, m));
+  DensityGrid& grid = q.grid;
+  grid.mass = Eigen::VectorXd::Zero(grid.size());
   double prior_total = 0;
-  for (Eigen::Index c = 0; c < cells; ++c) {
-    const Eigen::VectorXd centre = grid.centre(c);
-    double mass = 0;
-    for (int q = 0; q < subpoints; ++q) {
-      Eigen::VectorXd x = centre;
-      for (int i = 0, rest = q; i < m; ++i, rest /= sub) {
-        const Eigen::Index j = moving[static_cast<std::size_t>(i)];
-        x[j] += ((rest % sub + 0.5) / sub - 0.5) * grid.cell_width(j);
-      }
-      Eigen::Vector3d x3 = Eigen::Vector3d::Zero();
-      for (int i = 0; i < m; ++i) x3[i] = x[moving[static_cast<std::size_t>(i)]];
-      const double p = std::exp(density.log_density(x));
-      prior_total += p;
-      mass += p * likelihood(x3);
-    }
-    grid.mass[c] = mass;
+  for (Eigen::Index g = 0; g < q.points.rows(); ++g) {
+    const Eigen::VectorXd x = q.points.row(g).transpose();
+    const double p = std::exp(density.log_density(x));
+    prior_total += p;
+    grid.mass[q.cell_of[static_cast<std::size_t>(g)]] += p * likelihood(x);
   }
   const double total = grid.mass.sum();
   if (!(total > 0)) throw InputError("continuation", "the posterior has no mass on its grid");
   grid.mass /= total;
   return {std::move(grid), 1 - total / prior_total};
+}
+
+learn::MissEvidence miss_evidence(const learn::Skill& skill, const learn::GaussianMixture& prior,
+                                  const std::vector<std::vector<TravelledPath>>& misses,
+                                  const std::vector<int>& found_before,
+                                  const DetectionModel& detection,
+                                  const PosteriorGridOptions& options) {
+  if (found_before.size() != misses.size())
+    throw InputError("misses", "need the found positions before each");
+  learn::MissEvidence out;
+  if (misses.empty()) return out;
+  const Quadrature q = quadrature(skill, prior, options);
+  out.points = q.points;
+  out.volume = Eigen::VectorXd::Constant(q.points.rows(), q.volume);
+  for (std::size_t j = 0; j < misses.size(); ++j) {
+    check_paths(skill, misses[j], "misses[" + std::to_string(j) + "].travelled");
+    const NonDetectionLikelihood likelihood(q.moving, misses[j], detection);
+    learn::MissEvidence::Miss miss;
+    miss.found_before = found_before[j];
+    for (Eigen::Index g = 0; g < q.points.rows(); ++g) {
+      const double l = likelihood(q.points.row(g).transpose());
+      if (l < 1) miss.below_one.emplace_back(g, l);
+    }
+    out.misses.push_back(std::move(miss));
+  }
+  return out;
 }
 
 }  // namespace seek::plan

@@ -15,9 +15,11 @@
 // path still lowers the belief there, as the catch map's repeated passes say it should.
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "services/planner/learn/refine.h"
 #include "services/planner/learn/skill.h"
 #include "services/planner/plan/density.h"
 
@@ -38,6 +40,9 @@ class DetectionModel {
 
   double probability(double offset, double speed) const;
   double reach() const { return offsets_.back(); }
+  const std::vector<double>& offsets() const { return offsets_; }
+  const std::vector<double>& speeds() const { return speeds_; }
+  const Eigen::MatrixXd& table() const { return probability_; }  // speeds x offsets
 
  private:
   std::vector<double> offsets_, speeds_;
@@ -63,11 +68,41 @@ struct Posterior {
   double found_probability = 0;
 };
 
+// P(missed | hole at x) along travelled paths: the product over their passes near x. The
+// paths' segments are bucketed by position, so that a point looks at nearby ones only.
+class NonDetectionLikelihood {
+ public:
+  // `moving`: the coordinates (translations, 1 to 3) the distance is measured in. Throws
+  // InputError naming travelled[n] for a path without a time per waypoint.
+  NonDetectionLikelihood(std::vector<Eigen::Index> moving,
+                         const std::vector<TravelledPath>& travelled,
+                         const DetectionModel& detection);
+  ~NonDetectionLikelihood();
+  NonDetectionLikelihood(NonDetectionLikelihood&&) noexcept;
+
+  // x in the skill's motion coordinates.
+  double operator()(const Eigen::VectorXd& x) const;
+
+ private:
+  struct Index;
+  std::unique_ptr<Index> index_;
+};
+
 // The posterior over the hole's position after not finding it along `travelled`. The skill's
 // moving coordinates must be translations (the catch map is a function of the lateral offset);
 // throws InputError otherwise.
 Posterior non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
                                   const std::vector<TravelledPath>& travelled,
+                                  const DetectionModel& detection,
+                                  const PosteriorGridOptions& grid = {});
+
+// Trials that missed, as the refinement's evidence (learn/refine.h): each miss's likelihood on
+// the quadrature of the posterior's grid around `prior` (its subsample points, each with its
+// share of a cell's volume). misses[j] is what trial j travelled, found_before[j] the found
+// positions older than it. The same requirements and errors as non_detection_posterior.
+learn::MissEvidence miss_evidence(const learn::Skill& skill, const learn::GaussianMixture& prior,
+                                  const std::vector<std::vector<TravelledPath>>& misses,
+                                  const std::vector<int>& found_before,
                                   const DetectionModel& detection,
                                   const PosteriorGridOptions& grid = {});
 

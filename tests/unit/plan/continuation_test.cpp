@@ -100,6 +100,80 @@ TEST(NonDetectionPosterior, RefusesASkillThatRotates) {
                InputError);
 }
 
+// The fleet's holes lie at 6.0, 6.1, ..., 18.0 mm on a line; the demonstrations' prior says
+// N(0, 1 cm^2). Every trial sweeps [-10, 10] mm once, catching whatever it passes (P = 1), so
+// it finds the 41 holes in [6, 10] mm and misses the 80 others. From the found positions alone
+// the refined mean is theirs, about 8 mm, wherever the rest are. With each miss's non-detection
+// folded in (censored observations, EM) and a vanishing prior it is the censored sample's
+// maximum-likelihood Gaussian, computed without seek by
+// tests/fixtures/generate/censored_fleet_reference.py: mu 11.114 mm, sigma 2.790 mm (the
+// predictive's (n + 1) / n and the quadrature's 0.125 mm points allow 0.05 mm).
+TEST(MissEvidence, MissesTakeTheRefinedDistributionToWhereTheHolesAre) {
+  const learn::Skill skill = line_skill(0.01);
+  TravelledPath sweep;
+  sweep.t = Eigen::VectorXd::LinSpaced(401, 0, 4);
+  sweep.pose = Eigen::VectorXd::LinSpaced(401, -0.01, 0.01);
+  std::vector<double> found;
+  std::vector<std::vector<TravelledPath>> missed;
+  std::vector<int> found_before;
+  for (int i = 0; i <= 120; ++i) {
+    if (i <= 40) {  // [6, 10] mm
+      found.push_back(0.006 + 1e-4 * i);
+    } else {
+      missed.push_back({sweep});
+      found_before.push_back(static_cast<int>(found.size()));
+    }
+  }
+  const Eigen::MatrixXd positions = Eigen::Map<Eigen::VectorXd>(found.data(), found.size());
+  const learn::MissEvidence misses = miss_evidence(skill, skill.exploration.mixture, missed,
+                                                   found_before, sharp(1.0), {70, 8, 3.5});
+  ASSERT_EQ(misses.misses.size(), 80u);
+  auto refined = [&](double strength, const learn::MissEvidence& evidence) {
+    return learn::refine_exploration(skill.exploration.mixture, positions, {true}, {strength, -1},
+                                     evidence);
+  };
+  const learn::RefinedExploration found_only = refined(4, {});
+  EXPECT_NEAR(found_only.mixture.components[0].mean[0], 0.008 * 41 / 45, 1e-9);
+
+  const learn::RefinedExploration censored = refined(1e-6, misses);
+  EXPECT_NEAR(censored.mixture.components[0].mean[0], 0.011114, 5e-5);
+  EXPECT_NEAR(std::sqrt(censored.mixture.components[0].covariance(0, 0)), 0.002790, 5e-5);
+  EXPECT_DOUBLE_EQ(censored.miss_weight, 80.0);
+  EXPECT_LT(censored.iterations, 200);  // converged
+
+  // The demonstrations' prior of strength 4 widens it, and a wider belief puts the misses'
+  // holes further beyond the sweep: still about the holes' own mean, 12 mm.
+  const learn::RefinedExploration with_prior = refined(4, misses);
+  const learn::GaussianComponent& c = with_prior.mixture.components[0];
+  EXPECT_NEAR(c.mean[0], 0.012, 1e-3);
+  EXPECT_GT(std::sqrt(c.covariance(0, 0)), 0.002790);
+}
+
+// A miss that was never near the prior's mass says nothing: the refinement is the same.
+TEST(MissEvidence, AMissFarFromTheHolesChangesNothingButTheCount) {
+  const learn::Skill skill = line_skill(0.01);
+  TravelledPath far;
+  far.t = Eigen::VectorXd::LinSpaced(11, 0, 1);
+  far.pose = Eigen::VectorXd::LinSpaced(11, 0.5, 0.51);  // half a metre away
+  const learn::MissEvidence misses =
+      miss_evidence(skill, skill.exploration.mixture, {{far}}, {0}, sharp(0.9), {70, 4, 3.5});
+  ASSERT_EQ(misses.misses.size(), 1u);
+  EXPECT_TRUE(misses.misses[0].below_one.empty());
+}
+
+TEST(MissEvidence, RefusesAPathOfTheWrongShapeNamingTheMiss) {
+  const learn::Skill skill = testing::planar_skill();
+  TravelledPath bad;
+  bad.t = Eigen::VectorXd::LinSpaced(3, 0, 1);
+  bad.pose = Eigen::MatrixXd::Zero(3, 1);  // one coordinate for an (x, y) skill
+  try {
+    (void)miss_evidence(skill, skill.exploration.mixture, {{bad}}, {0}, sharp(0.9));
+    FAIL() << "a one-coordinate path of a two-coordinate skill was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("misses[0].travelled[0]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DetectionModel, BilinearInOffsetAndSpeedZeroFromTheLastOffset) {
   Eigen::MatrixXd p(2, 3);
   p << 1.0, 0.5, 0.0,  // at 2 mm/s

@@ -69,6 +69,10 @@ GaussianMixture update(const GaussianMixture& prior, const std::vector<Statistic
     c.covariance = 0.5 * (c.covariance + c.covariance.transpose());
     out.components.push_back(std::move(c));
   }
+  // The weights sum to 1 by the law; a miss's share is a quotient, so make it exact.
+  double sum = 0;
+  for (const GaussianComponent& c : out.components) sum += c.weight;
+  for (GaussianComponent& c : out.components) c.weight /= sum;
   return out;
 }
 

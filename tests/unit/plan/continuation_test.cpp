@@ -139,7 +139,8 @@ TEST(MissEvidence, MissesTakeTheRefinedDistributionToWhereTheHolesAre) {
   EXPECT_NEAR(censored.mixture.components[0].mean[0], 0.011114, 5e-5);
   EXPECT_NEAR(std::sqrt(censored.mixture.components[0].covariance(0, 0)), 0.002790, 5e-5);
   EXPECT_DOUBLE_EQ(censored.miss_weight, 80.0);
-  EXPECT_LT(censored.iterations, 200);  // converged
+  EXPECT_EQ(censored.mixture.components[0].weight, 1.0);  // exactly: a skill validates it
+  EXPECT_LT(censored.iterations, 200);                    // converged
 
   // The demonstrations' prior of strength 4 widens it, and a wider belief puts the misses'
   // holes further beyond the sweep: still about the holes' own mean, 12 mm.

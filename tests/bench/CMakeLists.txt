@@ -24,4 +24,4 @@ seek_add_benchmark(aggregator_bench SOURCES aggregator_bench.cpp
 seek_add_benchmark(sim_bench SOURCES sim_bench.cpp DEPS seek_sim)
 seek_add_executable(scratch_postgres NO_INSTALL SOURCES scratch_postgres.cpp DEPS seek_test_process)
 # A measurement, not a Google Benchmark: the reflex's catch radius against the calibrated cell.
-seek_add_executable(reflex_catch NO_INSTALL SOURCES reflex_catch.cpp DEPS seek_test_control_loop seek_control)
+seek_add_executable(reflex_catch NO_INSTALL SOURCES reflex_catch.cpp DEPS seek_test_control_loop seek_control seek_records seek_base)

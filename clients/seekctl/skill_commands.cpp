@@ -66,6 +66,7 @@ struct RefineArguments {
   bool publish = false;
   std::string catch_map;
   double catch_force = 10, catch_stiffness = 300;  // seek-agent's default press and cross spring
+  bool catch_feed_forward = true;
 };
 
 // The family's versions that `outcomes` ran with, from the registry (a miss is regenerated
@@ -107,9 +108,10 @@ void run_refine(RefineArguments& args) {
   *request.mutable_options() = args.options;
   if (request.options().family().empty()) request.mutable_options()->set_family(args.family);
   if (!args.catch_map.empty()) {
-    *request.mutable_options()->mutable_detection() = convert::to_proto(
-        plan::DetectionModel::from_catch_map(read_text_file(args.catch_map), args.catch_map,
-                                             args.catch_force, args.catch_stiffness, true));
+    *request.mutable_options()->mutable_detection() =
+        convert::to_proto(plan::DetectionModel::from_catch_map(
+            read_text_file(args.catch_map), args.catch_map, args.catch_force, args.catch_stiffness,
+            args.catch_feed_forward));
     add_tried_skills(args.aggregator, args.family, request);
   }
 
@@ -249,6 +251,12 @@ void add_refine_command(CLI::App& app, Action& run) {
       ->add_option("--catch-stiffness", args->catch_stiffness,
                    "N/m: ... and at the cross stiffness nearest this (seek-agent's)")
       ->check(kPositive)
+      ->capture_default_str();
+  refine
+      ->add_option("--catch-feed-forward", args->catch_feed_forward,
+                   "... and measured with (1) or without (0) the feed-forward force "
+                   "(docs/figures/catch-map-reflex.csv,\nthe catch of seek-agent's reflex, is "
+                   "without)")
       ->capture_default_str();
   refine->add_option("-o,--output", args->output, "Write the new version here (skill JSON)");
   refine->add_flag("--publish", args->publish,

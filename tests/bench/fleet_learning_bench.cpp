@@ -1,7 +1,7 @@
-// The two laws of fleet learning, timed: a refinement over many found positions
-// (learn/refine.h) and the Bayesian continuation's posterior after a TSHIX-300 plan
-// (plan/continuation.h), then the plan of that posterior - the work a continuation waits for
-// while the robot holds.
+// The laws of fleet learning, timed: a refinement over many found positions (learn/refine.h),
+// one that folds in misses (their likelihoods on the quadrature, then EM), and the Bayesian
+// continuation's posterior after a TSHIX-300 plan (plan/continuation.h), then the plan of that
+// posterior - the work a continuation waits for while the robot holds.
 
 #include <benchmark/benchmark.h>
 
@@ -54,6 +54,39 @@ void BM_ContinuationPosterior(benchmark::State& state) {
   state.counters["p_found_by_the_plan"] = posterior.found_probability;
 }
 BENCHMARK(BM_ContinuationPosterior)->Arg(24)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond);
+
+// A refinement from 20 found positions and range(0) misses, each a TSHIX-300 plan of its own
+// seed: the likelihoods on the quadrature (what RefineSkill computes per miss), then the EM.
+void BM_RefineWithMisses(benchmark::State& state) {
+  const learn::Skill skill = testing::example_skill();
+  const auto misses = static_cast<int>(state.range(0));
+  std::vector<std::vector<plan::TravelledPath>> travelled;
+  for (int j = 0; j < misses; ++j) {
+    plan::PlanRequest request;
+    request.planner = plan::TshixOptions{};
+    request.seed = static_cast<std::uint64_t>(100 + j);
+    const plan::SearchPlan p = plan::make_plan(skill, request);
+    travelled.push_back({{p.t, p.pose}});
+  }
+  Random random(5);
+  Eigen::MatrixXd found(20, 2);
+  for (Eigen::Index i = 0; i < found.rows(); ++i)
+    found.row(i) << 0.004 + 0.003 * random.normal(), -0.002 + 0.003 * random.normal();
+  std::vector<int> found_before(static_cast<std::size_t>(misses));
+  for (int j = 0; j < misses; ++j) found_before[static_cast<std::size_t>(j)] = 20 * j / misses;
+  const plan::DetectionModel detection = catch_map();
+  int iterations = 0;
+  for (auto _ : state) {
+    const learn::MissEvidence evidence =
+        plan::miss_evidence(skill, skill.exploration.mixture, travelled, found_before, detection);
+    const learn::RefinedExploration r =
+        learn::refine_exploration(skill.exploration.mixture, found, {true, true}, {}, evidence);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["em_iterations"] = iterations;
+}
+BENCHMARK(BM_RefineWithMisses)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
 
 void BM_PlanOfThePosterior(benchmark::State& state) {
   const learn::Skill skill = testing::example_skill();

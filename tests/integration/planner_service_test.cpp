@@ -445,6 +445,27 @@ TEST_F(PlannerServiceTest, ABoundedCallGetsThePlanAndEndsOnAPeerThatNeverSpeaks)
   close(mute);
 }
 
+// A channel opened for one bounded call and dropped as soon as it returns, as seek-agent does
+// for its first skill version: the call's state, which holds the channel, is destroyed on the
+// caller's thread, never on gRPC's. (A fleet experiment's agent once aborted with "ref_counted.h:
+// assertion failed: prior > 0" while the callback owned it; 5 x 200 calls here did not
+// reproduce that, so this checks the path, not the race.)
+TEST_F(PlannerServiceTest, ABoundedCallOnAChannelDroppedAtOnceEndsCleanly) {
+  v1::ScoreRequest request;
+  *request.mutable_skill() = fit();
+  for (int i = 0; i < 200; ++i) {
+    auto channel = grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
+    auto stub = v1::Planner::NewStub(channel);
+    channel.reset();  // the stub and the call hold it now
+    v1::ScoreReply reply;
+    const grpc::Status status = rpc::bounded_call(
+        30.0, request, &reply, [&](auto* context, auto* req, auto* rep, auto done) {
+          stub->async()->ScorePlan(context, req, rep, std::move(done));
+        });
+    ASSERT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << i;  // no trajectory
+  }
+}
+
 TEST_F(PlannerServiceTest, RefinesASkillFromFoundPositions) {
   const v1::Skill skill = fit();
   v1::RefineRequest request;

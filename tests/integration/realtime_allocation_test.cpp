@@ -17,6 +17,15 @@
 #include <thread>
 #include <vector>
 
+// GCC says __SANITIZE_ADDRESS__; clang says __has_feature(address_sanitizer).
+#if defined(__SANITIZE_ADDRESS__)
+#define SEEK_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SEEK_UNDER_ASAN 1
+#endif
+#endif
+
 #include "robot_agent/agent/config.h"
 #include "robot_agent/agent/fri_cycle.h"
 #include "robot_agent/agent/latest_value.h"
@@ -70,7 +79,7 @@ class AllocationGuard {
 };
 }  // namespace
 
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(SEEK_UNDER_ASAN)
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
@@ -100,7 +109,7 @@ void free(void* p) {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(SEEK_UNDER_ASAN)
   count_allocation();  // otherwise malloc counts it
 #endif
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -108,7 +117,7 @@ void* operator new(std::size_t size) {
 }
 void* operator new[](std::size_t size) { return operator new(size); }
 void operator delete(void* p) noexcept {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(SEEK_UNDER_ASAN)
   if (p) count_free();
 #endif
   std::free(p);

@@ -24,6 +24,7 @@ FriCycle::FriCycle(control::TrialRunner& runner, LatencyHistogram& latency,
       trials_finished_(trials_finished) {}
 
 bool FriCycle::in_sequence(std::uint16_t sequence) {
+  periods_ = 1;
   if (!have_sequence_) {
     have_sequence_ = true;
     last_received_ = sequence;
@@ -33,6 +34,7 @@ bool FriCycle::in_sequence(std::uint16_t sequence) {
       static_cast<std::int16_t>(static_cast<std::uint16_t>(sequence - last_received_));
   if (ahead > 0 && ahead <= kMaxSequenceGap) {
     latency_.missed += static_cast<std::uint64_t>(ahead - 1);
+    periods_ = ahead;
     last_received_ = sequence;
     suspect_run_ = 0;
     return true;
@@ -68,7 +70,8 @@ bool FriCycle::answer(const fri::Measurement& m, fri::Command* out) {
   // Plan timing follows the controller's command period, whatever it is.
   if (m.interface.desired_command_period > 0)
     period_ = static_cast<double>(m.interface.desired_command_period);
-  const double dt = period_;
+  elapsed_ = period_ * periods_;
+  const double dt = elapsed_;
   runner_.cycle(state_, dt, out);
   out->header.send_sequence = ++sent_sequence_;
   out->header.reflected_sequence = m.header.send_sequence;

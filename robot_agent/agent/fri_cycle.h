@@ -51,6 +51,10 @@ class FriCycle {
   const control::TrialRunner& runner() const { return runner_; }
   // The controller's command period, as its last measurement said (s).
   double period() const { return period_; }
+  // s since the measurement answered before this one: the sequence gap times the period. The
+  // runner's clocks (plan, hold, timeouts) advance by it, so measurements the cycle never saw
+  // still count as the time they were; the controller's clock and the runner's stay together.
+  double elapsed() const { return elapsed_; }
 
  private:
   bool in_sequence(std::uint16_t sequence);
@@ -70,10 +74,12 @@ class FriCycle {
   std::uint16_t suspect_ = 0;  // the last sequence dropped as too far ahead
   int suspect_run_ = 0;
   std::uint16_t sent_sequence_ = 0;
+  int periods_ = 1;  // sequence gap to the last accepted measurement
   // This period, for what follows the send.
   control::RobotState state_;
   fri::Command command_;
   double period_ = 0.001;
+  double elapsed_ = 0.001;
   double stopped_time_ = 0;
   bool done_ = false;
   StateSnapshot snapshot_;

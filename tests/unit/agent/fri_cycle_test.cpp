@@ -28,12 +28,16 @@ fri::Measurement measurement(std::uint16_t sequence) {
   return m;
 }
 
-TEST(FriCycle, TheRunnersClockCountsTheMeasurementsItNeverSaw) {
+class FriCycleTest : public ::testing::Test {
+ protected:
   NoPlans io;
-  control::TrialRunner runner({}, {}, {}, io);
+  control::TrialRunner runner{{}, {}, {}, io};
   LatencyHistogram latency;
-  FriCycle cycle(runner, latency, {}, nullptr, nullptr, nullptr, nullptr);
+  FriCycle cycle{runner, latency, {}, nullptr, nullptr, nullptr, nullptr};
   fri::Command out;
+};
+
+TEST_F(FriCycleTest, TheRunnersClockCountsTheMeasurementsItNeverSaw) {
   ASSERT_TRUE(cycle.answer(measurement(10), &out));
   EXPECT_DOUBLE_EQ(cycle.elapsed(), kPeriod);
   ASSERT_TRUE(cycle.answer(measurement(11), &out));
@@ -46,12 +50,7 @@ TEST(FriCycle, TheRunnersClockCountsTheMeasurementsItNeverSaw) {
   EXPECT_DOUBLE_EQ(cycle.elapsed(), kPeriod);
 }
 
-TEST(FriCycle, TheGapCountsAcrossTheSequenceCountersWrap) {
-  NoPlans io;
-  control::TrialRunner runner({}, {}, {}, io);
-  LatencyHistogram latency;
-  FriCycle cycle(runner, latency, {}, nullptr, nullptr, nullptr, nullptr);
-  fri::Command out;
+TEST_F(FriCycleTest, TheGapCountsAcrossTheSequenceCountersWrap) {
   ASSERT_TRUE(cycle.answer(measurement(65534), &out));
   ASSERT_TRUE(cycle.answer(measurement(1), &out));  // 65535 and 0 never arrived
   EXPECT_DOUBLE_EQ(cycle.elapsed(), 3 * kPeriod);

@@ -56,7 +56,7 @@ void BM_ContinuationPosterior(benchmark::State& state) {
 BENCHMARK(BM_ContinuationPosterior)->Arg(24)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond);
 
 // A refinement from 20 found positions and range(0) misses, each a TSHIX-300 plan of its own
-// seed: the likelihoods on the quadrature (what RefineSkill computes per miss), then the EM.
+// seed: the likelihoods on RefineSkill's quadrature (what it computes per miss), then the EM.
 void BM_RefineWithMisses(benchmark::State& state) {
   const learn::Skill skill = testing::example_skill();
   const auto misses = static_cast<int>(state.range(0));
@@ -78,7 +78,8 @@ void BM_RefineWithMisses(benchmark::State& state) {
   int iterations = 0;
   for (auto _ : state) {
     const learn::MissEvidence evidence =
-        plan::miss_evidence(skill, skill.exploration.mixture, travelled, found_before, detection);
+        plan::miss_evidence(skill, skill.exploration.mixture, travelled, found_before, detection,
+                            plan::kMissQuadrature);
     const learn::RefinedExploration r =
         learn::refine_exploration(skill.exploration.mixture, found, {true, true}, {}, evidence);
     iterations = r.iterations;

@@ -168,7 +168,7 @@ v1::Skill refine(const v1::RefineRequest& request) {
   evidence.outcomes_hash = sha256_hex(hashed, 16);
   const learn::MissEvidence misses =
       detection ? plan::miss_evidence(skill, learn::refinement_prior(skill), missed, found_before,
-                                      *detection)
+                                      *detection, plan::kMissQuadrature)
                 : learn::MissEvidence{};
   return to_proto(learn::refine_skill(skill, positions, evidence, settings, o.family(), misses));
 }

@@ -84,17 +84,43 @@ Eigen::MatrixXd responsibilities(const GaussianMixture& mixture, const Eigen::Ma
   return r;
 }
 
+// A miss's points where its likelihood is below 1, gathered once for the E-step.
+struct PreparedMiss {
+  Eigen::VectorXi index;   // quadrature points
+  Eigen::VectorXd missed;  // 1 - L there: the share of the prior's mass the miss removes
+  Eigen::MatrixXd points;  // their coordinates, one per row
+};
+
+std::vector<PreparedMiss> prepare(const MissEvidence& evidence) {
+  std::vector<PreparedMiss> out;
+  for (const MissEvidence::Miss& m : evidence.misses) {
+    PreparedMiss p;
+    const auto n = static_cast<Eigen::Index>(m.below_one.size());
+    p.index.resize(n);
+    p.missed.resize(n);
+    p.points.resize(n, evidence.points.cols());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto& [g, likelihood] = m.below_one[static_cast<std::size_t>(i)];
+      p.index[i] = static_cast<int>(g);
+      p.missed[i] = 1 - likelihood;
+      p.points.row(i) = evidence.points.row(g);
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 // The E-step for the misses: adds each miss's expected statistics, weighted, to `stats`. Under
 // the mixture q, a_k(g) = pi_k N_k(x_g) vol_g; a miss's posterior is a_k(g) L(g) / Z. Its
 // totals are the quadrature's over all points less the corrections (1 - L) where L < 1, so a
 // miss costs only the points its path came near. Returns each miss's share of the
 // quadrature's mass under q (Z / sum a), for the convergence test.
 Eigen::VectorXd add_miss_statistics(const GaussianMixture& q, const MissEvidence& evidence,
+                                    const std::vector<PreparedMiss>& prepared,
                                     const Eigen::VectorXd& miss_weights,
                                     std::vector<Statistics>& stats) {
   const Eigen::MatrixXd& x = evidence.points;
   const auto components = q.components.size();
-  const Eigen::Index d = x.cols();
   Eigen::MatrixXd a(x.rows(), static_cast<Eigen::Index>(components));
   for (std::size_t k = 0; k < components; ++k) {
     const GaussianComponent& c = q.components[k];
@@ -109,21 +135,19 @@ Eigen::VectorXd add_miss_statistics(const GaussianMixture& q, const MissEvidence
   const std::vector<Statistics> whole = found_statistics(x, Eigen::VectorXd::Ones(x.rows()), a);
   double whole_mass = 0;
   for (const Statistics& s : whole) whole_mass += s.count;
-  Eigen::VectorXd share(static_cast<Eigen::Index>(evidence.misses.size()));
-  std::vector<Statistics> miss = zero_statistics(components, d);
-  for (std::size_t j = 0; j < evidence.misses.size(); ++j) {
-    for (std::size_t k = 0; k < components; ++k) miss[k] = whole[k];
-    for (const auto& [g, likelihood] : evidence.misses[j].below_one) {
-      const Eigen::VectorXd point = x.row(g).transpose();
-      for (std::size_t k = 0; k < components; ++k) {
-        const double removed = a(g, static_cast<Eigen::Index>(k)) * (1 - likelihood);
-        miss[k].count -= removed;
-        miss[k].sum -= removed * point;
-        miss[k].second -= removed * point * point.transpose();
-      }
-    }
+  Eigen::VectorXd share(static_cast<Eigen::Index>(prepared.size()));
+  std::vector<Statistics> miss = whole;
+  for (std::size_t j = 0; j < prepared.size(); ++j) {
+    const PreparedMiss& p = prepared[j];
     double z = 0;
-    for (const Statistics& s : miss) z += s.count;
+    for (std::size_t k = 0; k < components; ++k) {
+      const Eigen::VectorXd removed =
+          a.col(static_cast<Eigen::Index>(k))(p.index).cwiseProduct(p.missed);
+      miss[k].count = whole[k].count - removed.sum();
+      miss[k].sum = whole[k].sum - p.points.transpose() * removed;
+      miss[k].second = whole[k].second - p.points.transpose() * removed.asDiagonal() * p.points;
+      z += miss[k].count;
+    }
     if (!(z > 0) || !(whole_mass > 0)) {
       throw InputError("misses[" + std::to_string(j) + "]",
                        "leaves the hole nowhere on the quadrature: its path covered all of it");
@@ -211,9 +235,10 @@ RefinedExploration refine_exploration(const GaussianMixture& prior, const Eigen:
   // E-step under `q`, M-step from the prior: the refined mixture and what it was made from.
   Eigen::MatrixXd r = k == 1 ? Eigen::MatrixXd::Ones(n, 1) : responsibilities(prior, x);
   Eigen::VectorXd share = Eigen::VectorXd::Ones(m);
+  const std::vector<PreparedMiss> prepared = prepare(misses);
   auto step = [&](const GaussianMixture& q) {
     std::vector<Statistics> stats = found_statistics(x, w, r);
-    if (m > 0) share = add_miss_statistics(q, misses, miss_weights, stats);
+    if (m > 0) share = add_miss_statistics(q, misses, prepared, miss_weights, stats);
     return update(prior, stats, out.weight, settings.prior_strength, moving_count);
   };
   out.mixture = step(prior);

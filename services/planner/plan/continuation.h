@@ -61,6 +61,10 @@ struct PosteriorGridOptions {
   double extent = 3.5;  // prior standard deviations each side of its mean
 };
 
+// The misses' quadrature in RefineSkill: 96 points per coordinate over +-3.5 sigma of the
+// lineage's prior (0.8 mm apart for the peg's 10 mm prior, finer than the reflex's 1 mm catch).
+inline constexpr PosteriorGridOptions kMissQuadrature{48, 2, 3.5};
+
 struct Posterior {
   DensityGrid grid;
   // 1 - sum prior L over the grid: how likely the paths were to find the hole under the prior

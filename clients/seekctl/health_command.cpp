@@ -12,7 +12,7 @@ namespace {
 
 struct HealthArguments {
   RemoteOptions remote;
-  std::string service = "seek.v1.Planner";
+  std::string service;  // empty: the whole server, whichever seek program it is
 };
 
 void run_health(const HealthArguments& args) {
@@ -24,7 +24,8 @@ void run_health(const HealthArguments& args) {
   std::printf("%s %s: %s\n", args.remote.server.c_str(),
               args.service.empty() ? "(server)" : args.service.c_str(), name.c_str());
   if (reply.status() != grpc::health::v1::HealthCheckResponse::SERVING) {
-    throw RemoteError(args.service + " is " + name + " at " + args.remote.server);
+    throw RemoteError((args.service.empty() ? std::string("the server") : args.service) + " is " +
+                      name + " at " + args.remote.server);
   }
 }
 
@@ -34,15 +35,14 @@ void add_health_command(CLI::App& app, Action& run) {
   auto args = std::make_shared<HealthArguments>();
   CLI::App* health =
       app.add_subcommand("health",
-                         "Ask seek-planner (or seek-aggregator, --service seek.v1.Aggregator) "
-                         "whether it is serving (exit 0 if so, 1 if not).");
+                         "Ask a seek server (seek-planner, seek-aggregator) whether it is serving "
+                         "(exit 0 if so, 1 if not).");
   add_remote_options(health, args->remote);
   health->get_option("--server")->required();
-  health
-      ->add_option(
-          "--service", args->service,
-          "Service to ask about: seek.v1.Planner, seek.v1.Aggregator; empty for the whole server")
-      ->capture_default_str();
+  health->add_option(
+      "--service", args->service,
+      "One service to ask about (seek.v1.Planner, seek.v1.Aggregator); the whole server if "
+      "not given");
   health->callback([&run, args] { run = [args] { run_health(*args); }; });
 }
 

@@ -214,5 +214,42 @@ TEST_F(AccessListTest, ABadAccessListNamesItsFileLineAndField) {
       << result.err;
 }
 
+// seekctl tells a refused handshake apart from no server, and says which TLS option to change.
+TEST_F(AccessListTest, SeekctlSaysWhichTlsOptionARefusedConnectionWants) {
+  const auto health = [](std::vector<std::string> tls) {
+    std::vector<std::string> args = {testing::binary("seekctl"), "health",    "--server",
+                                     planner_->address(),        "--timeout", "5"};
+    args.insert(args.end(), tls.begin(), tls.end());
+    return testing::run_process(args);
+  };
+  const std::string operator_folder = pki_ + "/members/operator";
+  const std::string ca = operator_folder + "/identity_ca.pem";
+
+  const auto plaintext = health({});
+  EXPECT_EQ(plaintext.exit_code, 1);
+  EXPECT_NE(plaintext.err.find("closed a plaintext connection"), std::string::npos)
+      << plaintext.err;
+  EXPECT_NE(plaintext.err.find("pass --tls-ca"), std::string::npos) << plaintext.err;
+  EXPECT_EQ(plaintext.err.find("is it running?"), std::string::npos) << plaintext.err;
+
+  const auto without_certificate = health({"--tls-ca", ca});
+  EXPECT_EQ(without_certificate.exit_code, 1);
+  EXPECT_NE(without_certificate.err.find("pass --tls-cert and --tls-key"), std::string::npos)
+      << without_certificate.err;
+
+  const std::string other = dir_ + "/stranger-pki";
+  testing::seek_pki("init", other, {"--fleet", "stranger"});
+  const auto wrong_ca =
+      health({"--tls-ca", other + "/ca/identity/ca.pem", "--tls-cert",
+              operator_folder + "/cert.pem", "--tls-key", operator_folder + "/key.pem"});
+  EXPECT_EQ(wrong_ca.exit_code, 1);
+  EXPECT_NE(wrong_ca.err.find("is not signed by the CA of --tls-ca"), std::string::npos)
+      << wrong_ca.err;
+
+  const auto admitted = health({"--tls-ca", ca, "--tls-cert", operator_folder + "/cert.pem",
+                                "--tls-key", operator_folder + "/key.pem"});
+  EXPECT_EQ(admitted.exit_code, 0) << admitted.err;
+}
+
 }  // namespace
 }  // namespace seek

@@ -49,7 +49,12 @@ TEST(PlannerProcess, StartsAnswersHealthAndReflectionAndStopsCleanly) {
   const auto health =
       testing::run_process({testing::binary("seekctl"), "health", "--server", planner.address()});
   EXPECT_EQ(health.exit_code, 0) << health.err;
-  EXPECT_THAT(health.out, HasSubstr("seek.v1.Planner: SERVING"));
+  EXPECT_THAT(health.out, HasSubstr("(server): SERVING"));
+  const auto planner_health =
+      testing::run_process({testing::binary("seekctl"), "health", "--server", planner.address(),
+                            "--service", "seek.v1.Planner"});
+  EXPECT_EQ(planner_health.exit_code, 0) << planner_health.err;
+  EXPECT_THAT(planner_health.out, HasSubstr("seek.v1.Planner: SERVING"));
 
   // Reflection lists the Planner and health services.
   {

@@ -70,8 +70,9 @@ std::vector<std::string> load_args(const std::string& folder, int agents, double
 }
 
 bool healthy(const std::string& address) {
-  return testing::run_process({testing::binary("seekctl"), "health", "--server", address,
-                               "--service", "seek.v1.Aggregator", "--timeout", "2"})
+  // No --service: seekctl health asks about the whole server, whichever program it is.
+  return testing::run_process(
+             {testing::binary("seekctl"), "health", "--server", address, "--timeout", "2"})
              .exit_code == 0;
 }
 

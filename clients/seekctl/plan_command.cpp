@@ -215,13 +215,10 @@ void run_plan(const PlanArguments& args) {
 void add_plan_command(CLI::App& app, Action& run) {
   auto args = std::make_shared<PlanArguments>();
   CLI::App* plan = app.add_subcommand(
-      "plan",
-      "Plan a search from a skill: TSHIX, ergodic or coverage at a sweep width, or a spiral or "
-      "random-walk baseline.");
+      "plan", "Plan a search from a skill with one of the planners (--planner): " +
+                  planner_name_list() + ".");
   plan->add_option("skill", args->skill, "Skill JSON written by `seekctl fit`")->required();
-  plan->add_option("--planner", args->planner,
-                   "tshix or ergodic (the paper's two), coverage (at --sweep-width), spiral or "
-                   "random_walk (baselines)")
+  plan->add_option("--planner", args->planner, planner_summary_list())
       ->check(CLI::IsMember(planner_names()))
       ->capture_default_str();
   plan->add_option("--seed", args->seed,

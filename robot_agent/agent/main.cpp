@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
                  "Client private key (PEM) for mTLS to seek-planner");
   app.add_option("--skill", skill, "Skill JSON to plan with");
   app.add_option("--planner-type", planner_type,
-                 "One of " + seek::planner_name_list() + " (overrides the file's plan)")
+                 seek::planner_summary_list() + " (overrides the file's plan)")
       ->check(CLI::IsMember(seek::planner_names()));
   app.add_option("--samples", samples, "TSHIX samples per plan");
   app.add_option(

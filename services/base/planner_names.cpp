@@ -22,4 +22,13 @@ std::string planner_name_list() {
   return list;
 }
 
+std::string planner_summary_list() {
+  std::string list;
+  for (const std::string_view summary : kPlannerSummaries) {
+    if (!list.empty()) list += "; ";
+    list += summary;
+  }
+  return list;
+}
+
 }  // namespace seek

@@ -19,5 +19,14 @@ TEST(PlannerNames, EveryNameMapsToItsKindAndBack) {
   EXPECT_EQ(planner_names().size(), kPlannerNames.size());
 }
 
+// The help texts are made from the summaries: each names its planner first, in the table's order.
+TEST(PlannerNames, EverySummaryNamesItsPlannerFirst) {
+  for (std::size_t i = 0; i < kPlannerNames.size(); ++i) {
+    EXPECT_EQ(kPlannerSummaries[i].substr(0, kPlannerNames[i].size() + 2),
+              std::string(kPlannerNames[i]) + ": ");
+  }
+  EXPECT_NE(planner_summary_list().find("; ergodic: "), std::string::npos);
+}
+
 }  // namespace
 }  // namespace seek

@@ -203,16 +203,19 @@ struct NonDetectionLikelihood::Index {
 };
 
 NonDetectionLikelihood::NonDetectionLikelihood(std::vector<Eigen::Index> moving,
+                                               Eigen::Index dimension,
                                                const std::vector<TravelledPath>& travelled,
-                                               const DetectionModel& detection)
+                                               const DetectionModel& detection,
+                                               const std::string& at)
     : index_(std::make_unique<Index>(Index{std::move(moving), detection, {}, {}})) {
+  for (std::size_t n = 0; n < travelled.size(); ++n) {
+    if (travelled[n].pose.cols() != dimension || travelled[n].t.size() != travelled[n].pose.rows())
+      throw InputError(at + "[" + std::to_string(n) + "]", "needs a time and a pose per waypoint");
+  }
   Index& ix = *index_;
   const double reach = detection.reach();
   for (std::size_t n = 0; n < travelled.size() && reach > 0; ++n) {
     const TravelledPath& path = travelled[n];
-    if (path.t.size() != path.pose.rows())
-      throw InputError("travelled[" + std::to_string(n) + "]",
-                       "needs a time and a pose per waypoint");
     for (Eigen::Index r = 0; r + 1 < path.pose.rows(); ++r) {
       Index::Segment s{ix.point3(path.pose.row(r).transpose()),
                        ix.point3(path.pose.row(r + 1).transpose()), 0, static_cast<int>(n)};
@@ -265,26 +268,13 @@ double NonDetectionLikelihood::operator()(const Eigen::VectorXd& point) const {
   return l;
 }
 
-namespace {
-
-void check_paths(const learn::Skill& skill, const std::vector<TravelledPath>& travelled,
-                 const std::string& at) {
-  const auto d = static_cast<Eigen::Index>(skill.motion.size());
-  for (std::size_t n = 0; n < travelled.size(); ++n) {
-    if (travelled[n].pose.cols() != d || travelled[n].t.size() != travelled[n].pose.rows())
-      throw InputError(at + "[" + std::to_string(n) + "]", "needs a time and a pose per waypoint");
-  }
-}
-
-}  // namespace
-
 Posterior non_detection_posterior(const learn::Skill& skill, const learn::GaussianMixture& prior,
                                   const std::vector<TravelledPath>& travelled,
                                   const DetectionModel& detection,
                                   const PosteriorGridOptions& options) {
-  check_paths(skill, travelled, "travelled");
+  const auto dimension = static_cast<Eigen::Index>(skill.motion.size());
   Quadrature q = quadrature(skill, prior, options);
-  const NonDetectionLikelihood likelihood(q.moving, travelled, detection);
+  const NonDetectionLikelihood likelihood(q.moving, dimension, travelled, detection);
   const learn::MixtureDensity density(prior);
   DensityGrid& grid = q.grid;
   grid.mass = Eigen::VectorXd::Zero(grid.size());
@@ -313,9 +303,10 @@ learn::MissEvidence miss_evidence(const learn::Skill& skill, const learn::Gaussi
   const Quadrature q = quadrature(skill, prior, options);
   out.points = q.points;
   out.volume = Eigen::VectorXd::Constant(q.points.rows(), q.volume);
+  const auto dimension = static_cast<Eigen::Index>(skill.motion.size());
   for (std::size_t j = 0; j < misses.size(); ++j) {
-    check_paths(skill, misses[j], "misses[" + std::to_string(j) + "].travelled");
-    const NonDetectionLikelihood likelihood(q.moving, misses[j], detection);
+    const NonDetectionLikelihood likelihood(q.moving, dimension, misses[j], detection,
+                                            "misses[" + std::to_string(j) + "].travelled");
     learn::MissEvidence::Miss miss;
     miss.found_before = found_before[j];
     for (Eigen::Index g = 0; g < q.points.rows(); ++g) {

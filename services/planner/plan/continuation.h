@@ -76,11 +76,12 @@ struct Posterior {
 // paths' segments are bucketed by position, so that a point looks at nearby ones only.
 class NonDetectionLikelihood {
  public:
-  // `moving`: the coordinates (translations, 1 to 3) the distance is measured in. Throws
-  // InputError naming travelled[n] for a path without a time per waypoint.
-  NonDetectionLikelihood(std::vector<Eigen::Index> moving,
+  // `moving`: the coordinates (translations, 1 to 3) of the skill's `dimension` motion
+  // coordinates that the distance is measured in. Throws InputError naming `at`[n] for a path
+  // without a time and a pose of `dimension` coordinates per waypoint.
+  NonDetectionLikelihood(std::vector<Eigen::Index> moving, Eigen::Index dimension,
                          const std::vector<TravelledPath>& travelled,
-                         const DetectionModel& detection);
+                         const DetectionModel& detection, const std::string& at = "travelled");
   ~NonDetectionLikelihood();
   NonDetectionLikelihood(NonDetectionLikelihood&&) noexcept;
 

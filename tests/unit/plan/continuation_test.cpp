@@ -100,6 +100,22 @@ TEST(NonDetectionPosterior, RefusesASkillThatRotates) {
                InputError);
 }
 
+TEST(NonDetectionPosterior, RefusesAPathWithoutATimePerWaypointNamingIt) {
+  const learn::Skill skill = testing::planar_skill();
+  TravelledPath good, bad;
+  good.t = Eigen::VectorXd::LinSpaced(3, 0, 1);
+  good.pose = Eigen::MatrixXd::Zero(3, 2);
+  bad.t = Eigen::VectorXd::LinSpaced(2, 0, 1);  // two times for three waypoints
+  bad.pose = Eigen::MatrixXd::Zero(3, 2);
+  try {
+    (void)non_detection_posterior(skill, skill.exploration.mixture, {good, bad}, sharp(0.9),
+                                  {32, 2, 3.5});
+    FAIL() << "a path with fewer times than waypoints was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("travelled[1]"), std::string::npos) << e.what();
+  }
+}
+
 // The fleet's holes lie at 6.0, 6.1, ..., 18.0 mm on a line; the demonstrations' prior says
 // N(0, 1 cm^2). Every trial sweeps [-10, 10] mm once, catching whatever it passes (P = 1), so
 // it finds the 41 holes in [6, 10] mm and misses the 80 others. From the found positions alone

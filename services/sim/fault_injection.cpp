@@ -163,6 +163,7 @@ void FaultInjector::begin_period(double command_time, double period) {
 
 int FaultInjector::outgoing(std::span<std::uint8_t> m) {
   int copies = 1;
+  damaged_ = false;
   for (const FaultSpec& f : faults_) {
     switch (f.kind) {
       case FaultSpec::Kind::kLoss:
@@ -191,6 +192,7 @@ int FaultInjector::outgoing(std::span<std::uint8_t> m) {
       case FaultSpec::Kind::kCorrupt:
         if (copies > 0 && chance(f.probability)) {
           ++injected_;
+          damaged_ = true;
           switch (random_.below(4)) {
             case 0:
               put_u16(m, 4, static_cast<std::uint16_t>(fri::kMeasurementSize ^ 0x0100));

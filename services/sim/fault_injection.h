@@ -72,6 +72,8 @@ class FaultInjector {
   // and how often to send it now (0: lost or held back; 2: duplicated). A measurement held
   // back (reorder) comes out of `held()` after the next one.
   int outgoing(std::span<std::uint8_t> measurement);
+  // Whether the last outgoing() damaged the measurement: the remote cannot answer it as sent.
+  bool damaged() const { return damaged_; }
   std::span<const std::uint8_t> held();  // empty unless a held-back measurement is due
 
   // An answer received: damage it in place (wrong id or size; returns the size to decode) and
@@ -93,7 +95,7 @@ class FaultInjector {
   bool silence_started_ = false, silence_over_ = false;
   double next_burst_ = 0;
   std::vector<std::uint8_t> held_, due_;  // sized at construction
-  bool holding_ = false, due_ready_ = false;
+  bool holding_ = false, due_ready_ = false, damaged_ = false;
   std::uint64_t injected_ = 0;
 };
 

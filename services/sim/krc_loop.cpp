@@ -64,11 +64,14 @@ bool KrcLoop::period() {
   if (const auto held = faults_.held(); !held.empty()) socket_.send_datagram(held);
   const auto sent_at = Clock::now();
   sent_ns_ = wall_clock_ns();
-  // Lockstep: a measurement that never went out has no answer to wait for (waiting the answer
-  // timeout would only stretch wall time, until the remote took the controller for gone).
+  // Lockstep: a measurement that never went out, or went out damaged, has no answer to wait
+  // for. Waiting the answer timeout would only stretch wall time, and would make the outcome
+  // depend on how long this machine's stalls are against the timeout. An answer the remote
+  // sends to a damaged one anyway arrives stale in the next period's wait, and is dropped.
   answered_ = false;
   answer_delay_ = 0;
-  if (copies > 0 || options_.realtime) wait_for_answer(sequence_, sent_at, sent_time);
+  if ((copies > 0 && !faults_.damaged()) || options_.realtime)
+    wait_for_answer(sequence_, sent_at, sent_time);
   ++figures_.periods;
   if (answered_) {
     ++figures_.answered;

@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->capture_default_str();
   app.add_option("--answer-timeout", answer_timeout,
-                 "lockstep: s to wait for an answer before counting a miss")
+                 "lockstep: s of wall time to wait for an answer before counting a miss (none is "
+                 "awaited for a measurement a --fault lost or damaged)")
       ->check(CLI::Range(0.0001, 10.0))
       ->capture_default_str();
   app.add_option("--duration", duration,

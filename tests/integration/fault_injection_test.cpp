@@ -55,9 +55,10 @@ TEST_P(FaultInjection, HasItsExpectedOutcomeAndTheRobotNeverReceivesABadCommand)
       dir + "/agent.log");
   std::vector<std::string> sim =
       testing::sim_args(agent.fri_port(), c.trials, 0.0, 0.004, 0.002, dir + "/sim");
-  // The agent answers within tens of microseconds: a measurement it drops (as the fault
-  // makes it) need not hold the lockstep simulator for the default 20 ms.
-  sim.insert(sim.end(), {"--fault", c.fault, "--answer-timeout", "0.005", "-q"});
+  // Lockstep, and the simulator waits for no answer to a measurement it lost or damaged, so
+  // only the injected faults cost answers. A generous answer timeout keeps this machine's own
+  // stalls (a loaded ctest run) from adding losses of their own.
+  sim.insert(sim.end(), {"--fault", c.fault, "--answer-timeout", "0.05", "-q"});
   testing::BackgroundProcess simulator(sim, dir + "/sim.log");
   EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
   EXPECT_EQ(simulator.wait(), 0) << read_file(dir + "/sim.log");
@@ -110,10 +111,7 @@ TEST_P(FaultInjection, HasItsExpectedOutcomeAndTheRobotNeverReceivesABadCommand)
     EXPECT_GT(bridged, 0u) << "a lost answer was bridged";
   }
   if (c.expected == Expected::kNoEffect) {
-    // The fault costs no answer. A loaded machine may still hold the agent past the 5 ms answer
-    // timeout now and then (two in a parallel ctest run), so misses must be rare against the
-    // faults injected: handling them wrong would miss about one answer per fault.
-    EXPECT_LT(bridged * 20, injected) << bridged << " answers missed for " << injected << " faults";
+    EXPECT_EQ(bridged, 0u) << bridged << " answers missed for " << injected << " faults";
   }
 }
 

@@ -5,10 +5,10 @@ seek_add_test(control_loop_tests LABEL integration
   SOURCES control_loop_test.cpp
   DEPS seek_test_control_loop seek_control)
 
-# Its own binary: it replaces the global allocation functions to count allocations.
+# Its own binary: the allocation guard replaces the global allocation functions.
 seek_add_test(realtime_allocation_tests LABEL integration
   SOURCES realtime_allocation_test.cpp
-  DEPS seek_test_control_loop seek_test_example_skill seek_test_process seek_agent seek_convert
+  DEPS seek_test_allocation_guard seek_test_control_loop seek_test_example_skill seek_test_process seek_agent seek_convert
     seek_fri)
 
 seek_add_test(planner_service_tests LABEL integration

@@ -1,30 +1,17 @@
-// The 1 kHz cycle allocates nothing. Every heap operation of this binary is counted - operator
-// new and delete, and malloc, calloc, realloc and free through glibc's __libc_* entry points,
-// which is where Eigen's aligned allocations go - but only on the thread and in the span that
-// arms the count. The span is seek-agent's production cycle (FriCycle over RealTimeIo, with the
-// plan client planning in-process on its own thread, the flight recorder and the telemetry
-// hand-off) from the first measurement to the trial's outcome. Under AddressSanitizer, which
-// owns malloc, the operator new count remains, and Eigen's own guard (EIGEN_RUNTIME_NO_MALLOC,
-// defined for all of seek's code; active where NDEBUG is not) where no other thread plans.
+// The 1 kHz cycle allocates nothing: the heap operations of the cycle's thread are counted
+// (tests/support/allocation_guard.h) over seek-agent's production cycle (FriCycle over
+// RealTimeIo, with the plan client planning in-process on its own thread, the flight recorder
+// and the telemetry hand-off) from the first measurement to the trial's outcome. Under
+// AddressSanitizer, which owns malloc, the operator new count remains, and Eigen's own guard
+// where no other thread plans.
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 #include <atomic>
-#include <cstdlib>
 #include <filesystem>
-#include <new>
 #include <thread>
 #include <vector>
-
-// GCC says __SANITIZE_ADDRESS__; clang says __has_feature(address_sanitizer).
-#if defined(__SANITIZE_ADDRESS__)
-#define SEEK_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SEEK_UNDER_ASAN 1
-#endif
-#endif
 
 #include "robot_agent/agent/config.h"
 #include "robot_agent/agent/fri_cycle.h"
@@ -34,101 +21,15 @@
 #include "robot_agent/agent/telemetry_publisher.h"
 #include "robot_agent/fri/packets.h"
 #include "services/planner/convert/skill_convert.h"
+#include "tests/support/allocation_guard.h"
 #include "tests/support/control_loop.h"
 #include "tests/support/example_skill.h"
 #include "tests/support/process.h"
 
-namespace {
-thread_local bool counting = false;
-std::atomic<long> allocations{0}, frees{0};
-
-void count_allocation() {
-  if (counting) ++allocations;
-}
-void count_free() {
-  if (counting) ++frees;
-}
-
-// Counts the heap operations of the calling thread while alive. With `eigen_guard`, Eigen
-// refuses heap allocation then too - but its flag is process-wide, so not while another thread
-// (the plan client's, planning in-process) may allocate Eigen matrices.
-class AllocationGuard {
- public:
-  explicit AllocationGuard(bool eigen_guard = true)
-      : allocations_(allocations.load()), frees_(frees.load()), eigen_guard_(eigen_guard) {
-    counting = true;
-#ifdef EIGEN_RUNTIME_NO_MALLOC
-    if (eigen_guard_) Eigen::internal::set_is_malloc_allowed(false);
-#endif
-  }
-  ~AllocationGuard() { release(); }
-  // Heap operations (allocations and frees) counted since construction.
-  long release() {
-    if (counting) {
-      counting = false;
-#ifdef EIGEN_RUNTIME_NO_MALLOC
-      if (eigen_guard_) Eigen::internal::set_is_malloc_allowed(true);
-#endif
-    }
-    return allocations.load() - allocations_ + frees.load() - frees_;
-  }
-
- private:
-  long allocations_, frees_;
-  bool eigen_guard_;
-};
-}  // namespace
-
-#if !defined(SEEK_UNDER_ASAN)
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void __libc_free(void* p);
-void* malloc(std::size_t size) {
-  count_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count_allocation();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  count_allocation();
-  return __libc_realloc(p, size);
-}
-void free(void* p) {
-  if (p) count_free();
-  __libc_free(p);
-}
-}
-#endif
-
-// Replacement allocation functions over malloc and free, as the standard allows; GCC's
-// -Wmismatched-new-delete cannot see that the pair is replaced together.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-#if defined(SEEK_UNDER_ASAN)
-  count_allocation();  // otherwise malloc counts it
-#endif
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept {
-#if defined(SEEK_UNDER_ASAN)
-  if (p) count_free();
-#endif
-  std::free(p);
-}
-void operator delete[](void* p) noexcept { operator delete(p); }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
-void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
-#pragma GCC diagnostic pop
-
 namespace seek::control {
 namespace {
+
+using seek::testing::AllocationGuard;
 
 // The guard can fail: what allocates or frees under it is counted, a vector as well as an
 // Eigen matrix, and a free of memory allocated before it.
@@ -147,6 +48,9 @@ TEST(RealTime, TheAllocationCountSeesAllocationsAndFrees) {
   }
 #endif
   auto* before = new std::vector<int>(10);
+  // The pointer escapes, so the compiler cannot elide the new and delete pair ([expr.new]):
+  // with the counting functions in another translation unit, GCC's -O3 did.
+  asm volatile("" : : "g"(before) : "memory");
   AllocationGuard guard;
   delete before;  // two frees: the buffer and the vector
   EXPECT_EQ(guard.release(), 2);

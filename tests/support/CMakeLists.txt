@@ -16,6 +16,11 @@ seek_add_library(seek_test_example_skill
   DEPS seek_learn
   PRIVATE_DEPS seek_convert seek_base seek_proto)
 target_compile_definitions(seek_test_example_skill PRIVATE SEEK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Linking it replaces the program's allocation functions with counting ones.
+seek_add_library(seek_test_allocation_guard
+  HEADERS allocation_guard.h
+  SOURCES allocation_guard.cpp
+  PRIVATE_DEPS Eigen3::Eigen)
 seek_add_library(seek_test_fri_remote HEADERS fri_test_remote.h DEPS seek_fri)
 # The agent's trial runner closed over the simulated cell, in-process.
 seek_add_library(seek_test_control_loop HEADERS control_loop.h DEPS seek_control seek_sim)

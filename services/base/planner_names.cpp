@@ -13,22 +13,22 @@ std::optional<PlannerKind> planner_kind(std::string_view name) {
 
 std::vector<std::string> planner_names() { return {kPlannerNames.begin(), kPlannerNames.end()}; }
 
-std::string planner_name_list() {
-  std::string list;
-  for (const std::string_view name : kPlannerNames) {
-    if (!list.empty()) list += ", ";
-    list += name;
+namespace {
+
+std::string joined(const std::array<std::string_view, kPlannerNames.size()>& parts,
+                   std::string_view separator) {
+  std::string text;
+  for (const std::string_view part : parts) {
+    if (!text.empty()) text += separator;
+    text += part;
   }
-  return list;
+  return text;
 }
 
-std::string planner_summary_list() {
-  std::string list;
-  for (const std::string_view summary : kPlannerSummaries) {
-    if (!list.empty()) list += "; ";
-    list += summary;
-  }
-  return list;
-}
+}  // namespace
+
+std::string planner_name_list() { return joined(kPlannerNames, ", "); }
+
+std::string planner_summary_list() { return joined(kPlannerSummaries, "; "); }
 
 }  // namespace seek

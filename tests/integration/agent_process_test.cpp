@@ -170,8 +170,11 @@ TEST(AgentProcess, ASilentSimulatorEndsTheTrial) {
 
 TEST(AgentProcess, TheJournalSurvivesAKillWithoutDuplicates) {
   const std::string dir = testing::scratch_directory("AgentProcess.Kill");
+  // One plan per trial: the journal's story needs no continuations, and a sanitised build
+  // reaches the second trial in a third of the time.
   std::vector<std::string> agent_args = {
-      "--skill", skill_file(), "--journal", dir + "/journal.jsonl", "--samples", "300"};
+      "--skill",   skill_file(), "--journal",           dir + "/journal.jsonl",
+      "--samples", "300",        "--max-continuations", "0"};
   std::unique_ptr<Process> sim;
   int port = 0;
   {

@@ -15,7 +15,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SEEK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(SEEK_BUILD_TESTS "Build the test suite" ON)
 option(SEEK_BUILD_BENCHMARKS "Build the benchmarks" ON)
-option(SEEK_BUILD_FUZZERS "Build the libFuzzer targets (the fuzz preset: clang)" OFF)
+option(SEEK_BUILD_FUZZERS "Build the libFuzzer targets (the asan preset: clang)" OFF)
 option(SEEK_DEPLOY_TESTS "Test the deployments: namespaces as hosts, the container fleet (root)" ON)
 
 # ---- dependencies: all Debian 12 packages (deploy/install-deps.sh) ----

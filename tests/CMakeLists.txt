@@ -5,7 +5,7 @@ include(GoogleTest)
 #   unit         one library in-process (real MuJoCo, real files, loopback UDP and DDS)
 #   integration  several libraries in-process, a real gRPC server on loopback
 #   process      seek's own binaries as child processes
-#   fuzz         bounded libFuzzer runs (the fuzz preset)
+#   fuzz         bounded libFuzzer runs (the asan build: ctest --preset fuzz)
 function(seek_add_test name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;DEPS" ${ARGN})
   if(NOT ARG_LABEL MATCHES "^(unit|integration|process)$")

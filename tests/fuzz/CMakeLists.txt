@@ -1,8 +1,8 @@
-# libFuzzer targets, built from the library targets under the `fuzz` preset (clang, with
+# libFuzzer targets, built from the library targets under the `asan` preset (clang, with
 # -fsanitize=fuzzer-no-link,address,undefined on every target and the house warnings), and a
 # bounded fuzzing run of each as a test (label fuzz). Seeds are real inputs from the tree.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "The fuzzers need clang: configure with `cmake --preset fuzz`")
+  message(FATAL_ERROR "The fuzzers need clang: configure with `cmake --preset asan`")
 endif()
 
 add_custom_target(seek_fuzzers)

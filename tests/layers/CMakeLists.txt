@@ -11,6 +11,7 @@ add_test(NAME layers.a_linked_layer_s_header_compiles
 add_test(NAME layers.an_unlinked_layer_s_header_does_not
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target seek_layer_probe_undeclared)
 set_tests_properties(layers.an_unlinked_layer_s_header_does_not PROPERTIES
-  PASS_REGULAR_EXPRESSION "services/planner/plan/planner.h: No such file or directory")
+  # GCC's words, then clang's.
+  PASS_REGULAR_EXPRESSION "services/planner/plan/planner.h: No such file or directory;'services/planner/plan/planner.h' file not found")
 set_tests_properties(layers.a_linked_layer_s_header_compiles layers.an_unlinked_layer_s_header_does_not PROPERTIES
   LABELS integration RESOURCE_LOCK build_tree TIMEOUT 300)

@@ -98,12 +98,4 @@ long AllocationGuard::release() {
   return allocations.load() - allocations_ + frees.load() - frees_;
 }
 
-bool counts_malloc() {
-#if defined(SEEK_UNDER_ASAN)
-  return false;
-#else
-  return true;
-#endif
-}
-
 }  // namespace seek::testing

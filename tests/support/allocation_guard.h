@@ -30,8 +30,4 @@ class AllocationGuard {
   bool counting_ = true;
 };
 
-// Whether this build counts malloc and free themselves (not under AddressSanitizer, where only
-// operator new and delete are counted).
-bool counts_malloc();
-
 }  // namespace seek::testing

@@ -278,9 +278,11 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
     wrench_sum_ += state.wrench;
     ++wrench_count_;
     // The trial's peak force, over all of its command mode (as seek-sim counts it); the force
-    // limit watches the same low-passed force.
+    // limit watches the same low-passed force. A sample weighs one sample period, also after
+    // samples the link lost: stretched over the gap, one reading of a contact's chatter would
+    // stand for all of them (and, after a 20-period gap, raise the peak by 15 N).
     if (outcome_pending_ && phase_ != Phase::kRecording) {
-      force_.add(state.wrench.head<3>().norm(), dt);
+      force_.add(state.wrench.head<3>().norm(), state.sample_period > 0 ? state.sample_period : dt);
       record_.max_force = force_.peak();
     }
   }

@@ -7,6 +7,7 @@ namespace seek::control {
 RobotState robot_state_of(const fri::Measurement& m) {
   RobotState s;
   s.time = m.interface.timestamp;
+  s.sample_period = m.interface.desired_command_period;
   s.fri_state = m.interface.state;
   s.quality = m.interface.quality;
   s.pose = tool_pose_of(m.measured_cartesian_pose);

@@ -16,6 +16,8 @@ using ToolVector = Eigen::Vector4d;  // x, y, z, rz  or  Fx, Fy, Fz, Tz
 // What one measurement says, in seek's terms.
 struct RobotState {
   double time = 0;  // controller clock, s
+  // s the controller's samples are apart (its command period); 0 when it did not say.
+  double sample_period = 0;
   fri::State fri_state = fri::State::kOff;
   fri::Quality quality = fri::Quality::kInvalid;
   ToolVector pose = ToolVector::Zero();       // measured

@@ -8,6 +8,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "robot_agent/agent/journal.h"
@@ -82,6 +83,11 @@ TEST_P(FaultInjection, HasItsExpectedOutcomeAndTheRobotNeverReceivesABadCommand)
     EXPECT_LT(t.link().max_measured_step(), 0.25 * 0.001 * 1.2) << "trial " << t.trial();
     // The two witnesses agree: the truth records what the agent concluded (seekctl verify).
     EXPECT_EQ(t.agent_outcome(), r.outcome()) << "trial " << t.trial();
+    // Both low-pass the same force, the agent without the measurements the link lost: the
+    // peaks agree within seekctl verify's tolerance (5 %, 10 % after lost measurements).
+    const double relative = r.timing().missed() > 0 ? 0.10 : 0.05;
+    EXPECT_NEAR(r.max_force(), t.max_force(), std::max(0.5, relative * t.max_force()))
+        << "trial " << t.trial() << ", " << r.timing().missed() << " measurements missed";
     const bool link_fault = t.reason() == "link fault";
     if (c.expected == Expected::kSafeStop && i == 0) {
       EXPECT_TRUE(link_fault) << t.reason();

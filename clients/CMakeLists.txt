@@ -1,2 +1,1 @@
-add_subdirectory(plot)
 add_subdirectory(seekctl)

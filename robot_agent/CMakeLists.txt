@@ -1,4 +1,3 @@
-# The robot side: the FRI wire format (fri/), the control laws (control/) and seek-agent.
-add_subdirectory(fri)
+# The robot side: the control laws (control/) and seek-agent.
 add_subdirectory(control)
 add_subdirectory(agent)

@@ -3,13 +3,13 @@
 #include <cstdio>
 #include <memory>
 
-#include "clients/plot/figures.h"
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/documents.h"
 #include "services/base/csv_table.h"
 #include "services/base/error.h"
 #include "services/base/files.h"
 #include "services/demonstration/demonstration_csv.h"
+#include "services/plot/figures.h"
 #include "services/records/catch_map_file.h"
 
 namespace seek::cli {
@@ -71,7 +71,7 @@ void plot_catch_map(const PlotArguments& args) {
 
 void plot_trace(const PlotArguments& args) {
   write_figure(args.output,
-               plot::trace_figure(agent::parse_trace_csv(read_text_file(args.input), args.input)),
+               plot::trace_figure(records::parse_trace_csv(read_text_file(args.input), args.input)),
                "trace figure");
 }
 

@@ -4,18 +4,18 @@
 #include <cstdio>
 #include <memory>
 
-#include "clients/plot/figures.h"
 #include "clients/seekctl/aggregator_options.h"
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/dashboard_client.h"
 #include "clients/seekctl/remote.h"
 #include "clients/seekctl/tables.h"
-#include "robot_agent/agent/journal.h"
 #include "seek/v1/aggregator.grpc.pb.h"
-#include "services/aggregator/statistics.h"
 #include "services/base/error.h"
 #include "services/base/files.h"
 #include "services/planner/convert/json.h"
+#include "services/plot/figures.h"
+#include "services/records/journal.h"
+#include "services/records/statistics.h"
 
 namespace seek::cli {
 namespace {
@@ -128,7 +128,7 @@ v1::StatsReply local_stats(const StatsArguments& args, const v1::StatsRequest& r
   for (const std::string& path : args.journals) {
     std::vector<v1::JournalEntry> entries;
     try {
-      entries = agent::read_journal(path);
+      entries = records::read_journal(path);
     } catch (const std::exception& e) {
       throw InputError(path, e.what());
     }
@@ -136,7 +136,7 @@ v1::StatsReply local_stats(const StatsArguments& args, const v1::StatsRequest& r
       if (e.has_outcome()) records.push_back(e.outcome());
     }
   }
-  return aggregate::summarise(records, request);
+  return records::summarise(records, request);
 }
 
 v1::StatsReply remote_stats(const StatsArguments& args, const v1::StatsRequest& request) {
@@ -163,7 +163,7 @@ void run_stats(const StatsArguments& args) {
   *request.mutable_filter() = args.filter;
   for (const std::string& key : args.by) request.add_group_by(key);
   try {
-    aggregate::validate(request);
+    records::validate(request);
   } catch (const InputError& e) {
     throw InputError("--by", e.detail());
   }
@@ -208,7 +208,7 @@ void add_stats_command(CLI::App& app, Action& run) {
                    "Read these seek-agent journals instead of asking seek-aggregator")
       ->check(CLI::ExistingFile);
   std::string keys;
-  for (const std::string& k : aggregate::group_keys()) keys += (keys.empty() ? "" : ", ") + k;
+  for (const std::string& k : records::group_keys()) keys += (keys.empty() ? "" : ", ") + k;
   stats->add_option("--by", args->by, "Group by these keys, comma separated: " + keys)
       ->delimiter(',');
   add_trial_filter_options(stats, args->filter);

@@ -15,16 +15,16 @@
 #include <map>
 #include <memory>
 
-#include "clients/plot/figures.h"
 #include "clients/seekctl/commands.h"
 #include "clients/seekctl/documents.h"
 #include "clients/seekctl/tables.h"
-#include "robot_agent/agent/journal.h"
 #include "seek/v1/campaign.pb.h"
-#include "services/aggregator/statistics.h"
 #include "services/base/error.h"
 #include "services/base/files.h"
 #include "services/planner/plan/optimal_search.h"
+#include "services/plot/figures.h"
+#include "services/records/journal.h"
+#include "services/records/statistics.h"
 
 namespace seek::cli {
 namespace {
@@ -171,7 +171,7 @@ std::string disagreement(const Pair& p, double force_tolerance) {
 }
 
 std::string rate(unsigned k, unsigned n) {
-  const aggregate::Interval ci = aggregate::wilson_interval(k, n);
+  const records::Interval ci = records::wilson_interval(k, n);
   char text[64];
   std::snprintf(text, sizeof text, "%u/%u [%.0f%%, %.0f%%]", k, n, 100 * ci.low, 100 * ci.high);
   return text;
@@ -224,7 +224,7 @@ std::string bound_ratios(const LabelSummary& s, const plan::OptimalSearchBound& 
   }
   std::vector<double> times = s.times;
   std::sort(times.begin(), times.end());
-  const double median = aggregate::quantile(times, 0.5);
+  const double median = records::quantile(times, 0.5);
   std::snprintf(text, sizeof text, "%.2f, %.2f (P* %.2f at %.0f s)", ratio(median),
                 ratio(s.longest), bound.by(s.longest, sweep_rate), s.longest);
   return text;
@@ -234,12 +234,12 @@ std::string median_time(std::vector<double> times) {
   if (times.empty()) return "-";
   std::sort(times.begin(), times.end());
   char text[64];
-  const auto interval = aggregate::median_interval(times);
+  const auto interval = records::median_interval(times);
   if (interval) {
-    std::snprintf(text, sizeof text, "%.1f [%.1f, %.1f]", aggregate::quantile(times, 0.5),
+    std::snprintf(text, sizeof text, "%.1f [%.1f, %.1f]", records::quantile(times, 0.5),
                   interval->low, interval->high);
   } else {
-    std::snprintf(text, sizeof text, "%.1f", aggregate::quantile(times, 0.5));
+    std::snprintf(text, sizeof text, "%.1f", records::quantile(times, 0.5));
   }
   return text;
 }
@@ -253,7 +253,7 @@ std::string half_seated_by(std::vector<double> times, unsigned trials) {
   std::sort(times.begin(), times.end());
   const double median = times[(times.size() - 1) / 2];
   char text[64];
-  const auto interval = aggregate::median_interval(times);
+  const auto interval = records::median_interval(times);
   if (!interval) {
     std::snprintf(text, sizeof text, "%.1f", median);
   } else if (std::isinf(interval->high)) {
@@ -279,7 +279,7 @@ void run_verify(const VerifyArguments& args) {
   std::vector<Pair> pairs;
   std::vector<std::string> problems;
   for (const std::string& path : args.journals) {
-    const std::vector<v1::JournalEntry> entries = agent::read_journal(path);
+    const std::vector<v1::JournalEntry> entries = records::read_journal(path);
     if (entries.empty()) throw InputError(path, "holds no journal entries");
     for (const v1::JournalEntry& e : entries) {
       if (!e.has_outcome()) continue;

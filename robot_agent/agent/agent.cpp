@@ -10,9 +10,9 @@
 #include <optional>
 
 #include "robot_agent/agent/realtime_thread.h"
-#include "robot_agent/agent/trace_csv.h"
 #include "services/base/wall_clock.h"
 #include "services/demonstration/demonstration_csv.h"
+#include "services/records/trace_csv.h"
 
 namespace seek::agent {
 namespace {
@@ -43,7 +43,7 @@ Agent::Agent(AgentSettings settings) : settings_(std::move(settings)) {
   const v1::AgentConfig& c = settings_.config;
   const auto [host, port] = fri::split_address(c.fri_listen());
   socket_ = std::make_unique<fri::FriRemoteSocket>(host, port);
-  journal_ = std::make_unique<Journal>(c.journal());
+  journal_ = std::make_unique<records::Journal>(c.journal());
   // Trials an earlier run began and never finished: they were interrupted. The newest one may
   // still be on the controller (running, or offered again): the runner ends it there too.
   std::optional<v1::TrialBegin> interrupted;
@@ -235,7 +235,7 @@ void Agent::handle(const AgentEvent& event) {
         event.problem.data());
     return;
   }
-  const std::string id = trial_id(c.robot_id(), e.campaign, e.trial);
+  const std::string id = records::trial_id(c.robot_id(), e.campaign, e.trial);
   v1::JournalEntry entry;
   if (e.kind == control::TrialEvent::Kind::kBegin) {
     *entry.mutable_begin() = open_trial_ = begin_of(e, id);
@@ -349,9 +349,9 @@ template <typename ForEach>
 void write_cycles(const std::filesystem::path& file, ForEach&& for_each) {
   std::filesystem::create_directories(file.parent_path());
   std::ofstream out(file);
-  write_trace_header(out);
+  records::write_trace_header(out);
   for_each([&](const CycleRecord& r) {
-    TraceRow row;
+    records::TraceRow row;
     row.t = r.time;
     for (int i = 0; i < 4; ++i) {
       row.pose[i] = r.pose[i];
@@ -362,7 +362,7 @@ void write_cycles(const std::filesystem::path& file, ForEach&& for_each) {
     row.phase = control::to_string(static_cast<control::Phase>(r.phase));
     row.fri_state = r.fri_state;
     row.quality = r.quality;
-    write_trace_row(out, row);
+    records::write_trace_row(out, row);
   });
   if (!out.flush()) throw std::runtime_error("cannot write " + file.string());
 }
@@ -370,8 +370,8 @@ void write_cycles(const std::filesystem::path& file, ForEach&& for_each) {
 }  // namespace
 
 void Agent::write_flight_record(const std::string& id) {
-  const std::filesystem::path file =
-      std::filesystem::path(settings_.config.flight_recorder()) / trial_file_name("flight", id);
+  const std::filesystem::path file = std::filesystem::path(settings_.config.flight_recorder()) /
+                                     records::trial_file_name("flight", id);
   const std::size_t cycles = flight_->frozen_size();
   try {
     write_cycles(file, [&](const auto& row) { flight_->read_frozen(row); });
@@ -408,8 +408,8 @@ void Agent::write_trace(const std::string& id, int trial) {
   }
   recorded_ = std::move(later);
   if (cycles.empty()) return;  // never in command mode
-  const std::filesystem::path file =
-      std::filesystem::path(settings_.config.trace_folder()) / trial_file_name("trace", id);
+  const std::filesystem::path file = std::filesystem::path(settings_.config.trace_folder()) /
+                                     records::trial_file_name("trace", id);
   try {
     write_cycles(file, [&](const auto& row) {
       for (const CycleRecord& r : cycles) row(r);

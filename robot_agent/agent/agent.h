@@ -19,14 +19,14 @@
 #include "robot_agent/agent/flight_recorder.h"
 #include "robot_agent/agent/fri_cycle.h"
 #include "robot_agent/agent/fri_trace.h"
-#include "robot_agent/agent/journal.h"
 #include "robot_agent/agent/plan_client.h"
 #include "robot_agent/agent/realtime_io.h"
 #include "robot_agent/agent/spsc_queue.h"
 #include "robot_agent/agent/telemetry_publisher.h"
 #include "robot_agent/control/trial_runner.h"
-#include "robot_agent/fri/udp.h"
 #include "seek/v1/agent.pb.h"
+#include "services/fri/udp.h"
+#include "services/records/journal.h"
 
 namespace seek::agent {
 
@@ -64,7 +64,7 @@ class Agent {
 
   AgentSettings settings_;
   std::unique_ptr<fri::FriRemoteSocket> socket_;
-  std::unique_ptr<Journal> journal_;
+  std::unique_ptr<records::Journal> journal_;
   std::unique_ptr<PlanClient> plans_;
   std::unique_ptr<TelemetryPublisher> telemetry_;
   std::unique_ptr<FlightRecorder> flight_;  // null unless configured

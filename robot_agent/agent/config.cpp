@@ -9,8 +9,8 @@
 
 #include "robot_agent/agent/plan_client.h"
 #include "robot_agent/agent/telemetry_publisher.h"
-#include "robot_agent/fri/udp.h"
 #include "services/base/error.h"
+#include "services/fri/udp.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"

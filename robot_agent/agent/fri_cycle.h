@@ -20,7 +20,7 @@
 #include "robot_agent/agent/realtime_io.h"
 #include "robot_agent/agent/telemetry_publisher.h"
 #include "robot_agent/control/trial_runner.h"
-#include "robot_agent/fri/packets.h"
+#include "services/fri/packets.h"
 
 namespace seek::agent {
 

@@ -4,10 +4,10 @@
 
 #include <chrono>
 
-#include "robot_agent/agent/journal.h"
 #include "robot_agent/control/trial_runner.h"
 #include "services/base/error.h"
 #include "services/base/wall_clock.h"
+#include "services/records/journal.h"
 
 namespace seek::agent {
 namespace {
@@ -75,7 +75,7 @@ TelemetryPublisher::TelemetryPublisher(const TelemetrySettings& settings)
       if (!line.empty()) acked.insert(line);
     }
   }
-  for (const v1::JournalEntry& e : read_journal(settings.journal)) {
+  for (const v1::JournalEntry& e : records::read_journal(settings.journal)) {
     if (e.has_outcome() && !acked.count(e.outcome().trial_id())) add_pending(e.outcome());
   }
   ack_file_.open(ack_path, std::ios::app);
@@ -205,7 +205,7 @@ void TelemetryPublisher::publish_state(double now) {
   StateSnapshot s;
   if (!state_.take(s)) return;
   if (s.trial != last_state_.trial || s.campaign != last_state_.campaign) {
-    current_trial_ = s.trial > 0 ? trial_id(settings_.robot_id, s.campaign, s.trial) : "";
+    current_trial_ = s.trial > 0 ? records::trial_id(settings_.robot_id, s.campaign, s.trial) : "";
   }
   last_state_ = s;
   seek_telemetry_RobotState out{};

@@ -36,9 +36,9 @@
 
 #include "robot_agent/control/search_controller.h"
 #include "robot_agent/control/trajectory.h"
-#include "robot_agent/fri/controller_fault.h"
-#include "robot_agent/fri/handshake.h"
-#include "robot_agent/fri/peak_force.h"
+#include "services/fri/controller_fault.h"
+#include "services/fri/handshake.h"
+#include "services/fri/peak_force.h"
 
 namespace seek::control {
 

@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
-#include "robot_agent/fri/handshake.h"
-#include "robot_agent/fri/packets.h"
+#include "services/fri/handshake.h"
+#include "services/fri/packets.h"
 
 namespace seek::control {
 

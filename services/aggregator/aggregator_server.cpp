@@ -3,8 +3,8 @@
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
-#include "services/aggregator/statistics.h"
 #include "services/base/wall_clock.h"
+#include "services/records/statistics.h"
 #include "services/rpc/call.h"
 
 namespace seek::aggregate {
@@ -31,7 +31,7 @@ grpc::Status AggregatorService::GetStats(grpc::ServerContext* context,
       shell_, context,
       rpc::CallRecord("GetStats", rpc::CallClass::kStatistics, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
-        validate(*request);
+        records::validate(*request);
         *reply = from_store([&] { return store_.stats(*request); });
         record.reply_bytes = reply->ByteSizeLong();
         record.details = fmt::format(" trials={} rows={}", reply->trials(), reply->rows_size());

@@ -8,12 +8,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "clients/plot/figures.h"
-#include "robot_agent/agent/trace_csv.h"
 #include "services/aggregator/dashboard_assets.h"
 #include "services/aggregator/dashboard_query.h"
-#include "services/aggregator/statistics.h"
 #include "services/base/error.h"
+#include "services/plot/figures.h"
+#include "services/records/outcome_classes.h"
+#include "services/records/statistics.h"
+#include "services/records/trace_csv.h"
 
 namespace seek::aggregate {
 namespace {
@@ -132,6 +133,10 @@ struct Dashboard::Handlers {
     (*body.mutable_fields())["store"].set_string_value(store.name());
     (*body.mutable_fields())["version"].set_string_value(SEEK_VERSION);
     (*body.mutable_fields())["traces"].set_bool_value(!options.traces.empty());
+    google::protobuf::Struct& classes =
+        *(*body.mutable_fields())["outcome_classes"].mutable_struct_value();
+    for (const auto& [outcome, c] : records::outcome_classes())
+      (*classes.mutable_fields())[outcome].set_string_value(records::to_string(c));
     return {200, "application/json", json_of(body)};
   }
 
@@ -165,11 +170,12 @@ struct Dashboard::Handlers {
                    "where the agents write theirs (seek-agent --trace)");
     }
     const std::filesystem::path file =
-        std::filesystem::path(options.traces) / agent::trial_file_name("trace", *trial);
+        std::filesystem::path(options.traces) / records::trial_file_name("trace", *trial);
     std::ifstream in(file);
     if (!in) return error(404, "no trace of trial " + *trial + " (" + file.string() + ")");
     const std::string text((std::istreambuf_iterator<char>(in)), {});
-    return {200, "image/svg+xml", plot::trace_figure(agent::parse_trace_csv(text, file.string()))};
+    return {200, "image/svg+xml",
+            plot::trace_figure(records::parse_trace_csv(text, file.string()))};
   }
 
   DashboardOptions options;

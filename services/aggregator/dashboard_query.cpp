@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "services/aggregator/list_limits.h"
-#include "services/aggregator/statistics.h"
 #include "services/base/error.h"
+#include "services/records/statistics.h"
 
 namespace seek::aggregate {
 namespace {
@@ -44,7 +44,7 @@ v1::StatsRequest stats_request_from_query(const QueryParameter& get) {
     std::stringstream list(*keys);
     for (std::string key; std::getline(list, key, ',');) request.add_group_by(key);
   }
-  validate(request);
+  records::validate(request);
   return request;
 }
 

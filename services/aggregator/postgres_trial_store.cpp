@@ -7,9 +7,9 @@
 #include <pqxx/pqxx>
 #include <stdexcept>
 
-#include "services/aggregator/statistics.h"
 #include "services/aggregator/trial_sql.h"
 #include "services/base/wall_clock.h"
+#include "services/records/statistics.h"
 
 namespace seek::aggregate {
 
@@ -127,7 +127,7 @@ void fill_reflex_counts(pqxx::work& tx) {
       throw std::runtime_error("a stored record is corrupt; migration to version 2 stopped");
     tx.exec_params("UPDATE trials SET reflex_triggers = $1, reflex_seated = $2 WHERE trial_id = $3",
                    static_cast<std::int64_t>(r.reflex_triggers()),
-                   static_cast<std::int64_t>(reflex_seated(r)), row[0].c_str());
+                   static_cast<std::int64_t>(records::reflex_seated(r)), row[0].c_str());
   }
 }
 
@@ -251,7 +251,7 @@ std::vector<v1::TrialRecord> PostgresTrialStore::select(const v1::TrialFilter& f
 }
 
 v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const {
-  validate(request);
+  records::validate(request);
   const int keys = request.group_by_size();
   const sql::Query totals = sql::group_totals(request);
   const sql::Query outcomes = sql::group_outcomes(request);
@@ -261,7 +261,7 @@ v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const 
   with_connection([&](pqxx::connection& c) {
     pqxx::read_transaction tx(c);
     for (const pqxx::row& row : run(tx, totals)) {
-      GroupTotals& g = groups.group(key_of(row, keys));
+      records::GroupTotals& g = groups.group(key_of(row, keys));
       g.trials = row[keys].as<std::uint32_t>();
       g.successes = row[keys + 1].as<std::uint32_t>();
       g.duration_mean = number(row[keys + 2]);
@@ -280,7 +280,7 @@ v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const 
       groups.add_max_force(key_of(row, keys), number(row[keys]), row[keys + 1].as<std::uint64_t>());
     return 0;
   });
-  return reply_of(request, groups.take());
+  return records::reply_of(request, groups.take());
 }
 
 std::int64_t PostgresTrialStore::count() const {

@@ -4,8 +4,8 @@
 
 #include <stdexcept>
 
-#include "services/aggregator/statistics.h"
 #include "services/aggregator/trial_sql.h"
+#include "services/records/statistics.h"
 
 namespace seek::aggregate {
 namespace {
@@ -161,8 +161,8 @@ void SqliteTrialStore::migrate(int found) {
       v1::TrialRecord r;
       if (!r.ParseFromArray(blob.getBlob(), blob.getBytes()))
         throw std::runtime_error("a stored record is corrupt; migration to version 4 stopped");
-      bind_all(update,
-               {std::int64_t{r.reflex_triggers()}, std::int64_t{reflex_seated(r)}, r.trial_id()});
+      bind_all(update, {std::int64_t{r.reflex_triggers()}, std::int64_t{records::reflex_seated(r)},
+                        r.trial_id()});
       update.exec();
       update.reset();
     }
@@ -213,7 +213,7 @@ std::vector<v1::TrialRecord> SqliteTrialStore::select(const v1::TrialFilter& f,
 }
 
 v1::StatsReply SqliteTrialStore::stats(const v1::StatsRequest& request) const {
-  validate(request);
+  records::validate(request);
   const int keys = request.group_by_size();
   sql::GroupCollector groups;
   std::lock_guard lock(mutex_);
@@ -222,7 +222,7 @@ v1::StatsReply SqliteTrialStore::stats(const v1::StatsRequest& request) const {
     SQLite::Statement t(*db_, totals.text);
     bind_all(t, totals.values);
     while (t.executeStep()) {
-      GroupTotals& g = groups.group(key_of(t, keys));
+      records::GroupTotals& g = groups.group(key_of(t, keys));
       g.trials = static_cast<std::uint32_t>(t.getColumn(keys).getInt64());
       g.successes = static_cast<std::uint32_t>(t.getColumn(keys + 1).getInt64());
       g.duration_mean = t.getColumn(keys + 2).getDouble();
@@ -255,7 +255,7 @@ v1::StatsReply SqliteTrialStore::stats(const v1::StatsRequest& request) const {
   } catch (const SQLite::Exception& e) {
     rethrow(path_, e);
   }
-  return reply_of(request, groups.take());
+  return records::reply_of(request, groups.take());
 }
 
 std::int64_t SqliteTrialStore::count() const {

@@ -20,7 +20,7 @@ std::string key_expression(const std::string& key) {
   if (key == "robot") return "robot_id";
   if (key == "campaign") return "CAST(campaign AS TEXT)";
   if (key == "outcome") return "outcome";
-  return "'?'";  // validate() refuses unknown keys before any query is made
+  return "'?'";  // records::validate() refuses unknown keys before any query is made
 }
 
 // "k0_expr AS k0, k1_expr AS k1, " and "1, 2" for GROUP BY.
@@ -67,7 +67,7 @@ std::vector<Value> insert_values(const v1::TrialRecord& r, double received_at) {
           static_cast<std::int64_t>(r.campaign()),
           r.skill_id(),
           r.planner(),
-          static_cast<std::int64_t>(tshix_samples(r)),
+          static_cast<std::int64_t>(records::tshix_samples(r)),
           r.label(),
           r.skill_family(),
           static_cast<std::int64_t>(r.success()),
@@ -79,7 +79,7 @@ std::vector<Value> insert_values(const v1::TrialRecord& r, double received_at) {
           r.finished_at(),
           received_at,
           static_cast<std::int64_t>(r.reflex_triggers()),
-          static_cast<std::int64_t>(reflex_seated(r)),
+          static_cast<std::int64_t>(records::reflex_seated(r)),
           r.SerializeAsString()};
 }
 
@@ -146,8 +146,8 @@ Query value_counts(const v1::StatsRequest& request, const std::string& column,
   return q;
 }
 
-GroupTotals& GroupCollector::group(const std::vector<std::string>& key) {
-  GroupTotals& g = groups_[key];
+records::GroupTotals& GroupCollector::group(const std::vector<std::string>& key) {
+  records::GroupTotals& g = groups_[key];
   g.key = key;
   return g;
 }
@@ -162,16 +162,16 @@ void GroupCollector::add_max_force(const std::vector<std::string>& key, double v
   counts_[key].forces.emplace_back(value, count);
 }
 
-std::vector<GroupTotals> GroupCollector::take() {
-  std::vector<GroupTotals> out;
+std::vector<records::GroupTotals> GroupCollector::take() {
+  std::vector<records::GroupTotals> out;
   for (auto& [key, g] : groups_) {
     Counts& c = counts_[key];
     std::sort(c.times.begin(), c.times.end());
     std::sort(c.forces.begin(), c.forces.end());
-    g.time_to_success_p10 = quantile_of_counts(c.times, 0.1);
-    g.time_to_success_median = quantile_of_counts(c.times, 0.5);
-    g.time_to_success_p90 = quantile_of_counts(c.times, 0.9);
-    g.max_force_median = quantile_of_counts(c.forces, 0.5);
+    g.time_to_success_p10 = records::quantile_of_counts(c.times, 0.1);
+    g.time_to_success_median = records::quantile_of_counts(c.times, 0.5);
+    g.time_to_success_p90 = records::quantile_of_counts(c.times, 0.9);
+    g.max_force_median = records::quantile_of_counts(c.forces, 0.5);
     out.push_back(std::move(g));
   }
   groups_.clear();

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "seek/v1/aggregator.pb.h"
-#include "services/aggregator/statistics.h"
+#include "services/records/statistics.h"
 
 namespace seek::aggregate::sql {
 
@@ -57,17 +57,17 @@ Query value_counts(const v1::StatsRequest& request, const std::string& column, b
 // Gathers the groups' totals from the queries' rows, in any order, then finishes them.
 class GroupCollector {
  public:
-  GroupTotals& group(const std::vector<std::string>& key);
+  records::GroupTotals& group(const std::vector<std::string>& key);
   void add_time_to_success(const std::vector<std::string>& key, double value, std::uint64_t count);
   void add_max_force(const std::vector<std::string>& key, double value, std::uint64_t count);
   // The groups with their quantiles computed.
-  std::vector<GroupTotals> take();
+  std::vector<records::GroupTotals> take();
 
  private:
   struct Counts {
     std::vector<std::pair<double, std::uint64_t>> times, forces;
   };
-  std::map<std::vector<std::string>, GroupTotals> groups_;
+  std::map<std::vector<std::string>, records::GroupTotals> groups_;
   std::map<std::vector<std::string>, Counts> counts_;
 };
 

@@ -8,9 +8,9 @@
 #include <random>
 #include <vector>
 
-#include "robot_agent/fri/handshake.h"
-#include "robot_agent/fri/peak_force.h"
 #include "services/base/random.h"
+#include "services/fri/handshake.h"
+#include "services/fri/peak_force.h"
 #include "services/sim/demonstrator.h"
 #include "services/sim/krc.h"
 #include "services/sim/program_move.h"

@@ -1,6 +1,6 @@
 #pragma once
 // The simulated cell: MuJoCo physics of the tool against the fixture, driven by the KRC's
-// Cartesian impedance law (robot_agent/fri/README.md), per tool coordinate q = (x, y, z, rz) and
+// Cartesian impedance law (services/fri/README.md), per tool coordinate q = (x, y, z, rz) and
 // the two tilts:
 //   f = K (q_cmd - q) - 2 zeta sqrt(K m) dq/dt + f_add
 // with the commanded stiffness K, normalised damping zeta and superposed wrench f_add (world

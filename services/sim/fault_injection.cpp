@@ -5,8 +5,8 @@
 #include <cstring>
 #include <limits>
 
-#include "robot_agent/fri/packets.h"
 #include "services/base/error.h"
+#include "services/fri/packets.h"
 
 namespace seek::sim {
 namespace {

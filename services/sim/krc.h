@@ -21,9 +21,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "robot_agent/fri/controller_fault.h"
-#include "robot_agent/fri/link_statistics.h"
-#include "robot_agent/fri/packets.h"
+#include "services/fri/controller_fault.h"
+#include "services/fri/link_statistics.h"
+#include "services/fri/packets.h"
 #include "services/sim/cell.h"
 
 namespace seek::sim {

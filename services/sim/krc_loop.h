@@ -17,7 +17,7 @@
 #include <functional>
 #include <vector>
 
-#include "robot_agent/fri/udp.h"
+#include "services/fri/udp.h"
 #include "services/sim/campaign.h"
 #include "services/sim/fault_injection.h"
 

@@ -17,10 +17,10 @@
 #include <fstream>
 #include <thread>
 
-#include "robot_agent/fri/udp.h"
 #include "seek/v1/campaign.pb.h"
 #include "services/base/error.h"
 #include "services/demonstration/demonstration_csv.h"
+#include "services/fri/udp.h"
 #include "services/sim/campaign.h"
 #include "services/sim/catch_map.h"
 #include "services/sim/demonstrator.h"

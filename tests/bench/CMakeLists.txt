@@ -18,9 +18,9 @@ seek_add_executable(planner_load NO_INSTALL SOURCES planner_load.cpp
                     DEPS seek_rpc seek_convert seek_plan seek_learn seek_demonstration seek_base seek_proto CLI11::CLI11 gRPC::grpc++)
 seek_add_executable(fri_echo_remote NO_INSTALL SOURCES fri_echo_remote.cpp DEPS seek_test_fri_remote seek_fri CLI11::CLI11)
 seek_add_executable(fleet_load NO_INSTALL SOURCES fleet_load.cpp
-                    DEPS seek_agent seek_telemetry seek_journal seek_base seek_proto CLI11::CLI11 gRPC::grpc++)
+                    DEPS seek_agent seek_telemetry seek_records seek_base seek_proto CLI11::CLI11 gRPC::grpc++)
 seek_add_benchmark(aggregator_bench SOURCES aggregator_bench.cpp
-                   DEPS seek_aggregator seek_statistics seek_base seek_test_process SQLite::SQLite3)
+                   DEPS seek_aggregator seek_records seek_base seek_test_process SQLite::SQLite3)
 seek_add_benchmark(sim_bench SOURCES sim_bench.cpp DEPS seek_sim)
 seek_add_executable(scratch_postgres NO_INSTALL SOURCES scratch_postgres.cpp DEPS seek_test_process)
 # A measurement, not a Google Benchmark: the reflex's catch radius against the calibrated cell.

@@ -26,7 +26,7 @@
 #include "services/aggregator/aggregator_server.h"
 #include "services/aggregator/postgres_trial_store.h"
 #include "services/aggregator/sqlite_trial_store.h"
-#include "services/aggregator/statistics.h"
+#include "services/records/statistics.h"
 #include "tests/support/postgres_server.h"
 #include "tests/support/process.h"
 
@@ -181,7 +181,7 @@ void BM_SummariseEveryRecord(benchmark::State& state) {
   seek::aggregate::SqliteTrialStore store(whole_records(state.range(0)));
   const auto request = by_planner_and_samples();
   for (auto _ : state)
-    benchmark::DoNotOptimize(seek::aggregate::summarise(store.select(request.filter()), request));
+    benchmark::DoNotOptimize(seek::records::summarise(store.select(request.filter()), request));
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_SummariseEveryRecord)->Arg(100'000)->Unit(benchmark::kMillisecond);

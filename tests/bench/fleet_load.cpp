@@ -26,10 +26,10 @@
 #include <thread>
 #include <vector>
 
-#include "robot_agent/agent/journal.h"
 #include "robot_agent/agent/telemetry_publisher.h"
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "services/base/wall_clock.h"
+#include "services/records/journal.h"
 #include "services/telemetry/fleet_flags.h"
 
 namespace {
@@ -142,7 +142,7 @@ int run(int argc, char** argv) {
   std::vector<double> latencies;
   const auto joined = Clock::now();  // the participants are created below
   std::optional<double> first_ack;   // s after `joined`
-  std::vector<std::unique_ptr<seek::agent::Journal>> journals;
+  std::vector<std::unique_ptr<seek::records::Journal>> journals;
   std::vector<std::unique_ptr<seek::agent::TelemetryPublisher>> publishers;
   for (int i = 0; i < agents; ++i) {
     seek::agent::TelemetrySettings s;
@@ -156,7 +156,7 @@ int run(int argc, char** argv) {
       latencies.push_back(seek::unix_seconds() - first_published);
       if (!first_ack) first_ack = std::chrono::duration<double>(Clock::now() - joined).count();
     };
-    journals.push_back(std::make_unique<seek::agent::Journal>(s.journal));
+    journals.push_back(std::make_unique<seek::records::Journal>(s.journal));
     publishers.push_back(std::make_unique<seek::agent::TelemetryPublisher>(s));
   }
   // The forger joins as the first robot (or, in a plain fleet, as nobody in particular).
@@ -207,7 +207,7 @@ int run(int argc, char** argv) {
       seek::v1::JournalEntry e;
       seek::v1::TrialRecord* r = e.mutable_outcome();
       r->set_robot_id(claimed_robot.empty() ? prefix + std::to_string(i) : claimed_robot);
-      r->set_trial_id(seek::agent::trial_id(r->robot_id(), 1, round));
+      r->set_trial_id(seek::records::trial_id(r->robot_id(), 1, round));
       r->set_campaign(1);
       r->set_trial(static_cast<std::uint32_t>(round));
       r->set_planner("tshix");

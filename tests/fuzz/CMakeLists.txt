@@ -51,13 +51,13 @@ seek_add_fuzzer(fri_decoder_fuzzer
 # The trace reader of seekctl plot trace, seeded with a traced peg-in-hole trial.
 seek_add_fuzzer(trace_csv_fuzzer
   SOURCE trace_csv_fuzzer.cpp
-  DEPS seek_trace seek_base
+  DEPS seek_records seek_base
   SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/traces/peg_success_trace.csv)
 
 # The agent journal reader and the outcome <-> DDS sample conversion, seeded with a demo journal.
 seek_add_fuzzer(journal_fuzzer
   SOURCE journal_fuzzer.cpp
-  DEPS seek_journal seek_telemetry seek_base seek_proto
+  DEPS seek_records seek_telemetry seek_base seek_proto
   SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/journals/demo.journal)
 
 # The catch map a Bayesian continuation reads; seeded with the committed one.
@@ -75,7 +75,7 @@ seek_add_fuzzer(refine_request_fuzzer
 # The dashboard's query parameters, one per line; seeded with every parameter set.
 seek_add_fuzzer(dashboard_query_fuzzer
   SOURCE dashboard_query_fuzzer.cpp
-  DEPS seek_dashboard_query seek_statistics seek_base seek_proto
+  DEPS seek_dashboard_query seek_records seek_base seek_proto
   SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/dashboard/query.txt)
 
 # Every gRPC request type, over loopback to the real PlannerServer and AggregatorServer (a

@@ -12,8 +12,8 @@
 
 #include "services/aggregator/dashboard_query.h"
 #include "services/aggregator/list_limits.h"
-#include "services/aggregator/statistics.h"
 #include "services/base/error.h"
+#include "services/records/statistics.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const char* kNames[] = {"skill",    "planner", "robot", "label",    "family", "samples",
@@ -33,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   };
   try {
     const seek::v1::StatsRequest stats = seek::aggregate::stats_request_from_query(get);
-    seek::aggregate::validate(stats);  // must not throw: it was validated
+    seek::records::validate(stats);  // must not throw: it was validated
   } catch (const seek::InputError&) {
   }
   try {

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "robot_agent/fri/packets.h"
+#include "services/fri/packets.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::span<const std::uint8_t> bytes(data, size);

@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "robot_agent/agent/journal.h"
 #include "services/base/error.h"
+#include "services/records/journal.h"
 #include "services/telemetry/outcome.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -26,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
   try {
-    for (const seek::v1::JournalEntry& entry : seek::agent::read_journal(path)) {
+    for (const seek::v1::JournalEntry& entry : seek::records::read_journal(path)) {
       if (!entry.has_outcome()) continue;
       std::unique_ptr<seek::telemetry::OutcomeSample> sample;
       try {

@@ -7,14 +7,14 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "robot_agent/agent/trace_csv.h"
 #include "services/base/error.h"
+#include "services/records/trace_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  seek::agent::Trace trace;
+  seek::records::Trace trace;
   try {
-    trace = seek::agent::parse_trace_csv(text, "fuzz.csv");
+    trace = seek::records::parse_trace_csv(text, "fuzz.csv");
   } catch (const seek::InputError&) {
     return 0;
   }

@@ -41,7 +41,7 @@ add_dependencies(sim_process_tests seek-sim)
 
 seek_add_test(agent_process_tests LABEL process
   SOURCES agent_process_test.cpp
-  DEPS seek_test_process seek_agent seek_journal seek_proto)
+  DEPS seek_test_process seek_agent seek_records seek_proto)
 add_dependencies(agent_process_tests seek-agent seek-sim seek-planner seekctl)
 
 seek_add_test(demo_tests LABEL process
@@ -53,7 +53,7 @@ add_dependencies(demo_tests seek-agent seek-sim seek-planner seek-aggregator see
 if(SEEK_BUILD_BENCHMARKS)
   seek_add_test(fleet_process_tests LABEL process
     SOURCES fleet_process_test.cpp
-    DEPS seek_test_process seek_test_files seek_test_aggregator_client seek_journal seek_convert seek_proto gRPC::grpc++)
+    DEPS seek_test_process seek_test_files seek_test_aggregator_client seek_records seek_convert seek_proto gRPC::grpc++)
   add_dependencies(fleet_process_tests seek-aggregator seek-agent seek-sim fleet_load)
   seek_add_test(shared_store_tests LABEL process
     SOURCES shared_store_test.cpp
@@ -71,5 +71,5 @@ endif()
 
 seek_add_test(fault_injection_tests LABEL process
   SOURCES fault_injection_test.cpp
-  DEPS seek_test_process seek_agent seek_journal seek_proto)
+  DEPS seek_test_process seek_agent seek_records seek_proto)
 add_dependencies(fault_injection_tests seek-agent seek-sim)

@@ -13,7 +13,7 @@
 #include <map>
 #include <thread>
 
-#include "robot_agent/agent/journal.h"
+#include "services/records/journal.h"
 #include "tests/support/background_process.h"
 #include "tests/support/eventually.h"
 #include "tests/support/process.h"
@@ -52,7 +52,7 @@ struct Outcomes {
 
 Outcomes read_outcomes(const std::string& journal) {
   Outcomes o;
-  for (const v1::JournalEntry& e : agent::read_journal(journal)) {
+  for (const v1::JournalEntry& e : records::read_journal(journal)) {
     if (e.has_begin()) ++o.begins;
     if (e.has_outcome()) {
       ++o.count[e.outcome().trial_id()];

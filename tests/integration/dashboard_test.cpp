@@ -96,6 +96,15 @@ TEST(Dashboard, ItsJsonIsWhatTheGrpcServiceAnswersAndABadParameterIsNamed) {
   EXPECT_NE(page.body.find("<title>seek fleet</title>"), std::string::npos);
   EXPECT_EQ(get(base + "/dashboard.js").status, 200);
   EXPECT_EQ(get(base + "/api/robots").status, 200);
+  // The page colours outcomes from seek's one table of outcome classes.
+  const Http about = get(base + "/api/about");
+  ASSERT_EQ(about.status, 200);
+  google::protobuf::Struct about_body;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(about.body, &about_body).ok());
+  const auto& classes = about_body.fields().at("outcome_classes").struct_value().fields();
+  EXPECT_EQ(classes.at("success").string_value(), "success");
+  EXPECT_EQ(classes.at("plan exhausted").string_value(), "failure");
+  EXPECT_EQ(classes.at("link quality").string_value(), "ended");
 
   // seekctl reads the same replies from the dashboard as from gRPC.
   for (const std::vector<std::string>& command :
@@ -221,6 +230,8 @@ TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampa
   EXPECT_LE(low, estimate);
   EXPECT_LE(estimate, high);
   EXPECT_LT(low, high);
+  // Outcomes coloured by the served classes (without them every one would be "ended").
+  EXPECT_TRUE(std::regex_search(dom.out, std::regex("class=\"outcome (success|failure)\"")));
   EXPECT_NE(dom.out.find("class=\"interval\""), std::string::npos);
   EXPECT_TRUE(std::regex_search(dom.out, std::regex("[0-9]+ % \\[[0-9]+, [0-9]+\\] of [0-9]+")));
   // The reflex's counts (fleet_load's successes each seat after one or two triggers).

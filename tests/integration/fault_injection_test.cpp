@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <fstream>
 
-#include "robot_agent/agent/journal.h"
 #include "seek/v1/campaign.pb.h"
+#include "services/records/journal.h"
 #include "tests/support/background_process.h"
 #include "tests/support/process.h"
 
@@ -66,7 +66,7 @@ TEST_P(FaultInjection, HasItsExpectedOutcomeAndTheRobotNeverReceivesABadCommand)
 
   const std::vector<v1::TrialTruth> truth = read_truth(dir + "/sim/truth.jsonl");
   std::vector<v1::TrialRecord> outcomes;
-  for (const v1::JournalEntry& e : agent::read_journal(dir + "/journal.jsonl"))
+  for (const v1::JournalEntry& e : records::read_journal(dir + "/journal.jsonl"))
     if (e.has_outcome()) outcomes.push_back(e.outcome());
   ASSERT_EQ(truth.size(), static_cast<std::size_t>(c.trials)) << read_file(dir + "/sim.log");
   ASSERT_EQ(outcomes.size(), truth.size()) << read_file(dir + "/agent.log");

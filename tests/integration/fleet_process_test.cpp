@@ -14,11 +14,11 @@
 #include <sstream>
 #include <thread>
 
-#include "robot_agent/agent/journal.h"
 #include "seek/v1/aggregator.grpc.pb.h"
 #include "seek/v1/campaign.pb.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/refine_convert.h"
+#include "services/records/journal.h"
 #include "tests/support/aggregator_client.h"
 #include "tests/support/background_process.h"
 #include "tests/support/dds_config.h"
@@ -76,7 +76,7 @@ Journalled journalled(const std::vector<std::string>& journals) {
   Journalled j;
   for (const std::string& path : journals) {
     if (!std::filesystem::exists(path)) continue;
-    for (const v1::JournalEntry& e : agent::read_journal(path)) {
+    for (const v1::JournalEntry& e : records::read_journal(path)) {
       if (e.has_outcome()) j.outcomes.insert(e.outcome().trial_id());
       if (e.has_begin()) ++j.begins;
     }
@@ -244,7 +244,7 @@ TEST(FleetProcess, AnAgentTakesUpANewSkillVersionBetweenTrials) {
   EXPECT_EQ(sim.wait(), 0);
 
   std::vector<v1::TrialRecord> records;
-  for (const v1::JournalEntry& e : agent::read_journal(journal)) {
+  for (const v1::JournalEntry& e : records::read_journal(journal)) {
     if (e.has_outcome()) records.push_back(e.outcome());
   }
   ASSERT_EQ(records.size(), 4u);
@@ -306,7 +306,7 @@ TEST(FleetProcess, ARealAgentsMissesAreRegeneratedToThePlansItRan) {
 
   v1::RefineRequest request;
   *request.mutable_skill() = skill;
-  for (const v1::JournalEntry& e : agent::read_journal(journal)) {
+  for (const v1::JournalEntry& e : records::read_journal(journal)) {
     if (e.has_outcome()) *request.add_outcomes() = e.outcome();
   }
   ASSERT_EQ(request.outcomes_size(), 2);

@@ -19,7 +19,7 @@
 #include "robot_agent/agent/plan_client.h"
 #include "robot_agent/agent/realtime_io.h"
 #include "robot_agent/agent/telemetry_publisher.h"
-#include "robot_agent/fri/packets.h"
+#include "services/fri/packets.h"
 #include "services/planner/convert/skill_convert.h"
 #include "tests/support/allocation_guard.h"
 #include "tests/support/control_loop.h"

@@ -15,3 +15,13 @@ set_tests_properties(layers.an_unlinked_layer_s_header_does_not PROPERTIES
   PASS_REGULAR_EXPRESSION "services/planner/plan/planner.h: No such file or directory;'services/planner/plan/planner.h' file not found")
 set_tests_properties(layers.a_linked_layer_s_header_compiles layers.an_unlinked_layer_s_header_does_not PROPERTIES
   LABELS integration RESOURCE_LOCK build_tree TIMEOUT 300)
+
+# No program folder includes another program's; the second run shows the check can fail.
+add_test(NAME layers.no_program_folder_includes_another
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/program_folders.cmake)
+add_test(NAME layers.a_program_including_another_is_named
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/crossing_tree -P ${CMAKE_CURRENT_SOURCE_DIR}/program_folders.cmake)
+set_tests_properties(layers.a_program_including_another_is_named PROPERTIES
+  PASS_REGULAR_EXPRESSION "services/sim/cell.cpp includes robot_agent/agent/fri_cycle.h: a program's folder includes only libraries")
+set_tests_properties(layers.no_program_folder_includes_another layers.a_program_including_another_is_named
+  PROPERTIES LABELS unit)

@@ -7,7 +7,7 @@ seek_add_library(seek_test_process
 target_compile_definitions(seek_test_process PRIVATE SEEK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 seek_add_library(seek_test_files HEADERS dds_config.h matrix_fixture.h)
-seek_add_library(seek_test_journals HEADERS journalled.h DEPS seek_journal)
+seek_add_library(seek_test_journals HEADERS journalled.h DEPS seek_records)
 seek_add_library(seek_test_aggregator_client HEADERS aggregator_client.h DEPS seek_proto gRPC::grpc++)
 seek_add_library(seek_test_skills HEADERS skills.h DEPS seek_learn)
 seek_add_library(seek_test_example_skill

@@ -6,8 +6,8 @@
 #include <chrono>
 #include <functional>
 
-#include "robot_agent/fri/handshake.h"
-#include "robot_agent/fri/udp.h"
+#include "services/fri/handshake.h"
+#include "services/fri/udp.h"
 
 namespace seek::testing {
 

@@ -5,7 +5,7 @@
 #include <set>
 #include <string>
 
-#include "robot_agent/agent/journal.h"
+#include "services/records/journal.h"
 
 namespace seek::testing {
 
@@ -14,7 +14,7 @@ inline std::multiset<std::string> journalled_trial_ids(const std::string& folder
   std::multiset<std::string> ids;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
     if (entry.path().extension() != ".journal") continue;
-    for (const v1::JournalEntry& e : agent::read_journal(entry.path().string())) {
+    for (const v1::JournalEntry& e : records::read_journal(entry.path().string())) {
       if (e.has_outcome()) ids.insert(e.outcome().trial_id());
     }
   }

@@ -5,8 +5,9 @@ seek_add_test(base_tests LABEL unit
   DEPS seek_base)
 
 seek_add_test(records_tests LABEL unit
-  SOURCES records/catch_map_file_test.cpp
-  DEPS seek_records seek_base)
+  SOURCES records/catch_map_file_test.cpp records/journal_test.cpp records/trace_csv_test.cpp
+          records/statistics_test.cpp records/outcome_classes_test.cpp
+  DEPS seek_records seek_base seek_proto seek_test_process)
 
 seek_add_test(demonstration_tests LABEL unit
   SOURCES demonstration/demonstration_csv_test.cpp
@@ -56,16 +57,12 @@ seek_add_test(control_tests LABEL unit
   DEPS seek_control seek_fri)
 
 seek_add_test(agent_tests LABEL unit
-  SOURCES agent/config_test.cpp agent/journal_test.cpp agent/trace_csv_test.cpp agent/fri_cycle_test.cpp
-  DEPS seek_agent seek_journal seek_trace seek_base seek_proto seek_test_process)
+  SOURCES agent/config_test.cpp agent/fri_cycle_test.cpp
+  DEPS seek_agent seek_base seek_proto seek_test_process)
 
 seek_add_test(plot_tests LABEL unit
   SOURCES plot/figures_test.cpp
-  DEPS seek_plot seek_trace seek_plan seek_learn seek_base)
-
-seek_add_test(statistics_tests LABEL unit
-  SOURCES aggregator/statistics_test.cpp
-  DEPS seek_statistics seek_base seek_proto)
+  DEPS seek_plot seek_records seek_plan seek_learn seek_base)
 
 # Real Cyclone DDS on loopback, each test with its own discovery tag.
 seek_add_test(telemetry_tests LABEL unit
@@ -74,4 +71,4 @@ seek_add_test(telemetry_tests LABEL unit
 
 seek_add_test(trial_store_tests LABEL unit
   SOURCES aggregator/trial_store_test.cpp
-  DEPS SQLite::SQLite3 seek_aggregator seek_statistics seek_convert seek_base seek_test_process)
+  DEPS SQLite::SQLite3 seek_aggregator seek_records seek_convert seek_base seek_test_process)

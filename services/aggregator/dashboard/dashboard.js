@@ -5,16 +5,14 @@
 
 const kPeriodMs = 1000;
 const kSvg = "http://www.w3.org/2000/svg";
-// Outcomes the search itself produced, as against the system ending a trial.
-const kSearchFailures = ["plan exhausted", "timeout", "no contact", "deviation from setpoint",
-                         "force limit"];
 
 const timing = { updates: 0, totalMs: 0, firstRenderMs: null };
-let about = { traces: false };
+// /api/about: outcome_classes maps each outcome to success, failure (the search's own) or ended
+// (the system ended the trial), from seek's one table (services/records/outcome_classes.h).
+let about = { traces: false, outcome_classes: {} };
 
 function outcomeClass(outcome) {
-  if (outcome === "success") return "success";
-  return kSearchFailures.includes(outcome) ? "failure" : "interrupted";
+  return about.outcome_classes[outcome] || "ended";
 }
 
 function element(tag, attributes = {}, text = "") {

@@ -1,7 +1,7 @@
 // The aggregator's two stores, SQLite on a real file and PostgreSQL on a real server started
 // for the test, pass the same tests: idempotent on the trial id, durable across reopening,
-// filtered as StatsRequest filters, statistics computed in SQL that equal summarise() over the
-// same records (Wilson intervals included), and the skill registry. Then what is particular to
+// filtered as StatsRequest filters, statistics computed in SQL that equal records::summarise() over
+// the same records (Wilson intervals included), and the skill registry. Then what is particular to
 // each: SQLite's file migrations; PostgreSQL's concurrent migration and a server going away.
 
 #include "services/aggregator/trial_store.h"
@@ -18,9 +18,9 @@
 #include "services/aggregator/postgres_trial_store.h"
 #include "services/aggregator/skill_registry.h"
 #include "services/aggregator/sqlite_trial_store.h"
-#include "services/aggregator/statistics.h"
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
+#include "services/records/statistics.h"
 #include "tests/support/eventually.h"
 #include "tests/support/postgres_server.h"
 #include "tests/support/process.h"
@@ -143,11 +143,11 @@ TEST_P(EveryStore, FiltersLikeTheStatistics) {
   filters[8].set_since(5.5);
   for (std::size_t f = 0; f < filters.size(); ++f) {
     std::size_t expected = 0;
-    for (const auto& r : records) expected += matches(r, filters[f]);
+    for (const auto& r : records) expected += records::matches(r, filters[f]);
     const auto selected = store->select(filters[f]);
     EXPECT_EQ(selected.size(), expected) << "filter " << f;
     for (const auto& r : selected)
-      EXPECT_TRUE(matches(r, filters[f])) << "filter " << f << ": " << r.trial_id();
+      EXPECT_TRUE(records::matches(r, filters[f])) << "filter " << f << ": " << r.trial_id();
   }
 }
 
@@ -226,7 +226,7 @@ TEST_P(EveryStore, StatisticsInTheDatabaseEqualSummariseOverTheRecords) {
   requests[6].mutable_filter()->set_samples(300);
   requests[6].mutable_filter()->set_skill_id("sha256:p");
   for (std::size_t q = 0; q < requests.size(); ++q) {
-    const v1::StatsReply expected = summarise(records, requests[q]);
+    const v1::StatsReply expected = records::summarise(records, requests[q]);
     const v1::StatsReply got = store->stats(requests[q]);
     ASSERT_EQ(got.rows_size(), expected.rows_size()) << "request " << q;
     EXPECT_EQ(got.trials(), expected.trials()) << "request " << q;
@@ -398,7 +398,7 @@ TEST(SqliteTrialStore, AVersionOneFileIsMigratedAndItsStatisticsComeFromItsRecor
   v1::StatsRequest by_feed_forward;
   by_feed_forward.add_group_by("feed_forward");
   const v1::StatsReply stats = store.stats(by_feed_forward);
-  const v1::StatsReply expected = summarise(store.select({}), by_feed_forward);
+  const v1::StatsReply expected = records::summarise(store.select({}), by_feed_forward);
   ASSERT_EQ(stats.rows_size(), 2);
   EXPECT_EQ(stats.rows(0).key(0), "off");
   EXPECT_EQ(stats.rows(0).time_to_success_median(), 4.5);

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot_agent/fri/handshake.h"
+#include "services/fri/handshake.h"
 
 namespace seek::control {
 namespace {

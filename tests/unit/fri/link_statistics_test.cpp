@@ -1,4 +1,4 @@
-#include "robot_agent/fri/link_statistics.h"
+#include "services/fri/link_statistics.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "robot_agent/fri/packets.h"
+#include "services/fri/packets.h"
 
 #include <gtest/gtest.h>
 

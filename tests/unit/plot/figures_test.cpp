@@ -1,16 +1,16 @@
 // seek's SVG figures are deterministic, finite and complete.
 
-#include "clients/plot/figures.h"
+#include "services/plot/figures.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <sstream>
 
-#include "robot_agent/agent/trace_csv.h"
 #include "services/base/error.h"
 #include "services/planner/learn/fit_skill.h"
 #include "services/planner/plan/planner.h"
+#include "services/records/trace_csv.h"
 
 namespace seek::plot {
 namespace {
@@ -21,16 +21,16 @@ using ::testing::Not;
 // A trace of `rows` samples, written as seek-agent writes one.
 std::string trace_text(int rows) {
   std::ostringstream out;
-  agent::write_trace_header(out);
+  records::write_trace_header(out);
   for (int i = 0; i < rows; ++i) {
-    agent::TraceRow row;
+    records::TraceRow row;
     row.t = 0.01 * i;
     row.pose = {0.001 * i, 0, -0.001 * i, 0};
     row.setpoint = {0.001 * i, 0, 0, 0};
     row.wrench = {1, 2, 9, 0};
     row.command = {0.5, 0.5, -10, 0};
     row.phase = "running";
-    agent::write_trace_row(out, row);
+    records::write_trace_row(out, row);
   }
   return out.str();
 }
@@ -76,7 +76,7 @@ TEST(Figures, AreDeterministicFiniteAndWellFormed) {
   const plan::SearchPlan search = plan::make_plan(skill, request);
   const std::string a = skill_figure(skill, {}, {});
   const std::string p = plan_figure(search, &skill);
-  const std::string t = trace_figure(agent::parse_trace_csv(trace_text(50), "trace.csv"));
+  const std::string t = trace_figure(records::parse_trace_csv(trace_text(50), "trace.csv"));
   for (const std::string* svg : {&a, &p, &t}) {
     EXPECT_THAT(*svg, HasSubstr("<svg xmlns=\"http://www.w3.org/2000/svg\""));
     EXPECT_THAT(*svg, HasSubstr("</svg>\n"));

@@ -7,8 +7,8 @@
 
 #include <array>
 
-#include "robot_agent/fri/packets.h"
 #include "services/base/error.h"
+#include "services/fri/packets.h"
 
 namespace seek::sim {
 namespace {

@@ -15,9 +15,9 @@
 #include <set>
 #include <thread>
 
-#include "robot_agent/agent/journal.h"
 #include "robot_agent/agent/telemetry_publisher.h"
 #include "services/base/error.h"
+#include "services/records/journal.h"
 #include "services/telemetry/dds.h"
 #include "services/telemetry/outcome.h"
 #include "tests/support/dds_config.h"
@@ -372,7 +372,7 @@ TEST(TelemetryPublisher, RepublishesUntilAcknowledgedAndRemembersAcknowledgement
   const std::string dir = testing::scratch_directory("TelemetryPublisher.Republish");
   const std::string journal_path = dir + "/agent.journal";
   {
-    agent::Journal journal(journal_path);
+    records::Journal journal(journal_path);
     for (int i = 1; i <= 3; ++i) {
       v1::JournalEntry e;
       *e.mutable_outcome() = full_record(i);

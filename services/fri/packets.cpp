@@ -1,4 +1,4 @@
-#include "robot_agent/fri/packets.h"
+#include "services/fri/packets.h"
 
 #include <bit>
 #include <cmath>
@@ -83,7 +83,7 @@ class Reader {
   std::size_t at_ = 0;
 };
 
-// The FRI 1.x layouts, in wire order (robot_agent/fri/README.md). `P` is the packet, const for
+// The FRI 1.x layouts, in wire order (services/fri/README.md). `P` is the packet, const for
 // encoding; `Fields` is a Writer or a Reader.
 template <class P, class Fields>
 void header_fields(P& h, Fields& f) {

@@ -2,5 +2,5 @@
 seek_add_library(seek_plot
   HEADERS figures.h svg.h
   SOURCES svg.cpp figures.cpp
-  DEPS seek_trace seek_plan seek_learn seek_records Eigen3::Eigen
+  DEPS seek_records seek_plan seek_learn Eigen3::Eigen
   PRIVATE_DEPS seek_base)

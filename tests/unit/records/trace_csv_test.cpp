@@ -1,6 +1,6 @@
 // The trace CSV: what the agent writes reads back exactly, and bad input names the field.
 
-#include "robot_agent/agent/trace_csv.h"
+#include "services/records/trace_csv.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 
 #include "services/base/error.h"
 
-namespace seek::agent {
+namespace seek::records {
 namespace {
 
 using ::testing::HasSubstr;
@@ -110,4 +110,4 @@ TEST(TraceCsv, FloatsWrittenReadBackAsTheSameFloats) {
 }
 
 }  // namespace
-}  // namespace seek::agent
+}  // namespace seek::records

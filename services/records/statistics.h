@@ -12,7 +12,7 @@
 
 #include "seek/v1/aggregator.pb.h"
 
-namespace seek::aggregate {
+namespace seek::records {
 
 struct Interval {
   double low = 0, high = 0;
@@ -68,4 +68,4 @@ v1::StatsReply reply_of(const v1::StatsRequest& request, std::vector<GroupTotals
 v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records,
                          const v1::StatsRequest& request);
 
-}  // namespace seek::aggregate
+}  // namespace seek::records

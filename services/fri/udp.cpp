@@ -1,4 +1,4 @@
-#include "robot_agent/fri/udp.h"
+#include "services/fri/udp.h"
 
 #include <arpa/inet.h>
 #include <netdb.h>

@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <string>
 
-#include "robot_agent/fri/packets.h"
+#include "services/fri/packets.h"
 
 namespace seek::fri {
 

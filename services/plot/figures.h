@@ -7,11 +7,11 @@
 #include <string_view>
 #include <vector>
 
-#include "robot_agent/agent/trace_csv.h"
 #include "services/planner/learn/skill.h"
 #include "services/planner/plan/score.h"
 #include "services/planner/plan/search_plan.h"
 #include "services/records/catch_map_file.h"
+#include "services/records/trace_csv.h"
 
 namespace seek::plot {
 
@@ -31,7 +31,7 @@ std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill)
 
 // Measured and superposed forces over time, depth over time, and the tool's path against its
 // setpoint.
-std::string trace_figure(const agent::Trace& trace);
+std::string trace_figure(const records::Trace& trace);
 
 // One group of trials as seekctl stats counts them.
 struct SuccessGroup {

@@ -1,4 +1,4 @@
-#include "robot_agent/agent/trace_csv.h"
+#include "services/records/trace_csv.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -7,7 +7,7 @@
 #include "services/base/csv_table.h"
 #include "services/base/error.h"
 
-namespace seek::agent {
+namespace seek::records {
 namespace {
 
 std::string format(const char* pattern, double value) {
@@ -97,4 +97,4 @@ std::string trial_file_name(const std::string& kind, const std::string& trial_id
   return kind + "_" + name + ".csv";
 }
 
-}  // namespace seek::agent
+}  // namespace seek::records

@@ -1,4 +1,4 @@
-#include "robot_agent/agent/journal.h"
+#include "services/records/journal.h"
 
 #include <fcntl.h>
 #include <google/protobuf/util/json_util.h>
@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace seek::agent {
+namespace seek::records {
 namespace {
 
 bool parse_line(const std::string& line, v1::JournalEntry* entry) {
@@ -125,4 +125,4 @@ std::vector<v1::TrialBegin> Journal::unfinished() const {
   return out;
 }
 
-}  // namespace seek::agent
+}  // namespace seek::records

@@ -1,4 +1,4 @@
-#include "robot_agent/fri/handshake.h"
+#include "services/fri/handshake.h"
 
 namespace seek::fri {
 

@@ -1,4 +1,4 @@
-#include "clients/plot/figures.h"
+#include "services/plot/figures.h"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -8,8 +8,8 @@
 #include <map>
 #include <numbers>
 
-#include "clients/plot/svg.h"
 #include "services/base/error.h"
+#include "services/plot/svg.h"
 
 namespace seek::plot {
 namespace {
@@ -272,7 +272,7 @@ std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill)
   return figure.svg();
 }
 
-std::string trace_figure(const agent::Trace& trace) {
+std::string trace_figure(const records::Trace& trace) {
   Figure figure(figure_width(3), kFigureHeight,
                 "trial " + std::filesystem::path(trace.name).stem().string() +
                     format(": %.1f s traced", trace.t[trace.t.size() - 1] - trace.t[0]));

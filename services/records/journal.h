@@ -14,7 +14,7 @@
 
 #include "seek/v1/agent.pb.h"
 
-namespace seek::agent {
+namespace seek::records {
 
 class Journal {
  public:
@@ -48,4 +48,4 @@ inline std::string trial_id(const std::string& robot, std::int64_t campaign, int
 // Every complete entry of a journal, in order (for publishing and tests). Throws if unreadable.
 std::vector<v1::JournalEntry> read_journal(const std::string& path);
 
-}  // namespace seek::agent
+}  // namespace seek::records

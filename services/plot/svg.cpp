@@ -1,4 +1,4 @@
-#include "clients/plot/svg.h"
+#include "services/plot/svg.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "services/aggregator/statistics.h"
+#include "services/records/statistics.h"
 
 #include <algorithm>
 #include <charconv>
@@ -8,7 +8,7 @@
 #include "services/base/error.h"
 #include "services/base/planner_names.h"
 
-namespace seek::aggregate {
+namespace seek::records {
 
 Interval wilson_interval(unsigned successes, unsigned trials, double z) {
   if (trials == 0) return {0, 1};
@@ -223,4 +223,4 @@ v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records,
   return reply_of(request, std::move(groups));
 }
 
-}  // namespace seek::aggregate
+}  // namespace seek::records

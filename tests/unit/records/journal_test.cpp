@@ -1,6 +1,6 @@
 // The outcome journal on a real file: fsynced appends, torn tails cut, outcomes idempotent.
 
-#include "robot_agent/agent/journal.h"
+#include "services/records/journal.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "tests/support/process.h"
 
-namespace seek::agent {
+namespace seek::records {
 namespace {
 
 v1::JournalEntry begin(const std::string& id) {
@@ -67,4 +67,4 @@ TEST(Journal, AnUnwritablePathIsAClearError) {
 }
 
 }  // namespace
-}  // namespace seek::agent
+}  // namespace seek::records

@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-namespace seek::agent {
+namespace seek::records {
 
 // The numeric columns, in file order: t, then four blocks of four.
 inline constexpr std::array<std::string_view, 17> kTraceNumberColumns = {
@@ -49,4 +49,4 @@ Trace parse_trace_csv(std::string_view text, const std::string& source);
 // it).
 std::string trial_file_name(const std::string& kind, const std::string& trial_id);
 
-}  // namespace seek::agent
+}  // namespace seek::records

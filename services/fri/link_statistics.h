@@ -7,7 +7,7 @@
 #include <array>
 #include <cstdint>
 
-#include "robot_agent/fri/packets.h"
+#include "services/fri/packets.h"
 
 namespace seek::fri {
 

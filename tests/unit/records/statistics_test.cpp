@@ -1,14 +1,14 @@
 // Success statistics: Wilson intervals and quantiles against scipy/numpy, grouping, filters
 // and the errors of a bad request.
 
-#include "services/aggregator/statistics.h"
+#include "services/records/statistics.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "services/base/error.h"
 
-namespace seek::aggregate {
+namespace seek::records {
 namespace {
 
 using ::testing::HasSubstr;
@@ -138,9 +138,9 @@ TEST(Statistics, UnknownOrRepeatedKeysAreNamed) {
 }
 
 }  // namespace
-}  // namespace seek::aggregate
+}  // namespace seek::records
 
-namespace seek::aggregate {
+namespace seek::records {
 namespace {
 
 // Binomial(20, 1/2): P(B <= 5) = 0.0207, P(B <= 6) = 0.0577, so the ranks are 6 and 15.
@@ -159,4 +159,4 @@ TEST(MedianInterval, OrderStatisticsOfTheBinomial) {
 }
 
 }  // namespace
-}  // namespace seek::aggregate
+}  // namespace seek::records

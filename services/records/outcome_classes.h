@@ -1,0 +1,23 @@
+#pragma once
+// How each trial outcome counts, in one table: the search succeeded, the search itself failed
+// (its plans ran out, or a monitor stopped it), or the system ended the trial (link, planner,
+// operator, restart). The dashboard colours outcomes by it (served at /api/about), so the page
+// does not keep a list of its own.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "services/fri/handshake.h"
+
+namespace seek::records {
+
+enum class OutcomeClass { kSuccess, kSearchFailure, kEnded };
+
+OutcomeClass outcome_class(fri::TrialOutcome outcome);
+// "success", "failure", "ended": the dashboard's CSS classes.
+const char* to_string(OutcomeClass c);
+// Every outcome a trial can end with (fri::to_string's names), with its class.
+std::vector<std::pair<std::string, OutcomeClass>> outcome_classes();
+
+}  // namespace seek::records

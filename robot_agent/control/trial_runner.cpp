@@ -272,9 +272,186 @@ ToolVector TrialRunner::recorded_wrench(const RobotState& state) {
   return mean;
 }
 
+// ---- the phases: each answers one cycle's state with a command and the KRL handshake ----
+
+TrialRunner::Answer TrialRunner::hold(const RobotState& state, fri::RemoteState remote) const {
+  return {hold_command(state.commanded, controller_.settings()), remote};
+}
+
+TrialRunner::Answer TrialRunner::idle(const RobotState& state) {
+  filter_.reset(state.commanded);
+  Answer answer = hold(state, fri::RemoteState::kIdle);
+  // An earlier run of the remote started it: hold still and end it.
+  answer.orphaned = state.program == fri::ProgramState::kTrialRunning ||
+                    (state.program == fri::ProgramState::kTrialReady &&
+                     state.trial == interrupted_trial_ && state.campaign == interrupted_campaign_);
+  if (!answer.orphaned && !stop_requested_ && state.program == fri::ProgramState::kTrialReady &&
+      (state.trial != last_trial_ || state.campaign != last_campaign_)) {
+    begin_trial(state);
+  }
+  return answer;
+}
+
+TrialRunner::Answer TrialRunner::awaiting_plan(const RobotState& state) {
+  filter_.reset(state.commanded);
+  if (ExecutablePlan* plan = take_plan(0)) {
+    start_plan(plan);
+    phase_ = Phase::kReady;
+  } else if (io_.planner_gave_up(trial_) || stop_requested_ ||
+             state.program != fri::ProgramState::kTrialReady) {
+    outcome_ =
+        stop_requested_ ? fri::TrialOutcome::kStopped : fri::TrialOutcome::kPlannerUnavailable;
+    phase_ = Phase::kFinishing;
+  }
+  return hold(state, fri::RemoteState::kIdle);
+}
+
+TrialRunner::Answer TrialRunner::ready(const RobotState& state) {
+  filter_.reset(state.commanded);
+  if (state.fri_state == fri::State::kCommand) {
+    // The search frame is where the tool is now; the first command is what it holds.
+    controller_.set_origin(state.pose);
+    start_z_ = contact_z_ = state.pose[2];
+    last_pose_ = state.pose;
+    trial_time_ = 0;
+    deep_time_ = deviation_time_ = bad_link_time_ = 0;
+    next_recording_ = 0;
+    phase_ = settings_.recording ? Phase::kRecording : Phase::kTouching;
+    phase_time_ = 0;
+  } else if (stop_requested_) {
+    outcome_ = fri::TrialOutcome::kStopped;
+    phase_ = Phase::kFinishing;
+  }
+  return hold(state, fri::RemoteState::kReady);
+}
+
+TrialRunner::Answer TrialRunner::searching(const RobotState& state, double dt) {
+  trial_time_ += dt;
+  if (watch(state, dt)) {  // a monitor ended the trial: hold what was last sent
+    const bool commanding = state.fri_state == fri::State::kCommand;
+    return {commanding ? last_command_ : hold_command(state.commanded, controller_.settings()),
+            fri::RemoteState::kRunning};
+  }
+  switch (phase_) {
+    case Phase::kTouching:
+      return {touching_command(state), fri::RemoteState::kRunning};
+    case Phase::kContinuing:
+      return continuing();
+    case Phase::kSeating:
+      if (!seating_ends(state, dt)) return {seating_command_, fri::RemoteState::kRunning};
+      phase_ = Phase::kRunning;  // not seated: the plan goes on where it paused
+      phase_time_ = 0;
+      return running(dt);
+    default:
+      if (reflex_triggers(state)) return {seating_command_, fri::RemoteState::kRunning};
+      return running(dt);
+  }
+}
+
+TrialRunner::Answer TrialRunner::running(double dt) {
+  const ImpedanceCommand command = running_command(dt);
+  if (plan_time_ > plan_->duration() + settings_.plan_end_settle) {
+    if (continuations_ < settings_.max_continuations) {
+      ++continuations_;  // asked for when this plan started
+      phase_ = Phase::kContinuing;
+    } else {
+      finish(fri::TrialOutcome::kPlanExhausted, true);
+    }
+  }
+  return {command, fri::RemoteState::kRunning};
+}
+
+TrialRunner::Answer TrialRunner::continuing() {
+  // Hold, still pressing, until the next plan comes.
+  if (ExecutablePlan* plan = take_plan(continuations_)) {
+    start_plan(plan);
+    phase_ = Phase::kRunning;
+  } else if (io_.planner_gave_up(trial_)) {
+    finish(fri::TrialOutcome::kPlanExhausted, true);
+  }
+  return {last_command_, fri::RemoteState::kRunning};
+}
+
+TrialRunner::Answer TrialRunner::ramping_down(const RobotState& state, double dt) {
+  trial_time_ += dt;
+  if (state.fri_state != fri::State::kCommand) {
+    phase_ = Phase::kFinishing;
+    return hold(state, fri::RemoteState::kRunning);
+  }
+  // Fade the wrench out and let the setpoint settle on the tool.
+  const double left = std::max(0.0, 1.0 - phase_time_ / settings_.ramp_time);
+  ImpedanceCommand command = last_command_;
+  command.wrench = last_command_.wrench * left;
+  command.setpoint = state.pose;
+  if (left == 0) phase_ = Phase::kFinishing;
+  return {command, fri::RemoteState::kRunning};
+}
+
+TrialRunner::Answer TrialRunner::finishing(const RobotState& state) {
+  if (state.fri_state == fri::State::kCommand) {
+    ImpedanceCommand command = last_command_;
+    command.setpoint = filter_.last_setpoint();  // where the ramp left it
+    command.wrench.setZero();
+    return {command, fri::RemoteState::kDone};
+  }
+  filter_.reset(state.commanded);
+  // The controller is back in monitor mode: the trial is over.
+  if (outcome_pending_) emit_outcome();
+  const bool same_trial_offered =
+      state.program == fri::ProgramState::kTrialReady && state.trial == trial_;
+  if (state.program != fri::ProgramState::kTrialRunning && !same_trial_offered)
+    phase_ = Phase::kIdle;
+  return hold(state, fri::RemoteState::kDone);
+}
+
+TrialRunner::Answer TrialRunner::recording(const RobotState& state, double dt) {
+  trial_time_ += dt;
+  Answer answer = hold(state, fri::RemoteState::kRunning);
+  if (state.fri_state != fri::State::kCommand) {
+    io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), true});
+    outcome_ = fri::TrialOutcome::kSuccess;
+    phase_ = Phase::kFinishing;
+    return answer;
+  }
+  // Gravity compensation: as little stiffness as the controller takes; the setpoint follows
+  // the tool so that nothing pulls it.
+  answer.command.setpoint = state.pose;
+  answer.command.stiffness = ToolVector::Constant(0.01);
+  answer.command.wrench.setZero();
+  if (trial_time_ >= next_recording_) {
+    io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), false});
+    next_recording_ += settings_.recording_period;
+  }
+  return answer;
+}
+
+TrialRunner::Answer TrialRunner::answer(const RobotState& state, double dt) {
+  switch (phase_) {
+    case Phase::kIdle:
+      return idle(state);
+    case Phase::kAwaitingPlan:
+      return awaiting_plan(state);
+    case Phase::kReady:
+      return ready(state);
+    case Phase::kTouching:
+    case Phase::kRunning:
+    case Phase::kSeating:
+    case Phase::kContinuing:
+      return searching(state, dt);
+    case Phase::kRampDown:
+      return ramping_down(state, dt);
+    case Phase::kFinishing:
+      return finishing(state);
+    case Phase::kRecording:
+      return recording(state, dt);
+  }
+  return hold(state, fri::RemoteState::kIdle);
+}
+
 void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
   phase_time_ += dt;
-  if (state.fri_state == fri::State::kCommand) {
+  const bool commanding = state.fri_state == fri::State::kCommand;
+  if (commanding) {
     wrench_sum_ += state.wrench;
     ++wrench_count_;
     // The trial's peak force, over all of its command mode (as seek-sim counts it); the force
@@ -286,155 +463,7 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       record_.max_force = force_.peak();
     }
   }
-  ImpedanceCommand command = hold_command(state.commanded, controller_.settings());
-  fri::RemoteState remote = fri::RemoteState::kIdle;
-  const bool commanding = state.fri_state == fri::State::kCommand;
-  bool orphaned = false;  // a trial running that this runner did not start
-
-  switch (phase_) {
-    case Phase::kIdle:
-      filter_.reset(state.commanded);
-      // An earlier run of the remote started it: hold still and end it.
-      orphaned = state.program == fri::ProgramState::kTrialRunning ||
-                 (state.program == fri::ProgramState::kTrialReady &&
-                  state.trial == interrupted_trial_ && state.campaign == interrupted_campaign_);
-      if (!orphaned && !stop_requested_ && state.program == fri::ProgramState::kTrialReady &&
-          (state.trial != last_trial_ || state.campaign != last_campaign_)) {
-        begin_trial(state);
-      }
-      break;
-
-    case Phase::kAwaitingPlan:
-      filter_.reset(state.commanded);
-      if (ExecutablePlan* plan = take_plan(0)) {
-        start_plan(plan);
-        phase_ = Phase::kReady;
-      } else if (io_.planner_gave_up(trial_) || stop_requested_ ||
-                 state.program != fri::ProgramState::kTrialReady) {
-        outcome_ =
-            stop_requested_ ? fri::TrialOutcome::kStopped : fri::TrialOutcome::kPlannerUnavailable;
-        phase_ = Phase::kFinishing;
-      }
-      break;
-
-    case Phase::kReady:
-      remote = fri::RemoteState::kReady;
-      filter_.reset(state.commanded);
-      if (commanding) {
-        // The search frame is where the tool is now; the first command is what it holds.
-        controller_.set_origin(state.pose);
-        start_z_ = contact_z_ = state.pose[2];
-        last_pose_ = state.pose;
-        trial_time_ = 0;
-        deep_time_ = deviation_time_ = bad_link_time_ = 0;
-        next_recording_ = 0;
-        phase_ = settings_.recording ? Phase::kRecording : Phase::kTouching;
-        phase_time_ = 0;
-      } else if (stop_requested_) {
-        outcome_ = fri::TrialOutcome::kStopped;
-        phase_ = Phase::kFinishing;
-      }
-      break;
-
-    case Phase::kTouching:
-    case Phase::kRunning:
-    case Phase::kSeating:
-    case Phase::kContinuing:
-      remote = fri::RemoteState::kRunning;
-      trial_time_ += dt;
-      if (watch(state, dt)) {
-        command = last_command_;
-        if (!commanding) command = hold_command(state.commanded, controller_.settings());
-        break;
-      }
-      if (phase_ == Phase::kTouching) {
-        command = touching_command(state);
-        break;
-      }
-      if (phase_ == Phase::kContinuing) {
-        command = last_command_;  // hold, still pressing
-        if (ExecutablePlan* plan = take_plan(continuations_)) {
-          start_plan(plan);
-          phase_ = Phase::kRunning;
-        } else if (io_.planner_gave_up(trial_)) {
-          finish(fri::TrialOutcome::kPlanExhausted, true);
-        }
-        break;
-      }
-      if (phase_ == Phase::kSeating) {
-        command = seating_command_;
-        if (!seating_ends(state, dt)) break;
-        phase_ = Phase::kRunning;  // not seated: the plan goes on where it paused
-        phase_time_ = 0;
-      } else if (reflex_triggers(state)) {
-        command = seating_command_;
-        break;
-      }
-      command = running_command(dt);
-      if (plan_time_ > plan_->duration() + settings_.plan_end_settle) {
-        if (continuations_ < settings_.max_continuations) {
-          ++continuations_;  // asked for when this plan started
-          phase_ = Phase::kContinuing;
-        } else {
-          finish(fri::TrialOutcome::kPlanExhausted, true);
-        }
-      }
-      break;
-
-    case Phase::kRampDown: {
-      remote = fri::RemoteState::kRunning;
-      trial_time_ += dt;
-      if (!commanding) {
-        phase_ = Phase::kFinishing;
-        break;
-      }
-      // Fade the wrench out and let the setpoint settle on the tool.
-      const double left = std::max(0.0, 1.0 - phase_time_ / settings_.ramp_time);
-      command = last_command_;
-      command.wrench = last_command_.wrench * left;
-      command.setpoint = state.pose;
-      if (left == 0) phase_ = Phase::kFinishing;
-      break;
-    }
-
-    case Phase::kFinishing:
-      remote = fri::RemoteState::kDone;
-      if (commanding) {
-        command = last_command_;
-        command.setpoint = filter_.last_setpoint();  // where the ramp left it
-        command.wrench.setZero();
-      } else {
-        filter_.reset(state.commanded);
-        // The controller is back in monitor mode: the trial is over.
-        if (outcome_pending_) emit_outcome();
-        const bool same_trial_offered =
-            state.program == fri::ProgramState::kTrialReady && state.trial == trial_;
-        if (state.program != fri::ProgramState::kTrialRunning && !same_trial_offered)
-          phase_ = Phase::kIdle;
-      }
-      break;
-
-    case Phase::kRecording: {
-      remote = fri::RemoteState::kRunning;
-      trial_time_ += dt;
-      if (!commanding) {
-        io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), true});
-        outcome_ = fri::TrialOutcome::kSuccess;
-        phase_ = Phase::kFinishing;
-        break;
-      }
-      // Gravity compensation: as little stiffness as the controller takes; the setpoint
-      // follows the tool so that nothing pulls it.
-      command.setpoint = state.pose;
-      command.stiffness = ToolVector::Constant(0.01);
-      command.wrench.setZero();
-      if (trial_time_ >= next_recording_) {
-        io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), false});
-        next_recording_ += settings_.recording_period;
-      }
-      break;
-    }
-  }
+  Answer a = answer(state, dt);
 
   const bool searching = phase_ == Phase::kTouching || phase_ == Phase::kRunning ||
                          phase_ == Phase::kSeating || phase_ == Phase::kContinuing;
@@ -442,20 +471,20 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
   // answers it missed (bridged by holding or extrapolating) the two differ, and a step from the
   // agent's own would be a jump to the controller.
   if (commanding) filter_.reset(state.commanded);
-  if (!filter_.apply(command) && searching) finish(fri::TrialOutcome::kControllerFault, true);
-  if (searching) last_command_ = command;
+  if (!filter_.apply(a.command) && searching) finish(fri::TrialOutcome::kControllerFault, true);
+  if (searching) last_command_ = a.command;
   if (settings_.trace && commanding && (searching || phase_ == Phase::kRampDown)) {
     if (trial_time_ >= next_recording_) {
-      io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), false, command.setpoint,
-                  command.wrench, phase_, state.quality});
+      io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), false,
+                  a.command.setpoint, a.command.wrench, phase_, state.quality});
       next_recording_ += settings_.recording_period;
     }
   }
-  fill_command(command, state.pose[3], out);
-  if (orphaned) {
+  fill_command(a.command, state.pose[3], out);
+  if (a.orphaned) {
     set_krl(out, fri::RemoteState::kDone, state.trial, fri::TrialOutcome::kInterrupted);
   } else {
-    set_krl(out, stop_requested_ && phase_ == Phase::kIdle ? fri::RemoteState::kStop : remote,
+    set_krl(out, stop_requested_ && phase_ == Phase::kIdle ? fri::RemoteState::kStop : a.remote,
             trial_, outcome_);
   }
 }

@@ -174,7 +174,8 @@ class TrialRunner {
   ~TrialRunner();
 
   // One cycle: the answer to `state` into `out` (flags, setpoint, stiffness, damping, wrench,
-  // and the KRL handshake fields).
+  // and the KRL handshake fields). The one function that runs every period: real-time safe
+  // (no allocation, no lock, no blocking call; tests/integration/realtime_allocation_test.cpp).
   void cycle(const RobotState& state, double dt, fri::Command* out);
 
   // The controller has gone silent (no measurement for a while): the trial, if any, ends now
@@ -195,6 +196,24 @@ class TrialRunner {
   bool stopped() const { return stop_requested_ && phase_ == Phase::kIdle; }
 
  private:
+  // A phase's answer to one cycle: what to command, and the handshake state to report.
+  struct Answer {
+    ImpedanceCommand command;
+    fri::RemoteState remote = fri::RemoteState::kIdle;
+    bool orphaned = false;  // a trial running that this runner did not start: end it
+  };
+  Answer answer(const RobotState& state, double dt);  // the current phase's
+  Answer hold(const RobotState& state, fri::RemoteState remote) const;
+  Answer idle(const RobotState& state);                  // waiting for the program to offer a trial
+  Answer awaiting_plan(const RobotState& state);         // the trial's first plan
+  Answer ready(const RobotState& state);                 // until the controller is in command mode
+  Answer searching(const RobotState& state, double dt);  // touch, run, seat or continue
+  Answer running(double dt);                             // along the plan
+  Answer continuing();                                   // holding for the next plan
+  Answer ramping_down(const RobotState& state, double dt);
+  Answer finishing(const RobotState& state);  // until the controller is back in monitor mode
+  Answer recording(const RobotState& state, double dt);  // a demonstration, hands on the tool
+
   void begin_trial(const RobotState& state);
   void finish(fri::TrialOutcome outcome, bool ramp);
   void succeed(const RobotState& state);           // seated: record where, and end with the ramp

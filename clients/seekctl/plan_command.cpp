@@ -17,45 +17,50 @@
 namespace seek::cli {
 namespace {
 
+// The planner core's own option structs: their defaults are seekctl plan's.
 struct PlanArguments {
   std::string skill;
   std::string planner{planner_name(PlannerKind::kTshix)};
-  int samples = 300;
   std::uint64_t seed = 0;
-  std::string sampling = "paper";
-  int window = 5;
-  int order = 2;
-  std::string edge = "interp";
-  bool arc_length = false;
-  int kicks = 0;
-  double speed = 0;
-  double duration = 0;
-  double period = 0;
-  double max_acceleration = 0.1;
+  plan::TshixOptions tshix;
+  plan::ErgodicOptions ergodic;
+  plan::SpiralOptions spiral;
+  plan::RandomWalkOptions walk;
+  plan::CoverageOptions coverage;
+  plan::TimingOptions timing;
   bool no_feed_forward = false;
   bool include_itinerary = false;
-  std::vector<double> start;
-  std::string algorithm = "pto";
-  std::string initialisation = "smc";
-  std::string integrator = "single";
-  int coefficients = 0;
-  double ergodic_length = 0;
-  int match_samples = 300;
-  int steps = 0;
-  int iterations = 100;
-  double pitch = 0;
-  double max_radius = 0;
-  double step_length = 0;
-  double length = 0;
   double sweep_width = 0;
-  bool at_sweep_width = false;
-  bool optimal_effort = false;
-  double coverage_mass = 0.99;
-  double coverage_length = 0;
+  std::vector<double> start;
   std::string output;
   bool quiet = false;
   RemoteOptions remote;
 };
+
+template <typename Enum>
+using Names = std::vector<std::pair<std::string, Enum>>;
+
+// An option that names one of an enum's values; its default is the value `target` holds.
+template <typename Enum>
+CLI::Option* add_choice(CLI::App* app, const std::string& flag, Enum& target,
+                        const Names<Enum>& names, const std::string& help) {
+  std::vector<std::string> keys;
+  std::string current;
+  for (const auto& [name, value] : names) {
+    keys.push_back(name);
+    if (value == target) current = name;
+  }
+  return app
+      ->add_option_function<std::string>(
+          flag,
+          [&target, names](const std::string& given) {
+            for (const auto& [name, value] : names)
+              if (name == given) target = value;
+          },
+          help)
+      ->check(CLI::IsMember(keys))
+      ->default_str(current);
+}
 
 // The request fields of the planner core, as seekctl's options.
 const std::map<std::string, std::string> kOptionOfField = {
@@ -90,49 +95,24 @@ const std::map<std::string, std::string> kOptionOfField = {
 
 plan::PlanRequest request_from(const PlanArguments& args) {
   plan::PlanRequest request;
-  const PlannerKind kind = *planner_kind(args.planner);  // checked by --planner
-  if (kind == PlannerKind::kTshix) {
-    plan::TshixOptions o;
-    o.samples = args.samples;
-    o.sampling = args.sampling == "coverage" ? plan::SamplingTarget::kCoverageMatched
-                                             : plan::SamplingTarget::kDistribution;
-    o.smoothing_window = args.window;
-    o.smoothing_order = args.order;
-    o.smoothing_edge = args.edge == "mirror"     ? plan::SmoothingEdge::kMirror
-                       : args.edge == "nearest"  ? plan::SmoothingEdge::kNearest
-                       : args.edge == "constant" ? plan::SmoothingEdge::kConstant
-                                                 : plan::SmoothingEdge::kInterp;
-    o.resample_by_arc_length = args.arc_length;
-    o.solver_kicks = args.kicks;
-    o.at_sweep_width = args.at_sweep_width;
-    request.planner = o;
-  } else if (kind == PlannerKind::kErgodic) {
-    plan::ErgodicOptions o;
-    o.algorithm = args.algorithm == "smc"      ? plan::ErgodicAlgorithm::kSmc
-                  : args.algorithm == "direct" ? plan::ErgodicAlgorithm::kDirect
-                                               : plan::ErgodicAlgorithm::kPto;
-    o.initialisation = args.initialisation == "tshix" ? plan::ErgodicInitialisation::kTshix
-                                                      : plan::ErgodicInitialisation::kSmc;
-    o.integrator =
-        args.integrator == "double" ? plan::Integrator::kDouble : plan::Integrator::kSingle;
-    o.coefficients = args.coefficients;
-    o.length = args.ergodic_length;
-    o.match_samples = args.match_samples;
-    o.steps = args.steps;
-    o.iterations = args.iterations;
-    o.optimal_effort = args.optimal_effort;
-    request.planner = o;
-  } else if (kind == PlannerKind::kSpiral) {
-    request.planner = plan::SpiralOptions{args.pitch, args.max_radius};
-  } else if (kind == PlannerKind::kCoverage) {
-    request.planner = plan::CoverageOptions{args.coverage_mass, args.coverage_length};
-  } else {
-    plan::RandomWalkOptions o;
-    o.step_length = args.step_length;
-    o.length = args.length;
-    request.planner = o;
+  switch (*planner_kind(args.planner)) {  // checked by --planner
+    case PlannerKind::kTshix:
+      request.planner = args.tshix;
+      break;
+    case PlannerKind::kErgodic:
+      request.planner = args.ergodic;
+      break;
+    case PlannerKind::kSpiral:
+      request.planner = args.spiral;
+      break;
+    case PlannerKind::kCoverage:
+      request.planner = args.coverage;
+      break;
+    case PlannerKind::kRandomWalk:
+      request.planner = args.walk;
+      break;
   }
-  request.timing = {args.speed, args.duration, args.period, args.max_acceleration};
+  request.timing = args.timing;
   request.feed_forward = !args.no_feed_forward;
   request.include_itinerary = args.include_itinerary;
   request.seed = args.seed;
@@ -226,36 +206,39 @@ void add_plan_command(CLI::App& app, Action& run) {
       ->capture_default_str();
 
   const std::string tshix = "TSHIX";
-  plan->add_option("--samples", args->samples,
+  plan->add_option("--samples", args->tshix.samples,
                    "Points sampled from the exploration distribution (2..20000)")
       ->capture_default_str()
       ->group(tshix);
-  plan->add_option("--sampling", args->sampling,
-                   "paper: sample rho, as the paper; coverage: sample rho^2 so that the tour's "
-                   "time matches rho")
-      ->check(CLI::IsMember({"paper", "coverage"}))
-      ->capture_default_str()
+  add_choice(plan, "--sampling", args->tshix.sampling,
+             {{"paper", plan::SamplingTarget::kDistribution},
+              {"coverage", plan::SamplingTarget::kCoverageMatched}},
+             "paper: sample rho, as the paper; coverage: sample rho^2 so that the tour's time "
+             "matches rho")
       ->group(tshix);
-  plan->add_option("--window", args->window,
+  plan->add_option("--window", args->tshix.smoothing_window,
                    "Savitzky-Golay window in itinerary points, odd; 1 = no smoothing")
       ->capture_default_str()
       ->group(tshix);
-  plan->add_option("--order", args->order, "Savitzky-Golay polynomial order, below the window")
+  plan->add_option("--order", args->tshix.smoothing_order,
+                   "Savitzky-Golay polynomial order, below the window")
       ->capture_default_str()
       ->group(tshix);
-  plan->add_option("--edge", args->edge,
-                   "Savitzky-Golay edge mode (as scipy): interp, mirror, nearest, constant")
-      ->check(CLI::IsMember({"interp", "mirror", "nearest", "constant"}))
-      ->capture_default_str()
+  add_choice(plan, "--edge", args->tshix.smoothing_edge,
+             {{"interp", plan::SmoothingEdge::kInterp},
+              {"mirror", plan::SmoothingEdge::kMirror},
+              {"nearest", plan::SmoothingEdge::kNearest},
+              {"constant", plan::SmoothingEdge::kConstant}},
+             "Savitzky-Golay edge mode (as scipy)")
       ->group(tshix);
-  plan->add_flag("--arc-length", args->arc_length,
+  plan->add_flag("--arc-length", args->tshix.resample_by_arc_length,
                  "Resample the itinerary uniformly by arc length before smoothing")
       ->group(tshix);
-  plan->add_option("--kicks", args->kicks,
+  plan->add_option("--kicks", args->tshix.solver_kicks,
                    "Itinerary solver budget (iterated local search kicks); 0 = one per sample")
       ->capture_default_str()
       ->group(tshix);
-  plan->add_flag("--at-sweep-width", args->at_sweep_width,
+  plan->add_flag("--at-sweep-width", args->tshix.at_sweep_width,
                  "Sample as many points as a tour at --sweep-width spacing over the "
                  "distribution's 90 % ellipse needs, instead of --samples")
       ->group(tshix);
@@ -264,40 +247,43 @@ void add_plan_command(CLI::App& app, Action& run) {
       ->group(tshix);
 
   const std::string ergodic = "Ergodic";
-  plan->add_option("--algorithm", args->algorithm,
-                   "smc (feedback law), pto (Miller & Murphey's optimiser) or direct (L-BFGS on "
-                   "the waypoints)")
-      ->check(CLI::IsMember({"smc", "pto", "direct"}))
-      ->capture_default_str()
+  add_choice(plan, "--algorithm", args->ergodic.algorithm,
+             {{"smc", plan::ErgodicAlgorithm::kSmc},
+              {"pto", plan::ErgodicAlgorithm::kPto},
+              {"direct", plan::ErgodicAlgorithm::kDirect}},
+             "smc (feedback law), pto (Miller & Murphey's optimiser) or direct (L-BFGS on the "
+             "waypoints)")
       ->group(ergodic);
-  plan->add_option("--initialisation", args->initialisation,
-                   "Where pto and direct start: smc or tshix")
-      ->check(CLI::IsMember({"smc", "tshix"}))
-      ->capture_default_str()
+  add_choice(
+      plan, "--initialisation", args->ergodic.initialisation,
+      {{"smc", plan::ErgodicInitialisation::kSmc}, {"tshix", plan::ErgodicInitialisation::kTshix}},
+      "Where pto and direct start")
       ->group(ergodic);
-  plan->add_option("--integrator", args->integrator, "pto's dynamics: single or double integrator")
-      ->check(CLI::IsMember({"single", "double"}))
-      ->capture_default_str()
+  add_choice(plan, "--integrator", args->ergodic.integrator,
+             {{"single", plan::Integrator::kSingle}, {"double", plan::Integrator::kDouble}},
+             "pto's dynamics: single or double integrator")
       ->group(ergodic);
-  plan->add_option("--coefficients", args->coefficients,
+  plan->add_option("--coefficients", args->ergodic.coefficients,
                    "Fourier coefficients per dimension; 0 = 10 in 2-D, 8 in 3-D")
       ->capture_default_str()
       ->group(ergodic);
-  plan->add_option("--ergodic-length", args->ergodic_length,
+  plan->add_option("--ergodic-length", args->ergodic.length,
                    "m along the path; 0 = the length of a TSHIX plan of --match-samples points")
       ->capture_default_str()
       ->group(ergodic);
-  plan->add_option("--match-samples", args->match_samples,
+  plan->add_option("--match-samples", args->ergodic.match_samples,
                    "TSHIX sample count whose length the plan matches")
       ->capture_default_str()
       ->group(ergodic);
-  plan->add_option("--steps", args->steps, "Path discretisation; 0 = from the basis resolution")
+  plan->add_option("--steps", args->ergodic.steps,
+                   "Path discretisation; 0 = from the basis resolution")
       ->capture_default_str()
       ->group(ergodic);
-  plan->add_option("--iterations", args->iterations, "Budget: pto iterations or direct evaluations")
+  plan->add_option("--iterations", args->ergodic.iterations,
+                   "Budget: pto iterations or direct evaluations")
       ->capture_default_str()
       ->group(ergodic);
-  plan->add_flag("--optimal-effort", args->optimal_effort,
+  plan->add_flag("--optimal-effort", args->ergodic.optimal_effort,
                  "Track Stone's optimal search effort at --sweep-width for the path's length, "
                  "not the distribution itself")
       ->group(ergodic);
@@ -309,40 +295,42 @@ void add_plan_command(CLI::App& app, Action& run) {
                    "plan forecasts P(found by t)")
       ->check(kPositive)
       ->group(search);
-  plan->add_option("--coverage-mass", args->coverage_mass,
+  plan->add_option("--coverage-mass", args->coverage.mass,
                    "coverage: the distribution's ellipse of this mass is swept, (0, 1)")
       ->capture_default_str()
       ->group(search);
-  plan->add_option("--coverage-length", args->coverage_length,
+  plan->add_option("--coverage-length", args->coverage.length,
                    "coverage: m of path at most; 0 = until --coverage-mass")
       ->capture_default_str()
       ->group(search);
 
   const std::string baselines = "Baselines";
-  plan->add_option("--pitch", args->pitch, "spiral: m per turn; 0 = from the skill")
+  plan->add_option("--pitch", args->spiral.pitch, "spiral: m per turn; 0 = from the skill")
       ->group(baselines);
-  plan->add_option("--max-radius", args->max_radius, "spiral: m; 0 = from the skill")
+  plan->add_option("--max-radius", args->spiral.max_radius, "spiral: m; 0 = from the skill")
       ->group(baselines);
-  plan->add_option("--step-length", args->step_length,
+  plan->add_option("--step-length", args->walk.step_length,
                    "random_walk: m per step; 0 = from the skill")
       ->group(baselines);
-  plan->add_option("--length", args->length, "random_walk: m in all; 0 = a 300-point TSHIX plan's")
+  plan->add_option("--length", args->walk.length,
+                   "random_walk: m in all; 0 = a 300-point TSHIX plan's")
       ->group(baselines);
 
   const std::string timing = "Timing";
-  auto* speed = plan->add_option("--speed", args->speed,
+  auto* speed = plan->add_option("--speed", args->timing.speed,
                                  "m/s along the path; default the demonstrators' speed")
                     ->check(kPositive)
                     ->group(timing);
-  plan->add_option("--duration", args->duration, "s for the whole plan, instead of a speed")
+  plan->add_option("--duration", args->timing.duration, "s for the whole plan, instead of a speed")
       ->check(kPositive)
       ->excludes(speed)
       ->group(timing);
-  plan->add_option("--period", args->period,
+  plan->add_option("--period", args->timing.period,
                    "s between waypoints; default the demonstrations' sample period")
       ->check(kPositive)
       ->group(timing);
-  plan->add_option("--max-acceleration", args->max_acceleration, "m/s^2 at the start and the end")
+  plan->add_option("--max-acceleration", args->timing.max_acceleration,
+                   "m/s^2 at the start and the end")
       ->check(kPositive)
       ->capture_default_str()
       ->group(timing);

@@ -13,22 +13,24 @@ std::optional<PlannerKind> planner_kind(std::string_view name) {
 
 std::vector<std::string> planner_names() { return {kPlannerNames.begin(), kPlannerNames.end()}; }
 
-namespace {
-
-std::string joined(const std::array<std::string_view, kPlannerNames.size()>& parts,
-                   std::string_view separator) {
+std::string planner_name_list() {
   std::string text;
-  for (const std::string_view part : parts) {
-    if (!text.empty()) text += separator;
-    text += part;
+  for (const std::string_view name : kPlannerNames) {
+    if (!text.empty()) text += ", ";
+    text += name;
   }
   return text;
 }
 
-}  // namespace
-
-std::string planner_name_list() { return joined(kPlannerNames, ", "); }
-
-std::string planner_summary_list() { return joined(kPlannerSummaries, "; "); }
+std::string planner_summary_list() {
+  std::string text;
+  for (std::size_t i = 0; i < kPlannerNames.size(); ++i) {
+    if (i > 0) text += "; ";
+    text += kPlannerNames[i];
+    text += ": ";
+    text += kPlannerSummaries[i];
+  }
+  return text;
+}
 
 }  // namespace seek

@@ -17,13 +17,13 @@ enum class PlannerKind { kTshix, kErgodic, kSpiral, kRandomWalk, kCoverage };
 inline constexpr std::array<std::string_view, 5> kPlannerNames = {"tshix", "ergodic", "spiral",
                                                                   "random_walk", "coverage"};
 
-// What each planner is, in the table's order: the help texts are made from these.
-inline constexpr std::array<std::string_view, 5> kPlannerSummaries = {
-    "tshix: the paper's sampled itinerary, smoothed (Sec. III-B-1)",
-    "ergodic: the paper's ergodic control (SMC, PTO or direct)",
-    "spiral: an Archimedean spiral from the start (a baseline)",
-    "random_walk: a random walk from the start (a baseline)",
-    "coverage: stadium offset curves at a sweep width, to the distribution's ellipse"};
+// What each planner is, in the names' order: the help texts are made from these.
+inline constexpr std::array<std::string_view, kPlannerNames.size()> kPlannerSummaries = {
+    "the paper's sampled itinerary, smoothed (Sec. III-B-1)",
+    "the paper's ergodic control (SMC, PTO or direct)",
+    "an Archimedean spiral from the start (a baseline)",
+    "a random walk from the start (a baseline)",
+    "stadium offset curves at a sweep width, to the distribution's ellipse"};
 
 // TSHIX's samples per plan when a request leaves them out. A record's planner options may leave
 // them unset (records older than the agent's filled-in defaults); every reader takes this one.

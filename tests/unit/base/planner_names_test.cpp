@@ -19,13 +19,12 @@ TEST(PlannerNames, EveryNameMapsToItsKindAndBack) {
   EXPECT_EQ(planner_names().size(), kPlannerNames.size());
 }
 
-// The help texts are made from the summaries: each names its planner first, in the table's order.
-TEST(PlannerNames, EverySummaryNamesItsPlannerFirst) {
-  for (std::size_t i = 0; i < kPlannerNames.size(); ++i) {
-    EXPECT_EQ(kPlannerSummaries[i].substr(0, kPlannerNames[i].size() + 2),
-              std::string(kPlannerNames[i]) + ": ");
-  }
-  EXPECT_NE(planner_summary_list().find("; ergodic: "), std::string::npos);
+// The help texts are made from the summaries, each after its planner's name.
+TEST(PlannerNames, TheSummaryListNamesEachPlannerBeforeItsSummary) {
+  const std::string list = planner_summary_list();
+  EXPECT_EQ(list.rfind("tshix: the paper's sampled itinerary", 0), 0u) << list;
+  EXPECT_NE(list.find("; ergodic: the paper's ergodic control"), std::string::npos) << list;
+  EXPECT_NE(list.find("; coverage: stadium offset curves"), std::string::npos) << list;
 }
 
 }  // namespace

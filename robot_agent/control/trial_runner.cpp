@@ -280,16 +280,16 @@ TrialRunner::Answer TrialRunner::hold(const RobotState& state, fri::RemoteState 
 
 TrialRunner::Answer TrialRunner::idle(const RobotState& state) {
   filter_.reset(state.commanded);
-  Answer answer = hold(state, fri::RemoteState::kIdle);
+  Answer held = hold(state, fri::RemoteState::kIdle);
   // An earlier run of the remote started it: hold still and end it.
-  answer.orphaned = state.program == fri::ProgramState::kTrialRunning ||
-                    (state.program == fri::ProgramState::kTrialReady &&
-                     state.trial == interrupted_trial_ && state.campaign == interrupted_campaign_);
-  if (!answer.orphaned && !stop_requested_ && state.program == fri::ProgramState::kTrialReady &&
+  held.orphaned = state.program == fri::ProgramState::kTrialRunning ||
+                  (state.program == fri::ProgramState::kTrialReady &&
+                   state.trial == interrupted_trial_ && state.campaign == interrupted_campaign_);
+  if (!held.orphaned && !stop_requested_ && state.program == fri::ProgramState::kTrialReady &&
       (state.trial != last_trial_ || state.campaign != last_campaign_)) {
     begin_trial(state);
   }
-  return answer;
+  return held;
 }
 
 TrialRunner::Answer TrialRunner::awaiting_plan(const RobotState& state) {
@@ -406,23 +406,23 @@ TrialRunner::Answer TrialRunner::finishing(const RobotState& state) {
 
 TrialRunner::Answer TrialRunner::recording(const RobotState& state, double dt) {
   trial_time_ += dt;
-  Answer answer = hold(state, fri::RemoteState::kRunning);
+  Answer held = hold(state, fri::RemoteState::kRunning);
   if (state.fri_state != fri::State::kCommand) {
     io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), true});
     outcome_ = fri::TrialOutcome::kSuccess;
     phase_ = Phase::kFinishing;
-    return answer;
+    return held;
   }
   // Gravity compensation: as little stiffness as the controller takes; the setpoint follows
   // the tool so that nothing pulls it.
-  answer.command.setpoint = state.pose;
-  answer.command.stiffness = ToolVector::Constant(0.01);
-  answer.command.wrench.setZero();
+  held.command.setpoint = state.pose;
+  held.command.stiffness = ToolVector::Constant(0.01);
+  held.command.wrench.setZero();
   if (trial_time_ >= next_recording_) {
     io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), false});
     next_recording_ += settings_.recording_period;
   }
-  return answer;
+  return held;
 }
 
 TrialRunner::Answer TrialRunner::answer(const RobotState& state, double dt) {
@@ -465,15 +465,15 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
   }
   Answer a = answer(state, dt);
 
-  const bool searching = phase_ == Phase::kTouching || phase_ == Phase::kRunning ||
+  const bool in_search = phase_ == Phase::kTouching || phase_ == Phase::kRunning ||
                          phase_ == Phase::kSeating || phase_ == Phase::kContinuing;
   // The rate limit counts from the setpoint the controller holds, not the last one sent: after
   // answers it missed (bridged by holding or extrapolating) the two differ, and a step from the
   // agent's own would be a jump to the controller.
   if (commanding) filter_.reset(state.commanded);
-  if (!filter_.apply(a.command) && searching) finish(fri::TrialOutcome::kControllerFault, true);
-  if (searching) last_command_ = a.command;
-  if (settings_.trace && commanding && (searching || phase_ == Phase::kRampDown)) {
+  if (!filter_.apply(a.command) && in_search) finish(fri::TrialOutcome::kControllerFault, true);
+  if (in_search) last_command_ = a.command;
+  if (settings_.trace && commanding && (in_search || phase_ == Phase::kRampDown)) {
     if (trial_time_ >= next_recording_) {
       io_.record({trial_, trial_time_, state.pose, recorded_wrench(state), false,
                   a.command.setpoint, a.command.wrench, phase_, state.quality});

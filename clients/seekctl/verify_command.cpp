@@ -21,10 +21,12 @@
 #include "seek/v1/campaign.pb.h"
 #include "services/base/error.h"
 #include "services/base/files.h"
+#include "services/base/number_format.h"
 #include "services/planner/plan/optimal_search.h"
 #include "services/plot/figures.h"
 #include "services/records/journal.h"
 #include "services/records/statistics.h"
+#include "services/records/witnesses.h"
 
 namespace seek::cli {
 namespace {
@@ -123,19 +125,15 @@ std::string disagreement(const Pair& p, double force_tolerance) {
     return "the journal's outcome '" + r.outcome() + "' is not the '" + t.agent_outcome() +
            "' the simulator received";
   }
-  // The agent low-passes the measurements it received, the simulator every one it measured.
-  // Each lost one moves the agent's peak by up to a(1 - a) = 0.13 of that sample's deviation
-  // from the filtered force, and a contact's 1 ms chatter deviates by tens of newtons: a trial
-  // whose measurements the link lost is allowed twice the relative difference.
-  const std::uint64_t missed = r.timing().missed();
-  const double tolerance = std::max(force_tolerance, (missed > 0 ? 0.10 : 0.05) * t.max_force());
+  const double tolerance =
+      std::max(force_tolerance, records::peak_force_relative_tolerance(r) * t.max_force());
   if (std::abs(r.max_force() - t.max_force()) > tolerance) {
-    char text[200];
-    std::snprintf(text, sizeof text, "peak force %.2f N in the journal, %.2f N in the truth%s",
-                  r.max_force(), t.max_force(),
-                  missed > 0
-                      ? (" (the agent missed " + std::to_string(missed) + " measurements)").c_str()
-                      : "");
+    std::string text = "peak force " + format_fixed(r.max_force(), 2) + " N in the journal, " +
+                       format_fixed(t.max_force(), 2) + " N in the truth";
+    if (r.timing().missed() > 0) {
+      text += " (the agent missed " + std::to_string(r.timing().missed()) + " of " +
+              std::to_string(r.timing().missed() + r.timing().cycles()) + " measurements)";
+    }
     return text;
   }
   // Each trigger of the hole-found reflex lies in a dip the simulator saw, and seated exactly
@@ -402,8 +400,8 @@ void add_verify_command(CLI::App& app, Action& run) {
   verify->add_option("--curves", args->curves, "Also draw success against time as SVG here");
   verify
       ->add_option("--force-tolerance", args->force_tolerance,
-                   "N the two peak forces may differ by (or 5 %; 10 % in a trial whose "
-                   "measurements the link lost)")
+                   "N the two peak forces may differ by (or 5 %, plus five times the share of "
+                   "the trial's measurements the agent missed)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   verify

@@ -13,6 +13,7 @@
 
 #include "seek/v1/campaign.pb.h"
 #include "services/records/journal.h"
+#include "services/records/witnesses.h"
 #include "tests/support/background_process.h"
 #include "tests/support/process.h"
 
@@ -84,9 +85,9 @@ TEST_P(FaultInjection, HasItsExpectedOutcomeAndTheRobotNeverReceivesABadCommand)
     // The two witnesses agree: the truth records what the agent concluded (seekctl verify).
     EXPECT_EQ(t.agent_outcome(), r.outcome()) << "trial " << t.trial();
     // Both low-pass the same force, the agent without the measurements the link lost: the
-    // peaks agree within seekctl verify's tolerance (5 %, 10 % after lost measurements).
-    const double relative = r.timing().missed() > 0 ? 0.10 : 0.05;
-    EXPECT_NEAR(r.max_force(), t.max_force(), std::max(0.5, relative * t.max_force()))
+    // peaks agree as seekctl verify asks.
+    EXPECT_NEAR(r.max_force(), t.max_force(),
+                std::max(0.5, records::peak_force_relative_tolerance(r) * t.max_force()))
         << "trial " << t.trial() << ", " << r.timing().missed() << " measurements missed";
     const bool link_fault = t.reason() == "link fault";
     if (c.expected == Expected::kSafeStop && i == 0) {

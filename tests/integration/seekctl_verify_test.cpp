@@ -66,11 +66,12 @@ TEST(SeekctlVerify, ADisagreementNamesTheTrialAndFails) {
   EXPECT_THAT(force.err, HasSubstr("peak force"));
 }
 
-TEST(SeekctlVerify, APeakForceOverLostMeasurementsMayDifferTwiceAsMuch) {
-  // 8 % apart: a disagreement, unless the agent missed measurements the simulator counted.
+TEST(SeekctlVerify, APeakForceOverLostMeasurementsMayDifferMore) {
+  // 8 % apart: a disagreement, unless the agent missed measurements the simulator counted
+  // (600 of 29379: 5 % + 5 x 2.0 % = 15.2 % allowed).
   const std::string dir = testing::scratch_directory("SeekctlVerify.Missed");
-  const std::string truth =
-      altered_truth(dir, "\"max_force\":35.78552440138601", "\"max_force\":38.65");
+  const std::string seated_force = "\"max_force\":35.78552440138601";
+  const std::string truth = altered_truth(dir, seated_force, "\"max_force\":38.65");
   const auto whole = verify(kJournal, truth);
   EXPECT_EQ(whole.exit_code, 2);
   EXPECT_THAT(whole.err, HasSubstr("peak force 35.79 N in the journal, 38.65 N in the truth\n"));
@@ -78,15 +79,14 @@ TEST(SeekctlVerify, APeakForceOverLostMeasurementsMayDifferTwiceAsMuch) {
   const std::string cycles = "\"timing\":{\"cycles\":\"28779\"";
   const std::size_t at = journal.find(cycles);
   ASSERT_NE(at, std::string::npos);
-  journal.insert(at + cycles.size(), ",\"missed\":\"12\"");
+  journal.insert(at + cycles.size(), ",\"missed\":\"600\"");
   write_text_file(dir + "/missed.journal", journal);
   const auto lossy = verify(dir + "/missed.journal", truth);
   EXPECT_EQ(lossy.exit_code, 0) << lossy.err;
   const auto far =
-      verify(dir + "/missed.journal",
-             altered_truth(dir, "\"max_force\":35.78552440138601", "\"max_force\":41"));
+      verify(dir + "/missed.journal", altered_truth(dir, seated_force, "\"max_force\":45"));
   EXPECT_EQ(far.exit_code, 2);
-  EXPECT_THAT(far.err, HasSubstr("(the agent missed 12 measurements)"));
+  EXPECT_THAT(far.err, HasSubstr("(the agent missed 600 of 29379 measurements)"));
 }
 
 TEST(SeekctlVerify, MissingAndMalformedTruthAreNamed) {

@@ -328,9 +328,8 @@ TrialRunner::Answer TrialRunner::ready(const RobotState& state) {
 TrialRunner::Answer TrialRunner::searching(const RobotState& state, double dt) {
   trial_time_ += dt;
   if (watch(state, dt)) {  // a monitor ended the trial: hold what was last sent
-    const bool commanding = state.fri_state == fri::State::kCommand;
-    return {commanding ? last_command_ : hold_command(state.commanded, controller_.settings()),
-            fri::RemoteState::kRunning};
+    if (state.fri_state != fri::State::kCommand) return hold(state, fri::RemoteState::kRunning);
+    return {last_command_, fri::RemoteState::kRunning};
   }
   switch (phase_) {
     case Phase::kTouching:

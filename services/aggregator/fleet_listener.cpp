@@ -87,19 +87,19 @@ void FleetListener::run() {
             ++received_;
             received_metric_.Increment();
             try {
+              v1::TrialRecord record = telemetry::to_record(s);
               if (verifier_) {
-                const telemetry::Verdict verdict = verifier_->verify(s);
+                const telemetry::Verdict verdict = verifier_->verify(s, record);
                 if (verdict != telemetry::Verdict::kValid) {
                   ++refused_;
                   refused_metric_.Add({{"reason", telemetry::verdict_name(verdict)}}).Increment();
                   spdlog::warn(
                       "refused trial {} from robot '{}': {} (not stored, not acknowledged)",
-                      telemetry::text_of(s.trial_id), telemetry::text_of(s.robot_id),
-                      telemetry::verdict_name(verdict));
+                      record.trial_id(), record.robot_id(), telemetry::verdict_name(verdict));
                   return;
                 }
               }
-              batch_.push_back(telemetry::to_record(s));
+              batch_.push_back(std::move(record));
               published.push_back(s.published_at);
             } catch (const InputError& e) {
               ++rejected_;

@@ -1,5 +1,7 @@
 #pragma once
-// seek.v1.TrialRecord (the journal's outcome) <-> the TrialOutcome DDS sample, field by field.
+// seek.v1.TrialRecord (the journal's outcome) <-> the TrialOutcome DDS sample: the record's
+// serialised bytes under its trial id, so DDS carries the one schema the journal and the store
+// share, and a signature covers exactly the bytes that travel.
 
 #include <string>
 #include <vector>
@@ -11,10 +13,10 @@ namespace seek::telemetry {
 
 class OutcomeSigner;
 
-// A TrialOutcome sample pointing into strings it owns: valid as long as this object.
+// A TrialOutcome sample pointing into bytes it owns: valid as long as this object.
 class OutcomeSample {
  public:
-  // Throws InputError naming the field if a string holds a NUL character (DDS strings end there).
+  // Throws InputError if the trial id holds a NUL character (the DDS key is a C string).
   explicit OutcomeSample(v1::TrialRecord record, double published_at = 0);
   OutcomeSample(const OutcomeSample&) = delete;
   OutcomeSample& operator=(const OutcomeSample&) = delete;
@@ -26,15 +28,17 @@ class OutcomeSample {
 
  private:
   v1::TrialRecord record_;
-  std::string options_json_;
-  std::string triggers_json_;
-  std::vector<char*> plan_ids_;
+  std::string bytes_;
   std::string signer_certificate_;
   std::vector<unsigned char> signature_;
   seek_telemetry_TrialOutcome sample_{};
 };
 
-// Throws InputError naming the trial and field if the sample's options JSON is not PlanOptions.
+// The serialised record a sample carries (what its signature covers).
+std::string record_bytes(const seek_telemetry_TrialOutcome& sample);
+
+// Throws InputError naming the trial if the bytes are not a TrialRecord, or if the record's
+// trial id is not the sample's key (a sample that would be stored under another instance).
 v1::TrialRecord to_record(const seek_telemetry_TrialOutcome& sample);
 
 }  // namespace seek::telemetry

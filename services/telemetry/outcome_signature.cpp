@@ -11,7 +11,6 @@
 
 #include "services/base/error.h"
 #include "services/telemetry/dds.h"
-#include "services/telemetry/outcome.h"
 
 namespace seek::telemetry {
 
@@ -53,10 +52,6 @@ struct DigestContext {
 };
 
 }  // namespace
-
-std::string signed_bytes(const seek_telemetry_TrialOutcome& sample) {
-  return to_record(sample).SerializeAsString();
-}
 
 OutcomeSigner::OutcomeSigner(const FleetCredentials& credentials)
     : certificate_pem_(read_file(credentials.file("cert.pem"))) {
@@ -165,19 +160,19 @@ const OutcomeVerifier::Signer& OutcomeVerifier::signer_of(const std::string& pem
   return signers_.insert_or_assign(pem, std::move(signer)).first->second;
 }
 
-Verdict OutcomeVerifier::verify(const seek_telemetry_TrialOutcome& sample) {
+Verdict OutcomeVerifier::verify(const seek_telemetry_TrialOutcome& sample,
+                                const v1::TrialRecord& record) {
   const std::string pem = text_of(sample.signer_certificate);
   if (pem.empty() || sample.signature._length == 0) return Verdict::kUnsigned;
   reload_crl_if_changed();
   const Signer& signer = signer_of(pem);
   if (signer.verdict != Verdict::kValid) return signer.verdict;
-  if (signer.name != text_of(sample.robot_id)) return Verdict::kWrongRobot;
-  const std::string bytes = signed_bytes(sample);
+  if (signer.name != record.robot_id()) return Verdict::kWrongRobot;
   DigestContext digest;
   if (EVP_DigestVerifyInit(digest.context, nullptr, EVP_sha256(), nullptr,
                            X509_get0_pubkey(signer.certificate.get())) != 1 ||
       EVP_DigestVerify(digest.context, sample.signature._buffer, sample.signature._length,
-                       reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()) != 1) {
+                       sample.record._buffer, sample.record._length) != 1) {
     return Verdict::kBadSignature;
   }
   return Verdict::kValid;

@@ -5,8 +5,8 @@
 // with its identity key and the aggregator verifies them before storing: the certificate must
 // chain to the fleet's identity CA, not be revoked (CRL) or expired, and carry CN = robot_id.
 //
-// What is signed: the TrialRecord the aggregator stores (to_record of the sample, serialised),
-// so published_at, which changes on every republication, is outside the signature.
+// What is signed: the serialised TrialRecord the sample carries, the bytes the aggregator
+// parses and stores, so published_at, which changes on every republication, is outside it.
 
 #include <openssl/types.h>
 
@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "seek/telemetry/telemetry.h"
+#include "seek/v1/agent.pb.h"
 #include "services/telemetry/fleet_credentials.h"
 
 namespace seek::telemetry {
@@ -29,9 +30,6 @@ struct OpenSslDeleter {
 };
 template <class T>
 using OpenSslPtr = std::unique_ptr<T, OpenSslDeleter>;
-
-// The bytes an outcome's signature covers.
-std::string signed_bytes(const seek_telemetry_TrialOutcome& sample);
 
 class OutcomeSigner {
  public:
@@ -62,7 +60,8 @@ class OutcomeVerifier {
   // revoke, then copy it here), so revoking needs no restart. Throws InputError naming a file.
   explicit OutcomeVerifier(const FleetCredentials& credentials);
   ~OutcomeVerifier();
-  Verdict verify(const seek_telemetry_TrialOutcome& sample);
+  // `record` is to_record(sample): the robot it names must be the certificate's.
+  Verdict verify(const seek_telemetry_TrialOutcome& sample, const v1::TrialRecord& record);
 
  private:
   struct Signer {

@@ -1,11 +1,11 @@
 // libFuzzer target: a TrialOutcome sample as a secure fleet's aggregator receives it, through
-// the checks it runs before storing (OutcomeVerifier, then to_record). The input's first byte
+// the checks it runs before storing (to_record, then OutcomeVerifier). The input's first byte
 // picks how the sample is signed, the rest is the outcome (TrialRecord JSON):
-//   0 unsigned   1 signed by robot-0   2 signed by robot-0, then altered   3 signed by a
-//   revoked robot   (+4: the options JSON replaced by the record's label, as a hostile
-//   robot could send it)
-// Whatever the bytes, a sample is valid only if robot-0 signed exactly it under its own id,
-// and a valid sample is stored as robot-0's. The fleet's PKI is made at start with seek-pki.
+//   0 unsigned   1 signed by robot-0   2 signed by robot-0, then a byte of the record
+//   altered   3 signed by a revoked robot   (+4: the sample's key replaced by the record's
+//   label, as a hostile robot could send it)
+// Whatever the bytes, a sample is valid only if robot-0 signed exactly it under its own id and
+// key, and a valid sample is stored as robot-0's. The fleet's PKI is made at start with seek-pki.
 
 #include <unistd.h>
 
@@ -78,28 +78,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // not an outcome a robot could publish
   }
   seek_telemetry_TrialOutcome received = sample->sample();
-  std::string altered;
-  if (mode % 4 == 2) {
-    altered = record.label() + "!";
-    received.label = altered.data();
+  std::string altered = seek::telemetry::record_bytes(received);
+  if (mode % 4 == 2 && !altered.empty()) {
+    altered[altered.size() / 2] ^= static_cast<char>(1 + size % 255);
+    received.record._buffer = reinterpret_cast<unsigned char*>(altered.data());
   }
-  const std::string hostile_options = record.label();
-  if (mode >= 4) received.options_json = const_cast<char*>(hostile_options.c_str());
+  const std::string hostile_key = record.label();
+  if (mode >= 4) received.trial_id = const_cast<char*>(hostile_key.c_str());
 
   try {
-    const Verdict verdict = fleet->verifier->verify(received);
-    const std::string robot_id = seek::telemetry::text_of(received.robot_id);
-    // Replaced options that mean the same record keep the signature valid.
-    const bool expected_valid = mode % 4 == 1 && robot_id == "robot-0" &&
-                                (mode < 4 || seek::telemetry::signed_bytes(received) ==
-                                                 seek::telemetry::signed_bytes(sample->sample()));
+    const seek::v1::TrialRecord stored = seek::telemetry::to_record(received);
+    if (stored.trial_id() != seek::telemetry::text_of(received.trial_id))
+      fail("a record was accepted under another trial's key");
+    const Verdict verdict = fleet->verifier->verify(received, stored);
+    const bool expected_valid = mode % 4 == 1 && stored.robot_id() == "robot-0";
     if ((verdict == Verdict::kValid) != expected_valid)
       fail(std::string("verdict ") + seek::telemetry::verdict_name(verdict) + " for mode " +
-           std::to_string(mode) + ", robot '" + robot_id + "'");
+           std::to_string(mode) + ", robot '" + stored.robot_id() + "'");
     if (mode % 4 == 0 && verdict != Verdict::kUnsigned) fail("an unsigned sample was not");
     if (mode % 4 == 3 && verdict != Verdict::kRevoked) fail("a revoked signer was not");
-    if (verdict == Verdict::kValid && seek::telemetry::to_record(received).robot_id() != "robot-0")
-      fail("a valid sample is stored under another robot");
   } catch (const seek::InputError&) {
     // refused as the listener refuses it: counted as rejected, not acknowledged
   }

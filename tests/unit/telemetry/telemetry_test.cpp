@@ -147,19 +147,31 @@ TEST(Telemetry, AnOutcomeSurvivesTheRoundTripFieldForField) {
   EXPECT_EQ(published_at, 123.0);
 }
 
-TEST(Telemetry, MalformedOptionsAreAnInputErrorNamingTheTrial) {
-  v1::TrialRecord r = full_record(2);
-  OutcomeSample sample(r);
-  seek_telemetry_TrialOutcome broken = sample.sample();
-  char bad[] = "{\"tshix\": 5}";
-  broken.options_json = bad;
+void expect_refused(const seek_telemetry_TrialOutcome& sample, const std::string& field) {
   try {
-    to_record(broken);
+    to_record(sample);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("robot-7/42/2"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("options_json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
   }
+}
+
+TEST(Telemetry, BytesThatAreNoRecordAreAnInputErrorNamingTheTrial) {
+  OutcomeSample sample(full_record(2));
+  seek_telemetry_TrialOutcome broken = sample.sample();
+  unsigned char garbage[] = {0xff, 0xff, 0xff, 0xff};
+  broken.record._buffer = garbage;
+  broken.record._length = broken.record._maximum = sizeof garbage;
+  expect_refused(broken, "not a serialised seek.v1.TrialRecord");
+}
+
+TEST(Telemetry, ARecordUnderAnotherTrialsKeyIsAnInputError) {
+  OutcomeSample sample(full_record(3));
+  seek_telemetry_TrialOutcome relabelled = sample.sample();
+  char key[] = "robot-7/42/2";
+  relabelled.trial_id = key;
+  expect_refused(relabelled, "record.trial_id");
 }
 
 TEST(Telemetry, StateAckAndStatusSurviveTheRoundTrip) {

@@ -72,7 +72,7 @@ bool FriCycle::answer(const fri::Measurement& m, fri::Command* out) {
     period_ = static_cast<double>(m.interface.desired_command_period);
   elapsed_ = period_ * periods_;
   const double dt = elapsed_;
-  runner_.cycle(state_, dt, out);
+  control::encode(runner_.cycle(state_, dt), state_.pose[3], out);
   out->header.send_sequence = ++sent_sequence_;
   out->header.reflected_sequence = m.header.send_sequence;
   command_ = *out;

@@ -1,10 +1,11 @@
 #pragma once
 // One period of seek-agent's FRI loop, shaped like libfranka's control loop: a decoded
-// measurement in, the trial runner, the command out; after the send, the answer's latency, the
-// state handed to telemetry and a line of the flight recorder. The shell around it (agent.cpp)
-// owns the socket: receiving and sending are the only system calls of a period, and they are
-// the shell's. Setup - the runner, the recorder, the hand-off slot - is done before the first
-// tick; a tick allocates nothing, locks nothing and never blocks
+// measurement in, the trial runner's typed answer, the command out (this is the one writer of
+// the wire command: header, impedance fields and KRL handshake); after the send, the answer's
+// latency, the state handed to telemetry and a line of the flight recorder. The shell around it
+// (agent.cpp) owns the socket: receiving and sending are the only system calls of a period, and
+// they are the shell's. Setup - the runner, the recorder, the hand-off slot - is done before the
+// first tick; a tick allocates nothing, locks nothing and never blocks
 // (tests/integration/realtime_allocation_test.cpp counts).
 //
 // Measurements are accepted in sequence order only: one older than the newest accepted, or a

@@ -9,12 +9,6 @@ namespace {
 
 constexpr double kRotationLength = 0.01;  // m per rad in the path covered
 
-void set_krl(fri::Command* out, fri::RemoteState state, int trial, fri::TrialOutcome outcome) {
-  out->krl.ints[fri::krl::kRemoteState] = static_cast<std::int32_t>(state);
-  out->krl.ints[fri::krl::kRemoteTrial] = trial;
-  out->krl.ints[fri::krl::kOutcome] = static_cast<std::int32_t>(outcome);
-}
-
 }  // namespace
 
 const char* to_string(Phase phase) {
@@ -447,7 +441,7 @@ TrialRunner::Answer TrialRunner::answer(const RobotState& state, double dt) {
   return hold(state, fri::RemoteState::kIdle);
 }
 
-void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
+CycleAnswer TrialRunner::cycle(const RobotState& state, double dt) {
   phase_time_ += dt;
   const bool commanding = state.fri_state == fri::State::kCommand;
   if (commanding) {
@@ -479,13 +473,11 @@ void TrialRunner::cycle(const RobotState& state, double dt, fri::Command* out) {
       next_recording_ += settings_.recording_period;
     }
   }
-  fill_command(a.command, state.pose[3], out);
   if (a.orphaned) {
-    set_krl(out, fri::RemoteState::kDone, state.trial, fri::TrialOutcome::kInterrupted);
-  } else {
-    set_krl(out, stop_requested_ && phase_ == Phase::kIdle ? fri::RemoteState::kStop : a.remote,
-            trial_, outcome_);
+    return {a.command, {fri::RemoteState::kDone, state.trial, fri::TrialOutcome::kInterrupted}};
   }
+  const bool stopping = stop_requested_ && phase_ == Phase::kIdle;
+  return {a.command, {stopping ? fri::RemoteState::kStop : a.remote, trial_, outcome_}};
 }
 
 }  // namespace seek::control

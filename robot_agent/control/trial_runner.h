@@ -173,10 +173,11 @@ class TrialRunner {
               const TrialSettings& trial, TrialIo& io);
   ~TrialRunner();
 
-  // One cycle: the answer to `state` into `out` (flags, setpoint, stiffness, damping, wrench,
-  // and the KRL handshake fields). The one function that runs every period: real-time safe
-  // (no allocation, no lock, no blocking call; tests/integration/realtime_allocation_test.cpp).
-  void cycle(const RobotState& state, double dt, fri::Command* out);
+  // One cycle: the answer to `state`, `dt` s after the last one (the impedance command and the
+  // KRL handshake; agent::FriCycle encodes it onto the wire). The one function that runs every
+  // period: real-time safe (no allocation, no lock, no blocking call;
+  // tests/integration/realtime_allocation_test.cpp).
+  CycleAnswer cycle(const RobotState& state, double dt);
 
   // The controller has gone silent (no measurement for a while): the trial, if any, ends now
   // with kLinkQuality - there is no one left to hand it back to. Real-time safe.

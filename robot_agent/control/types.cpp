@@ -25,7 +25,8 @@ RobotState robot_state_of(const fri::Measurement& m) {
   return s;
 }
 
-void fill_command(const ImpedanceCommand& command, double measured_rz, fri::Command* out) {
+void encode(const CycleAnswer& answer, double measured_rz, fri::Command* out) {
+  const ImpedanceCommand& command = answer.command;
   out->flags = fri::flags::kCartesianImpedance;
   out->cartesian_pose = frame_of(command.setpoint);
   out->cartesian_stiffness = {
@@ -45,6 +46,9 @@ void fill_command(const ImpedanceCommand& command, double measured_rz, fri::Comm
                             static_cast<float>(w[3]),
                             0,
                             0};
+  out->krl.ints[fri::krl::kRemoteState] = static_cast<std::int32_t>(answer.handshake.state);
+  out->krl.ints[fri::krl::kRemoteTrial] = answer.handshake.trial;
+  out->krl.ints[fri::krl::kOutcome] = static_cast<std::int32_t>(answer.handshake.outcome);
 }
 
 }  // namespace seek::control

@@ -41,11 +41,26 @@ struct ImpedanceCommand {
   double stiffness_tilt = 100;                     // Nm/rad about the tool's x and y
 };
 
+// The remote's side of the KRL handshake (services/fri/handshake.h): where it is, for which
+// trial, and that trial's outcome once it is done.
+struct HandshakeReport {
+  fri::RemoteState state = fri::RemoteState::kIdle;
+  std::int32_t trial = 0;
+  fri::TrialOutcome outcome = fri::TrialOutcome::kNone;
+};
+
+// The trial runner's answer to one measurement.
+struct CycleAnswer {
+  ImpedanceCommand command;
+  HandshakeReport handshake;
+};
+
 // Decodes a measurement's fields. Real-time safe.
 RobotState robot_state_of(const fri::Measurement& measurement);
-// Encodes a command (setpoint, stiffness, damping, superposed wrench in the tool frame) into an
-// FRI command for Cartesian impedance. Real-time safe.
-void fill_command(const ImpedanceCommand& command, double measured_rz, fri::Command* out);
+// Encodes an answer into an FRI command for Cartesian impedance (setpoint, stiffness, damping,
+// the superposed wrench in the tool frame, the KRL handshake); the header is the caller's.
+// Real-time safe.
+void encode(const CycleAnswer& answer, double measured_rz, fri::Command* out);
 
 using fri::frame_of;
 using fri::tool_pose_of;

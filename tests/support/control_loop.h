@@ -91,7 +91,7 @@ struct ControlLoop {
     krc.measure(&m, ++sequence, time);
     state = control::robot_state_of(m);
     fri::Command c;
-    around([&] { runner.cycle(state, 0.001, &c); });
+    around([&] { control::encode(runner.cycle(state, 0.001), state.pose[3], &c); });
     c.header.reflected_sequence = m.header.send_sequence;
     // Jumps matter in command mode (in monitor mode the controller ignores the setpoint).
     const control::ToolVector setpoint = control::tool_pose_of(c.cartesian_pose);

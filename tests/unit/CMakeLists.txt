@@ -57,7 +57,7 @@ seek_add_test(control_tests LABEL unit
   DEPS seek_control seek_fri)
 
 seek_add_test(agent_tests LABEL unit
-  SOURCES agent/config_test.cpp agent/fri_cycle_test.cpp
+  SOURCES agent/config_test.cpp agent/fri_cycle_test.cpp agent/options_test.cpp
   DEPS seek_agent seek_base seek_proto seek_test_process)
 
 seek_add_test(plot_tests LABEL unit

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -207,6 +208,9 @@ void add_scene_options(CLI::App& app, SimOptions& o) {
 }
 
 void add_part_options(CLI::App& app, SimOptions& o) {
+  const auto millimetres = [](double m) {
+    return std::to_string(static_cast<int>(std::lround(m * 1000))) + " mm";
+  };
   const std::string scene_group = "Scene";
   std::string part_list;
   for (const seek::sim::PegPart& p : seek::sim::peg_parts())
@@ -235,7 +239,9 @@ void add_part_options(CLI::App& app, SimOptions& o) {
       ->capture_default_str()
       ->group(scene_group);
   app.add_option("--engagement-depth", o.engagement_depth,
-                 "m below the surface that counts as seated (default: the scene's, 0.010)")
+                 "m below the surface that counts as seated (default: the scene's, " +
+                     millimetres(o.scene.peg.engagement_depth) + " for the peg, " +
+                     millimetres(o.scene.socket.engagement_depth) + " for the socket)")
       ->check(CLI::PositiveNumber)
       ->group(scene_group);
   app.add_option("--valley-width", o.scene.socket.valley_width, "socket: m")

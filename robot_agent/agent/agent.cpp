@@ -119,6 +119,7 @@ int Agent::run() {
                    : "planner " + (settings_.config.planner().empty() ? std::string("in-process")
                                                                       : settings_.config.planner()),
                settings_.config.journal());
+  if (!settings_.fri_thread_choice.empty()) spdlog::info("{}", settings_.fri_thread_choice);
   const CpuTimes before = read_cpu_times();
   std::thread events([this] { event_loop(); });
   std::thread fri([this] { fri_loop(); });

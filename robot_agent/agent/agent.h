@@ -38,6 +38,7 @@ struct AgentSettings {
   control::TrialSettings trial;
   std::string skill_id;
   std::string planner_name;
+  std::string fri_thread_choice;  // the FRI thread defaults settle() chose, and why (logged)
 };
 
 class Agent {

@@ -69,6 +69,8 @@ void check_connections(const v1::AgentConfig& c) {
   }
   if (c.fri_busy_poll() && c.fri_wake_early_us() > 0)
     throw InputError("fri_wake_early_us", "a busy poll never sleeps: give one of the two");
+  if (c.has_fri_cpu() && !c.realtime_priority())
+    throw InputError("fri_cpu", "pins the FRI thread with realtime_priority; set that as well");
   if (!c.skill_family().empty() && c.skill_registry().empty()) {
     throw InputError("skill_registry",
                      "is needed to follow skill family '" + c.skill_family() +
@@ -79,6 +81,32 @@ void check_connections(const v1::AgentConfig& c) {
                      "is needed for Bayesian continuations: a seek-sim --catch-map CSV (the "
                      "detection probability of a pass)");
   }
+}
+
+// The FRI thread's defaults with realtime priority: pinned to a core of its own and a timed
+// receive, the pair that kept the link best on a 2-core machine (README, "The real-time path":
+// 0 of 3 trials faulted, wake-up max 1.0 ms, against 1 of 3 and 11.8 ms for priority alone).
+// Returns what was chosen and why, for the log; empty when nothing was.
+std::string choose_fri_thread(v1::AgentConfig& c) {
+  if (!c.realtime_priority()) {
+    if (!c.has_fri_wake_early_us()) c.set_fri_wake_early_us(0);
+    return "";
+  }
+  std::string chosen;
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  if (!c.has_fri_cpu() && cores >= 2) {
+    c.set_fri_cpu(static_cast<std::int32_t>(cores - 1));
+    chosen = "pinned to core " + std::to_string(cores - 1) + " (--fri-cpu)";
+  }
+  if (!c.has_fri_wake_early_us()) {
+    c.set_fri_wake_early_us(c.fri_busy_poll() ? 0 : 150);
+    if (!c.fri_busy_poll())
+      chosen += std::string(chosen.empty() ? "" : ", ") + "waking 150 us early (--fri-wake-early)";
+  }
+  if (chosen.empty()) return "";
+  return "FRI thread " + chosen +
+         ": with realtime priority, the measured best on a 2-core machine (README, \"The "
+         "real-time path\"); the simulator or other load belongs on another core";
 }
 
 control::ControllerSettings controller_of(const v1::AgentConfig& c) {
@@ -148,6 +176,7 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
   fill_defaults_and_check(c);
   check_connections(c);
   AgentSettings s;
+  s.fri_thread_choice = choose_fri_thread(c);
   s.controller = controller_of(c);
   s.trial = trial_of(c);
   const v1::ControllerConfig& k = c.controller();

@@ -31,7 +31,7 @@ std::vector<AgentOption> make_table() {
   const control::ReflexSettings reflex;
   const PlanClientOptions client;
   const TelemetrySettings telemetry;
-  const double last_core = static_cast<double>(sysconf(_SC_NPROCESSORS_CONF) - 1);
+  const double last_core = static_cast<double>(sysconf(_SC_NPROCESSORS_ONLN) - 1);
   const std::string connection = "Robot and planner", plan = "Planning", search = "Controller",
                     trials = "Trial", seat = "Hole-found reflex", records = "Records",
                     fleet = "Fleet telemetry (Cyclone DDS)", learning = "Fleet learning",
@@ -225,7 +225,8 @@ std::vector<AgentOption> make_table() {
              "SCHED_FIFO and locked memory for the FRI thread"),
       number("fri_cpu", "--fri-cpu", fri,
              "With --realtime-priority: pin the FRI thread to this core", kDerived, 0, last_core,
-             "", "unpinned"),
+             "",
+             "with --realtime-priority the last core where there are two or more, else unpinned"),
       number("fri_spin_us", "--fri-spin", fri,
              "To poll for the next measurement before sleeping: for a simulator in lockstep", 0, 0,
              500, "us"),
@@ -236,7 +237,7 @@ std::vector<AgentOption> make_table() {
       number("fri_wake_early_us", "--fri-wake-early", fri,
              "Timed receive: sleep until this long before the next measurement is due, then poll "
              "for it (0: sleep until it comes)",
-             0, 0, 5000, "us"),
+             kDerived, 0, 5000, "us", "150 with --realtime-priority, else 0"),
       text("fri_trace", "--fri-trace", fri,
            "Trace every FRI cycle into this CSV (arrival, wake-up, answer, core, context "
            "switches, page faults) and log where the time went; adds one getrusage per cycle"),

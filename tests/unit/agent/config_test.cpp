@@ -4,6 +4,7 @@
 #include "robot_agent/agent/config.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "services/base/error.h"
 
@@ -49,6 +50,36 @@ TEST(AgentConfig, TelemetryDefaultsAndBadFieldsAreNamed) {
   c = example();
   c.mutable_telemetry()->set_domain(300);
   EXPECT_EQ(error_of(c), "telemetry.domain");
+}
+
+// README, "The real-time path": pinned and waking 150 us early kept the link best.
+TEST(AgentConfig, RealtimePriorityAloneTakesTheMeasuredBestFriThreadAndSaysSo) {
+  v1::AgentConfig c = example();
+  c.set_realtime_priority(false);
+  learn::Skill skill;
+  AgentSettings plain = settle(c, &skill);
+  EXPECT_FALSE(plain.config.has_fri_cpu());
+  EXPECT_EQ(plain.config.fri_wake_early_us(), 0u);
+  EXPECT_TRUE(plain.fri_thread_choice.empty());
+
+  c.set_realtime_priority(true);
+  const AgentSettings chosen = settle(c, &skill);
+  EXPECT_EQ(chosen.config.fri_wake_early_us(), 150u);
+  if (sysconf(_SC_NPROCESSORS_ONLN) >= 2) {
+    EXPECT_EQ(chosen.config.fri_cpu(), sysconf(_SC_NPROCESSORS_ONLN) - 1);
+    EXPECT_NE(chosen.fri_thread_choice.find("pinned to core"), std::string::npos);
+  }
+  EXPECT_NE(chosen.fri_thread_choice.find("measured best"), std::string::npos);
+
+  c.set_fri_wake_early_us(0);  // said, not left unset: kept
+  c.set_fri_cpu(0);
+  const AgentSettings told = settle(c, &skill);
+  EXPECT_EQ(told.config.fri_wake_early_us(), 0u);
+  EXPECT_EQ(told.config.fri_cpu(), 0);
+  EXPECT_TRUE(told.fri_thread_choice.empty());
+
+  c.set_realtime_priority(false);  // a pin without priority would be ignored: refused
+  EXPECT_EQ(error_of(c), "fri_cpu");
 }
 
 TEST(AgentConfig, PlannerReplicasAreCheckedAtStartByReplica) {

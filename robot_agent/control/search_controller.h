@@ -33,12 +33,11 @@ struct ControllerSettings {
   bool feed_forward = true;              // superpose the plan's wrench (paper: yes)
 };
 
-struct CommandLimits {
+// What the agent sends at most: the KRC's impedance ranges, and steps and forces inside the
+// KRC's own limits (a margin, so that the agent's sanitiser acts before the controller faults).
+struct CommandLimits : fri::ImpedanceRanges {
   double max_step = 0.0015;    // m of setpoint change per cycle (the KRC faults at 2 mm)
   double max_step_rz = 0.015;  // rad per cycle
-  double min_stiffness = 0.01, max_stiffness = 5000;
-  double min_stiffness_rz = 0.01, max_stiffness_rz = 300;
-  double min_damping = 0.1, max_damping = 1.0;
   double max_force = 100, max_torque = 10;
 };
 

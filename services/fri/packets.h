@@ -26,6 +26,14 @@ inline constexpr std::uint16_t kCommandDatagramId = 0x1005;
 inline constexpr std::uint16_t kDefaultRemotePort = 49938;
 inline constexpr int kJoints = 7;
 
+// The Cartesian impedance the KRC accepts; outside it, it drops to monitor mode
+// (reference/FRI.md, "safety"). seek-sim enforces it, seek-agent clamps to it.
+struct ImpedanceRanges {
+  double min_stiffness = 0.01, max_stiffness = 5000;       // N/m
+  double min_stiffness_rz = 0.01, max_stiffness_rz = 300;  // Nm/rad
+  double min_damping = 0.1, max_damping = 1.0;             // normalised
+};
+
 enum class State : std::int16_t { kInvalid = -1, kOff = 0, kMonitor = 1, kCommand = 2 };
 enum class Quality : std::int16_t {
   kInvalid = -1,

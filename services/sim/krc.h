@@ -45,12 +45,9 @@ struct HoldParameters {
 };
 inline constexpr HoldParameters kHold{};
 
-struct KrcLimits {
-  double max_step = 0.002;                                 // m of setpoint change per period
-  double max_step_rz = 0.02;                               // rad per period
-  double min_stiffness = 0.01, max_stiffness = 5000;       // N/m
-  double min_stiffness_rz = 0.01, max_stiffness_rz = 300;  // Nm/rad
-  double min_damping = 0.1, max_damping = 1.0;
+struct KrcLimits : fri::ImpedanceRanges {
+  double max_step = 0.002;                  // m of setpoint change per period
+  double max_step_rz = 0.02;                // rad per period
   double max_force = 150, max_torque = 15;  // N, Nm
 };
 

@@ -26,7 +26,8 @@ struct StatsArguments {
   std::vector<std::string> by;
   v1::TrialFilter filter;
   std::string format = "table";
-  std::string svg;  // also draw the table here
+  std::string svg;                   // also draw the table here
+  unsigned seated_within_plans = 0;  // 0: however many plans a trial ran
 };
 
 std::string percent(double p) {
@@ -136,6 +137,16 @@ v1::StatsReply local_stats(const StatsArguments& args, const v1::StatsRequest& r
       if (e.has_outcome()) records.push_back(e.outcome());
     }
   }
+  if (args.seated_within_plans > 0) {
+    const std::string later = "seated after plan " + std::to_string(args.seated_within_plans);
+    for (v1::TrialRecord& r : records) {
+      if (r.success() && r.plans() > args.seated_within_plans) {
+        r.set_success(false);
+        r.clear_time_to_success();
+        r.set_outcome(later);
+      }
+    }
+  }
   return records::summarise(records, request);
 }
 
@@ -158,6 +169,10 @@ void run_stats(const StatsArguments& args) {
     throw InputError("--server",
                      "give seek-aggregator's address (--server HOST:PORT) or agents' journals "
                      "(--journal FILE ...), one of the two");
+  }
+  if (args.seated_within_plans > 0 && args.journals.empty()) {
+    throw InputError("--seated-within-plans",
+                     "reads the plans of each trial from journals: give --journal FILE ...");
   }
   v1::StatsRequest request;
   *request.mutable_filter() = args.filter;
@@ -215,6 +230,11 @@ void add_stats_command(CLI::App& app, Action& run) {
   stats->add_option("--format", args->format, "table, csv or json")
       ->check(CLI::IsMember({"table", "csv", "json"}))
       ->capture_default_str();
+  stats
+      ->add_option("--seated-within-plans", args->seated_within_plans,
+                   "Count a trial as seated only if it seated within its first N plans (N - 1 "
+                   "continuations); journals only")
+      ->check(CLI::PositiveNumber);
   stats->add_option("--svg", args->svg,
                     "Also draw the rates and times to success as an SVG figure here");
   add_aggregator_options(stats, args->remote);

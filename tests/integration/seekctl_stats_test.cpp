@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "tests/support/process.h"
 
@@ -36,6 +37,31 @@ TEST(SeekctlStats, PrintsTheTableInEachFormatAndDrawsIt) {
       {testing::binary("seekctl"), "stats", "--journal", kJournal, "--format", "json"});
   ASSERT_EQ(json.exit_code, 0) << json.err;
   EXPECT_THAT(json.out, HasSubstr("\"trials\": 2"));
+}
+
+// seek-experiment's continuation table: a trial seated by its third plan is not seated within
+// its first two.
+TEST(SeekctlStats, SeatedWithinPlansCountsOnlyTrialsSeatedThatEarly) {
+  const std::string dir = testing::scratch_directory("SeekctlStats.WithinPlans");
+  std::string text = testing::read_file(kJournal);
+  const std::size_t first = text.find("\"plans\":1");
+  ASSERT_NE(first, std::string::npos);
+  text.replace(first, 9, "\"plans\":3");
+  std::ofstream(dir + "/j.journal") << text;
+  const auto run = [&](const std::string& plans) {
+    return testing::run_process({testing::binary("seekctl"), "stats", "--journal",
+                                 dir + "/j.journal", "--format", "csv", "--seated-within-plans",
+                                 plans});
+  };
+  const auto two = run("2"), three = run("3");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_THAT(two.out, HasSubstr("\n2,1,0.5,"));
+  EXPECT_THAT(two.out, HasSubstr("seated after plan 2 1"));
+  EXPECT_THAT(three.out, HasSubstr("\n2,2,1,"));
+  const auto remote = testing::run_process({testing::binary("seekctl"), "stats", "--server",
+                                            "127.0.0.1:1", "--seated-within-plans", "1"});
+  EXPECT_EQ(remote.exit_code, 2);
+  EXPECT_THAT(remote.err, HasSubstr("give --journal"));
 }
 
 TEST(SeekctlStats, BadInputIsNamedWithExitCodeTwo) {

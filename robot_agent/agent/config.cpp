@@ -124,6 +124,31 @@ control::ControllerSettings controller_of(const v1::AgentConfig& c) {
   return s;
 }
 
+control::SafetyEnvelope envelope_of(const v1::SafetyEnvelope& e) {
+  control::SafetyEnvelope s;
+  s.max_tool_speed = e.max_tool_speed();
+  s.frozen_sensor_samples = static_cast<int>(e.frozen_sensor_samples());
+  const struct {
+    bool has_min, has_max;
+    double min, max;
+    const char* axis;
+  } bounds[] = {{e.has_x_min(), e.has_x_max(), e.x_min(), e.x_max(), "x"},
+                {e.has_y_min(), e.has_y_max(), e.y_min(), e.y_max(), "y"},
+                {e.has_z_min(), e.has_z_max(), e.z_min(), e.z_max(), "z"}};
+  for (int i = 0; i < 3; ++i) {
+    const auto& b = bounds[i];
+    if (b.has_min) s.box_min[i] = b.min;
+    if (b.has_max) s.box_max[i] = b.max;
+    if (b.has_min && b.has_max && b.min >= b.max) {
+      throw InputError(std::string("envelope.") + b.axis + "_max", "must be above envelope." +
+                                                                       std::string(b.axis) +
+                                                                       "_min: the workspace "
+                                                                       "box would hold nothing");
+    }
+  }
+  return s;
+}
+
 control::TrialSettings trial_of(const v1::AgentConfig& c) {
   const v1::TrialConfig& t = c.trial();
   control::TrialSettings s;
@@ -160,7 +185,36 @@ control::TrialSettings trial_of(const v1::AgentConfig& c) {
   }
   s.reflex.press_force = r.press_force();
   s.reflex.seat_time = r.seat_time();
+  s.envelope = envelope_of(c.envelope());
   return s;
+}
+
+// A skill that would press harder than the cell allows is refused before it reaches the arm:
+// its demonstrators' press, and each dynamics component's mean wrench (what the plans' feed-
+// forward is drawn from).
+void check_skill_forces(const learn::Skill& skill, double force_limit, const std::string& source) {
+  const auto refuse = [&](const std::string& component, double force) {
+    throw InputError(source + ": " + component,
+                     std::to_string(force) + " N exceeds trial.force_limit (" +
+                         std::to_string(force_limit) +
+                         " N): this cell may not press that hard; raise the limit if the "
+                         "cell can, or teach the skill again with a lighter press");
+  };
+  if (skill.press.search > force_limit) refuse("press.search", skill.press.search);
+  if (skill.press.seat > force_limit) refuse("press.seat", skill.press.seat);
+  const auto motion = static_cast<Eigen::Index>(skill.motion.size());
+  for (size_t k = 0; k < skill.dynamics.joint.components.size(); ++k) {
+    const Eigen::VectorXd& mean = skill.dynamics.joint.components[k].mean;
+    double squared = 0;
+    for (size_t i = 0; i < skill.wrench.size(); ++i) {
+      const Channel ch = skill.wrench[i];
+      if (ch == Channel::kFx || ch == Channel::kFy || ch == Channel::kFz)
+        squared += mean[motion + static_cast<Eigen::Index>(i)] *
+                   mean[motion + static_cast<Eigen::Index>(i)];
+    }
+    if (std::sqrt(squared) > force_limit)
+      refuse("dynamics component " + std::to_string(k) + " mean force", std::sqrt(squared));
+  }
 }
 
 }  // namespace
@@ -200,6 +254,7 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
       throw InputError(source + ": " + e.where(), e.detail());
     }
     s.skill_id = skill->id;
+    check_skill_forces(*skill, s.trial.force_limit, source);
     // The demonstrators' press, where the configuration leaves it: the press while searching,
     // and the reflex's when they pressed harder once they felt the hole (within the limits the
     // configuration would be held to).

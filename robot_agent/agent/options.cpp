@@ -29,13 +29,14 @@ std::vector<AgentOption> make_table() {
   const control::CommandLimits limits;
   const control::TrialSettings trial;
   const control::ReflexSettings reflex;
+  const control::SafetyEnvelope envelope;
   const PlanClientOptions client;
   const TelemetrySettings telemetry;
   const double last_core = static_cast<double>(sysconf(_SC_NPROCESSORS_ONLN) - 1);
   const std::string connection = "Robot and planner", plan = "Planning", search = "Controller",
                     trials = "Trial", seat = "Hole-found reflex", records = "Records",
                     fleet = "Fleet telemetry (Cyclone DDS)", learning = "Fleet learning",
-                    fri = "FRI thread";
+                    fri = "FRI thread", safety = "Safety envelope";
   const auto row = [](std::string key, std::string flag, std::string group, std::string help) {
     AgentOption o;
     o.key = std::move(key);
@@ -169,6 +170,33 @@ std::vector<AgentOption> make_table() {
              "search's"),
       number("reflex.seat_time", "--seat-time", seat, "To seat before the plan resumes",
              reflex.seat_time, 0.05, 10, "s"),
+
+      number("envelope.max_tool_speed", "--max-tool-speed", safety,
+             "Of the measured tool, low-passed over 5 ms: faster ends the trial (a pose that "
+             "jumps does too)",
+             envelope.max_tool_speed, 0.001, 0.25, "m/s"),
+      number("envelope.x_min", "--workspace-x-min", safety,
+             "The workspace box in the base frame: the tool below this ends the trial", kDerived,
+             -3, 3, "m", "unbounded"),
+      number("envelope.x_max", "--workspace-x-max", safety,
+             "The workspace box in the base frame: the tool above this ends the trial", kDerived,
+             -3, 3, "m", "unbounded"),
+      number("envelope.y_min", "--workspace-y-min", safety,
+             "The workspace box in the base frame: the tool below this ends the trial", kDerived,
+             -3, 3, "m", "unbounded"),
+      number("envelope.y_max", "--workspace-y-max", safety,
+             "The workspace box in the base frame: the tool above this ends the trial", kDerived,
+             -3, 3, "m", "unbounded"),
+      number("envelope.z_min", "--workspace-z-min", safety,
+             "The workspace box in the base frame: the tool below this ends the trial", kDerived,
+             -3, 3, "m", "unbounded"),
+      number("envelope.z_max", "--workspace-z-max", safety,
+             "The workspace box in the base frame: the tool above this ends the trial", kDerived,
+             -3, 3, "m", "unbounded"),
+      number("envelope.frozen_sensor_samples", "--frozen-sensor-samples", safety,
+             "Of an unchanged force/torque reading in contact while the tool moves 0.5 mm: a "
+             "frozen sensor ends the trial",
+             envelope.frozen_sensor_samples, 10, 100000, ""),
 
       text("journal", "--journal", records, "Outcome journal file", "seek-agent.journal"),
       text("flight_recorder", "--flight-recorder", records,

@@ -124,7 +124,36 @@ void TrialRunner::succeed(const RobotState& state) {
   finish(fri::TrialOutcome::kSuccess, true);
 }
 
+bool TrialRunner::leaves_envelope(const RobotState& state, double dt) {
+  const SafetyEnvelope& e = settings_.envelope;
+  const Eigen::Vector3d p = state.pose.head<3>();
+  if ((p.array() < e.box_min.array()).any() || (p.array() > e.box_max.array()).any()) {
+    finish(fri::TrialOutcome::kOutsideWorkspace, true);
+    return true;
+  }
+  if (dt > 0) {
+    const double step = (state.pose.head<3>() - last_pose_.head<3>()).norm();
+    speed_ += dt / (dt + SafetyEnvelope::kSpeedTimeConstant) * (step / dt - speed_);
+  }
+  if (speed_ > e.max_tool_speed) {
+    finish(fri::TrialOutcome::kSpeedLimit, true);
+    return true;
+  }
+  const bool in_contact = state.wrench.head<3>().norm() > settings_.touch_force;
+  if (!in_contact || state.wrench != unchanged_wrench_) {
+    unchanged_wrench_ = state.wrench;
+    unchanged_since_ = p;
+    unchanged_samples_ = 0;
+  } else if (++unchanged_samples_ >= e.frozen_sensor_samples &&
+             (p - unchanged_since_).norm() >= e.frozen_travel) {
+    finish(fri::TrialOutcome::kSensorFault, true);
+    return true;
+  }
+  return false;
+}
+
 bool TrialRunner::watch(const RobotState& state, double dt) {
+  if (state.fri_state == fri::State::kCommand && leaves_envelope(state, dt)) return true;
   // Bookkeeping for the record.
   const ToolVector step = state.pose - last_pose_;
   record_.path_covered += std::hypot(step[0], step[1], kRotationLength * step[3]);
@@ -308,7 +337,10 @@ TrialRunner::Answer TrialRunner::ready(const RobotState& state) {
     start_z_ = contact_z_ = state.pose[2];
     last_pose_ = state.pose;
     trial_time_ = 0;
-    deep_time_ = deviation_time_ = bad_link_time_ = 0;
+    deep_time_ = deviation_time_ = bad_link_time_ = speed_ = 0;
+    unchanged_samples_ = 0;
+    unchanged_wrench_ = state.wrench;
+    unchanged_since_ = state.pose.head<3>();
     next_recording_ = 0;
     phase_ = settings_.recording ? Phase::kRecording : Phase::kTouching;
     phase_time_ = 0;

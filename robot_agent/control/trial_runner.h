@@ -14,7 +14,8 @@
 //                success (seated to the engagement depth below the contact height for the hold
 //                time), force (fri::PeakForce's low-pass; past the engagement depth the force
 //                is the part landing on the bore's bottom, a success),
-//                deviation from the setpoint, link quality, timeout; at the plan's end a
+//                deviation from the setpoint, link quality, timeout, and the cell's safety
+//                envelope (tool speed, workspace box, a frozen force reading); at the plan's end a
 //                continuation plan from where it ended (asked for when the plan began, so
 //                it is planned while the plan runs), or the end    -> ramp down
 //                the hole-found reflex: the tool falls the trigger depth below the contact
@@ -33,6 +34,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "robot_agent/control/search_controller.h"
 #include "robot_agent/control/trajectory.h"
@@ -66,6 +68,20 @@ struct ReflexTrigger {
 };
 inline constexpr int kMaxRecordedTriggers = 16;  // a trial's first; TrialEvent counts them all
 
+// The cell's safety envelope, beside the force and deviation limits: the measured tool's speed
+// and workspace, and a force/torque reading that stops changing. Leaving it ends the trial with
+// a ramp to hold, before the KRC's own limits (T1: 250 mm/s) would trip.
+struct SafetyEnvelope {
+  double max_tool_speed = 0.2;  // m/s, low-passed over kSpeedTimeConstant (a pose jump trips it)
+  Eigen::Vector3d box_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector3d box_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  // Samples of a bitwise unchanged wrench in contact, while the tool moved frozen_travel: no
+  // real sensor reads the same while sliding (noise alone changes its last bits).
+  int frozen_sensor_samples = 100;
+  double frozen_travel = 0.0005;                       // m
+  static constexpr double kSpeedTimeConstant = 0.005;  // s: above contact chatter
+};
+
 struct TrialSettings {
   // m along the insertion axis (-z) below the contact height: seated (the engagement depth)
   double success_depth = 0.010;
@@ -89,6 +105,7 @@ struct TrialSettings {
   double recording_period = 0.01;  // s between recorded (or traced) samples
   bool trace = false;  // trace every trial: samples out, each before the trial's outcome
   ReflexSettings reflex;
+  SafetyEnvelope envelope;
 };
 
 enum class Phase {
@@ -221,6 +238,7 @@ class TrialRunner {
   ExecutablePlan* take_plan(int continuation);     // this trial's, or nullptr; drops stale ones
   void start_plan(ExecutablePlan* plan);           // and asks for the next continuation
   bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
+  bool leaves_envelope(const RobotState& state, double dt);  // true: the trial ends (set)
   void emit_outcome();
   ImpedanceCommand running_command(double dt);
   ImpedanceCommand touching_command(const RobotState& state);
@@ -255,6 +273,10 @@ class TrialRunner {
   double contact_z_ = 0;  // the surface found while touching
   double deep_time_ = 0;
   double deviation_time_ = 0;
+  double speed_ = 0;  // m/s, low-passed
+  ToolVector unchanged_wrench_ = ToolVector::Zero();
+  Eigen::Vector3d unchanged_since_ = Eigen::Vector3d::Zero();  // where the wrench last changed
+  int unchanged_samples_ = 0;
   double bad_link_time_ = 0;
   fri::PeakForce force_;
   ImpedanceCommand last_command_;

@@ -60,6 +60,12 @@ const char* to_string(TrialOutcome outcome) {
       return "interrupted";
     case TrialOutcome::kNoContact:
       return "no contact";
+    case TrialOutcome::kSpeedLimit:
+      return "speed limit";
+    case TrialOutcome::kOutsideWorkspace:
+      return "outside workspace";
+    case TrialOutcome::kSensorFault:
+      return "sensor fault";
   }
   return "unknown";
 }

@@ -59,7 +59,12 @@ enum class TrialOutcome : std::int32_t {
   kControllerFault = 9,  // the controller left command mode on its own
   kInterrupted = 10,     // the remote restarted during the trial and ended it on return
   kNoContact = 11,       // no surface within the touch travel below the start
+  // The cell's safety envelope (the agent stops before the KRC's own limits would trip):
+  kSpeedLimit = 12,        // the measured tool faster than the envelope allows (or a pose jump)
+  kOutsideWorkspace = 13,  // the measured tool outside the cell's workspace box
+  kSensorFault = 14,       // the force/torque reading frozen while the tool moves in contact
 };
+inline constexpr TrialOutcome kLastTrialOutcome = TrialOutcome::kSensorFault;
 
 const char* to_string(ProgramState state);
 const char* to_string(RemoteState state);

@@ -18,6 +18,9 @@ OutcomeClass outcome_class(fri::TrialOutcome outcome) {
     case fri::TrialOutcome::kStopped:
     case fri::TrialOutcome::kControllerFault:
     case fri::TrialOutcome::kInterrupted:
+    case fri::TrialOutcome::kSpeedLimit:
+    case fri::TrialOutcome::kOutsideWorkspace:
+    case fri::TrialOutcome::kSensorFault:
       return OutcomeClass::kEnded;
   }
   return OutcomeClass::kEnded;
@@ -38,7 +41,7 @@ const char* to_string(OutcomeClass c) {
 std::vector<std::pair<std::string, OutcomeClass>> outcome_classes() {
   std::vector<std::pair<std::string, OutcomeClass>> table;
   for (int i = static_cast<int>(fri::TrialOutcome::kSuccess);
-       i <= static_cast<int>(fri::TrialOutcome::kNoContact); ++i) {
+       i <= static_cast<int>(fri::kLastTrialOutcome); ++i) {
     const auto outcome = static_cast<fri::TrialOutcome>(i);
     table.emplace_back(fri::to_string(outcome), outcome_class(outcome));
   }

@@ -3,6 +3,7 @@
 // deterministic loop for control tests. FixedIo allocates nothing after construction.
 
 #include <array>
+#include <functional>
 #include <memory>
 
 #include "robot_agent/control/trial_runner.h"
@@ -90,6 +91,7 @@ struct ControlLoop {
     fri::Measurement m;
     krc.measure(&m, ++sequence, time);
     state = control::robot_state_of(m);
+    if (sensor) sensor(state);
     fri::Command c;
     around([&] { control::encode(runner.cycle(state, 0.001), state.pose[3], &c); });
     c.header.reflected_sequence = m.header.send_sequence;
@@ -128,6 +130,8 @@ struct ControlLoop {
   sim::RobotProgram program;
   control::TrialRunner runner;
   control::RobotState state;
+  // A fault of the robot's own sensors (not of the link): changes what the runner measures.
+  std::function<void(control::RobotState&)> sensor;
   std::uint16_t sequence = 0;
   double time = 0;
   control::ToolVector last_setpoint = control::ToolVector::Zero();

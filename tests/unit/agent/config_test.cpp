@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
+
 #include "services/base/error.h"
+#include "services/planner/convert/json.h"
+#include "tests/support/process.h"
 
 namespace seek::agent {
 namespace {
@@ -80,6 +84,47 @@ TEST(AgentConfig, RealtimePriorityAloneTakesTheMeasuredBestFriThreadAndSaysSo) {
 
   c.set_realtime_priority(false);  // a pin without priority would be ignored: refused
   EXPECT_EQ(error_of(c), "fri_cpu");
+}
+
+std::string refused_component(const v1::AgentConfig& c, v1::Skill message) {
+  message.clear_id();  // edited here: the content hash is assigned again
+  learn::Skill skill;
+  try {
+    settle(c, &skill, &message);
+  } catch (const InputError& e) {
+    return e.where();
+  }
+  return "";
+}
+
+TEST(AgentConfig, ASkillThatWouldPressHarderThanTheCellAllowsIsRefusedByComponent) {
+  const v1::AgentConfig c = example();
+  v1::Skill message;
+  convert::from_json(testing::read_file(c.skill()), c.skill(), &message);
+  EXPECT_EQ(refused_component(c, message), "");
+  v1::Skill pressing = message;
+  pressing.mutable_press()->set_search(12);
+  pressing.mutable_press()->set_seat(95);  // over the 80 N default
+  EXPECT_EQ(refused_component(c, pressing), "registry : press.seat");
+  v1::Skill pushing = message;
+  // The first component's fx, after its motion coordinates: a learned 200 N feed-forward.
+  const int motion = message.motion_size();
+  pushing.mutable_dynamics()->mutable_joint()->mutable_components(0)->set_mean(motion, 200);
+  EXPECT_EQ(refused_component(c, pushing), "registry : dynamics component 0 mean force");
+}
+
+TEST(AgentConfig, AnEnvelopeBoxThatHoldsNothingIsRefused) {
+  v1::AgentConfig c = example();
+  c.mutable_envelope()->set_z_min(0.2);
+  c.mutable_envelope()->set_z_max(0.1);
+  EXPECT_EQ(error_of(c), "envelope.z_max");
+  c.mutable_envelope()->set_z_max(0.3);
+  learn::Skill skill;
+  const AgentSettings s = settle(c, &skill);
+  EXPECT_EQ(s.trial.envelope.box_min.z(), 0.2);
+  EXPECT_EQ(s.trial.envelope.box_max.z(), 0.3);
+  EXPECT_TRUE(std::isinf(s.trial.envelope.box_max.x()));
+  EXPECT_EQ(s.trial.envelope.max_tool_speed, 0.2);
 }
 
 TEST(AgentConfig, PlannerReplicasAreCheckedAtStartByReplica) {

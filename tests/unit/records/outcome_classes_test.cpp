@@ -16,7 +16,7 @@ TEST(OutcomeClasses, EveryOutcomeIsClassedOnceUnderItsName) {
     EXPECT_NE(name, "unknown");
     EXPECT_TRUE(names.insert(name).second) << name << " twice";
   }
-  EXPECT_EQ(table.size(), 11u);  // kSuccess .. kNoContact
+  EXPECT_EQ(table.size(), 14u);  // kSuccess .. kSensorFault
   EXPECT_EQ(outcome_class(fri::TrialOutcome::kSuccess), OutcomeClass::kSuccess);
   EXPECT_EQ(outcome_class(fri::TrialOutcome::kPlanExhausted), OutcomeClass::kSearchFailure);
   EXPECT_EQ(outcome_class(fri::TrialOutcome::kForceLimit), OutcomeClass::kSearchFailure);

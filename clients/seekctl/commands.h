@@ -33,5 +33,6 @@ void add_trials_command(CLI::App& app, Action& run);
 void add_verify_command(CLI::App& app, Action& run);
 void add_refine_command(CLI::App& app, Action& run);
 void add_skills_command(CLI::App& app, Action& run);
+void add_outcomes_command(CLI::App& app, Action& run);
 
 }  // namespace seek::cli

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   seek::cli::add_verify_command(app, run);
   seek::cli::add_refine_command(app, run);
   seek::cli::add_skills_command(app, run);
+  seek::cli::add_outcomes_command(app, run);
 
   try {
     app.parse(argc, argv);

@@ -26,6 +26,57 @@ OutcomeClass outcome_class(fri::TrialOutcome outcome) {
   return OutcomeClass::kEnded;
 }
 
+const char* operator_advice(fri::TrialOutcome outcome) {
+  switch (outcome) {
+    case fri::TrialOutcome::kSuccess:
+      return "Seated to the engagement depth and held there. Nothing to do.";
+    case fri::TrialOutcome::kPlanExhausted:
+      return "Every plan and continuation ran out without the hole. A search result: if most "
+             "trials end so, the fixture is off the skill's distribution (refine the skill, "
+             "or teach it again on this cell).";
+    case fri::TrialOutcome::kForceLimit:
+      return "The low-passed contact force passed trial.force_limit; the agent ramped to a hold. "
+             "Check for a collision or a jammed part before the next trial; a bias that drifts "
+             "ends trials so too (tare the sensor).";
+    case fri::TrialOutcome::kDeviation:
+      return "The tool stayed too far from its setpoint (trial.deviation_limit): it is caught on "
+             "something, or the stiffness is too low for the friction. Look at the fixture.";
+    case fri::TrialOutcome::kTimeout:
+      return "The trial ran longer than trial.trial_timeout in command mode.";
+    case fri::TrialOutcome::kNoContact:
+      return "No surface within trial.touch_travel below the start: the fixture is not where "
+             "the program starts the tool. Check the start pose and the fixture.";
+    case fri::TrialOutcome::kLinkQuality:
+      return "The FRI link's quality fell below what the trial allows, or the controller dropped "
+             "command mode for it. Check the network (a dedicated interface, nothing else on "
+             "it) and the agent's --fri-trace for stalls.";
+    case fri::TrialOutcome::kPlannerUnavailable:
+      return "No plan came within planner_patience: seek-planner is down or unreachable "
+             "(seekctl health --server HOST:PORT). The robot never left its hold.";
+    case fri::TrialOutcome::kStopped:
+      return "The operator stopped the agent (SIGINT or SIGTERM); the trial ramped to a hold.";
+    case fri::TrialOutcome::kControllerFault:
+      return "The KRC left command mode on its own (the journal keeps its error code): read the "
+             "KRC's message window before the next trial.";
+    case fri::TrialOutcome::kInterrupted:
+      return "The agent restarted during the trial and ended it on its return: look at why it "
+             "stopped (its log, or the system's).";
+    case fri::TrialOutcome::kSpeedLimit:
+      return "The measured tool moved faster than envelope.max_tool_speed, or its measured pose "
+             "jumped: check the robot's kinematics and encoders, and what hit the tool.";
+    case fri::TrialOutcome::kOutsideWorkspace:
+      return "The measured tool left the cell's workspace box (envelope.*_min, *_max): check "
+             "the box against the fixture, and the plan (seekctl plot plan).";
+    case fri::TrialOutcome::kSensorFault:
+      return "The force/torque reading stopped changing while the tool slid in contact: a frozen "
+             "sensor, blind to the force limit. Check the sensor's cable and its driver before "
+             "any further contact.";
+    case fri::TrialOutcome::kNone:
+      break;
+  }
+  return "No outcome: the trial did not end.";
+}
+
 const char* to_string(OutcomeClass c) {
   switch (c) {
     case OutcomeClass::kSuccess:

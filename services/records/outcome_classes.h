@@ -20,4 +20,8 @@ const char* to_string(OutcomeClass c);
 // Every outcome a trial can end with (fri::to_string's names), with its class.
 std::vector<std::pair<std::string, OutcomeClass>> outcome_classes();
 
+// What an outcome means on the robot, and what the operator does next (seekctl outcomes prints
+// the table, README "On a real LWR4+" holds it).
+const char* operator_advice(fri::TrialOutcome outcome);
+
 }  // namespace seek::records

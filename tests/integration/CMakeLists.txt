@@ -17,7 +17,7 @@ seek_add_test(planner_service_tests LABEL integration
 
 seek_add_test(seekctl_tests LABEL process
   SOURCES seekctl_fit_test.cpp seekctl_plan_test.cpp seekctl_plot_test.cpp seekctl_stats_test.cpp
-          seekctl_verify_test.cpp
+          seekctl_verify_test.cpp seekctl_outcomes_test.cpp
   DEPS seek_test_process seek_convert seek_demonstration seek_base)
 add_dependencies(seekctl_tests seekctl)
 

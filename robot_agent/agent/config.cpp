@@ -189,6 +189,8 @@ control::TrialSettings trial_of(const v1::AgentConfig& c) {
   return s;
 }
 
+}  // namespace
+
 // A skill that would press harder than the cell allows is refused before it reaches the arm:
 // its demonstrators' press, and each dynamics component's mean wrench (what the plans' feed-
 // forward is drawn from).
@@ -216,8 +218,6 @@ void check_skill_forces(const learn::Skill& skill, double force_limit, const std
       refuse("dynamics component " + std::to_string(k) + " mean force", std::sqrt(squared));
   }
 }
-
-}  // namespace
 
 v1::AgentConfig read_config(const std::string& path) {
   v1::AgentConfig config;

@@ -144,6 +144,7 @@ std::unique_ptr<seek::agent::PlanClient> plan_client(const seek::agent::AgentSet
   options.robot_id = settings.config.robot_id();
   options.plan_folder = settings.config.plan_folder();
   options.skill_family = settings.config.skill_family();
+  options.force_limit = settings.trial.force_limit;
   options.registry = settings.config.skill_registry();
   const auto& t = settings.config.registry_tls();
   options.registry_tls = {t.ca(), t.cert(), t.key()};

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "robot_agent/agent/config.h"
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
@@ -117,6 +118,7 @@ void PlanClient::follow_family() {
     learn::Skill skill = convert::from_proto(message, "skill");
     if (skill.motion != options_.skill.motion || skill.wrench != options_.skill.wrench)
       throw InputError("skill", "moves or pushes in other coordinates than the version running");
+    check_skill_forces(skill, options_.force_limit, "skill");
     const plan::PlanRequest request = convert::from_proto(options_.options, "plan");
     plan::validate_plan_request(skill, request);
     spdlog::info("skill family {}: now {} (generation {}, {} found positions), was {}",

@@ -46,6 +46,8 @@ struct PlanClientOptions {
   // Follow a skill family: before each trial's first plan, the newest version from the registry
   // (seek-aggregator). A version the robot cannot run is refused and the current one kept.
   std::string skill_family;
+  // N: a followed version that would press harder is refused
+  double force_limit = control::TrialSettings{}.force_limit;
   std::string registry;
   rpc::ClientTls registry_tls;
   // Continuations plan the posterior after the plans run so far (plan/continuation.h) instead

@@ -36,7 +36,7 @@ struct Ending {
 
 // A trial of a 12 mm plan over 4 s with `fault` applied to every measurement in command mode.
 Ending run(const std::function<void(RobotState&, const ControlLoop&)>& fault,
-        TrialSettings settings = one_plan()) {
+           TrialSettings settings = one_plan()) {
   ControlLoop loop(away_from_the_hole(), settings);
   auto plan = straight_plan(ToolVector(0.012, 0, 0, 0), 4.0);
   loop.io.offer(plan.get());

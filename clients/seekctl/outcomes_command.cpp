@@ -12,9 +12,7 @@ namespace {
 
 void print_outcomes() {
   std::printf("| outcome | class | what it means, and what to do |\n| --- | --- | --- |\n");
-  for (int i = static_cast<int>(fri::TrialOutcome::kSuccess);
-       i <= static_cast<int>(fri::kLastTrialOutcome); ++i) {
-    const auto outcome = static_cast<fri::TrialOutcome>(i);
+  for (const fri::TrialOutcome outcome : records::trial_outcomes()) {
     std::printf("| %s | %s | %s |\n", fri::to_string(outcome),
                 records::to_string(records::outcome_class(outcome)),
                 records::operator_advice(outcome));

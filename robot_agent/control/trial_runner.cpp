@@ -124,7 +124,7 @@ void TrialRunner::succeed(const RobotState& state) {
   finish(fri::TrialOutcome::kSuccess, true);
 }
 
-bool TrialRunner::leaves_envelope(const RobotState& state, double dt) {
+bool TrialRunner::leaves_envelope(const RobotState& state, const ToolVector& step, double dt) {
   const SafetyEnvelope& e = settings_.envelope;
   const Eigen::Vector3d p = state.pose.head<3>();
   if ((p.array() < e.box_min.array()).any() || (p.array() > e.box_max.array()).any()) {
@@ -132,8 +132,8 @@ bool TrialRunner::leaves_envelope(const RobotState& state, double dt) {
     return true;
   }
   if (dt > 0) {
-    const double step = (state.pose.head<3>() - last_pose_.head<3>()).norm();
-    speed_ += dt / (dt + SafetyEnvelope::kSpeedTimeConstant) * (step / dt - speed_);
+    const double travel = step.head<3>().norm();
+    speed_ += dt / (dt + SafetyEnvelope::kSpeedTimeConstant) * (travel / dt - speed_);
   }
   if (speed_ > e.max_tool_speed) {
     finish(fri::TrialOutcome::kSpeedLimit, true);
@@ -153,9 +153,9 @@ bool TrialRunner::leaves_envelope(const RobotState& state, double dt) {
 }
 
 bool TrialRunner::watch(const RobotState& state, double dt) {
-  if (state.fri_state == fri::State::kCommand && leaves_envelope(state, dt)) return true;
-  // Bookkeeping for the record.
   const ToolVector step = state.pose - last_pose_;
+  if (state.fri_state == fri::State::kCommand && leaves_envelope(state, step, dt)) return true;
+  // Bookkeeping for the record.
   record_.path_covered += std::hypot(step[0], step[1], kRotationLength * step[3]);
   last_pose_ = state.pose;
 

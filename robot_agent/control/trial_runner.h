@@ -238,7 +238,8 @@ class TrialRunner {
   ExecutablePlan* take_plan(int continuation);     // this trial's, or nullptr; drops stale ones
   void start_plan(ExecutablePlan* plan);           // and asks for the next continuation
   bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
-  bool leaves_envelope(const RobotState& state, double dt);  // true: the trial ends (set)
+  // true: the trial ends (set). `step`: the measured pose's change since the last cycle.
+  bool leaves_envelope(const RobotState& state, const ToolVector& step, double dt);
   void emit_outcome();
   ImpedanceCommand running_command(double dt);
   ImpedanceCommand touching_command(const RobotState& state);

@@ -89,13 +89,18 @@ const char* to_string(OutcomeClass c) {
   return "ended";
 }
 
+std::vector<fri::TrialOutcome> trial_outcomes() {
+  std::vector<fri::TrialOutcome> outcomes;
+  for (int i = static_cast<int>(fri::TrialOutcome::kSuccess);
+       i <= static_cast<int>(fri::kLastTrialOutcome); ++i)
+    outcomes.push_back(static_cast<fri::TrialOutcome>(i));
+  return outcomes;
+}
+
 std::vector<std::pair<std::string, OutcomeClass>> outcome_classes() {
   std::vector<std::pair<std::string, OutcomeClass>> table;
-  for (int i = static_cast<int>(fri::TrialOutcome::kSuccess);
-       i <= static_cast<int>(fri::kLastTrialOutcome); ++i) {
-    const auto outcome = static_cast<fri::TrialOutcome>(i);
+  for (const fri::TrialOutcome outcome : trial_outcomes())
     table.emplace_back(fri::to_string(outcome), outcome_class(outcome));
-  }
   return table;
 }
 

@@ -17,6 +17,8 @@ enum class OutcomeClass { kSuccess, kSearchFailure, kEnded };
 OutcomeClass outcome_class(fri::TrialOutcome outcome);
 // "success", "failure", "ended": the dashboard's CSS classes.
 const char* to_string(OutcomeClass c);
+// Every outcome a trial can end with, in the wire's order.
+std::vector<fri::TrialOutcome> trial_outcomes();
 // Every outcome a trial can end with (fri::to_string's names), with its class.
 std::vector<std::pair<std::string, OutcomeClass>> outcome_classes();
 

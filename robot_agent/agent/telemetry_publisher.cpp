@@ -40,7 +40,7 @@ const char* quality_name(std::int16_t q) {
   }
 }
 
-std::unique_ptr<telemetry::OutcomeSigner> signer_for(const TelemetrySettings& settings) {
+std::unique_ptr<telemetry::IdentitySigner> signer_for(const TelemetrySettings& settings) {
   if (!settings.fleet.secure()) return nullptr;
   const telemetry::FleetCredentials credentials(settings.fleet.credentials);
   credentials.require_role("robot", "seek-agent");
@@ -51,7 +51,7 @@ std::unique_ptr<telemetry::OutcomeSigner> signer_for(const TelemetrySettings& se
                          " or give " + settings.robot_id + "'s folder (seek-pki robot PKI_DIR " +
                          settings.robot_id + ")");
   }
-  return std::make_unique<telemetry::OutcomeSigner>(credentials);
+  return std::make_unique<telemetry::IdentitySigner>(credentials);
 }
 
 }  // namespace

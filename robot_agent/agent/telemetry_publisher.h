@@ -25,8 +25,9 @@
 #include "robot_agent/agent/latest_value.h"
 #include "seek/v1/agent.pb.h"
 #include "services/telemetry/dds.h"
+#include "services/telemetry/fleet_credentials.h"
+#include "services/telemetry/fleet_identity.h"
 #include "services/telemetry/outcome.h"
-#include "services/telemetry/outcome_signature.h"
 
 namespace seek::agent {
 
@@ -80,7 +81,7 @@ class TelemetryPublisher {
   void publish_status(double now);
 
   TelemetrySettings settings_;
-  std::unique_ptr<telemetry::OutcomeSigner> signer_;  // a secure fleet's; else null
+  std::unique_ptr<telemetry::IdentitySigner> signer_;  // a secure fleet's; else null
   telemetry::Participant participant_;
   telemetry::Writer<seek_telemetry_TrialOutcome> outcomes_;
   telemetry::Reader<seek_telemetry_OutcomeAck> acks_;

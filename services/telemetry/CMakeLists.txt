@@ -1,8 +1,10 @@
 # The C++ RAII layer over Cyclone DDS's C API and seek's telemetry types, shared by seek-agent
-# and seek-aggregator.
+# and seek-aggregator, and the fleet's identity: signed outcomes, signed skills.
 seek_add_library(seek_telemetry
-  HEADERS dds.h fleet_flags.h outcome.h fleet_credentials.h outcome_signature.h
-  SOURCES dds.cpp qos.cpp outcome.cpp fleet_flags.cpp fleet_credentials.cpp outcome_signature.cpp
+  HEADERS dds.h fleet_flags.h outcome.h fleet_credentials.h fleet_identity.h outcome_signature.h
+          skill_signature.h
+  SOURCES dds.cpp qos.cpp outcome.cpp fleet_flags.cpp fleet_credentials.cpp fleet_identity.cpp
+          outcome_signature.cpp skill_signature.cpp
   DEPS seek_telemetry_types seek_proto CycloneDDS::ddsc CLI11::CLI11 OpenSSL::Crypto
   PRIVATE_DEPS seek_base)
 

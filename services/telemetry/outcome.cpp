@@ -2,7 +2,7 @@
 
 #include "services/base/error.h"
 #include "services/telemetry/dds.h"
-#include "services/telemetry/outcome_signature.h"
+#include "services/telemetry/fleet_identity.h"
 
 namespace seek::telemetry {
 namespace {
@@ -27,7 +27,7 @@ OutcomeSample::OutcomeSample(v1::TrialRecord record, double published_at)
   sample_.signer_certificate = sample_string(signer_certificate_);
 }
 
-void OutcomeSample::sign(const OutcomeSigner& signer) {
+void OutcomeSample::sign(const IdentitySigner& signer) {
   signature_ = signer.sign(bytes_);
   signer_certificate_ = signer.certificate_pem();
   sample_.signer_certificate = sample_string(signer_certificate_);

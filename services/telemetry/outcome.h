@@ -11,7 +11,7 @@
 
 namespace seek::telemetry {
 
-class OutcomeSigner;
+class IdentitySigner;
 
 // A TrialOutcome sample pointing into bytes it owns: valid as long as this object.
 class OutcomeSample {
@@ -24,7 +24,7 @@ class OutcomeSample {
   const v1::TrialRecord& record() const { return record_; }
   void set_published_at(double unix_s) { sample_.published_at = unix_s; }
   // A secure fleet's robot signs each outcome before its first publication.
-  void sign(const OutcomeSigner& signer);
+  void sign(const IdentitySigner& signer);
 
  private:
   v1::TrialRecord record_;

@@ -35,11 +35,14 @@ seek_add_fuzzer(demonstration_csv_fuzzer
   DEPS seek_demonstration seek_base
   SEEDS ${SEEK_DEMO_SEEDS})
 
-# The skill JSON reader with the conversion layer's validation; seeded with a fitted skill.
+# The skill JSON reader with the conversion layer's validation and the fleet's signature check;
+# seeded with a fitted skill, and the same skill as a registry served it (signed_example_skill.json,
+# by another PKI than the fuzzer's, so its signer is unknown: the certificate path is exercised).
 seek_add_fuzzer(skill_json_fuzzer
   SOURCE skill_json_fuzzer.cpp
-  DEPS seek_convert seek_learn seek_base seek_proto
-  SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/skills/example_skill.json)
+  DEPS seek_telemetry seek_convert seek_learn seek_base seek_proto
+  SEEDS ${PROJECT_SOURCE_DIR}/tests/fixtures/skills/example_skill.json
+        ${PROJECT_SOURCE_DIR}/tests/fixtures/skills/signed_example_skill.json)
 
 # The FRI decoders, seeded with a valid measurement and command (tests/fixtures/fri, made by
 # encoding known packets).

@@ -29,7 +29,7 @@ using seek::telemetry::Verdict;
 
 struct Fleet {
   std::unique_ptr<seek::telemetry::OutcomeVerifier> verifier;
-  std::unique_ptr<seek::telemetry::OutcomeSigner> robot, revoked;
+  std::unique_ptr<seek::telemetry::IdentitySigner> robot, revoked;
 };
 
 Fleet* fleet = nullptr;
@@ -58,8 +58,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     return seek::telemetry::FleetCredentials(pki + "/members/" + name);
   };
   fleet = new Fleet{std::make_unique<seek::telemetry::OutcomeVerifier>(member("aggregator")),
-                    std::make_unique<seek::telemetry::OutcomeSigner>(member("robot-0")),
-                    std::make_unique<seek::telemetry::OutcomeSigner>(member("robot-9"))};
+                    std::make_unique<seek::telemetry::IdentitySigner>(member("robot-0")),
+                    std::make_unique<seek::telemetry::IdentitySigner>(member("robot-9"))};
   return 0;
 }
 

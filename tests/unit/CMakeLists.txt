@@ -58,7 +58,7 @@ seek_add_test(control_tests LABEL unit
 
 seek_add_test(agent_tests LABEL unit
   SOURCES agent/config_test.cpp agent/fri_cycle_test.cpp agent/options_test.cpp
-  DEPS seek_agent seek_convert seek_base seek_proto seek_test_process)
+  DEPS seek_agent seek_convert seek_telemetry seek_base seek_proto seek_test_process)
 
 seek_add_test(plot_tests LABEL unit
   SOURCES plot/figures_test.cpp
@@ -66,8 +66,8 @@ seek_add_test(plot_tests LABEL unit
 
 # Real Cyclone DDS on loopback, each test with its own discovery tag.
 seek_add_test(telemetry_tests LABEL unit
-  SOURCES telemetry/telemetry_test.cpp
-  DEPS seek_agent seek_telemetry seek_base seek_test_process seek_test_files)
+  SOURCES telemetry/telemetry_test.cpp telemetry/skill_signature_test.cpp
+  DEPS seek_agent seek_telemetry seek_convert seek_base seek_proto seek_test_process seek_test_files)
 
 seek_add_test(trial_store_tests LABEL unit
   SOURCES aggregator/trial_store_test.cpp

@@ -172,6 +172,7 @@ Demonstration from_proto(const v1::Demonstration& message, const std::string& pa
 std::string skill_content_id(const v1::Skill& message) {
   v1::Skill copy = message;
   copy.clear_id();
+  copy.clear_signature();  // who vouches for the content is not the content
   return message_content_hash(copy);
 }
 

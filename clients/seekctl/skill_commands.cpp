@@ -1,5 +1,6 @@
 // seekctl refine and seekctl skills: the fleet's skill versions, learned from its outcomes and
-// kept in seek-aggregator's registry.
+// kept in seek-aggregator's registry, which signs each one it serves (skills verify checks a
+// file as a robot would).
 
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/refine_convert.h"
 #include "services/planner/convert/skill_convert.h"
+#include "services/telemetry/skill_signature.h"
 
 namespace seek::cli {
 namespace {
@@ -146,7 +148,7 @@ void run_refine(RefineArguments& args) {
 
 struct SkillsArguments {
   RemoteOptions aggregator = aggregator_remote();
-  std::string family, file, output, format = "table";
+  std::string family, file, output, format = "table", credentials;
   std::uint32_t version = 0;
 };
 
@@ -199,6 +201,26 @@ void run_get(const SkillsArguments& args) {
     write_text_file(args.output, convert::to_json(skill) + "\n");
     std::fprintf(stderr, "wrote %s (%s)\n", args.output.c_str(), skill.id().c_str());
   }
+}
+
+// Whether a skill file is one the fleet issued, as a robot of the fleet would check it.
+void run_verify(const SkillsArguments& args) {
+  v1::Skill message;
+  convert::from_json(read_text_file(args.file), args.file, &message);
+  telemetry::SkillVerifier verifier(args.credentials + "/identity_ca.pem",
+                                    args.credentials + "/crl.pem");
+  const telemetry::SkillCheck check = verifier.verify(message);
+  if (check.verdict != telemetry::Verdict::kValid)
+    throw InputError(args.file + ": signature", check.reason());
+  const v1::SkillSignature& signature = message.signature();
+  if (!args.family.empty() && signature.family() != args.family) {
+    throw InputError(args.file + ": signature.family",
+                     "is '" + signature.family() + "', not '" + args.family + "'");
+  }
+  const std::string id = load_skill(args.file).message.id();  // the content, as planners check it
+  std::printf("%s: version %u of family %s, issued by %s at %s; skill %s\n", args.file.c_str(),
+              signature.version(), signature.family().c_str(), check.signer.c_str(),
+              utc(signature.signed_at()).c_str(), id.c_str());
 }
 
 }  // namespace
@@ -297,6 +319,22 @@ void add_skills_command(CLI::App& app, Action& run) {
   get->add_option("-o,--output", args->output, "Write it here instead of to stdout");
   add_aggregator_options(get, args->aggregator);
   get->callback([&run, args] { run = [args] { run_get(*args); }; });
+
+  CLI::App* verify = skills->add_subcommand(
+      "verify",
+      "Check a skill file as a robot of a secure fleet does before it runs one: signed by an\n"
+      "aggregator of the fleet (a registry serves every version signed), not changed since, the\n"
+      "signer's certificate neither revoked nor expired. Exit 0 and the version it is; exit 2\n"
+      "and why not (unsigned, tampered, unknown signer, revoked signer, expired signer).");
+  verify->add_option("skill", args->file, "Skill JSON")->required()->check(CLI::ExistingFile);
+  verify
+      ->add_option("--fleet-credentials", args->credentials,
+                   "A member folder of the fleet (deploy/pki/seek-pki): its identity_ca.pem and "
+                   "crl.pem are what the signer is checked against")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  verify->add_option("--family", args->family, "Also require it to be a version of this family");
+  verify->callback([&run, args] { run = [args] { run_verify(*args); }; });
 }
 
 }  // namespace seek::cli

@@ -268,6 +268,10 @@ void Agent::handle(const AgentEvent& event) {
   }
   r->set_plan_progress(e.plan_time);
   r->set_skill_family(c.skill_family());
+  if (plans_) {
+    for (v1::SkillRefusal& refusal : plans_->skill_refusals(e.trial))
+      *r->add_skill_refusals() = std::move(refusal);
+  }
   r->set_reflex_triggers(static_cast<std::uint32_t>(e.triggers));
   for (int i = 0; i < std::min(e.triggers, control::kMaxRecordedTriggers); ++i) {
     const control::ReflexTrigger& t = e.trigger[static_cast<std::size_t>(i)];

@@ -37,6 +37,7 @@ struct AgentSettings {
   control::CommandLimits limits;
   control::TrialSettings trial;
   std::string skill_id;
+  std::uint32_t skill_version = 0;  // the registry's number for it (its signature's); 0: none
   std::string planner_name;
   std::string fri_thread_choice;  // the FRI thread defaults settle() chose, and why (logged)
 };

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "robot_agent/agent/options.h"
+#include "robot_agent/agent/skill_admission.h"
 #include "services/base/error.h"
 #include "services/fri/udp.h"
 #include "services/planner/convert/json.h"
@@ -191,34 +192,6 @@ control::TrialSettings trial_of(const v1::AgentConfig& c) {
 
 }  // namespace
 
-// A skill that would press harder than the cell allows is refused before it reaches the arm:
-// its demonstrators' press, and each dynamics component's mean wrench (what the plans' feed-
-// forward is drawn from).
-void check_skill_forces(const learn::Skill& skill, double force_limit, const std::string& source) {
-  const auto refuse = [&](const std::string& component, double force) {
-    throw InputError(source + ": " + component,
-                     std::to_string(force) + " N exceeds trial.force_limit (" +
-                         std::to_string(force_limit) +
-                         " N): this cell may not press that hard; raise the limit if the "
-                         "cell can, or teach the skill again with a lighter press");
-  };
-  if (skill.press.search > force_limit) refuse("press.search", skill.press.search);
-  if (skill.press.seat > force_limit) refuse("press.seat", skill.press.seat);
-  const auto motion = static_cast<Eigen::Index>(skill.motion.size());
-  for (size_t k = 0; k < skill.dynamics.joint.components.size(); ++k) {
-    const Eigen::VectorXd& mean = skill.dynamics.joint.components[k].mean;
-    double squared = 0;
-    for (size_t i = 0; i < skill.wrench.size(); ++i) {
-      const Channel ch = skill.wrench[i];
-      if (ch == Channel::kFx || ch == Channel::kFy || ch == Channel::kFz)
-        squared += mean[motion + static_cast<Eigen::Index>(i)] *
-                   mean[motion + static_cast<Eigen::Index>(i)];
-    }
-    if (std::sqrt(squared) > force_limit)
-      refuse("dynamics component " + std::to_string(k) + " mean force", std::sqrt(squared));
-  }
-}
-
 v1::AgentConfig read_config(const std::string& path) {
   v1::AgentConfig config;
   convert::from_json(read_file(path, "--config"), path, &config);
@@ -247,13 +220,17 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
     } else {
       convert::from_json(read_file(c.skill(), "skill"), c.skill(), &message);
     }
-    const std::string source = skill_message ? "registry " + c.skill_registry() : c.skill();
+    const std::string source =
+        skill_message ? "skill_family " + c.skill_family() + " (from the registry)" : c.skill();
     try {
       *skill = convert::from_proto(message, "skill");
     } catch (const InputError& e) {
       throw InputError(source + ": " + e.where(), e.detail());
     }
     s.skill_id = skill->id;
+    check_skill_signature(skill_trust(c.telemetry().credentials(), c.allow_unsigned_skills()),
+                          message, c.skill_family(), source);
+    s.skill_version = message.signature().version();
     check_skill_forces(*skill, s.trial.force_limit, source);
     // The demonstrators' press, where the configuration leaves it: the press while searching,
     // and the reflex's when they pressed harder once they felt the hole (within the limits the

@@ -236,6 +236,9 @@ std::vector<AgentOption> make_table() {
            "(--skill, if given, is the version to start with)"),
       text("skill_registry", "--skill-registry", learning,
            "HOST:PORT of the seek-aggregator that keeps the family's versions"),
+      toggle("allow_unsigned_skills", "--allow-unsigned-skills", learning,
+             "In a secure fleet, also run skills no registry signed (a lab cell); a skill that "
+             "carries a signature must still verify"),
       text("registry_tls.ca", "--registry-tls-ca", learning,
            "Talk TLS to the registry, trusting this CA certificate (PEM)"),
       text("registry_tls.cert", "--registry-tls-cert", learning,

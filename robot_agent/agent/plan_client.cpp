@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "robot_agent/agent/config.h"
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/planner/convert/plan_convert.h"
@@ -104,7 +103,7 @@ std::vector<double> PlanClient::motion_coordinates(const control::ToolVector& se
   return out;
 }
 
-void PlanClient::follow_family() {
+void PlanClient::follow_family(int trial) {
   v1::Skill message;
   try {
     message = fetch_skill_version(*registry_, options_.skill_family, options_.timeout);
@@ -114,22 +113,49 @@ void PlanClient::follow_family() {
     return;
   }
   if (message.id() == options_.skill.id) return;
+  const std::uint32_t version = message.signature().version();
   try {
     learn::Skill skill = convert::from_proto(message, "skill");
+    check_skill_signature(options_.skill_trust, message, options_.skill_family, "skill");
+    if (version != 0 && version <= options_.skill_version) {
+      throw InputError("skill: signature.version",
+                       "is " + std::to_string(version) + ", not newer than version " +
+                           std::to_string(options_.skill_version) +
+                           " running: the registry went back (a store restored from an older "
+                           "backup?)");
+    }
     if (skill.motion != options_.skill.motion || skill.wrench != options_.skill.wrench)
       throw InputError("skill", "moves or pushes in other coordinates than the version running");
     check_skill_forces(skill, options_.force_limit, "skill");
     const plan::PlanRequest request = convert::from_proto(options_.options, "plan");
     plan::validate_plan_request(skill, request);
-    spdlog::info("skill family {}: now {} (generation {}, {} found positions), was {}",
-                 options_.skill_family, skill.id, skill.lineage.generation,
+    spdlog::info("skill family {}: now {} (version {}, generation {}, {} found positions), was {}",
+                 options_.skill_family, skill.id, version, skill.lineage.generation,
                  skill.lineage.evidence.found_positions, options_.skill.id);
     options_.skill = std::move(skill);
     options_.skill_message = std::move(message);
+    options_.skill_version = version;
   } catch (const InputError& e) {
-    spdlog::error("skill family {}: version {} refused ({}); keeping {}", options_.skill_family,
-                  message.id(), e.what(), options_.skill.id);
+    spdlog::error("skill family {}: version {} ({}) refused: {}; keeping {}", options_.skill_family,
+                  version, message.id(), e.what(), options_.skill.id);
+    v1::SkillRefusal refusal;
+    refusal.set_family(options_.skill_family);
+    refusal.set_version(version);
+    refusal.set_skill_id(message.id());
+    refusal.set_reason(e.what());
+    const std::lock_guard lock(refusals_mutex_);
+    refusals_.emplace_back(trial, std::move(refusal));
   }
+}
+
+std::vector<v1::SkillRefusal> PlanClient::skill_refusals(int trial) {
+  const std::lock_guard lock(refusals_mutex_);
+  std::vector<v1::SkillRefusal> out;
+  std::erase_if(refusals_, [&](const auto& refusal) {
+    if (refusal.first == trial) out.push_back(refusal.second);
+    return refusal.first <= trial;
+  });
+  return out;
 }
 
 void PlanClient::add_posterior(const control::PlanRequest& request,
@@ -311,7 +337,7 @@ void PlanClient::run() {
     if (gave_up_trial_.load() != request.trial) gave_up_trial_ = -1;
     if (request.continuation == 0) {
       travelled_.clear();
-      if (registry_) follow_family();  // between trials, never during one
+      if (registry_) follow_family(request.trial);  // between trials, never during one
     }
     std::unique_ptr<control::ExecutablePlan> plan = plan_for(request);
     if (!plan) {

@@ -11,11 +11,13 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "robot_agent/agent/skill_admission.h"
 #include "robot_agent/agent/spsc_queue.h"
 #include "robot_agent/control/trial_runner.h"
 #include "seek/v1/aggregator.grpc.pb.h"
@@ -50,6 +52,8 @@ struct PlanClientOptions {
   double force_limit = control::TrialSettings{}.force_limit;
   std::string registry;
   rpc::ClientTls registry_tls;
+  SkillTrust skill_trust;           // who may issue the versions followed (skill_admission.h)
+  std::uint32_t skill_version = 0;  // the registry's number of the version running; 0: none
   // Continuations plan the posterior after the plans run so far (plan/continuation.h) instead
   // of the skill's distribution again.
   std::optional<plan::DetectionModel> bayes_detection;
@@ -88,6 +92,9 @@ class PlanClient {
   std::uint64_t calls() const { return calls_.load(); }
   std::uint64_t failures() const { return failures_.load(); }
   std::uint64_t reused_plans() const { return reused_plans_.load(); }
+  // Versions of the followed family refused before `trial`'s first plan, for its record (and
+  // forgets those of earlier trials). Thread-safe; not for the real-time side.
+  std::vector<v1::SkillRefusal> skill_refusals(int trial);
 
  private:
   void run();
@@ -98,7 +105,8 @@ class PlanClient {
   void keep(const v1::SearchPlan& plan) const;
   // A plan this trial runs, for the posterior of its continuations (bayes only).
   void remember_travelled(const v1::SearchPlan& plan);
-  void follow_family();  // between trials: the family's newest version, if it changed
+  // Between trials: the family's newest version, if it changed and this robot may run it.
+  void follow_family(int trial);
   // The posterior after this trial's plans so far, as the continuation's density.
   void add_posterior(const control::PlanRequest& request, v1::PlanOptions* options) const;
 
@@ -114,6 +122,8 @@ class PlanClient {
   std::optional<v1::SearchPlan> last_first_plan_;                  // for reuse_last_plan
   std::unique_ptr<v1::Aggregator::Stub> registry_;
   std::vector<plan::TravelledPath> travelled_;  // this trial's plans (plan client thread)
+  std::mutex refusals_mutex_;
+  std::vector<std::pair<int, v1::SkillRefusal>> refusals_;  // by trial
   std::atomic<int> gave_up_trial_{-1};
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> calls_{0}, failures_{0}, reused_plans_{0};

@@ -6,6 +6,7 @@
 #include "services/base/wall_clock.h"
 #include "services/records/statistics.h"
 #include "services/rpc/call.h"
+#include "services/telemetry/fleet_credentials.h"
 
 namespace seek::aggregate {
 namespace {
@@ -21,6 +22,14 @@ auto from_store(F&& read) {
     throw rpc::UnavailableError(std::string("the trial store cannot be read now (") + e.what() +
                                 "); retry");
   }
+}
+
+// A secure fleet's aggregator signs the skill versions it serves with its own identity.
+std::unique_ptr<telemetry::IdentitySigner> registry_signer(const telemetry::FleetSettings& fleet) {
+  if (!fleet.secure()) return nullptr;
+  const telemetry::FleetCredentials credentials(fleet.credentials);
+  credentials.require_role("aggregator", "seek-aggregator");
+  return std::make_unique<telemetry::IdentitySigner>(credentials);
 }
 
 }  // namespace
@@ -103,7 +112,8 @@ grpc::Status AggregatorService::GetSkill(grpc::ServerContext* context,
       rpc::CallRecord("GetSkill", rpc::CallClass::kStatistics, request->ByteSizeLong()),
       [&](rpc::CallRecord& record) {
         if (request->family().empty()) throw InputError("family", "is missing");
-        auto skill = from_store([&] { return skills_.get(request->family(), request->version()); });
+        auto skill = from_store(
+            [&] { return skills_.get(request->family(), request->version(), unix_seconds()); });
         if (!skill) {
           throw rpc::NotFoundError(
               request->version() == 0
@@ -122,7 +132,7 @@ grpc::Status AggregatorService::GetSkill(grpc::ServerContext* context,
 AggregatorServer::AggregatorServer(const AggregatorOptions& options)
     : metrics_(kAggregatorServiceName),
       store_(open_trial_store(options.database)),
-      skills_(std::make_unique<SkillRegistry>(*store_)),
+      skills_(std::make_unique<SkillRegistry>(*store_, registry_signer(options.listener.fleet))),
       listener_(std::make_unique<FleetListener>(options.listener, *store_, *metrics_.registry())),
       service_(std::make_unique<AggregatorService>(
           *store_, *skills_, *listener_, rpc::CallShell{&metrics_, options.access_list.get()})),

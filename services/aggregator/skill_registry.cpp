@@ -4,6 +4,7 @@
 
 #include "services/base/error.h"
 #include "services/planner/convert/skill_convert.h"
+#include "services/telemetry/skill_signature.h"
 
 namespace seek::aggregate {
 namespace {
@@ -36,6 +37,7 @@ v1::SkillVersion SkillRegistry::publish(const v1::PublishSkillRequest& request, 
   v1::Skill skill = request.skill();
   const learn::Skill checked = convert::from_proto(skill, "skill");
   skill.set_id(checked.id);
+  skill.clear_signature();  // each serving signs it afresh (get)
   const std::string& named = skill.lineage().family();
   if (!request.family().empty() && !named.empty() && request.family() != named) {
     throw InputError("family",
@@ -56,11 +58,17 @@ std::vector<v1::SkillVersion> SkillRegistry::list(const std::string& family) con
   return out;
 }
 
-std::optional<v1::Skill> SkillRegistry::get(const std::string& family,
-                                            std::uint32_t version) const {
+std::optional<v1::Skill> SkillRegistry::get(const std::string& family, std::uint32_t version,
+                                            double now) const {
   const std::optional<StoredSkill> row = store_.skill(family, version);
   if (!row) return std::nullopt;
-  return parsed(*row, store_.name());
+  v1::Skill skill = parsed(*row, store_.name());
+  if (signer_) {
+    telemetry::sign_skill(&skill, row->family, row->version, now, *signer_);
+  } else {
+    skill.clear_signature();  // a signature kept from elsewhere is not this registry's
+  }
+  return skill;
 }
 
 }  // namespace seek::aggregate

@@ -69,6 +69,11 @@ if(SEEK_BUILD_BENCHMARKS)
   add_dependencies(secure_fleet_tests seek-aggregator fleet_load)
 endif()
 
+seek_add_test(signed_skills_tests LABEL process
+  SOURCES signed_skills_test.cpp
+  DEPS seek_test_process seek_test_files seek_records seek_convert seek_proto gRPC::grpc++)
+add_dependencies(signed_skills_tests seek-aggregator seek-agent seek-sim seekctl)
+
 seek_add_test(fault_injection_tests LABEL process
   SOURCES fault_injection_test.cpp
   DEPS seek_test_process seek_agent seek_records seek_proto)

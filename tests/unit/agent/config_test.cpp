@@ -7,9 +7,13 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
+#include "services/telemetry/fleet_credentials.h"
+#include "services/telemetry/skill_signature.h"
+#include "tests/support/fleet_pki.h"
 #include "tests/support/process.h"
 
 namespace seek::agent {
@@ -98,19 +102,22 @@ std::string refused_component(const v1::AgentConfig& c, v1::Skill message) {
 }
 
 TEST(AgentConfig, ASkillThatWouldPressHarderThanTheCellAllowsIsRefusedByComponent) {
-  const v1::AgentConfig c = example();
+  v1::AgentConfig c = example();
   v1::Skill message;
   convert::from_json(testing::read_file(c.skill()), c.skill(), &message);
   EXPECT_EQ(refused_component(c, message), "");
+  c.set_skill_family("peg");  // a version from the registry is named by its family
+  c.set_skill_registry("127.0.0.1:50052");
   v1::Skill pressing = message;
   pressing.mutable_press()->set_search(12);
   pressing.mutable_press()->set_seat(95);  // over the 80 N default
-  EXPECT_EQ(refused_component(c, pressing), "registry : press.seat");
+  EXPECT_EQ(refused_component(c, pressing), "skill_family peg (from the registry): press.seat");
   v1::Skill pushing = message;
   // The first component's fx, after its motion coordinates: a learned 200 N feed-forward.
   const int motion = message.motion_size();
   pushing.mutable_dynamics()->mutable_joint()->mutable_components(0)->set_mean(motion, 200);
-  EXPECT_EQ(refused_component(c, pushing), "registry : dynamics component 0 mean force");
+  EXPECT_EQ(refused_component(c, pushing),
+            "skill_family peg (from the registry): dynamics component 0 mean force");
 }
 
 TEST(AgentConfig, AnEnvelopeBoxThatHoldsNothingIsRefused) {
@@ -183,6 +190,57 @@ TEST(AgentConfig, ToldThePartsSweepWidthAndNoPlannerTheRobotSweepsWithCoverage) 
   EXPECT_EQ(settle(c, &skill).planner_name, "coverage");
   c.mutable_plan()->mutable_tshix();  // a planner named is the planner run
   EXPECT_EQ(settle(c, &skill).planner_name, "tshix");
+}
+
+// In a secure fleet (telemetry.credentials) the robot runs only a skill a registry of the fleet
+// signed, for the family it follows (robot_agent/agent/skill_admission.h).
+TEST(AgentConfig, ASecureFleetsRobotRunsOnlySkillsTheFleetIssued) {
+  const std::string dir =
+      testing::scratch_directory("AgentConfig.SignedSkills." + std::to_string(getpid()));
+  testing::seek_pki("init", dir + "/pki", {"--fleet", "lab"});
+  testing::seek_pki("aggregator", dir + "/pki", {"registry"});
+  testing::seek_pki("robot", dir + "/pki", {"lwr-cell-1"});
+  v1::AgentConfig c = example();
+  c.mutable_telemetry()->set_credentials(dir + "/pki/members/lwr-cell-1");
+  v1::Skill message;
+  convert::from_json(testing::read_file(c.skill()), c.skill(), &message);
+  const auto refusal = [&](const v1::AgentConfig& config) -> std::string {
+    learn::Skill skill;
+    try {
+      settle(config, &skill);
+    } catch (const InputError& e) {
+      return e.where() + " | " + e.detail();
+    }
+    return "";
+  };
+  const auto write = [&](const v1::Skill& skill, const std::string& name) {
+    const std::string path = dir + "/" + name;
+    std::ofstream(path) << convert::to_json(skill);
+    return path;
+  };
+
+  EXPECT_EQ(refusal(c).rfind(c.skill() + ": signature | unsigned: ", 0), 0u) << refusal(c);
+  v1::AgentConfig lab = c;
+  lab.set_allow_unsigned_skills(true);
+  EXPECT_EQ(refusal(lab), "");
+
+  v1::Skill issued = message;
+  telemetry::sign_skill(
+      &issued, "peg", 2, 1.8e9,
+      telemetry::IdentitySigner(telemetry::FleetCredentials(dir + "/pki/members/registry")));
+  c.set_skill(write(issued, "issued.json"));
+  learn::Skill skill;
+  EXPECT_EQ(settle(c, &skill).skill_version, 2u);
+  c.set_skill_family("socket");
+  c.set_skill_registry("127.0.0.1:50052");
+  EXPECT_EQ(refusal(c).rfind(c.skill() + ": signature.family | is 'peg'", 0), 0u) << refusal(c);
+  c.set_skill_family("peg");
+  EXPECT_EQ(refusal(c), "");
+
+  v1::Skill tampered = issued;
+  tampered.mutable_signature()->set_version(3);
+  lab.set_skill(write(tampered, "tampered.json"));  // allowing unsigned skills allows no forgery
+  EXPECT_EQ(refusal(lab).rfind(lab.skill() + ": signature | tampered: ", 0), 0u) << refusal(lab);
 }
 
 }  // namespace

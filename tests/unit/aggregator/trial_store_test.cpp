@@ -273,7 +273,7 @@ TEST_P(EveryStore, TheSkillRegistryNumbersAFamilysVersionsAndPublishesIdempotent
   v1::SkillVersion first, second;
   {
     const auto store = open();
-    SkillRegistry registry(*store);
+    SkillRegistry registry(*store, nullptr);
     v1::PublishSkillRequest request;
     *request.mutable_skill() = example_skill();
     request.set_family("peg");
@@ -298,21 +298,21 @@ TEST_P(EveryStore, TheSkillRegistryNumbersAFamilysVersionsAndPublishesIdempotent
     const auto versions = registry.list("peg");
     ASSERT_EQ(versions.size(), 2u);
     EXPECT_EQ(versions[0].published_at(), 10);
-    EXPECT_EQ(registry.get("peg", 0)->id(), second.skill_id());
-    EXPECT_EQ(registry.get("peg", 1)->id(), first.skill_id());
-    EXPECT_FALSE(registry.get("peg", 3));
-    EXPECT_FALSE(registry.get("socket", 0));
+    EXPECT_EQ(registry.get("peg", 0, 20)->id(), second.skill_id());
+    EXPECT_EQ(registry.get("peg", 1, 20)->id(), first.skill_id());
+    EXPECT_FALSE(registry.get("peg", 3, 20));
+    EXPECT_FALSE(registry.get("socket", 0, 20));
   }
   // Reopened: still there.
   const auto store = open();
-  SkillRegistry reopened(*store);
+  SkillRegistry reopened(*store, nullptr);
   EXPECT_EQ(reopened.list("").size(), 2u);
-  EXPECT_EQ(reopened.get("peg", 0)->id(), second.skill_id());
+  EXPECT_EQ(reopened.get("peg", 0, 20)->id(), second.skill_id());
 }
 
 TEST_P(EveryStore, TheSkillRegistryRefusesASkillWithoutAFamilyOrWithAWrongId) {
   const auto store = open();
-  SkillRegistry registry(*store);
+  SkillRegistry registry(*store, nullptr);
   v1::PublishSkillRequest request;
   *request.mutable_skill() = example_skill();
   EXPECT_THROW(registry.publish(request, 1), InputError);  // no family

@@ -102,6 +102,11 @@ v1::TrialRecord full_record(int trial) {
     t->set_seated(seated);
     for (double v : {0.0031, -0.0012}) t->add_position(v);
   }
+  v1::SkillRefusal* refused = r.add_skill_refusals();
+  refused->set_family("peg");
+  refused->set_version(3);
+  refused->set_skill_id("0123456789abcdef");
+  refused->set_reason("skill: signature: revoked signer: registry's certificate is on the CRL");
   return r;
 }
 

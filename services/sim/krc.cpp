@@ -100,10 +100,13 @@ void KrcController::measure(fri::Measurement* m, std::uint16_t sequence, double 
   Eigen::Matrix<double, 6, 1> tool;
   tool << c * world[0] + sn * world[1], -sn * world[0] + c * world[1], world[2],
       c * world[3] + sn * world[4], -sn * world[3] + c * world[4], world[5];
-  m->estimated_external_wrench = fri::to_wrench(tool);
-  const auto& sent = m->estimated_external_wrench;
-  measured_force_ = std::hypot(static_cast<double>(sent[0]), static_cast<double>(sent[1]),
-                               static_cast<double>(sent[2]));
+  // The truth's force is the contact's, at the wire's precision; the wire carries what the
+  // wrist sensor reads of it (ideal unless a sensor model is set).
+  const auto contact = fri::to_wrench(tool);
+  measured_force_ = std::hypot(static_cast<double>(contact[0]), static_cast<double>(contact[1]),
+                               static_cast<double>(contact[2]));
+  m->estimated_external_wrench =
+      sensor_.model().ideal() ? contact : fri::to_wrench(sensor_.read(tool, period_));
   m->measured_joint_torque = {};
   m->estimated_external_joint_torque = {};
   m->jacobian = {};

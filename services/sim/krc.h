@@ -25,6 +25,7 @@
 #include "services/fri/link_statistics.h"
 #include "services/fri/packets.h"
 #include "services/sim/cell.h"
+#include "services/sim/wrist_sensor.h"
 
 namespace seek::sim {
 
@@ -88,6 +89,9 @@ class KrcController {
   // Monitor mode: the settled tool rests exactly still (SimulationCell::rest) until friStart
   // or until this is cleared; the robot program sets it while it offers a trial.
   void set_resting(bool resting) { resting_ = resting; }
+  // The wrist sensor whose reading the measurement carries (ideal unless set; before the link
+  // starts).
+  void set_wrist_sensor(WristSensor sensor) { sensor_ = std::move(sensor); }
   // A force on the tool from outside the controller (a teacher's hand), world axes.
   void set_external_force(const ToolVector& force) { external_force_ = force; }
   fri::State state() const { return state_; }
@@ -100,7 +104,8 @@ class KrcController {
   // Seconds the link has been at least OK without a break.
   double good_link_time() const { return good_link_time_; }
   const fri::LinkSummary& link() const { return link_summary_; }
-  // |force| of the last measurement sent, as the remote received it (float32).
+  // |contact force| of the last measurement at the wire's float32 precision: what an ideal
+  // sensor sends (the truth's peak force; the wire carries the wrist sensor's reading).
   double measured_force() const { return measured_force_; }
   SimulationCell& cell() { return cell_; }
   double period() const { return period_; }
@@ -126,6 +131,7 @@ class KrcController {
   ToolVector hold_integral_ = ToolVector::Zero();  // monitor mode: the hold's integral force
   bool resting_ = false;
   ToolVector external_force_ = ToolVector::Zero();
+  WristSensor sensor_;
   ToolVector commanded_ = ToolVector::Zero();       // the commanded pose (cmdCartPos)
   ToolVector commanded_step_ = ToolVector::Zero();  // its change over the last answered period
   double missing_time_ = 0;                         // s of answers missing in a row

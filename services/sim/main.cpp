@@ -100,6 +100,8 @@ struct SimOptions {
   bool quiet = false, realtime_priority = false;
   std::vector<double> hole_xy, start_centre, teacher_starts;
   std::vector<double> catch_directions, catch_forces, catch_stiffnesses;
+  std::vector<double> sensor_bias, sensor_drift;
+  seek::sim::WristSensorModel sensor;
   std::vector<std::string> fault_texts;
   std::vector<seek::sim::FaultSpec> faults;
   std::string stop_below = "bad", catch_map_output;
@@ -169,6 +171,26 @@ void add_link_options(CLI::App& app, SimOptions& o) {
       ->capture_default_str()
       ->group(link_group);
   app.add_flag("-q,--quiet", o.quiet, "No progress lines");
+
+  const std::string sensor_group = "Wrist sensor (ideal unless set; services/sim/README.md)";
+  app.add_option("--tool-load", o.sensor.tool_mass,
+                 "kg of tool below the sensor (KUKA's tool load): its weight is read until tared")
+      ->check(CLI::Range(0.0, 10.0))
+      ->group(sensor_group);
+  app.add_option("--sensor-bias", o.sensor_bias,
+                 "The reading's offset of the zero, fx,fy,fz N in the sensor's frame")
+      ->delimiter(',')
+      ->expected(3)
+      ->group(sensor_group);
+  app.add_option("--sensor-drift", o.sensor_drift,
+                 "The zero's drift since the campaign began, fx,fy,fz N/s in the sensor's frame")
+      ->delimiter(',')
+      ->expected(3)
+      ->group(sensor_group);
+  app.add_option("--sensor-noise", o.sensor.noise,
+                 "Std of each force component per sample, N (an ATI Mini45 SI-145-5: 0.07)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->group(sensor_group);
 }
 
 void add_scene_options(CLI::App& app, SimOptions& o) {
@@ -547,6 +569,10 @@ int run_controller(SimOptions& o, const seek::sim::Scene& scene, seek::sim::Simu
   o.campaign.campaign_id =
       static_cast<std::int32_t>(o.campaign_id >= 0 ? o.campaign_id : std::time(nullptr));
   seek::sim::KrcController krc(cell, o.period, {}, o.link);
+  if (o.sensor_bias.size() == 3) o.sensor.bias = Eigen::Vector3d(o.sensor_bias.data());
+  if (o.sensor_drift.size() == 3) o.sensor.drift = Eigen::Vector3d(o.sensor_drift.data());
+  // Its own stream of the campaign seed: the noise does not move the starts' draws.
+  krc.set_wrist_sensor(seek::sim::WristSensor(o.sensor, o.campaign.seed ^ 0x5e115011ULL));
   seek::sim::RobotProgram program(scene, o.campaign);
   std::ofstream truth;
   if (!o.output.empty()) truth.open(o.output + "/truth.jsonl", std::ios::app);

@@ -90,8 +90,15 @@ seek_teach() {
   local sim=$!
   seek_children+=($sim)
   "$seek_bin/seek-agent" --record "$folder" --fri-listen "127.0.0.1:$port" --robot-id teacher \
-    --journal "$folder/teaching.journal" >"$seek_logs/$name-agent.log" 2>&1 || seek_fail "seek-agent (recording $name) failed"
-  wait "$sim" || seek_fail "seek-sim (teaching $name) failed"
+    --journal "$folder/teaching.journal" >"$seek_logs/$name-agent.log" 2>&1 &
+  local agent=$!
+  seek_children+=($agent)
+  # A simulator that fails leaves the agent waiting for a controller: stop it, and say why.
+  wait "$sim" || {
+    kill "$agent" 2>/dev/null
+    seek_fail "seek-sim (teaching $name) failed: $(tail -1 "$seek_logs/$name-sim.log")"
+  }
+  wait "$agent" || seek_fail "seek-agent (recording $name) failed (see $seek_logs/$name-agent.log)"
   ls "$folder"/*.csv >/dev/null 2>&1 || seek_fail "no demonstration was recorded for $name"
 }
 

@@ -272,6 +272,19 @@ void Agent::handle(const AgentEvent& event) {
     for (v1::SkillRefusal& refusal : plans_->skill_refusals(e.trial))
       *r->add_skill_refusals() = std::move(refusal);
   }
+  if (e.tared)
+    for (double v : e.tare) r->add_tare(v);
+  if (e.refusal.plan >= 0) {
+    v1::PlanRefusal* refused = r->mutable_plan_refusal();
+    refused->set_plan(static_cast<std::uint32_t>(e.refusal.plan));
+    refused->set_waypoint(static_cast<std::uint32_t>(e.refusal.waypoint));
+    refused->set_limit(control::config_key(e.refusal.limit));
+    refused->set_value(e.refusal.value);
+    refused->set_bound(e.refusal.bound);
+    spdlog::warn("trial {}: plan {} refused before it ran: waypoint {} at {:.4f} is past {} {:.4f}",
+                 id, e.refusal.plan, e.refusal.waypoint, e.refusal.value,
+                 control::config_key(e.refusal.limit), e.refusal.bound);
+  }
   r->set_reflex_triggers(static_cast<std::uint32_t>(e.triggers));
   for (int i = 0; i < std::min(e.triggers, control::kMaxRecordedTriggers); ++i) {
     const control::ReflexTrigger& t = e.trigger[static_cast<std::size_t>(i)];

@@ -187,6 +187,15 @@ control::TrialSettings trial_of(const v1::AgentConfig& c) {
   s.reflex.press_force = r.press_force();
   s.reflex.seat_time = r.seat_time();
   s.envelope = envelope_of(c.envelope());
+  s.tare.enabled = !c.tare().disabled();
+  s.tare.window = c.tare().window();
+  s.tare.max_noise = c.tare().max_noise();
+  s.tare.patience = c.tare().patience();
+  if (s.tare.enabled && s.tare.patience < s.tare.window) {
+    throw InputError("tare.patience", "must be at least tare.window (" +
+                                          std::to_string(s.tare.window) +
+                                          " s): the first window would already be too late");
+  }
   return s;
 }
 

@@ -30,13 +30,14 @@ std::vector<AgentOption> make_table() {
   const control::TrialSettings trial;
   const control::ReflexSettings reflex;
   const control::SafetyEnvelope envelope;
+  const control::TareSettings tare;
   const PlanClientOptions client;
   const TelemetrySettings telemetry;
   const double last_core = static_cast<double>(sysconf(_SC_NPROCESSORS_ONLN) - 1);
   const std::string connection = "Robot and planner", plan = "Planning", search = "Controller",
                     trials = "Trial", seat = "Hole-found reflex", records = "Records",
                     fleet = "Fleet telemetry (Cyclone DDS)", learning = "Fleet learning",
-                    fri = "FRI thread", safety = "Safety envelope";
+                    fri = "FRI thread", safety = "Safety envelope", sensor = "Wrist sensor";
   const auto row = [](std::string key, std::string flag, std::string group, std::string help) {
     AgentOption o;
     o.key = std::move(key);
@@ -170,6 +171,20 @@ std::vector<AgentOption> make_table() {
              "search's"),
       number("reflex.seat_time", "--seat-time", seat, "To seat before the plan resumes",
              reflex.seat_time, 0.05, 10, "s"),
+
+      toggle("tare.disabled", "--no-tare", sensor,
+             "Do not tare the force/torque reading before each trial's touch (a sensor whose "
+             "driver tares it)"),
+      number("tare.window", "--tare-window", sensor,
+             "Averaged with the robot still in free space: the sensor's offset", tare.window, 0.02,
+             2, "s"),
+      number("tare.max_noise", "--tare-max-noise", sensor,
+             "Largest standard deviation of a force component over the window: steady enough to "
+             "tare",
+             tare.max_noise, 0.01, 10, "N"),
+      number("tare.patience", "--tare-patience", sensor,
+             "Of windows before a trial whose reading never holds steady ends (sensor fault)",
+             tare.patience, 0.05, 60, "s"),
 
       number("envelope.max_tool_speed", "--max-tool-speed", safety,
              "Of the measured tool, low-passed over 5 ms: faster ends the trial (a pose that "

@@ -1,7 +1,5 @@
 #include "robot_agent/control/trajectory.h"
 
-#include <algorithm>
-
 #include "services/base/error.h"
 
 namespace seek::control {

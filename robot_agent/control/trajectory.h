@@ -25,6 +25,9 @@ struct ExecutablePlan {
   Eigen::Index size() const { return t_.size(); }
   bool pressing() const { return pressing_; }
   ToolVector end_pose() const { return pose_.row(pose_.rows() - 1).transpose(); }
+  // Waypoint i: its pose (search frame) and time.
+  ToolVector waypoint(Eigen::Index i) const { return pose_.row(i).transpose(); }
+  double time(Eigen::Index i) const { return t_[i]; }
 
   // Identity of the plan, for records (fixed size: readable in the real-time thread).
   std::array<char, 40> plan_id{};

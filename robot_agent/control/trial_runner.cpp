@@ -11,6 +11,24 @@ constexpr double kRotationLength = 0.01;  // m per rad in the path covered
 
 }  // namespace
 
+const char* config_key(EnvelopeLimit limit) {
+  switch (limit) {
+    case EnvelopeLimit::kXMin:
+      return "envelope.x_min";
+    case EnvelopeLimit::kXMax:
+      return "envelope.x_max";
+    case EnvelopeLimit::kYMin:
+      return "envelope.y_min";
+    case EnvelopeLimit::kYMax:
+      return "envelope.y_max";
+    case EnvelopeLimit::kToolSpeed:
+      return "envelope.max_tool_speed";
+    case EnvelopeLimit::kNone:
+      break;
+  }
+  return "";
+}
+
 const char* to_string(Phase phase) {
   switch (phase) {
     case Phase::kIdle:
@@ -19,6 +37,8 @@ const char* to_string(Phase phase) {
       return "awaiting plan";
     case Phase::kReady:
       return "ready";
+    case Phase::kTaring:
+      return "taring";
     case Phase::kTouching:
       return "touching";
     case Phase::kRunning:
@@ -80,6 +100,7 @@ ExecutablePlan* TrialRunner::take_plan(int continuation) {
 void TrialRunner::start_plan(ExecutablePlan* plan) {
   if (plan_) io_.retire_plan(plan_);
   plan_ = plan;
+  plan_checked_ = false;
   cursor_ = 0;
   plan_time_ = 0;
   // The next continuation is asked for now, from this plan's end: it is planned while this one
@@ -152,6 +173,34 @@ bool TrialRunner::leaves_envelope(const RobotState& state, const ToolVector& ste
   return false;
 }
 
+bool TrialRunner::plan_leaves_envelope(const ExecutablePlan& plan) {
+  const SafetyEnvelope& e = settings_.envelope;
+  const auto refuse = [&](Eigen::Index i, EnvelopeLimit limit, double value, double bound) {
+    record_.refusal = {record_.plans - 1, i, limit, value, bound};
+    finish(limit == EnvelopeLimit::kToolSpeed ? fri::TrialOutcome::kSpeedLimit
+                                              : fri::TrialOutcome::kOutsideWorkspace,
+           true);
+    return true;
+  };
+  ToolVector previous = plan.waypoint(0);
+  for (Eigen::Index i = 0; i < plan.size(); ++i) {
+    const ToolVector search = plan.waypoint(i);
+    const ToolVector base = controller_.to_base(search);
+    if (base[0] < e.box_min[0]) return refuse(i, EnvelopeLimit::kXMin, base[0], e.box_min[0]);
+    if (base[0] > e.box_max[0]) return refuse(i, EnvelopeLimit::kXMax, base[0], e.box_max[0]);
+    if (base[1] < e.box_min[1]) return refuse(i, EnvelopeLimit::kYMin, base[1], e.box_min[1]);
+    if (base[1] > e.box_max[1]) return refuse(i, EnvelopeLimit::kYMax, base[1], e.box_max[1]);
+    if (i > 0) {
+      const double dt = plan.time(i) - plan.time(i - 1);
+      const double speed = (search.head<2>() - previous.head<2>()).norm() / dt;
+      if (speed > e.max_tool_speed)
+        return refuse(i, EnvelopeLimit::kToolSpeed, speed, e.max_tool_speed);
+    }
+    previous = search;
+  }
+  return false;
+}
+
 bool TrialRunner::watch(const RobotState& state, double dt) {
   const ToolVector step = state.pose - last_pose_;
   if (state.fri_state == fri::State::kCommand && leaves_envelope(state, step, dt)) return true;
@@ -169,6 +218,9 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
     finish(link ? fri::TrialOutcome::kLinkQuality : fri::TrialOutcome::kControllerFault, false);
     return true;
   }
+  // Taring, the robot holds still in free space and the reading is not yet tared: the force
+  // and deviation monitors start with the touch.
+  if (phase_ == Phase::kTaring) return trial_time_ > settings_.trial_timeout;
   // Success: seated to the depth below the surface found at the start, and stayed there.
   const bool seated =
       phase_ != Phase::kTouching && contact_z_ - state.pose[2] >= settings_.success_depth;
@@ -342,13 +394,57 @@ TrialRunner::Answer TrialRunner::ready(const RobotState& state) {
     unchanged_wrench_ = state.wrench;
     unchanged_since_ = state.pose.head<3>();
     next_recording_ = 0;
-    phase_ = settings_.recording ? Phase::kRecording : Phase::kTouching;
+    tare_.setZero();
+    tare_sum_.setZero();
+    tare_squares_.setZero();
+    tare_samples_ = 0;
+    tare_from_ = state.pose.head<3>();
+    tare_window_time_ = 0;
+    phase_ = settings_.recording      ? Phase::kRecording
+             : settings_.tare.enabled ? Phase::kTaring
+                                      : Phase::kTouching;
     phase_time_ = 0;
   } else if (stop_requested_) {
     outcome_ = fri::TrialOutcome::kStopped;
     phase_ = Phase::kFinishing;
   }
   return hold(state, fri::RemoteState::kReady);
+}
+
+TrialRunner::Answer TrialRunner::taring(const RobotState& state) {
+  const TareSettings& tare = settings_.tare;
+  Answer held = hold(state, fri::RemoteState::kRunning);
+  held.command.setpoint = controller_.origin();  // still, where command mode began
+  tare_sum_ += state.wrench;
+  tare_squares_ += state.wrench.cwiseProduct(state.wrench);
+  ++tare_samples_;
+  tare_window_time_ = phase_time_;
+  if (tare_window_time_ < tare.window) return held;
+  const double n = tare_samples_;
+  const ToolVector mean = tare_sum_ / n;
+  const double noise = std::sqrt(std::max(
+      0.0, (tare_squares_.head<3>() / n - mean.head<3>().cwiseProduct(mean.head<3>())).maxCoeff()));
+  const bool still = (state.pose.head<3>() - tare_from_).norm() <= tare.max_motion;
+  if (noise <= tare.max_noise && still) {
+    // The offset in the sensor's frame: the reading arrives in base axes, turned by rz.
+    const double c = std::cos(state.pose[3]), sn = std::sin(state.pose[3]);
+    tare_ << c * mean[0] + sn * mean[1], -sn * mean[0] + c * mean[1], mean[2], mean[3];
+    record_.tared = true;
+    record_.tare = tare_;
+    force_.reset();  // the untared readings of the window are not the trial's force
+    record_.max_force = 0;
+    phase_ = Phase::kTouching;
+    phase_time_ = 0;
+  } else if (trial_time_ >= tare.patience) {
+    finish(fri::TrialOutcome::kSensorFault, true);
+  } else {  // not steady yet: another window
+    tare_sum_.setZero();
+    tare_squares_.setZero();
+    tare_samples_ = 0;
+    tare_from_ = state.pose.head<3>();
+    phase_time_ = 0;
+  }
+  return held;
 }
 
 TrialRunner::Answer TrialRunner::searching(const RobotState& state, double dt) {
@@ -358,6 +454,8 @@ TrialRunner::Answer TrialRunner::searching(const RobotState& state, double dt) {
     return {last_command_, fri::RemoteState::kRunning};
   }
   switch (phase_) {
+    case Phase::kTaring:
+      return taring(state);
     case Phase::kTouching:
       return {touching_command(state), fri::RemoteState::kRunning};
     case Phase::kContinuing:
@@ -374,6 +472,10 @@ TrialRunner::Answer TrialRunner::searching(const RobotState& state, double dt) {
 }
 
 TrialRunner::Answer TrialRunner::running(double dt) {
+  if (!plan_checked_) {  // the search frame is set: where the plan would take the tool is known
+    plan_checked_ = true;
+    if (plan_leaves_envelope(*plan_)) return {last_command_, fri::RemoteState::kRunning};
+  }
   const ImpedanceCommand command = running_command(dt);
   if (plan_time_ > plan_->duration() + settings_.plan_end_settle) {
     if (continuations_ < settings_.max_continuations) {
@@ -458,6 +560,7 @@ TrialRunner::Answer TrialRunner::answer(const RobotState& state, double dt) {
       return awaiting_plan(state);
     case Phase::kReady:
       return ready(state);
+    case Phase::kTaring:
     case Phase::kTouching:
     case Phase::kRunning:
     case Phase::kSeating:
@@ -473,8 +576,15 @@ TrialRunner::Answer TrialRunner::answer(const RobotState& state, double dt) {
   return hold(state, fri::RemoteState::kIdle);
 }
 
-CycleAnswer TrialRunner::cycle(const RobotState& state, double dt) {
+CycleAnswer TrialRunner::cycle(const RobotState& measured, double dt) {
   phase_time_ += dt;
+  // Every reading of a trial is tared (zero until its tare is taken).
+  RobotState state = measured;
+  const double c = std::cos(measured.pose[3]), sn = std::sin(measured.pose[3]);
+  state.wrench[0] -= c * tare_[0] - sn * tare_[1];
+  state.wrench[1] -= sn * tare_[0] + c * tare_[1];
+  state.wrench[2] -= tare_[2];
+  state.wrench[3] -= tare_[3];
   const bool commanding = state.fri_state == fri::State::kCommand;
   if (commanding) {
     wrench_sum_ += state.wrench;
@@ -483,15 +593,16 @@ CycleAnswer TrialRunner::cycle(const RobotState& state, double dt) {
     // limit watches the same low-passed force. A sample weighs one sample period, also after
     // samples the link lost: stretched over the gap, one reading of a contact's chatter would
     // stand for all of them (and, after a 20-period gap, raise the peak by 15 N).
-    if (outcome_pending_ && phase_ != Phase::kRecording) {
+    if (outcome_pending_ && phase_ != Phase::kRecording && phase_ != Phase::kTaring) {
       force_.add(state.wrench.head<3>().norm(), state.sample_period > 0 ? state.sample_period : dt);
       record_.max_force = force_.peak();
     }
   }
   Answer a = answer(state, dt);
 
-  const bool in_search = phase_ == Phase::kTouching || phase_ == Phase::kRunning ||
-                         phase_ == Phase::kSeating || phase_ == Phase::kContinuing;
+  const bool in_search = phase_ == Phase::kTaring || phase_ == Phase::kTouching ||
+                         phase_ == Phase::kRunning || phase_ == Phase::kSeating ||
+                         phase_ == Phase::kContinuing;
   // The rate limit counts from the setpoint the controller holds, not the last one sent: after
   // answers it missed (bridged by holding or extrapolating) the two differ, and a step from the
   // agent's own would be a jump to the controller.

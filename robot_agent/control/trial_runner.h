@@ -5,6 +5,10 @@
 //                record the start, ask for a plan               -> awaiting plan
 //   awaiting     the robot holds; the plan arrives (or the planner gives up)    -> ready
 //   ready        remote kReady(n); mirroring until the controller enters command mode
+//   taring       the robot holds still in free space; the wrist sensor's mean reading over the
+//                tare window is its offset (the tool's weight, the zero's drift), subtracted
+//                from every reading of the trial; no steady window within the patience ends
+//                the trial before any motion (kSensorFault)                      -> touching
 //   touching     the setpoint descends until the surface pushes back: the contact height, from
 //                which the press (a setpoint below it) and success are measured; no surface
 //                within the touch travel ends the trial (kNoContact); a surface deeper than the
@@ -82,6 +86,30 @@ struct SafetyEnvelope {
   static constexpr double kSpeedTimeConstant = 0.005;  // s: above contact chatter
 };
 
+// Taring the wrist sensor (ATI's "bias": with the tool still and in free space) before each
+// trial's touch. The offset is kept in the sensor's frame, so it turns with the tool about z as
+// a sensor's own offset does.
+struct TareSettings {
+  bool enabled = true;
+  double window = 0.1;         // s averaged (100 samples at 1 kHz: the noise mean's std / 10)
+  double max_noise = 0.5;      // N, std of each force component over the window: steady
+  double max_motion = 0.0002;  // m the tool may move during the window: still
+  double patience = 2.0;       // s of windows before the trial ends unsteady
+};
+
+// The limit of the envelope a plan would cross, and its configuration key ("envelope.x_max").
+enum class EnvelopeLimit { kNone, kXMin, kXMax, kYMin, kYMax, kToolSpeed };
+const char* config_key(EnvelopeLimit limit);
+
+// A plan refused before the tool moved along it: its first waypoint outside the envelope.
+struct PlanRefusal {
+  int plan = -1;  // which of the trial's plans (0: the first); -1: none refused
+  Eigen::Index waypoint = 0;
+  EnvelopeLimit limit = EnvelopeLimit::kNone;
+  double value = 0;  // the waypoint's coordinate (m, base frame) or the speed to it (m/s)
+  double bound = 0;  // the limit's
+};
+
 struct TrialSettings {
   // m along the insertion axis (-z) below the contact height: seated (the engagement depth)
   double success_depth = 0.010;
@@ -106,12 +134,14 @@ struct TrialSettings {
   bool trace = false;  // trace every trial: samples out, each before the trial's outcome
   ReflexSettings reflex;
   SafetyEnvelope envelope;
+  TareSettings tare;
 };
 
 enum class Phase {
   kIdle,
   kAwaitingPlan,
   kReady,
+  kTaring,
   kTouching,
   kRunning,
   kSeating,
@@ -157,6 +187,10 @@ struct TrialEvent {
   // The hole-found reflex: how often it triggered, and the first kMaxRecordedTriggers.
   int triggers = 0;
   std::array<ReflexTrigger, kMaxRecordedTriggers> trigger{};
+  // The wrist sensor's offset the tare subtracted: fx, fy, fz (N), tz (Nm), sensor frame.
+  bool tared = false;
+  ToolVector tare = ToolVector::Zero();
+  PlanRefusal refusal;
 };
 
 struct RecordingSample {
@@ -225,6 +259,7 @@ class TrialRunner {
   Answer idle(const RobotState& state);                  // waiting for the program to offer a trial
   Answer awaiting_plan(const RobotState& state);         // the trial's first plan
   Answer ready(const RobotState& state);                 // until the controller is in command mode
+  Answer taring(const RobotState& state);                // holding still: the sensor's offset
   Answer searching(const RobotState& state, double dt);  // touch, run, seat or continue
   Answer running(double dt);                             // along the plan
   Answer continuing();                                   // holding for the next plan
@@ -240,6 +275,9 @@ class TrialRunner {
   bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
   // true: the trial ends (set). `step`: the measured pose's change since the last cycle.
   bool leaves_envelope(const RobotState& state, const ToolVector& step, double dt);
+  // Before the tool moves along a plan: its waypoints against the workspace box and the tool
+  // speed limit, once (a scan of the waypoints, no allocation). true: refused, the trial ends.
+  bool plan_leaves_envelope(const ExecutablePlan& plan);
   void emit_outcome();
   ImpedanceCommand running_command(double dt);
   ImpedanceCommand touching_command(const RobotState& state);
@@ -261,6 +299,7 @@ class TrialRunner {
   int interrupted_trial_ = 0;  // 0: none
   std::int32_t interrupted_campaign_ = 0;
   ExecutablePlan* plan_ = nullptr;
+  bool plan_checked_ = false;  // against the envelope, once the search frame is known
   Eigen::Index cursor_ = 0;
   double plan_time_ = 0;   // s into the current plan
   double trial_time_ = 0;  // s in command mode
@@ -287,6 +326,12 @@ class TrialRunner {
   double next_recording_ = 0;
   ToolVector wrench_sum_ = ToolVector::Zero();
   int wrench_count_ = 0;
+  // The tare: this trial's offset (sensor frame) and the window being averaged.
+  ToolVector tare_ = ToolVector::Zero();
+  ToolVector tare_sum_ = ToolVector::Zero(), tare_squares_ = ToolVector::Zero();
+  int tare_samples_ = 0;
+  Eigen::Vector3d tare_from_ = Eigen::Vector3d::Zero();  // where the window began
+  double tare_window_time_ = 0;
 };
 
 }  // namespace seek::control

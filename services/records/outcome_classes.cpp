@@ -63,14 +63,19 @@ const char* operator_advice(fri::TrialOutcome outcome) {
              "stopped (its log, or the system's).";
     case fri::TrialOutcome::kSpeedLimit:
       return "The measured tool moved faster than envelope.max_tool_speed, or its measured pose "
-             "jumped: check the robot's kinematics and encoders, and what hit the tool.";
+             "jumped: check the robot's kinematics and encoders, and what hit the tool. If the "
+             "record has a plan_refusal, a plan asked for more before it ran and nothing moved "
+             "along it: plan slower (the skill's speed) or raise the limit if the cell allows.";
     case fri::TrialOutcome::kOutsideWorkspace:
-      return "The measured tool left the cell's workspace box (envelope.*_min, *_max): check "
-             "the box against the fixture, and the plan (seekctl plot plan).";
+      return "The measured tool left the cell's workspace box (envelope.*_min, *_max), or a "
+             "plan would have (the record's plan_refusal names its first waypoint past the "
+             "limit; nothing moved along it): check the box against the fixture, and the plan "
+             "(seekctl plot plan).";
     case fri::TrialOutcome::kSensorFault:
-      return "The force/torque reading stopped changing while the tool slid in contact: a frozen "
-             "sensor, blind to the force limit. Check the sensor's cable and its driver before "
-             "any further contact.";
+      return "The force/torque reading stopped changing while the tool slid in contact (a frozen "
+             "sensor, blind to the force limit), or would not hold steady for the tare before "
+             "the touch (tare.max_noise: vibration, a loose cable, a tool still swinging). Check "
+             "the sensor's cable and its driver before any further contact.";
     case fri::TrialOutcome::kNone:
       break;
   }

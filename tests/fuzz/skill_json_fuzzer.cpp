@@ -36,7 +36,7 @@ Fleet* fleet = nullptr;
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const std::string pki = "/tmp/seek_skill_fuzz_" + std::to_string(getpid());
-  for (const std::string arguments :
+  for (const std::string& arguments :
        {"init " + pki + " --fleet fuzz", "aggregator " + pki + " registry",
         "robot " + pki + " robot-0"}) {
     const std::string command =

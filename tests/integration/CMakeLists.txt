@@ -2,7 +2,7 @@
 
 # The agent's trial runner against the simulated cell, in-process.
 seek_add_test(control_loop_tests LABEL integration
-  SOURCES control_loop_test.cpp safety_envelope_test.cpp
+  SOURCES control_loop_test.cpp safety_envelope_test.cpp wrist_sensor_test.cpp
   DEPS seek_test_control_loop seek_control)
 
 # Its own binary: the allocation guard replaces the global allocation functions.

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
+
 #include "robot_agent/control/trial_runner.h"
 #include "services/sim/krc.h"
 #include "tests/support/control_loop.h"
@@ -115,13 +118,70 @@ TEST(SafetyEnvelope, AMeasuredPoseThatJumpsEndsTheTrialAtTheSpeedLimit) {
   EXPECT_TRUE(r.ramped_to_monitor);
 }
 
-// The plan would take the tool 12 mm along x; the box allows 5.
-TEST(SafetyEnvelope, LeavingTheWorkspaceBoxEndsTheTrial) {
+// The plan stays 8 mm inside the box, but the measured tool creeps 10 mm/s further along x (a
+// kinematics or calibration fault): leaving the box ends the trial.
+TEST(SafetyEnvelope, TheMeasuredToolLeavingTheWorkspaceBoxEndsTheTrial) {
   TrialSettings settings = one_plan();
-  settings.envelope.box_max.x() = -0.03 + 0.005;
-  const Ending r = run([](RobotState&, const ControlLoop&) {}, settings);
+  settings.envelope.box_max.x() = -0.03 + 0.020;
+  int samples = 0;
+  const Ending r = run(
+      [&](RobotState& s, const ControlLoop& loop) {
+        if (running(loop) || samples > 0) s.pose[0] += 0.010 * 0.001 * ++samples;
+      },
+      settings);
   EXPECT_EQ(r.outcome, fri::TrialOutcome::kOutsideWorkspace);
   EXPECT_TRUE(r.ramped_to_monitor);
+}
+
+struct Refused {
+  fri::TrialOutcome outcome;
+  PlanRefusal refusal;
+  double travel;  // m the tool moved in the plane from where the plan began
+};
+
+Refused refused(std::unique_ptr<ExecutablePlan> plan, const TrialSettings& settings) {
+  ControlLoop loop(away_from_the_hole(), settings);
+  loop.io.offer(plan.get());
+  Eigen::Vector2d from = Eigen::Vector2d::Zero();
+  double travel = 0;
+  bool began = false;
+  loop.sensor = [&](RobotState& s) {
+    if (loop.runner.phase() != Phase::kRunning && !began) return;
+    if (!began) from = s.pose.head<2>();
+    began = true;
+    travel = std::max(travel, (s.pose.head<2>() - from).norm());
+  };
+  EXPECT_TRUE(loop.run_trial(20000));
+  const TrialEvent* e = loop.io.outcome();
+  return {e->outcome, e->refusal, travel};
+}
+
+// The plan would take the tool 12 mm along x; the box allows 5. It is refused before the tool
+// moves along it, naming its first waypoint past envelope.x_max (waypoints every 10 ms over
+// 4 s: 12 mm * i / 400 > 5 mm from i = 167 on).
+TEST(SafetyEnvelope, APlanThatWouldLeaveTheWorkspaceBoxIsRefusedBeforeItRuns) {
+  TrialSettings settings = one_plan();
+  settings.envelope.box_max.x() = -0.03 + 0.005;
+  const Refused r = refused(straight_plan(ToolVector(0.012, 0, 0, 0), 4.0), settings);
+  EXPECT_EQ(r.outcome, fri::TrialOutcome::kOutsideWorkspace);
+  EXPECT_EQ(r.refusal.plan, 0);
+  EXPECT_EQ(r.refusal.limit, EnvelopeLimit::kXMax);
+  EXPECT_STREQ(config_key(r.refusal.limit), "envelope.x_max");
+  EXPECT_EQ(r.refusal.waypoint, 167);
+  EXPECT_DOUBLE_EQ(r.refusal.bound, -0.03 + 0.005);
+  EXPECT_GT(r.refusal.value, r.refusal.bound);
+  EXPECT_LT(r.travel, 0.0005);
+}
+
+// 12 mm in 50 ms is 240 mm/s, past the 200 mm/s the cell allows (T1 allows 250): refused at
+// its first step.
+TEST(SafetyEnvelope, APlanFasterThanTheToolSpeedLimitIsRefusedBeforeItRuns) {
+  const Refused r = refused(straight_plan(ToolVector(0.012, 0, 0, 0), 0.05), one_plan());
+  EXPECT_EQ(r.outcome, fri::TrialOutcome::kSpeedLimit);
+  EXPECT_EQ(r.refusal.limit, EnvelopeLimit::kToolSpeed);
+  EXPECT_EQ(r.refusal.waypoint, 1);
+  EXPECT_NEAR(r.refusal.value, 0.24, 1e-6);
+  EXPECT_LT(r.travel, 0.0005);
 }
 
 }  // namespace

@@ -49,6 +49,7 @@ seek_add_test(fri_tests LABEL unit
 
 seek_add_test(sim_tests LABEL unit
   SOURCES sim/cell_test.cpp sim/krc_test.cpp sim/program_move_test.cpp sim/fault_injection_test.cpp
+          sim/wrist_sensor_test.cpp
   DEPS seek_sim seek_fri seek_learn)
 
 # The control laws alone: no simulator (the loop against the cell is an integration test).

@@ -107,6 +107,13 @@ v1::TrialRecord full_record(int trial) {
   refused->set_version(3);
   refused->set_skill_id("0123456789abcdef");
   refused->set_reason("skill: signature: revoked signer: registry's certificate is on the CRL");
+  for (double v : {0.25, -1.5, -4.75, 0.002}) r.add_tare(v);
+  v1::PlanRefusal* plan_refusal = r.mutable_plan_refusal();
+  plan_refusal->set_plan(1);
+  plan_refusal->set_waypoint(167);
+  plan_refusal->set_limit("envelope.x_max");
+  plan_refusal->set_value(0.3125);
+  plan_refusal->set_bound(0.3);
   return r;
 }
 

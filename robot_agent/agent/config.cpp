@@ -191,6 +191,9 @@ control::TrialSettings trial_of(const v1::AgentConfig& c) {
   s.tare.window = c.tare().window();
   s.tare.max_noise = c.tare().max_noise();
   s.tare.patience = c.tare().patience();
+  const v1::DryRunConfig& d = c.dry_run();
+  s.dry_run = {d.enabled(), d.height(), d.max_speed(), d.contact_force()};
+  if (s.dry_run.enabled) s.max_continuations = 0;  // the trial's first plan, once
   if (s.tare.enabled && s.tare.patience < s.tare.window) {
     throw InputError("tare.patience", "must be at least tare.window (" +
                                           std::to_string(s.tare.window) +

@@ -31,6 +31,7 @@ std::vector<AgentOption> make_table() {
   const control::ReflexSettings reflex;
   const control::SafetyEnvelope envelope;
   const control::TareSettings tare;
+  const control::DryRunSettings dry_run;
   const PlanClientOptions client;
   const TelemetrySettings telemetry;
   const double last_core = static_cast<double>(sysconf(_SC_NPROCESSORS_ONLN) - 1);
@@ -185,6 +186,19 @@ std::vector<AgentOption> make_table() {
       number("tare.patience", "--tare-patience", sensor,
              "Of windows before a trial whose reading never holds steady ends (sensor fault)",
              tare.patience, 0.05, 60, "s"),
+
+      toggle("dry_run.enabled", "--dry-run", safety,
+             "Run each trial's first plan in the air above the touched surface, without "
+             "pressing, slowly, with a person watching: the first motion of a new plan (outcome "
+             "\"dry run\", which no statistic counts)"),
+      number("dry_run.height", "--dry-run-height", safety, "Above the touched surface",
+             dry_run.height, 0.001, 0.1, "m"),
+      number("dry_run.max_speed", "--dry-run-max-speed", safety,
+             "A plan faster is refused before it runs (T1 allows 0.25)", dry_run.max_speed, 0.001,
+             0.25, "m/s"),
+      number("dry_run.contact_force", "--dry-run-contact-force", safety,
+             "In the air: the plan met something, and the dry run ends at the force limit",
+             dry_run.contact_force, 0.5, 20, "N"),
 
       number("envelope.max_tool_speed", "--max-tool-speed", safety,
              "Of the measured tool, low-passed over 5 ms: faster ends the trial (a pose that "

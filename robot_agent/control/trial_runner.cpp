@@ -175,6 +175,9 @@ bool TrialRunner::leaves_envelope(const RobotState& state, const ToolVector& ste
 
 bool TrialRunner::plan_leaves_envelope(const ExecutablePlan& plan) {
   const SafetyEnvelope& e = settings_.envelope;
+  const double max_speed = settings_.dry_run.enabled
+                               ? std::min(e.max_tool_speed, settings_.dry_run.max_speed)
+                               : e.max_tool_speed;
   const auto refuse = [&](Eigen::Index i, EnvelopeLimit limit, double value, double bound) {
     record_.refusal = {record_.plans - 1, i, limit, value, bound};
     finish(limit == EnvelopeLimit::kToolSpeed ? fri::TrialOutcome::kSpeedLimit
@@ -193,8 +196,7 @@ bool TrialRunner::plan_leaves_envelope(const ExecutablePlan& plan) {
     if (i > 0) {
       const double dt = plan.time(i) - plan.time(i - 1);
       const double speed = (search.head<2>() - previous.head<2>()).norm() / dt;
-      if (speed > e.max_tool_speed)
-        return refuse(i, EnvelopeLimit::kToolSpeed, speed, e.max_tool_speed);
+      if (speed > max_speed) return refuse(i, EnvelopeLimit::kToolSpeed, speed, max_speed);
     }
     previous = search;
   }
@@ -227,7 +229,13 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
   deep_time_ = seated ? deep_time_ + dt : 0;
   // Past the engagement depth a force over the limit is the part landing on the bore's bottom:
   // the hole holds it, so that is a success too. The ramp takes the force off at once.
-  const bool over_force = force_.filtered() > settings_.force_limit;
+  // In a dry run's air (lifted clear of the surface), any force is the plan meeting something.
+  const bool in_the_air =
+      settings_.dry_run.enabled && phase_ == Phase::kRunning && lifted_ >= settings_.dry_run.height;
+  const double force_limit = in_the_air
+                                 ? std::min(settings_.force_limit, settings_.dry_run.contact_force)
+                                 : settings_.force_limit;
+  const bool over_force = force_.filtered() > force_limit;
   if (deep_time_ >= settings_.success_hold || (seated && over_force)) {
     succeed(state);
     return true;
@@ -259,9 +267,22 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
 }
 
 ImpedanceCommand TrialRunner::running_command(double dt) {
-  plan_time_ += dt;
+  const DryRunSettings& dry = settings_.dry_run;
+  // A dry run lifts off the surface (at the touch's speed) before the plan moves.
+  const bool lifting = dry.enabled && lifted_ < dry.height;
+  if (lifting) {
+    lifted_ = std::min(dry.height, lifted_ + settings_.touch_speed * dt);
+  } else {
+    plan_time_ += dt;
+  }
   const ExecutablePlan::Sample sample = plan_->sample(plan_time_, cursor_);
-  return controller_.command(sample, plan_->pressing());
+  ImpedanceCommand c = controller_.command(sample, plan_->pressing());
+  if (dry.enabled) {  // held up as stiffly as a hold holds (the press's spring would sag)
+    c.setpoint[2] = contact_z_ + lifted_;
+    c.stiffness[2] = controller_.settings().stiffness_along;
+    c.wrench.setZero();
+  }
+  return c;
 }
 
 ImpedanceCommand TrialRunner::touching_command(const RobotState& state) {
@@ -286,7 +307,7 @@ ImpedanceCommand TrialRunner::touching_command(const RobotState& state) {
 
 bool TrialRunner::reflex_triggers(const RobotState& state) {
   const ReflexSettings& reflex = settings_.reflex;
-  if (!reflex.enabled) return false;
+  if (!reflex.enabled || settings_.dry_run.enabled) return false;
   const double depth = contact_z_ - state.pose[2];
   // Armed again once the tool is back near the surface: a dip it could not seat into does not
   // trigger again while the plan drags it out.
@@ -394,6 +415,7 @@ TrialRunner::Answer TrialRunner::ready(const RobotState& state) {
     unchanged_wrench_ = state.wrench;
     unchanged_since_ = state.pose.head<3>();
     next_recording_ = 0;
+    lifted_ = 0;
     tare_.setZero();
     tare_sum_.setZero();
     tare_squares_.setZero();
@@ -482,7 +504,9 @@ TrialRunner::Answer TrialRunner::running(double dt) {
       ++continuations_;  // asked for when this plan started
       phase_ = Phase::kContinuing;
     } else {
-      finish(fri::TrialOutcome::kPlanExhausted, true);
+      finish(settings_.dry_run.enabled ? fri::TrialOutcome::kDryRun
+                                       : fri::TrialOutcome::kPlanExhausted,
+             true);
     }
   }
   return {command, fri::RemoteState::kRunning};

@@ -14,7 +14,9 @@
 //                within the touch travel ends the trial (kNoContact); a surface deeper than the
 //                success depth below the start is a bore's bottom (the start was over the hole,
 //                which the program places within that depth of the surface)
-//   running      the plan, through SearchController and CommandFilter; monitors:
+//   running      the plan, through SearchController and CommandFilter (a dry run: lifted to
+//                dry_run.height above the contact height first, then the plan in the air, no
+//                press, no feed-forward, no reflex, one plan; a contact ends it); monitors:
 //                success (seated to the engagement depth below the contact height for the hold
 //                time), force (fri::PeakForce's low-pass; past the engagement depth the force
 //                is the part landing on the bore's bottom, a success),
@@ -110,6 +112,17 @@ struct PlanRefusal {
   double bound = 0;  // the limit's
 };
 
+// The dry run of a plan, the first day's first motion (seek-agent --dry-run): after the touch
+// the tool lifts to `height` above the surface and runs the trial's first plan in the air, no
+// press, no feed-forward, no reflex, at most `max_speed` (T1's 250 mm/s), with a person
+// watching. A force above `contact_force` (it met something) ends it as a force limit.
+struct DryRunSettings {
+  bool enabled = false;
+  double height = 0.005;     // m above the touched surface
+  double max_speed = 0.25;   // m/s: a plan faster is refused before it runs
+  double contact_force = 4;  // N: the plan touched something in the air
+};
+
 struct TrialSettings {
   // m along the insertion axis (-z) below the contact height: seated (the engagement depth)
   double success_depth = 0.010;
@@ -135,6 +148,7 @@ struct TrialSettings {
   ReflexSettings reflex;
   SafetyEnvelope envelope;
   TareSettings tare;
+  DryRunSettings dry_run;
 };
 
 enum class Phase {
@@ -300,6 +314,7 @@ class TrialRunner {
   std::int32_t interrupted_campaign_ = 0;
   ExecutablePlan* plan_ = nullptr;
   bool plan_checked_ = false;  // against the envelope, once the search frame is known
+  double lifted_ = 0;          // dry run: m above the contact height so far
   Eigen::Index cursor_ = 0;
   double plan_time_ = 0;   // s into the current plan
   double trial_time_ = 0;  // s in command mode

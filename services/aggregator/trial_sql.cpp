@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "services/base/planner_names.h"
+#include "services/records/outcome_classes.h"
 
 namespace seek::aggregate::sql {
 namespace {
@@ -122,7 +123,7 @@ Query group_totals(const v1::StatsRequest& request) {
               "avg(CASE WHEN success = 1 THEN time_to_success END), sum(reflex_triggers), "
               "sum(reflex_seated) FROM trials",
           {}};
-  add_filter(q, request.filter());
+  add_filter(q, request.filter(), records::statistics_condition());
   q.text += group_by(request.group_by_size());
   // Without keys, an aggregate over no rows is still one row; no trials is no group.
   q.text += " HAVING count(*) > 0";
@@ -133,7 +134,7 @@ Query group_outcomes(const v1::StatsRequest& request) {
   Query q{"SELECT " + key_columns(request) +
               "CASE WHEN outcome = '' THEN 'unknown' ELSE outcome END, count(*) FROM trials",
           {}};
-  add_filter(q, request.filter());
+  add_filter(q, request.filter(), records::statistics_condition());
   q.text += group_by(request.group_by_size(), 1);
   return q;
 }
@@ -141,7 +142,8 @@ Query group_outcomes(const v1::StatsRequest& request) {
 Query value_counts(const v1::StatsRequest& request, const std::string& column,
                    bool successes_only) {
   Query q{"SELECT " + key_columns(request) + column + ", count(*) FROM trials", {}};
-  add_filter(q, request.filter(), successes_only ? "success = 1" : "");
+  add_filter(q, request.filter(),
+             records::statistics_condition() + (successes_only ? " AND success = 1" : ""));
   q.text += group_by(request.group_by_size(), 1);
   return q;
 }

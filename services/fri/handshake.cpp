@@ -66,6 +66,8 @@ const char* to_string(TrialOutcome outcome) {
       return "outside workspace";
     case TrialOutcome::kSensorFault:
       return "sensor fault";
+    case TrialOutcome::kDryRun:
+      return "dry run";
   }
   return "unknown";
 }

@@ -63,8 +63,9 @@ enum class TrialOutcome : std::int32_t {
   kSpeedLimit = 12,        // the measured tool faster than the envelope allows (or a pose jump)
   kOutsideWorkspace = 13,  // the measured tool outside the cell's workspace box
   kSensorFault = 14,       // the force/torque reading frozen while the tool moves in contact
+  kDryRun = 15,            // seek-agent --dry-run: the plan ran in the air as asked (not a search)
 };
-inline constexpr TrialOutcome kLastTrialOutcome = TrialOutcome::kSensorFault;
+inline constexpr TrialOutcome kLastTrialOutcome = TrialOutcome::kDryRun;
 
 const char* to_string(ProgramState state);
 const char* to_string(RemoteState state);

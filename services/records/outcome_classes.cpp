@@ -21,6 +21,7 @@ OutcomeClass outcome_class(fri::TrialOutcome outcome) {
     case fri::TrialOutcome::kSpeedLimit:
     case fri::TrialOutcome::kOutsideWorkspace:
     case fri::TrialOutcome::kSensorFault:
+    case fri::TrialOutcome::kDryRun:
       return OutcomeClass::kEnded;
   }
   return OutcomeClass::kEnded;
@@ -76,6 +77,11 @@ const char* operator_advice(fri::TrialOutcome outcome) {
              "sensor, blind to the force limit), or would not hold steady for the tare before "
              "the touch (tare.max_noise: vibration, a loose cable, a tool still swinging). Check "
              "the sensor's cable and its driver before any further contact.";
+    case fri::TrialOutcome::kDryRun:
+      return "The plan ran dry_run.height above the touched surface, without pressing, at the "
+             "dry run's speed limit, and ended (seek-agent --dry-run). Not a search: no "
+             "statistic counts it. Next on the first day: a contact trial in T1 at a low force "
+             "limit.";
     case fri::TrialOutcome::kNone:
       break;
   }
@@ -92,6 +98,14 @@ const char* to_string(OutcomeClass c) {
       return "ended";
   }
   return "ended";
+}
+
+bool counts_in_statistics(std::string_view outcome) {
+  return outcome != fri::to_string(fri::TrialOutcome::kDryRun);
+}
+
+std::string statistics_condition() {
+  return std::string("outcome <> '") + fri::to_string(fri::TrialOutcome::kDryRun) + "'";
 }
 
 std::vector<fri::TrialOutcome> trial_outcomes() {

@@ -5,6 +5,7 @@
 // does not keep a list of its own.
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -17,6 +18,12 @@ enum class OutcomeClass { kSuccess, kSearchFailure, kEnded };
 OutcomeClass outcome_class(fri::TrialOutcome outcome);
 // "success", "failure", "ended": the dashboard's CSS classes.
 const char* to_string(OutcomeClass c);
+// Whether success statistics count trials with this outcome: all but a dry run, whose plan ran
+// in the air (journalled and listed, not a trial of the search).
+// `outcome` is fri::to_string's name, as records carry it; the SQL condition says the same of a
+// store's `outcome` column.
+bool counts_in_statistics(std::string_view outcome);
+std::string statistics_condition();
 // Every outcome a trial can end with, in the wire's order.
 std::vector<fri::TrialOutcome> trial_outcomes();
 // Every outcome a trial can end with (fri::to_string's names), with its class.

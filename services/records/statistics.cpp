@@ -7,6 +7,7 @@
 
 #include "services/base/error.h"
 #include "services/base/planner_names.h"
+#include "services/records/outcome_classes.h"
 
 namespace seek::records {
 
@@ -182,7 +183,7 @@ v1::StatsReply summarise(const std::vector<v1::TrialRecord>& records,
   std::vector<GroupTotals> groups;
   std::map<std::vector<std::string>, std::size_t> index;
   for (const v1::TrialRecord& r : records) {
-    if (!matches(r, request.filter())) continue;
+    if (!matches(r, request.filter()) || !counts_in_statistics(r.outcome())) continue;
     std::vector<std::string> key;
     for (const std::string& k : request.group_by()) key.push_back(key_value(r, k));
     const auto [it, inserted] = index.try_emplace(key, groups.size());

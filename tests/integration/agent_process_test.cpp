@@ -100,6 +100,33 @@ TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
   EXPECT_THAT(read_file(dir + "/planner.log"), HasSubstr("method=PlanSearch status=OK"));
 }
 
+// The dry run over the real link, with the hole right under the starts: the plan runs in the
+// air, so nothing seats; each trial ends as a dry run, was tared, and seekctl verify finds
+// journal and truth agreeing.
+TEST(AgentProcess, ADryRunRunsThePlanInTheAirAndNothingSeats) {
+  const std::string dir = testing::scratch_directory("AgentProcess.DryRun");
+  const std::string journal = dir + "/journal.jsonl";
+  AgentProcess agent(
+      {"--skill", skill_file(), "--journal", journal, "--samples", "100", "--dry-run"},
+      dir + "/agent.log");
+  Process sim(sim_args(agent.fri_port(), 2, 0.0, 0.0, 0.001, dir + "/sim"), dir + "/sim.log");
+  EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
+  EXPECT_EQ(sim.wait(), 0);
+  const Outcomes o = read_outcomes(journal);
+  ASSERT_EQ(o.records.size(), 2u) << read_file(dir + "/agent.log");
+  for (const v1::TrialRecord& r : o.records) {
+    EXPECT_EQ(r.outcome(), "dry run");
+    EXPECT_FALSE(r.success());
+    EXPECT_EQ(r.plans(), 1u);
+    EXPECT_EQ(r.reflex_triggers(), 0u);
+    EXPECT_EQ(r.tare_size(), 4);
+  }
+  const testing::ProcessResult verified =
+      testing::run_process({testing::binary("seekctl"), "verify", "--journal", journal, "--truth",
+                            dir + "/sim/truth.jsonl"});
+  EXPECT_EQ(verified.exit_code, 0) << verified.err;
+}
+
 // seek-agent asks an mTLS seek-planner for its plans: with its client certificate the trial
 // runs on the planner's plans; without one the planner refuses it and no plan comes.
 TEST(AgentProcess, TheAgentTalksMtlsToThePlanner) {

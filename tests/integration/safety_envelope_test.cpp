@@ -184,5 +184,60 @@ TEST(SafetyEnvelope, APlanFasterThanTheToolSpeedLimitIsRefusedBeforeItRuns) {
   EXPECT_LT(r.travel, 0.0005);
 }
 
+// The dry run: after the touch the tool lifts 5 mm and runs the whole plan in the air, without
+// a press, and the trial ends as a dry run.
+TEST(DryRun, ThePlanRunsInTheAirAboveTheTouchedSurfaceAndEndsAsADryRun) {
+  TrialSettings settings = one_plan();
+  settings.dry_run.enabled = true;
+  ControlLoop loop(away_from_the_hole(), settings);
+  auto plan = straight_plan(ToolVector(0.012, 0, 0, 0), 4.0);
+  loop.io.offer(plan.get());
+  double lowest_moving = 1, from_x = 0, furthest = 0, force = 0;
+  bool began = false;
+  loop.sensor = [&](RobotState& s) {
+    if (loop.runner.phase() != Phase::kRunning) return;
+    if (!began) from_x = s.pose[0];
+    began = true;
+    furthest = std::max(furthest, s.pose[0] - from_x);
+    if (s.pose[0] - from_x > 0.001) {  // along the plan, lifted
+      lowest_moving = std::min(lowest_moving, s.pose[2]);
+      force = std::max(force, s.wrench.head<3>().norm());
+    }
+  };
+  ASSERT_TRUE(loop.run_trial(20000));
+  const TrialEvent* e = loop.io.outcome();
+  EXPECT_EQ(e->outcome, fri::TrialOutcome::kDryRun);
+  // The whole plan ran, and the tool stayed clear: the arm's 3 N of static friction against the
+  // hold's 1500 N/m leaves it up to 2 mm short of a setpoint.
+  EXPECT_GT(furthest, 0.010);
+  EXPECT_GT(lowest_moving - e->contact_height, 0.003);
+  EXPECT_LT(force, 0.5);  // nothing touched in the air
+}
+
+// Something in the plan's way in the air (6 N on the tool once it moves): the dry run ends at
+// the force limit with the ramp.
+TEST(DryRun, AnythingMetInTheAirEndsItAtTheForceLimit) {
+  TrialSettings settings = one_plan();
+  settings.dry_run.enabled = true;
+  int samples = 0;
+  const Ending r = run(
+      [&](RobotState& s, const ControlLoop& loop) {
+        if (running(loop) && ++samples > 2000) s.wrench[0] += 6;
+      },
+      settings);
+  EXPECT_EQ(r.outcome, fri::TrialOutcome::kForceLimit);
+  EXPECT_TRUE(r.ramped_to_monitor);
+}
+
+// A dry run holds plans to its own speed limit too: 12 mm in 0.1 s is 120 mm/s, past 100.
+TEST(DryRun, APlanFasterThanTheDryRunsSpeedIsRefusedBeforeItRuns) {
+  TrialSettings settings = one_plan();
+  settings.dry_run.enabled = true;
+  settings.dry_run.max_speed = 0.1;
+  const Refused r = refused(straight_plan(ToolVector(0.012, 0, 0, 0), 0.1), settings);
+  EXPECT_EQ(r.outcome, fri::TrialOutcome::kSpeedLimit);
+  EXPECT_DOUBLE_EQ(r.refusal.bound, 0.1);
+}
+
 }  // namespace
 }  // namespace seek::control

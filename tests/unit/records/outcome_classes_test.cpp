@@ -16,12 +16,15 @@ TEST(OutcomeClasses, EveryOutcomeIsClassedOnceUnderItsName) {
     EXPECT_NE(name, "unknown");
     EXPECT_TRUE(names.insert(name).second) << name << " twice";
   }
-  EXPECT_EQ(table.size(), 14u);  // kSuccess .. kSensorFault
+  EXPECT_EQ(table.size(), 15u);  // kSuccess .. kDryRun
   EXPECT_EQ(outcome_class(fri::TrialOutcome::kSuccess), OutcomeClass::kSuccess);
   EXPECT_EQ(outcome_class(fri::TrialOutcome::kPlanExhausted), OutcomeClass::kSearchFailure);
   EXPECT_EQ(outcome_class(fri::TrialOutcome::kForceLimit), OutcomeClass::kSearchFailure);
   EXPECT_EQ(outcome_class(fri::TrialOutcome::kLinkQuality), OutcomeClass::kEnded);
   EXPECT_EQ(outcome_class(fri::TrialOutcome::kInterrupted), OutcomeClass::kEnded);
+  EXPECT_EQ(outcome_class(fri::TrialOutcome::kDryRun), OutcomeClass::kEnded);
+  EXPECT_FALSE(counts_in_statistics("dry run"));
+  EXPECT_TRUE(counts_in_statistics("plan exhausted"));
   EXPECT_STREQ(to_string(OutcomeClass::kSearchFailure), "failure");
 }
 

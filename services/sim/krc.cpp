@@ -241,6 +241,7 @@ bool KrcController::fri_start() {
   missing_time_ = 0;
   commanded_step_.setZero();
   command_flags_ = fri::flags::kCartesianImpedance;
+  sensor_.begin_command_mode();
   return true;
 }
 

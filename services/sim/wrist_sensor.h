@@ -8,7 +8,9 @@
 //   - an offset of the zero, in the sensor's frame;
 //   - a drift of that zero, linear in the time since the sensor was powered (the campaign's
 //     start);
-//   - white noise on each force component, seeded: a lockstep campaign stays reproducible.
+//   - white noise on each force component, seeded afresh at each command mode: a lockstep
+//     campaign stays reproducible (the drift does not: it counts the time since power-on,
+//     which in lockstep includes the waits for plans, as long as the planner's wall time).
 // What a tare in free space removes: the weight, the offset and the drift so far. What it cannot:
 // the noise, and the drift after it.
 
@@ -32,14 +34,20 @@ class WristSensor {
   using Wrench = Eigen::Matrix<double, 6, 1>;  // fx fy fz tx ty tz, sensor frame
 
   explicit WristSensor(WristSensorModel model = {}, std::uint64_t seed = 0)
-      : model_(model), random_(seed) {}
+      : model_(model), seed_(seed), random_(seed) {}
   // The reading of the contact wrench `contact` (sensor frame), `dt` s after the last one.
   // Real-time safe: fixed-size maths.
   Wrench read(const Wrench& contact, double dt);
+  // Command mode begins (friStart): the noise restarts from its own seed and the count of
+  // command-mode entries, so each trial reads the same noise however long the monitor-mode
+  // wait before it (a planner's wall time) lasted.
+  void begin_command_mode() { random_ = Random(seed_ + ++command_modes_); }
   const WristSensorModel& model() const { return model_; }
 
  private:
   WristSensorModel model_;
+  std::uint64_t seed_;
+  std::uint64_t command_modes_ = 0;
   Random random_;
   double powered_for_ = 0;  // s
 };

@@ -58,5 +58,19 @@ TEST(WristSensorModel, NoiseHasTheStatedSpreadAndTheSameSeedReadsTheSame) {
   EXPECT_TRUE(differs);
 }
 
+// However many readings the monitor-mode wait before a trial took, the trial reads the same
+// noise: it restarts at each command mode.
+TEST(WristSensorModel, EachCommandModeReadsTheSameNoiseHoweverLongTheWaitBeforeIt) {
+  WristSensorModel model;
+  model.noise = 0.07;
+  WristSensor short_wait(model, 5), long_wait(model, 5);
+  for (int i = 0; i < 10; ++i) short_wait.read(Wrench::Zero(), 0.001);
+  for (int i = 0; i < 5000; ++i) long_wait.read(Wrench::Zero(), 0.001);
+  short_wait.begin_command_mode();
+  long_wait.begin_command_mode();
+  for (int i = 0; i < 100; ++i)
+    EXPECT_EQ(short_wait.read(Wrench::Zero(), 0.001), long_wait.read(Wrench::Zero(), 0.001));
+}
+
 }  // namespace
 }  // namespace seek::sim

@@ -134,7 +134,8 @@ void PlanClient::follow_family(int trial) {
                  skill.lineage.evidence.found_positions, options_.skill.id);
     options_.skill = std::move(skill);
     options_.skill_message = std::move(message);
-    options_.skill_version = version;
+    // The newest signed version seen: an unsigned one (a lab cell's) does not lower the floor.
+    options_.skill_version = std::max(options_.skill_version, version);
   } catch (const InputError& e) {
     spdlog::error("skill family {}: version {} ({}) refused: {}; keeping {}", options_.skill_family,
                   version, message.id(), e.what(), options_.skill.id);

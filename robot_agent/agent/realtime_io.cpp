@@ -7,7 +7,8 @@ namespace {
 
 bool aborted(fri::TrialOutcome o) {
   return o != fri::TrialOutcome::kSuccess && o != fri::TrialOutcome::kPlanExhausted &&
-         o != fri::TrialOutcome::kPlannerUnavailable && o != fri::TrialOutcome::kNone;
+         o != fri::TrialOutcome::kPlannerUnavailable && o != fri::TrialOutcome::kDryRun &&
+         o != fri::TrialOutcome::kNone;
 }
 
 }  // namespace

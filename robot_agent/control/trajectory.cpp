@@ -1,8 +1,42 @@
 #include "robot_agent/control/trajectory.h"
 
+#include <algorithm>
+
 #include "services/base/error.h"
 
 namespace seek::control {
+namespace {
+
+// Andrew's monotone chain over the waypoints' (x, y): the hull's vertices by waypoint index,
+// sorted by index (collinear points left out).
+std::vector<Eigen::Index> planar_hull(const ExecutablePlan::Matrix& pose) {
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(pose.rows()));
+  for (Eigen::Index i = 0; i < pose.rows(); ++i) order[static_cast<std::size_t>(i)] = i;
+  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return pose(a, 0) < pose(b, 0) || (pose(a, 0) == pose(b, 0) && pose(a, 1) < pose(b, 1));
+  });
+  const auto turn = [&](Eigen::Index o, Eigen::Index a, Eigen::Index b) {
+    return (pose(a, 0) - pose(o, 0)) * (pose(b, 1) - pose(o, 1)) -
+           (pose(a, 1) - pose(o, 1)) * (pose(b, 0) - pose(o, 0));
+  };
+  std::vector<Eigen::Index> hull;
+  for (int pass = 0; pass < 2; ++pass) {  // the lower chain, then the upper
+    const std::size_t base = hull.size();
+    for (Eigen::Index p : order) {
+      while (hull.size() >= base + 2 && turn(hull[hull.size() - 2], hull.back(), p) <= 0)
+        hull.pop_back();
+      hull.push_back(p);
+    }
+    hull.pop_back();  // the chain's last point starts the other one
+    std::reverse(order.begin(), order.end());
+  }
+  if (hull.empty()) hull.push_back(0);  // one waypoint, or all in one place
+  std::sort(hull.begin(), hull.end());
+  hull.erase(std::unique(hull.begin(), hull.end()), hull.end());
+  return hull;
+}
+
+}  // namespace
 
 ExecutablePlan::ExecutablePlan(Eigen::VectorXd t, Matrix pose, Matrix wrench, bool pressing)
     : t_(std::move(t)), pose_(std::move(pose)), wrench_(std::move(wrench)), pressing_(pressing) {
@@ -11,6 +45,15 @@ ExecutablePlan::ExecutablePlan(Eigen::VectorXd t, Matrix pose, Matrix wrench, bo
   for (Eigen::Index i = 1; i + 1 < pose_.rows(); ++i) {
     tangent_.row(i) = (pose_.row(i + 1) - pose_.row(i - 1)) / (t_[i + 1] - t_[i - 1]);
   }
+  for (Eigen::Index i = 1; i < pose_.rows(); ++i) {
+    const double speed =
+        (pose_.row(i).head<2>() - pose_.row(i - 1).head<2>()).norm() / (t_[i] - t_[i - 1]);
+    if (speed > max_speed_) {
+      max_speed_ = speed;
+      fastest_waypoint_ = i;
+    }
+  }
+  hull_ = planar_hull(pose_);
 }
 
 ExecutablePlan::Sample ExecutablePlan::sample(double time, Eigen::Index& cursor) const {

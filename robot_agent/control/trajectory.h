@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
+#include <vector>
 
 #include "robot_agent/control/types.h"
 
@@ -28,6 +29,12 @@ struct ExecutablePlan {
   // Waypoint i: its pose (search frame) and time.
   ToolVector waypoint(Eigen::Index i) const { return pose_.row(i).transpose(); }
   double time(Eigen::Index i) const { return t_[i]; }
+  // For the real-time preflight, found at construction: the waypoints on the convex hull of
+  // the planar path, by waypoint index (a turned and shifted path stays inside a box if they
+  // do), and the fastest planar step between waypoints (m/s) with the waypoint it ends at.
+  const std::vector<Eigen::Index>& hull() const { return hull_; }
+  double max_speed() const { return max_speed_; }
+  Eigen::Index fastest_waypoint() const { return fastest_waypoint_; }
 
   // Identity of the plan, for records (fixed size: readable in the real-time thread).
   std::array<char, 40> plan_id{};
@@ -51,6 +58,9 @@ struct ExecutablePlan {
   Matrix tangent_;
   Matrix wrench_;
   bool pressing_;
+  std::vector<Eigen::Index> hull_;
+  double max_speed_ = 0;
+  Eigen::Index fastest_waypoint_ = 0;
 };
 
 }  // namespace seek::control

@@ -185,21 +185,17 @@ bool TrialRunner::plan_leaves_envelope(const ExecutablePlan& plan) {
            true);
     return true;
   };
-  ToolVector previous = plan.waypoint(0);
-  for (Eigen::Index i = 0; i < plan.size(); ++i) {
-    const ToolVector search = plan.waypoint(i);
-    const ToolVector base = controller_.to_base(search);
+  // Bounded work: the plan's hull vertices, not every waypoint (the hull is found off this
+  // thread, when the plan is built); the earliest of them past a limit is named.
+  for (const Eigen::Index i : plan.hull()) {
+    const ToolVector base = controller_.to_base(plan.waypoint(i));
     if (base[0] < e.box_min[0]) return refuse(i, EnvelopeLimit::kXMin, base[0], e.box_min[0]);
     if (base[0] > e.box_max[0]) return refuse(i, EnvelopeLimit::kXMax, base[0], e.box_max[0]);
     if (base[1] < e.box_min[1]) return refuse(i, EnvelopeLimit::kYMin, base[1], e.box_min[1]);
     if (base[1] > e.box_max[1]) return refuse(i, EnvelopeLimit::kYMax, base[1], e.box_max[1]);
-    if (i > 0) {
-      const double dt = plan.time(i) - plan.time(i - 1);
-      const double speed = (search.head<2>() - previous.head<2>()).norm() / dt;
-      if (speed > max_speed) return refuse(i, EnvelopeLimit::kToolSpeed, speed, max_speed);
-    }
-    previous = search;
   }
+  if (plan.max_speed() > max_speed)
+    return refuse(plan.fastest_waypoint(), EnvelopeLimit::kToolSpeed, plan.max_speed(), max_speed);
   return false;
 }
 
@@ -221,11 +217,12 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
     return true;
   }
   // Taring, the robot holds still in free space and the reading is not yet tared: the force
-  // and deviation monitors start with the touch.
-  if (phase_ == Phase::kTaring) return trial_time_ > settings_.trial_timeout;
-  // Success: seated to the depth below the surface found at the start, and stayed there.
-  const bool seated =
-      phase_ != Phase::kTouching && contact_z_ - state.pose[2] >= settings_.success_depth;
+  // and deviation monitors start with the touch (the link, the timeout and a stop do not wait).
+  const bool taring = phase_ == Phase::kTaring;
+  // Success: seated to the depth below the surface found at the start, and stayed there. A dry
+  // run never seats (it runs in the air; a start over the hole is no found hole).
+  const bool seated = !taring && !settings_.dry_run.enabled && phase_ != Phase::kTouching &&
+                      contact_z_ - state.pose[2] >= settings_.success_depth;
   deep_time_ = seated ? deep_time_ + dt : 0;
   // Past the engagement depth a force over the limit is the part landing on the bore's bottom:
   // the hole holds it, so that is a success too. The ramp takes the force off at once.
@@ -235,7 +232,7 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
   const double force_limit = in_the_air
                                  ? std::min(settings_.force_limit, settings_.dry_run.contact_force)
                                  : settings_.force_limit;
-  const bool over_force = force_.filtered() > force_limit;
+  const bool over_force = !taring && force_.filtered() > force_limit;
   if (deep_time_ >= settings_.success_hold || (seated && over_force)) {
     succeed(state);
     return true;
@@ -245,7 +242,7 @@ bool TrialRunner::watch(const RobotState& state, double dt) {
     return true;
   }
   const double deviation = (last_command_.setpoint.head<2>() - state.pose.head<2>()).norm();
-  deviation_time_ = deviation > settings_.deviation_limit ? deviation_time_ + dt : 0;
+  deviation_time_ = !taring && deviation > settings_.deviation_limit ? deviation_time_ + dt : 0;
   if (deviation_time_ > settings_.deviation_time) {
     finish(fri::TrialOutcome::kDeviation, true);
     return true;

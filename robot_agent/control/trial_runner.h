@@ -103,7 +103,8 @@ struct TareSettings {
 enum class EnvelopeLimit { kNone, kXMin, kXMax, kYMin, kYMax, kToolSpeed };
 const char* config_key(EnvelopeLimit limit);
 
-// A plan refused before the tool moved along it: its first waypoint outside the envelope.
+// A plan refused before the tool moved along it: the earliest of its outermost waypoints (its
+// hull's) past the box, or its fastest step past the speed limit.
 struct PlanRefusal {
   int plan = -1;  // which of the trial's plans (0: the first); -1: none refused
   Eigen::Index waypoint = 0;
@@ -289,8 +290,9 @@ class TrialRunner {
   bool watch(const RobotState& state, double dt);  // monitors; true if the trial ended
   // true: the trial ends (set). `step`: the measured pose's change since the last cycle.
   bool leaves_envelope(const RobotState& state, const ToolVector& step, double dt);
-  // Before the tool moves along a plan: its waypoints against the workspace box and the tool
-  // speed limit, once (a scan of the waypoints, no allocation). true: refused, the trial ends.
+  // Before the tool moves along a plan: its hull against the workspace box and its fastest
+  // step against the tool speed limit, once (bounded by the hull, no allocation). true:
+  // refused, the trial ends.
   bool plan_leaves_envelope(const ExecutablePlan& plan);
   void emit_outcome();
   ImpedanceCommand running_command(double dt);

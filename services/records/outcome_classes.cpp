@@ -69,7 +69,7 @@ const char* operator_advice(fri::TrialOutcome outcome) {
              "along it: plan slower (the skill's speed) or raise the limit if the cell allows.";
     case fri::TrialOutcome::kOutsideWorkspace:
       return "The measured tool left the cell's workspace box (envelope.*_min, *_max), or a "
-             "plan would have (the record's plan_refusal names its first waypoint past the "
+             "plan would have (the record's plan_refusal names its outermost waypoint past the "
              "limit; nothing moved along it): check the box against the fixture, and the plan "
              "(seekctl plot plan).";
     case fri::TrialOutcome::kSensorFault:

@@ -52,7 +52,9 @@ std::string SkillCheck::reason() const {
     case Verdict::kNotASigner:
     case Verdict::kWrongRobot:
       return "unknown signer: " + who +
-             " is a member of the fleet but not an aggregator; only a registry may issue skills";
+             "'s certificate does not allow code signing: a robot's or an operator's, or an "
+             "aggregator's made before seek-pki gave aggregators that (reissue it: seek-pki "
+             "aggregator under a new name); only a registry may issue skills";
     case Verdict::kRevoked:
       return "revoked signer: " + who +
              "'s certificate is on the fleet's CRL; get the version again from a registry whose "

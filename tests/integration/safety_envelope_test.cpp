@@ -157,8 +157,8 @@ Refused refused(std::unique_ptr<ExecutablePlan> plan, const TrialSettings& setti
 }
 
 // The plan would take the tool 12 mm along x; the box allows 5. It is refused before the tool
-// moves along it, naming its first waypoint past envelope.x_max (waypoints every 10 ms over
-// 4 s: 12 mm * i / 400 > 5 mm from i = 167 on).
+// moves along it, naming its outermost waypoint past envelope.x_max (waypoints every 10 ms over
+// 4 s: the line's hull is its ends, 0 and 400).
 TEST(SafetyEnvelope, APlanThatWouldLeaveTheWorkspaceBoxIsRefusedBeforeItRuns) {
   TrialSettings settings = one_plan();
   settings.envelope.box_max.x() = -0.03 + 0.005;
@@ -167,19 +167,20 @@ TEST(SafetyEnvelope, APlanThatWouldLeaveTheWorkspaceBoxIsRefusedBeforeItRuns) {
   EXPECT_EQ(r.refusal.plan, 0);
   EXPECT_EQ(r.refusal.limit, EnvelopeLimit::kXMax);
   EXPECT_STREQ(config_key(r.refusal.limit), "envelope.x_max");
-  EXPECT_EQ(r.refusal.waypoint, 167);
+  EXPECT_EQ(r.refusal.waypoint, 400);
   EXPECT_DOUBLE_EQ(r.refusal.bound, -0.03 + 0.005);
   EXPECT_GT(r.refusal.value, r.refusal.bound);
   EXPECT_LT(r.travel, 0.0005);
 }
 
-// 12 mm in 50 ms is 240 mm/s, past the 200 mm/s the cell allows (T1 allows 250): refused at
-// its first step.
+// 12 mm in 50 ms is 240 mm/s, past the 200 mm/s the cell allows (T1 allows 250): refused,
+// naming its fastest step.
 TEST(SafetyEnvelope, APlanFasterThanTheToolSpeedLimitIsRefusedBeforeItRuns) {
   const Refused r = refused(straight_plan(ToolVector(0.012, 0, 0, 0), 0.05), one_plan());
   EXPECT_EQ(r.outcome, fri::TrialOutcome::kSpeedLimit);
   EXPECT_EQ(r.refusal.limit, EnvelopeLimit::kToolSpeed);
-  EXPECT_EQ(r.refusal.waypoint, 1);
+  EXPECT_GE(r.refusal.waypoint, 1);  // every step is as fast (to rounding): one of them
+  EXPECT_LE(r.refusal.waypoint, 5);
   EXPECT_NEAR(r.refusal.value, 0.24, 1e-6);
   EXPECT_LT(r.travel, 0.0005);
 }

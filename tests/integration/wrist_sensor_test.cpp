@@ -122,5 +122,17 @@ TEST(WristSensor, AReadingThatNeverHoldsSteadyEndsTheTrialBeforeAnyMotion) {
   EXPECT_LT(t.lowest, 0.0001);
 }
 
+// A trial timeout shorter than the tare's patience ends an unsteady trial at the timeout,
+// while it is still taring: taring never outlasts the trial.
+TEST(WristSensor, TaringEndsAtTheTrialTimeout) {
+  sim::WristSensorModel model;
+  model.noise = 2.0;
+  TrialSettings settings;
+  settings.trial_timeout = 0.5;
+  const Trial t = run(model, settings);
+  EXPECT_EQ(t.outcome, fri::TrialOutcome::kTimeout);
+  EXPECT_FALSE(t.tared);
+}
+
 }  // namespace
 }  // namespace seek::control

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 namespace seek::control {
 namespace {
 
@@ -14,6 +16,27 @@ ExecutablePlan line(double length, double duration) {
   wrench(0, 0) = 1;
   wrench(1, 0) = 3;
   return ExecutablePlan(t, pose, wrench, false);
+}
+
+// A path round a square with a point inside, an edge's midpoint and a repeated corner: the
+// hull is the four corners, by waypoint index; the fastest step is the 2 cm one.
+TEST(Trajectory, ThePreflightsHullIsTheOutermostWaypointsAndTheFastestStepIsFound) {
+  const double xy[][2] = {{0, 0},        {0.005, 0.005}, {0.01, 0}, {0.01, 0.01},
+                          {0.005, 0.01}, {0, 0.01},      {0, 0.01}, {0.02, 0.01}};
+  const Eigen::Index n = 8;
+  Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0, 7);
+  ExecutablePlan::Matrix pose = ExecutablePlan::Matrix::Zero(n, 4);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    pose(i, 0) = xy[i][0];
+    pose(i, 1) = xy[i][1];
+  }
+  const ExecutablePlan plan(t, pose, ExecutablePlan::Matrix::Zero(n, 4), false);
+  std::vector<Eigen::Index> corners;
+  for (Eigen::Index i : plan.hull()) corners.push_back(i);
+  // (0,0), (0.01,0), (0,0.01) once, (0.02,0.01); (0.01,0.01) lies on the top edge.
+  EXPECT_EQ(corners, (std::vector<Eigen::Index>{0, 2, 5, 7}));
+  EXPECT_NEAR(plan.max_speed(), 0.02, 1e-12);
+  EXPECT_EQ(plan.fastest_waypoint(), 7);
 }
 
 TEST(Trajectory, HermiteBetweenTwoRestingWaypoints) {

@@ -98,7 +98,10 @@ TEST_F(SkillSignature, ARobotsKeyCannotIssueASkill) {
   const SkillCheck check = robot_verifier().verify(signed_by("pki", "robot-1"));
   EXPECT_EQ(check.verdict, Verdict::kNotASigner);
   EXPECT_EQ(check.signer, "robot-1");
-  EXPECT_EQ(check.reason().rfind("unknown signer: robot-1 ", 0), 0u) << check.reason();
+  EXPECT_EQ(
+      check.reason().rfind("unknown signer: robot-1's certificate does not allow code signing", 0),
+      0u)
+      << check.reason();
 }
 
 TEST_F(SkillSignature, AnotherFleetsRegistryIsAnUnknownSigner) {

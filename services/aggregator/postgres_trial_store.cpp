@@ -9,6 +9,7 @@
 
 #include "services/aggregator/trial_sql.h"
 #include "services/base/wall_clock.h"
+#include "services/records/outcome_classes.h"
 #include "services/records/statistics.h"
 
 namespace seek::aggregate {
@@ -146,7 +147,10 @@ void migrate(pqxx::connection& connection, const std::string& store) {
         store, found, PostgresTrialStore::kSchemaVersion));
   }
   // Migration N is applied to a schema at N - 1, in the same transaction as its record.
-  const std::vector<std::string> migrations = {std::string(kSchemaV1) + sql::kIndexes, kSchemaV2};
+  // Version 3: statistics read hourly rollups (trial_sql.h), filled from the stored trials.
+  const std::vector<std::string> migrations = {
+      std::string(kSchemaV1) + sql::kIndexes, kSchemaV2,
+      sql::rollup_tables(sql::Dialect::kPostgres) + sql::rollup_backfill(sql::Dialect::kPostgres)};
   for (int version = found + 1; version <= PostgresTrialStore::kSchemaVersion; ++version) {
     tx.exec(migrations[static_cast<std::size_t>(version - 1)]);
     if (version == 2) fill_reflex_counts(tx);
@@ -229,6 +233,9 @@ std::vector<bool> PostgresTrialStore::insert(const std::vector<v1::TrialRecord>&
       const std::vector<std::string> texts = as_text(values);
       added.push_back(tx.exec_params(statement, pqxx::prepare::make_dynamic_params(texts), record)
                           .affected_rows() == 1);
+      if (!added.back() || !records::counts_in_statistics(r.outcome())) continue;
+      run(tx, {sql::hour_upsert(), sql::hour_upsert_values(r)});
+      for (auto& row : sql::value_upsert_values(r)) run(tx, {sql::value_upsert(), std::move(row)});
     }
     tx.commit();
     return added;
@@ -253,31 +260,28 @@ std::vector<v1::TrialRecord> PostgresTrialStore::select(const v1::TrialFilter& f
 v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const {
   records::validate(request);
   const int keys = request.group_by_size();
-  const sql::Query totals = sql::group_totals(request);
-  const sql::Query outcomes = sql::group_outcomes(request);
-  const sql::Query times = sql::value_counts(request, "time_to_success", true);
-  const sql::Query forces = sql::value_counts(request, "max_force", false);
+  const sql::Query totals = sql::group_outcome_totals(request);
+  const sql::Query times = sql::value_counts(request, sql::Quantity::kTimeToSuccess);
+  const sql::Query forces = sql::value_counts(request, sql::Quantity::kMaxForce);
   sql::GroupCollector groups;
   with_connection([&](pqxx::connection& c) {
     pqxx::read_transaction tx(c);
     for (const pqxx::row& row : run(tx, totals)) {
-      records::GroupTotals& g = groups.group(key_of(row, keys));
-      g.trials = row[keys].as<std::uint32_t>();
-      g.successes = row[keys + 1].as<std::uint32_t>();
-      g.duration_mean = number(row[keys + 2]);
-      g.time_to_success_mean = number(row[keys + 3]);
-      g.reflex_triggers = static_cast<std::uint32_t>(number(row[keys + 4]));
-      g.reflex_seated = static_cast<std::uint32_t>(number(row[keys + 5]));
+      sql::GroupCollector::OutcomeTotals o;
+      o.trials = row[keys + 1].as<std::uint64_t>();
+      o.successes = row[keys + 2].as<std::uint64_t>();
+      o.duration_sum = number(row[keys + 3]);
+      o.time_to_success_sum = number(row[keys + 4]);
+      o.reflex_triggers = row[keys + 5].as<std::uint64_t>();
+      o.reflex_seated = row[keys + 6].as<std::uint64_t>();
+      groups.add_outcome(key_of(row, keys), row[keys].c_str(), o);
     }
-    for (const pqxx::row& row : run(tx, outcomes))
-      groups.group(key_of(row, keys)).outcomes[row[keys].c_str()] =
-          row[keys + 1].as<std::uint32_t>();
-    for (const pqxx::row& row : run(tx, times)) {
-      groups.add_time_to_success(key_of(row, keys), number(row[keys]),
-                                 row[keys + 1].as<std::uint64_t>());
+    for (const auto& [quantity, query] : {std::pair{sql::Quantity::kTimeToSuccess, &times},
+                                          std::pair{sql::Quantity::kMaxForce, &forces}}) {
+      for (const pqxx::row& row : run(tx, *query))
+        groups.add_value(key_of(row, keys), quantity, number(row[keys]),
+                         row[keys + 1].as<std::uint64_t>());
     }
-    for (const pqxx::row& row : run(tx, forces))
-      groups.add_max_force(key_of(row, keys), number(row[keys]), row[keys + 1].as<std::uint64_t>());
     return 0;
   });
   return records::reply_of(request, groups.take());

@@ -23,7 +23,7 @@ namespace seek::aggregate {
 class PostgresTrialStore final : public TrialStore {
  public:
   // 1: trials (with the columns statistics count on), skills, the filters' indexes.
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   // Connects and migrates. Throws std::runtime_error naming the server and what to do.
   explicit PostgresTrialStore(const std::string& uri);

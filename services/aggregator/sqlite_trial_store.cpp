@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "services/aggregator/trial_sql.h"
+#include "services/records/outcome_classes.h"
 #include "services/records/statistics.h"
 
 namespace seek::aggregate {
@@ -106,6 +107,7 @@ SqliteTrialStore::SqliteTrialStore(const std::string& path) : path_(path) {
     SQLite::Transaction migration(*db_, SQLite::TransactionBehavior::IMMEDIATE);
     migrate(found);
     db_->exec(kSchema);
+    db_->exec(sql::rollup_tables(sql::Dialect::kSqlite));
     db_->exec(sql::kIndexes);
     db_->exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
     migration.commit();
@@ -167,6 +169,11 @@ void SqliteTrialStore::migrate(int found) {
       update.reset();
     }
   }
+  if (found < 5) {
+    // Statistics read hourly rollups (trial_sql.h), filled from the stored trials once.
+    db_->exec(sql::rollup_tables(sql::Dialect::kSqlite));
+    db_->exec(sql::rollup_backfill(sql::Dialect::kSqlite));
+  }
 }
 
 std::vector<bool> SqliteTrialStore::insert(const std::vector<v1::TrialRecord>& records,
@@ -177,12 +184,22 @@ std::vector<bool> SqliteTrialStore::insert(const std::vector<v1::TrialRecord>& r
     SQLite::Transaction transaction(*db_, SQLite::TransactionBehavior::IMMEDIATE);
     SQLite::Statement insert(*db_, std::string("INSERT OR IGNORE INTO trials (") +
                                        sql::kInsertColumns + ") VALUES " + sql::kInsertParameters);
+    SQLite::Statement hour(*db_, sql::hour_upsert());
+    SQLite::Statement value(*db_, sql::value_upsert());
+    const auto run = [](SQLite::Statement& statement, const std::vector<sql::Value>& values) {
+      bind_all(statement, values);
+      statement.exec();
+      statement.reset();
+    };
     std::vector<bool> added;
     for (const v1::TrialRecord& r : records) {
       const std::vector<sql::Value> values = sql::insert_values(r, received_at);
       bind_all(insert, values, values.size());
       added.push_back(insert.exec() == 1);
       insert.reset();
+      if (!added.back() || !records::counts_in_statistics(r.outcome())) continue;
+      run(hour, sql::hour_upsert_values(r));
+      for (const auto& row : sql::value_upsert_values(r)) run(value, row);
     }
     transaction.commit();
     return added;
@@ -218,38 +235,26 @@ v1::StatsReply SqliteTrialStore::stats(const v1::StatsRequest& request) const {
   sql::GroupCollector groups;
   std::lock_guard lock(mutex_);
   try {
-    const sql::Query totals = sql::group_totals(request);
+    const sql::Query totals = sql::group_outcome_totals(request);
     SQLite::Statement t(*db_, totals.text);
     bind_all(t, totals.values);
     while (t.executeStep()) {
-      records::GroupTotals& g = groups.group(key_of(t, keys));
-      g.trials = static_cast<std::uint32_t>(t.getColumn(keys).getInt64());
-      g.successes = static_cast<std::uint32_t>(t.getColumn(keys + 1).getInt64());
-      g.duration_mean = t.getColumn(keys + 2).getDouble();
-      g.time_to_success_mean = t.getColumn(keys + 3).getDouble();  // NULL reads as 0
-      g.reflex_triggers = static_cast<std::uint32_t>(t.getColumn(keys + 4).getInt64());
-      g.reflex_seated = static_cast<std::uint32_t>(t.getColumn(keys + 5).getInt64());
+      sql::GroupCollector::OutcomeTotals o;
+      o.trials = static_cast<std::uint64_t>(t.getColumn(keys + 1).getInt64());
+      o.successes = static_cast<std::uint64_t>(t.getColumn(keys + 2).getInt64());
+      o.duration_sum = t.getColumn(keys + 3).getDouble();
+      o.time_to_success_sum = t.getColumn(keys + 4).getDouble();
+      o.reflex_triggers = static_cast<std::uint64_t>(t.getColumn(keys + 5).getInt64());
+      o.reflex_seated = static_cast<std::uint64_t>(t.getColumn(keys + 6).getInt64());
+      groups.add_outcome(key_of(t, keys), t.getColumn(keys).getString(), o);
     }
-    const sql::Query outcomes = sql::group_outcomes(request);
-    SQLite::Statement o(*db_, outcomes.text);
-    bind_all(o, outcomes.values);
-    while (o.executeStep()) {
-      groups.group(key_of(o, keys)).outcomes[o.getColumn(keys).getString()] =
-          static_cast<std::uint32_t>(o.getColumn(keys + 1).getInt64());
-    }
-    for (const auto& [column, successes_only] :
-         {std::pair{"time_to_success", true}, std::pair{"max_force", false}}) {
-      const sql::Query q = sql::value_counts(request, column, successes_only);
+    for (const sql::Quantity quantity : {sql::Quantity::kTimeToSuccess, sql::Quantity::kMaxForce}) {
+      const sql::Query q = sql::value_counts(request, quantity);
       SQLite::Statement v(*db_, q.text);
       bind_all(v, q.values);
       while (v.executeStep()) {
-        const double value = v.getColumn(keys).getDouble();
-        const auto count = static_cast<std::uint64_t>(v.getColumn(keys + 1).getInt64());
-        if (successes_only) {
-          groups.add_time_to_success(key_of(v, keys), value, count);
-        } else {
-          groups.add_max_force(key_of(v, keys), value, count);
-        }
+        groups.add_value(key_of(v, keys), quantity, v.getColumn(keys).getDouble(),
+                         static_cast<std::uint64_t>(v.getColumn(keys + 1).getInt64()));
       }
     }
   } catch (const SQLite::Exception& e) {

@@ -22,7 +22,7 @@ class SqliteTrialStore final : public TrialStore {
  public:
   // 1: trials and skills; 2: skill_family; 3: the columns statistics group and count on
   // (outcome, feed_forward, time_to_success, duration, max_force) and the filters' indexes.
-  static constexpr int kSchemaVersion = 4;
+  static constexpr int kSchemaVersion = 5;
 
   // Opens or creates the file. Throws std::runtime_error naming it and what to do.
   explicit SqliteTrialStore(const std::string& path);

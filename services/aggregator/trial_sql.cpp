@@ -1,6 +1,7 @@
 #include "services/aggregator/trial_sql.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "services/base/planner_names.h"
 #include "services/records/outcome_classes.h"
@@ -32,11 +33,91 @@ std::string key_columns(const v1::StatsRequest& request) {
   return columns;
 }
 
+// The columns filters and group keys read, in the trials' and both rollups' order.
+constexpr const char* kKeyColumns =
+    "robot_id, campaign, skill_id, planner, samples, label, skill_family, success, outcome, "
+    "feed_forward";
+constexpr int kKeyColumnCount = 10;
+
+std::vector<Value> key_values(const v1::TrialRecord& r) {
+  return {r.robot_id(),
+          static_cast<std::int64_t>(r.campaign()),
+          r.skill_id(),
+          r.planner(),
+          static_cast<std::int64_t>(records::tshix_samples(r)),
+          r.label(),
+          r.skill_family(),
+          static_cast<std::int64_t>(r.success()),
+          r.outcome(),
+          static_cast<std::int64_t>(!r.options().without_feed_forward())};
+}
+
+std::string positions(int from, int to) {
+  std::string out;
+  for (int i = from; i <= to; ++i) out += (out.empty() ? "" : ", ") + std::to_string(i);
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& terms, const std::string& separator) {
+  std::string out;
+  for (const std::string& term : terms) out += (out.empty() ? "" : separator) + term;
+  return out;
+}
+
 std::string group_by(int keys, int extra = 0) {
-  std::string positions;
-  for (int i = 1; i <= keys + extra; ++i)
-    positions += (positions.empty() ? " GROUP BY " : ", ") + std::to_string(i);
-  return positions;
+  return keys + extra > 0 ? " GROUP BY " + positions(1, keys + extra) : "";
+}
+
+// The first hour that starts at or after t.
+std::int64_t first_hour_from(double t) {
+  const std::int64_t h = hour_of(t);
+  return 3600.0 * static_cast<double>(h) < t ? h + 1 : h;
+}
+
+// What a request reads: a rollup over the whole hours of its time range (none when the range
+// holds no whole hour) and the raw trials at the range's edges (none when it is unbounded).
+// Appends "(SELECT <rollup> UNION ALL SELECT <raw>) AS source" with each part's filter.
+void add_source(Query& q, const v1::StatsRequest& request, const std::string& rollup_select,
+                const std::string& rollup_condition, const std::string& raw_select,
+                const std::string& raw_condition) {
+  const v1::TrialFilter& f = request.filter();
+  const bool since = f.since() > 0, until = f.until() > 0;
+  const std::int64_t first = since ? first_hour_from(f.since()) : 0;
+  const std::int64_t end = until ? hour_of(f.until()) : 0;
+  const bool rollup = !(since && until && first >= end);
+  q.text += "(";
+  if (rollup) {
+    std::vector<std::string> hours;
+    if (!rollup_condition.empty()) hours.push_back(rollup_condition);
+    if (since) hours.push_back("hour >= " + q.next_parameter(first));
+    if (until) hours.push_back("hour < " + q.next_parameter(end));
+    q.text += rollup_select;
+    v1::TrialFilter whole_hours = f;
+    whole_hours.clear_since();
+    whole_hours.clear_until();
+    add_filter(q, whole_hours, joined(hours, " AND "));
+  }
+  if (!rollup || since || until) {
+    std::string edges = raw_condition;
+    if (rollup) {
+      std::vector<std::string> outside;
+      if (since)
+        outside.push_back("finished_at < " + q.next_parameter(3600.0 * static_cast<double>(first)));
+      if (until)
+        outside.push_back("finished_at >= " + q.next_parameter(3600.0 * static_cast<double>(end)));
+      edges += " AND (" + joined(outside, " OR ") + ")";
+    }
+    q.text += std::string(rollup ? " UNION ALL " : "") + raw_select;
+    add_filter(q, f, edges);
+  }
+  q.text += ") AS source";
+}
+
+// "k0, k1, " for the outer query.
+std::string key_names(int keys) {
+  std::string names;
+  for (int i = 0; i < keys; ++i) names += "k" + std::to_string(i) + ", ";
+  return names;
 }
 
 }  // namespace
@@ -63,25 +144,14 @@ const char* const kInsertParameters =
     "($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14,$15,$16,$17,$18,$19)";
 
 std::vector<Value> insert_values(const v1::TrialRecord& r, double received_at) {
-  return {r.trial_id(),
-          r.robot_id(),
-          static_cast<std::int64_t>(r.campaign()),
-          r.skill_id(),
-          r.planner(),
-          static_cast<std::int64_t>(records::tshix_samples(r)),
-          r.label(),
-          r.skill_family(),
-          static_cast<std::int64_t>(r.success()),
-          r.outcome(),
-          static_cast<std::int64_t>(!r.options().without_feed_forward()),
-          r.time_to_success(),
-          r.duration(),
-          r.max_force(),
-          r.finished_at(),
-          received_at,
-          static_cast<std::int64_t>(r.reflex_triggers()),
-          static_cast<std::int64_t>(records::reflex_seated(r)),
-          r.SerializeAsString()};
+  std::vector<Value> values{r.trial_id()};
+  const std::vector<Value> keys = key_values(r);
+  values.insert(values.end(), keys.begin(), keys.end());
+  values.insert(values.end(),
+                {r.time_to_success(), r.duration(), r.max_force(), r.finished_at(), received_at,
+                 static_cast<std::int64_t>(r.reflex_triggers()),
+                 static_cast<std::int64_t>(records::reflex_seated(r)), r.SerializeAsString()});
+  return values;
 }
 
 void add_filter(Query& q, const v1::TrialFilter& f, const std::string& also) {
@@ -117,67 +187,171 @@ Query select_records(const v1::TrialFilter& filter, std::uint32_t limit) {
   return q;
 }
 
-Query group_totals(const v1::StatsRequest& request) {
-  Query q{"SELECT " + key_columns(request) +
-              "count(*), sum(success), avg(duration), "
-              "avg(CASE WHEN success = 1 THEN time_to_success END), sum(reflex_triggers), "
-              "sum(reflex_seated) FROM trials",
+std::int64_t hour_of(double t) {
+  // Exact, though t / 3600 rounds: just below an hour's start the step to the next double
+  // divided by 3600 exceeds half the quotient's step, so the quotient never rounds up onto it.
+  return static_cast<std::int64_t>(std::floor(t / 3600));
+}
+
+std::string rollup_tables(Dialect dialect) {
+  const std::string text = dialect == Dialect::kPostgres ? "TEXT COLLATE \"C\"" : "TEXT";
+  const std::string keys =
+      "robot_id " + text + " NOT NULL, campaign BIGINT NOT NULL, skill_id " + text +
+      " NOT NULL, planner " + text + " NOT NULL, samples BIGINT NOT NULL, label " + text +
+      " NOT NULL, skill_family " + text + " NOT NULL, success INTEGER NOT NULL, outcome " + text +
+      " NOT NULL, feed_forward INTEGER NOT NULL, hour BIGINT NOT NULL";
+  return "CREATE TABLE IF NOT EXISTS trial_hours (" + keys +
+         ", trials BIGINT NOT NULL, successes BIGINT NOT NULL, duration_sum DOUBLE PRECISION NOT "
+         "NULL, time_to_success_sum DOUBLE PRECISION NOT NULL, reflex_triggers BIGINT NOT NULL, "
+         "reflex_seated BIGINT NOT NULL, PRIMARY KEY (hour, " +
+         kKeyColumns + "));\nCREATE TABLE IF NOT EXISTS trial_hour_values (" + keys +
+         ", quantity INTEGER NOT NULL, value DOUBLE PRECISION NOT NULL, trials BIGINT NOT NULL, "
+         "PRIMARY KEY (quantity, hour, " +
+         kKeyColumns + ", value));\n";
+}
+
+const std::string& hour_upsert() {
+  static const std::string text =
+      std::string("INSERT INTO trial_hours (") + kKeyColumns +
+      ", hour, trials, successes, duration_sum, time_to_success_sum, reflex_triggers, "
+      "reflex_seated) VALUES ($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14,$15,$16,$17) "
+      "ON CONFLICT (hour, " +
+      kKeyColumns +
+      ") DO UPDATE SET trials = trial_hours.trials + excluded.trials, "
+      "successes = trial_hours.successes + excluded.successes, "
+      "duration_sum = trial_hours.duration_sum + excluded.duration_sum, "
+      "time_to_success_sum = trial_hours.time_to_success_sum + excluded.time_to_success_sum, "
+      "reflex_triggers = trial_hours.reflex_triggers + excluded.reflex_triggers, "
+      "reflex_seated = trial_hours.reflex_seated + excluded.reflex_seated";
+  return text;
+}
+
+const std::string& value_upsert() {
+  static const std::string text =
+      std::string("INSERT INTO trial_hour_values (") + kKeyColumns +
+      ", hour, quantity, value, trials) VALUES ($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14) "
+      "ON CONFLICT (quantity, hour, " +
+      kKeyColumns + ", value) DO UPDATE SET trials = trial_hour_values.trials + excluded.trials";
+  return text;
+}
+
+std::vector<Value> hour_upsert_values(const v1::TrialRecord& r) {
+  std::vector<Value> values = key_values(r);
+  values.insert(values.end(),
+                {hour_of(r.finished_at()), std::int64_t{1}, static_cast<std::int64_t>(r.success()),
+                 r.duration(), r.success() ? r.time_to_success() : 0.0,
+                 static_cast<std::int64_t>(r.reflex_triggers()),
+                 static_cast<std::int64_t>(records::reflex_seated(r))});
+  return values;
+}
+
+std::vector<std::vector<Value>> value_upsert_values(const v1::TrialRecord& r) {
+  std::vector<std::vector<Value>> rows;
+  const auto row = [&](Quantity quantity, double value) {
+    std::vector<Value> values = key_values(r);
+    values.insert(values.end(), {hour_of(r.finished_at()), static_cast<std::int64_t>(quantity),
+                                 value, std::int64_t{1}});
+    rows.push_back(std::move(values));
+  };
+  if (r.success()) row(Quantity::kTimeToSuccess, r.time_to_success());
+  row(Quantity::kMaxForce, r.max_force());
+  return rows;
+}
+
+std::string rollup_backfill(Dialect dialect) {
+  // hour_of() in SQL. SQLite's CAST truncates toward zero: the floor, for times after 1970.
+  const std::string hour = dialect == Dialect::kPostgres
+                               ? "CAST(floor(finished_at / 3600) AS BIGINT)"
+                               : "CAST(finished_at / 3600 AS INTEGER)";
+  const std::string counting = " FROM trials WHERE " + records::statistics_condition();
+  const std::string keys = std::string(kKeyColumns) + ", ";
+  const std::string by_key_and_hour = " GROUP BY " + positions(1, kKeyColumnCount + 1);
+  const std::string value_groups = by_key_and_hour + ", " + std::to_string(kKeyColumnCount + 3);
+  return "INSERT INTO trial_hours (" + keys +
+         "hour, trials, successes, duration_sum, time_to_success_sum, reflex_triggers, "
+         "reflex_seated) SELECT " +
+         keys + hour +
+         ", count(*), sum(success), sum(duration), "
+         "sum(CASE WHEN success = 1 THEN time_to_success ELSE 0 END), sum(reflex_triggers), "
+         "sum(reflex_seated)" +
+         counting + by_key_and_hour + ";\nINSERT INTO trial_hour_values (" + keys +
+         "hour, quantity, value, trials) SELECT " + keys + hour + ", 0, time_to_success, count(*)" +
+         counting + " AND success = 1" + value_groups + ";\nINSERT INTO trial_hour_values (" +
+         keys + "hour, quantity, value, trials) SELECT " + keys + hour +
+         ", 1, max_force, count(*)" + counting + value_groups + ";\n";
+}
+
+Query group_outcome_totals(const v1::StatsRequest& request) {
+  const int keys = request.group_by_size();
+  const std::string outcome = "CASE WHEN outcome = '' THEN 'unknown' ELSE outcome END AS o, ";
+  Query q{"SELECT " + key_names(keys) +
+              "o, sum(n), sum(successes), sum(duration), sum(time_to_success), "
+              "sum(reflex_triggers), sum(reflex_seated) FROM ",
           {}};
-  add_filter(q, request.filter(), records::statistics_condition());
-  q.text += group_by(request.group_by_size());
-  // Without keys, an aggregate over no rows is still one row; no trials is no group.
-  q.text += " HAVING count(*) > 0";
+  add_source(q, request,
+             "SELECT " + key_columns(request) + outcome +
+                 "trials AS n, successes, duration_sum AS duration, time_to_success_sum AS "
+                 "time_to_success, reflex_triggers, reflex_seated FROM trial_hours",
+             "",
+             "SELECT " + key_columns(request) + outcome +
+                 "1 AS n, success AS successes, duration, CASE WHEN success = 1 THEN "
+                 "time_to_success ELSE 0 END AS time_to_success, reflex_triggers, reflex_seated "
+                 "FROM trials",
+             records::statistics_condition());
+  q.text += group_by(keys, 1);
   return q;
 }
 
-Query group_outcomes(const v1::StatsRequest& request) {
-  Query q{"SELECT " + key_columns(request) +
-              "CASE WHEN outcome = '' THEN 'unknown' ELSE outcome END, count(*) FROM trials",
-          {}};
-  add_filter(q, request.filter(), records::statistics_condition());
-  q.text += group_by(request.group_by_size(), 1);
+Query value_counts(const v1::StatsRequest& request, Quantity quantity) {
+  const int keys = request.group_by_size();
+  const bool times = quantity == Quantity::kTimeToSuccess;
+  Query q{"SELECT " + key_names(keys) + "v, sum(n) FROM ", {}};
+  const std::string which = "quantity = " + std::to_string(static_cast<std::int64_t>(quantity));
+  add_source(q, request,
+             "SELECT " + key_columns(request) + "value AS v, trials AS n FROM trial_hour_values",
+             which,
+             "SELECT " + key_columns(request) + (times ? "time_to_success" : "max_force") +
+                 " AS v, 1 AS n FROM trials",
+             records::statistics_condition() + (times ? " AND success = 1" : ""));
+  q.text += group_by(keys, 1);
   return q;
 }
 
-Query value_counts(const v1::StatsRequest& request, const std::string& column,
-                   bool successes_only) {
-  Query q{"SELECT " + key_columns(request) + column + ", count(*) FROM trials", {}};
-  add_filter(q, request.filter(),
-             records::statistics_condition() + (successes_only ? " AND success = 1" : ""));
-  q.text += group_by(request.group_by_size(), 1);
-  return q;
+void GroupCollector::add_outcome(const std::vector<std::string>& key, const std::string& outcome,
+                                 const OutcomeTotals& t) {
+  Sums& g = groups_[key];
+  g.totals.key = key;
+  g.totals.trials += static_cast<std::uint32_t>(t.trials);
+  g.totals.successes += static_cast<std::uint32_t>(t.successes);
+  g.totals.outcomes[outcome] += static_cast<std::uint32_t>(t.trials);
+  g.totals.reflex_triggers += static_cast<std::uint32_t>(t.reflex_triggers);
+  g.totals.reflex_seated += static_cast<std::uint32_t>(t.reflex_seated);
+  g.duration += t.duration_sum;
+  g.time_to_success += t.time_to_success_sum;
 }
 
-records::GroupTotals& GroupCollector::group(const std::vector<std::string>& key) {
-  records::GroupTotals& g = groups_[key];
-  g.key = key;
-  return g;
-}
-
-void GroupCollector::add_time_to_success(const std::vector<std::string>& key, double value,
-                                         std::uint64_t count) {
-  counts_[key].times.emplace_back(value, count);
-}
-
-void GroupCollector::add_max_force(const std::vector<std::string>& key, double value,
-                                   std::uint64_t count) {
-  counts_[key].forces.emplace_back(value, count);
+void GroupCollector::add_value(const std::vector<std::string>& key, Quantity quantity, double value,
+                               std::uint64_t count) {
+  Sums& g = groups_[key];
+  (quantity == Quantity::kTimeToSuccess ? g.times : g.forces).emplace_back(value, count);
 }
 
 std::vector<records::GroupTotals> GroupCollector::take() {
   std::vector<records::GroupTotals> out;
   for (auto& [key, g] : groups_) {
-    Counts& c = counts_[key];
-    std::sort(c.times.begin(), c.times.end());
-    std::sort(c.forces.begin(), c.forces.end());
-    g.time_to_success_p10 = records::quantile_of_counts(c.times, 0.1);
-    g.time_to_success_median = records::quantile_of_counts(c.times, 0.5);
-    g.time_to_success_p90 = records::quantile_of_counts(c.times, 0.9);
-    g.max_force_median = records::quantile_of_counts(c.forces, 0.5);
-    out.push_back(std::move(g));
+    if (g.totals.trials == 0) continue;
+    records::GroupTotals& t = g.totals;
+    t.duration_mean = g.duration / t.trials;
+    t.time_to_success_mean = t.successes ? g.time_to_success / t.successes : 0;
+    std::sort(g.times.begin(), g.times.end());
+    std::sort(g.forces.begin(), g.forces.end());
+    t.time_to_success_p10 = records::quantile_of_counts(g.times, 0.1);
+    t.time_to_success_median = records::quantile_of_counts(g.times, 0.5);
+    t.time_to_success_p90 = records::quantile_of_counts(g.times, 0.9);
+    t.max_force_median = records::quantile_of_counts(g.forces, 0.5);
+    out.push_back(std::move(t));
   }
   groups_.clear();
-  counts_.clear();
   return out;
 }
 

@@ -4,11 +4,12 @@
 // only functions both have are used.
 //
 // Statistics are grouped and counted by the database in hash aggregates, which PostgreSQL
-// also runs in parallel: totals per group, trials per outcome, and, for the quantiles, how many
-// trials had each value (time to success and peak force are recorded at the control cycle's
-// resolution, so a group holds far fewer distinct values than trials). quantile_of_counts()
-// turns those counts into the exact type 7 quantiles. An ordered-set aggregate
-// (percentile_cont) would sort every row instead, and cannot run in parallel.
+// also runs in parallel: totals per group and outcome, and, for the quantiles, how many trials
+// had each value (time to success and peak force are recorded at the control cycle's
+// resolution). quantile_of_counts() turns those counts into the exact type 7 quantiles. An
+// ordered-set aggregate (percentile_cont) would sort every row instead, and cannot run in
+// parallel. The value counts bound what rollups save: a key's hour holds as many value rows as
+// distinct values, so times to success, nearly all distinct, compress little.
 
 #include <cstdint>
 #include <map>
@@ -44,31 +45,61 @@ void add_filter(Query& query, const v1::TrialFilter& filter, const std::string& 
 // SELECT record ... in select()'s order.
 Query select_records(const v1::TrialFilter& filter, std::uint32_t limit);
 
-// Per group: the keys (k0, k1, ...), trials, successes, mean duration, mean time to success
-// (NULL without successes), reflex triggers, seated triggers; groups with no trial are not
-// returned.
-Query group_totals(const v1::StatsRequest& request);
-// Per group and outcome: the keys, the outcome ("unknown" when empty), trials.
-Query group_outcomes(const v1::StatsRequest& request);
-// Per group and value of `column`: the keys, the value, trials; `successes_only` for time to
-// success.
-Query value_counts(const v1::StatsRequest& request, const std::string& column, bool successes_only);
+// Statistics read hourly rollups for the whole hours of a request's time range, and the raw
+// trials only for the partial hours at its edges; they stay exact because counts and value
+// counts add. Both rollups are kept in the insert's transaction, for the trials that count in
+// statistics (records::counts_in_statistics), keyed by the columns filters and groups read:
+//   trial_hours        the hour's trials, successes, sums of duration and time to success, and
+//                      reflex counts, per key and outcome;
+//   trial_hour_values  how many trials had each value of a quantity (time to success of the
+//                      successes, peak force of all), per key and hour.
+// Hour h holds the trials finished in [3600 h, 3600 (h + 1)) unix seconds, exactly.
+std::int64_t hour_of(double unix_seconds);
+
+enum class Quantity : std::int64_t { kTimeToSuccess = 0, kMaxForce = 1 };
+
+// Where the two stores' SQL differs.
+enum class Dialect { kSqlite, kPostgres };
+
+// The rollups' tables (PostgreSQL's text columns sort bytewise, as SQLite's do).
+std::string rollup_tables(Dialect dialect);
+// The upserts adding one new trial that counts to the rollups, and their values.
+const std::string& hour_upsert();
+const std::string& value_upsert();
+std::vector<Value> hour_upsert_values(const v1::TrialRecord& record);
+std::vector<std::vector<Value>> value_upsert_values(const v1::TrialRecord& record);
+// The rollups filled from the stored trials (a migration, or a benchmark's generated rows).
+std::string rollup_backfill(Dialect dialect);
+
+// Per group and outcome: the keys (k0, k1, ...), the outcome ("unknown" when empty), trials,
+// successes, sum of durations, sum of the successes' times to success, reflex triggers, seated
+// triggers. Groups with no trial are not returned.
+Query group_outcome_totals(const v1::StatsRequest& request);
+// Per group and value of the quantity: the keys, the value, trials.
+Query value_counts(const v1::StatsRequest& request, Quantity quantity);
 
 // Gathers the groups' totals from the queries' rows, in any order, then finishes them.
 class GroupCollector {
  public:
-  records::GroupTotals& group(const std::vector<std::string>& key);
-  void add_time_to_success(const std::vector<std::string>& key, double value, std::uint64_t count);
-  void add_max_force(const std::vector<std::string>& key, double value, std::uint64_t count);
-  // The groups with their quantiles computed.
+  struct OutcomeTotals {
+    std::uint64_t trials = 0, successes = 0;
+    double duration_sum = 0, time_to_success_sum = 0;
+    std::uint64_t reflex_triggers = 0, reflex_seated = 0;
+  };
+  void add_outcome(const std::vector<std::string>& key, const std::string& outcome,
+                   const OutcomeTotals& totals);
+  void add_value(const std::vector<std::string>& key, Quantity quantity, double value,
+                 std::uint64_t count);
+  // The groups with their means and quantiles computed.
   std::vector<records::GroupTotals> take();
 
  private:
-  struct Counts {
+  struct Sums {
+    records::GroupTotals totals;
+    double duration = 0, time_to_success = 0;
     std::vector<std::pair<double, std::uint64_t>> times, forces;
   };
-  std::map<std::vector<std::string>, records::GroupTotals> groups_;
-  std::map<std::vector<std::string>, Counts> counts_;
+  std::map<std::vector<std::string>, Sums> groups_;
 };
 
 }  // namespace seek::aggregate::sql

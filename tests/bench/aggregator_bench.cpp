@@ -4,8 +4,10 @@
 // index), and the old way for reference: every record read and summarised in C++ (10^5 only).
 // Then GetStats over gRPC on loopback. It measures only.
 //
-// The stores are filled in SQL (generated rows, the record column left empty: statistics never
-// read it), which takes minutes at 10^7; SQLite files are kept in the temporary directory and
+// Two shapes of data (Shape, below): rollups compress a fleet's hours, not trials that are each
+// a key of their own. The stores are filled in SQL (generated rows, the record column left
+// empty: statistics never read it; then the rollups, as a migration fills them), which takes
+// minutes at 10^7; SQLite files are kept in the temporary directory and
 // reused by later runs. PostgreSQL runs with work_mem=256MB so that the quantiles' sorts stay in
 // memory (its default, 4MB, spills them to disk).
 //
@@ -22,10 +24,12 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <tuple>
 
 #include "services/aggregator/aggregator_server.h"
 #include "services/aggregator/postgres_trial_store.h"
 #include "services/aggregator/sqlite_trial_store.h"
+#include "services/aggregator/trial_sql.h"
 #include "services/records/statistics.h"
 #include "tests/support/postgres_server.h"
 #include "tests/support/process.h"
@@ -33,25 +37,38 @@
 namespace {
 
 enum Backend { kSqlite = 0, kPostgres = 1 };
+using seek::aggregate::sql::Dialect;
 
-// The trials, as SQL both stores read: planners in turn, TSHIX at 100 or 300 samples, 80 %
-// successes with times spread over 1-61 s, 32 robots, 10 campaigns.
-std::string fill_sql(std::int64_t n) {
+// How the generated trials vary. kInterleaved: planners, robots, campaigns, labels and outcomes
+// change from each trial to the next, so nearly every trial of an hour is a key of its own (the
+// rollups' worst case). kFleet: as a fleet runs, each of 32 robots works through campaigns of
+// 200 trials with one skill, planner and label, and only the outcome changes between trials.
+enum Shape { kInterleaved = 0, kFleet = 1 };
+
+// The trials, as SQL both stores read: 32 robots, TSHIX at 100 or 300 samples, 80 % successes
+// with times spread over 1-61 s (0.1 s apart), peak forces of 30-49 N, one trial a second.
+std::string fill_sql(std::int64_t n, Shape shape) {
+  // `c`: what selects skill, planner, samples, label and feed-forward; the campaign is 1 + c.
+  const std::string c = shape == kFleet ? "(i / 32 / 200)" : "(i % 10)";
+  const std::string planner = shape == kFleet ? c : "i";
   return "WITH RECURSIVE n(i) AS (SELECT CAST(0 AS BIGINT) UNION ALL SELECT i + 1 FROM n WHERE "
          "i + 1 < " +
          std::to_string(n) +
          ") INSERT INTO trials (trial_id, robot_id, campaign, skill_id, planner, samples, label, "
          "skill_family, success, outcome, feed_forward, time_to_success, duration, max_force, "
          "finished_at, received_at, record) SELECT "
-         "'robot-' || (i % 32) || '/1/' || i, 'robot-' || (i % 32), 1 + i % 10, "
-         "CASE WHEN i % 3 = 0 THEN 'sha256:socket' ELSE 'sha256:peg' END, "
-         "CASE i % 4 WHEN 0 THEN 'tshix' WHEN 1 THEN 'ergodic' WHEN 2 THEN 'spiral' "
-         "ELSE 'random_walk' END, "
-         "CASE WHEN i % 4 = 0 THEN (CASE WHEN i % 8 = 0 THEN 300 ELSE 100 END) ELSE 0 END, "
-         "CASE WHEN i % 2 = 1 THEN 'table1' ELSE 'table2' END, '', "
+         "'robot-' || (i % 32) || '/1/' || i, 'robot-' || (i % 32), 1 + " +
+         c + ", CASE WHEN " + (shape == kFleet ? c : "i") +
+         " % 3 = 0 THEN 'sha256:socket' ELSE 'sha256:peg' END, CASE " + planner +
+         " % 4 WHEN 0 THEN 'tshix' WHEN 1 THEN 'ergodic' WHEN 2 THEN 'spiral' "
+         "ELSE 'random_walk' END, CASE WHEN " +
+         planner + " % 4 = 0 THEN (CASE WHEN " + planner +
+         " % 8 = 0 THEN 300 ELSE 100 END) ELSE 0 END, CASE WHEN " + (shape == kFleet ? c : "i") +
+         " % 2 = 1 THEN 'table1' ELSE 'table2' END, '', " +
          "CASE WHEN i % 5 = 0 THEN 0 ELSE 1 END, "
-         "CASE WHEN i % 5 = 0 THEN 'plan exhausted' ELSE 'success' END, "
-         "CASE WHEN i % 7 = 0 THEN 0 ELSE 1 END, "
+         "CASE WHEN i % 5 = 0 THEN 'plan exhausted' ELSE 'success' END, CASE WHEN " +
+         (shape == kFleet ? c : "i") +
+         " % 7 = 0 THEN 0 ELSE 1 END, "
          "CASE WHEN i % 5 = 0 THEN 0 ELSE 1.0 + ((i * 7919) % 600) / 10.0 END, 70, 30 + i % 20, "
          "1.7e9 + i, 1.7e9, '' FROM n";
 }
@@ -66,33 +83,38 @@ void report_fill(const std::string& what, std::chrono::steady_clock::time_point 
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
-// The store of `n` trials, filled on first use.
-std::string location(Backend backend, std::int64_t n) {
-  static std::map<std::pair<int, std::int64_t>, std::string> made;
-  auto& where = made[{backend, n}];
+// The store of `n` trials of the shape, filled on first use (trials, then their rollups).
+std::string location(Backend backend, std::int64_t n, Shape shape) {
+  static std::map<std::tuple<int, std::int64_t, int>, std::string> made;
+  auto& where = made[{backend, n, shape}];
   if (!where.empty()) return where;
+  const std::string name = std::to_string(n) + (shape == kFleet ? "_fleet" : "");
   const auto start = std::chrono::steady_clock::now();
   if (backend == kSqlite) {
-    where = (std::filesystem::temp_directory_path() /
-             ("seek_aggregator_bench_" + std::to_string(n) + ".db"))
+    where = (std::filesystem::temp_directory_path() / ("seek_aggregator_bench_" + name + ".db"))
                 .string();
     seek::aggregate::SqliteTrialStore store(where);  // the schema
     if (store.count() == n) return where;
     sqlite3* db = nullptr;
     sqlite3_open(where.c_str(), &db);
-    sqlite3_exec(db, ("DELETE FROM trials; " + fill_sql(n) + "; ANALYZE").c_str(), nullptr, nullptr,
-                 nullptr);
+    const std::string fill =
+        "DELETE FROM trials; DELETE FROM trial_hours; DELETE FROM "
+        "trial_hour_values; " +
+        fill_sql(n, shape) + ";" + seek::aggregate::sql::rollup_backfill(Dialect::kSqlite) +
+        "ANALYZE";
+    sqlite3_exec(db, fill.c_str(), nullptr, nullptr, nullptr);
     sqlite3_close(db);
   } else {
-    where = postgres().create_database("bench_" + std::to_string(n));
+    where = postgres().create_database("bench_" + name);
     { seek::aggregate::PostgresTrialStore store(where); }  // the schema
     const auto filled = seek::testing::run_process(
-        {"/usr/bin/psql", where, "-q", "-c", fill_sql(n), "-c", "VACUUM ANALYZE trials"});
+        {"/usr/bin/psql", where, "-q", "-c", fill_sql(n, shape), "-c",
+         seek::aggregate::sql::rollup_backfill(Dialect::kPostgres), "-c", "VACUUM ANALYZE"});
     if (filled.exit_code != 0) std::fprintf(stderr, "psql: %s\n", filled.err.c_str());
   }
-  report_fill(
-      (backend == kSqlite ? "SQLite with " : "PostgreSQL with ") + std::to_string(n) + " trials",
-      start);
+  report_fill((backend == kSqlite ? "SQLite with " : "PostgreSQL with ") + std::to_string(n) +
+                  (shape == kFleet ? " fleet-shaped" : " interleaved") + " trials",
+              start);
   return where;
 }
 
@@ -104,12 +126,17 @@ seek::v1::StatsRequest by_planner_and_samples() {
 }
 
 void label(benchmark::State& state) {
-  state.SetLabel(state.range(0) == kSqlite ? "SQLite" : "PostgreSQL");
+  state.SetLabel(std::string(state.range(0) == kSqlite ? "SQLite" : "PostgreSQL") +
+                 (state.range(2) == kFleet ? ", fleet-shaped" : ", interleaved"));
+}
+
+std::unique_ptr<seek::aggregate::TrialStore> open_store(const benchmark::State& state) {
+  return seek::aggregate::open_trial_store(location(
+      static_cast<Backend>(state.range(0)), state.range(1), static_cast<Shape>(state.range(2))));
 }
 
 void BM_Stats(benchmark::State& state) {
-  const auto backend = static_cast<Backend>(state.range(0));
-  const auto store = seek::aggregate::open_trial_store(location(backend, state.range(1)));
+  const auto store = open_store(state);
   const auto request = by_planner_and_samples();
   for (auto _ : state) benchmark::DoNotOptimize(store->stats(request));
   state.SetItemsProcessed(state.iterations() * state.range(1));
@@ -117,8 +144,7 @@ void BM_Stats(benchmark::State& state) {
 }
 
 void BM_StatsOneRobot(benchmark::State& state) {
-  const auto backend = static_cast<Backend>(state.range(0));
-  const auto store = seek::aggregate::open_trial_store(location(backend, state.range(1)));
+  const auto store = open_store(state);
   auto request = by_planner_and_samples();
   request.mutable_filter()->set_robot_id("robot-7");
   for (auto _ : state) benchmark::DoNotOptimize(store->stats(request));
@@ -126,8 +152,10 @@ void BM_StatsOneRobot(benchmark::State& state) {
 }
 
 void store_sizes(benchmark::internal::Benchmark* b) {
-  for (int backend : {kSqlite, kPostgres}) {
-    for (std::int64_t n : {100'000, 1'000'000, 10'000'000}) b->Args({backend, n});
+  for (int shape : {kInterleaved, kFleet}) {
+    for (int backend : {kSqlite, kPostgres}) {
+      for (std::int64_t n : {100'000, 1'000'000, 10'000'000}) b->Args({backend, n, shape});
+    }
   }
 }
 BENCHMARK(BM_Stats)
@@ -191,7 +219,7 @@ void BM_GetStatsOverGrpc(benchmark::State& state) {
   seek::aggregate::AggregatorOptions options;
   options.listen = "127.0.0.1:0";
   options.metrics_listen.clear();
-  options.database = location(kSqlite, 100'000);
+  options.database = location(kSqlite, 100'000, kFleet);
   options.listener.fleet.fleet = "bench-" + std::to_string(getpid());
   seek::aggregate::AggregatorServer server(options);
   auto stub = seek::v1::Aggregator::NewStub(

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <thread>
@@ -18,6 +19,7 @@
 #include "services/aggregator/postgres_trial_store.h"
 #include "services/aggregator/skill_registry.h"
 #include "services/aggregator/sqlite_trial_store.h"
+#include "services/aggregator/trial_sql.h"
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
 #include "services/records/statistics.h"
@@ -200,6 +202,40 @@ std::vector<v1::TrialRecord> varied_records(int n) {
   return records;
 }
 
+// The store's statistics for `request` equal summarise() over `records`, row by row.
+void expect_summarise(const TrialStore& store, const std::vector<v1::TrialRecord>& records,
+                      const v1::StatsRequest& request, const std::string& which) {
+  const v1::StatsReply expected = records::summarise(records, request);
+  const v1::StatsReply got = store.stats(request);
+  ASSERT_EQ(got.rows_size(), expected.rows_size()) << which;
+  EXPECT_EQ(got.trials(), expected.trials()) << which;
+  EXPECT_EQ(got.group_by_size(), expected.group_by_size());
+  for (int i = 0; i < got.rows_size(); ++i) {
+    const v1::StatsRow& a = got.rows(i);
+    const v1::StatsRow& e = expected.rows(i);
+    const std::string where = which + " row " + std::to_string(i);
+    ASSERT_EQ(std::vector<std::string>(a.key().begin(), a.key().end()),
+              std::vector<std::string>(e.key().begin(), e.key().end()))
+        << where;
+    EXPECT_EQ(a.trials(), e.trials()) << where;
+    EXPECT_EQ(a.successes(), e.successes()) << where;
+    EXPECT_DOUBLE_EQ(a.success_rate(), e.success_rate()) << where;
+    EXPECT_DOUBLE_EQ(a.rate_low(), e.rate_low()) << where;
+    EXPECT_DOUBLE_EQ(a.rate_high(), e.rate_high()) << where;
+    EXPECT_NEAR(a.time_to_success_p10(), e.time_to_success_p10(), 1e-9) << where;
+    EXPECT_NEAR(a.time_to_success_median(), e.time_to_success_median(), 1e-9) << where;
+    EXPECT_NEAR(a.time_to_success_p90(), e.time_to_success_p90(), 1e-9) << where;
+    EXPECT_NEAR(a.time_to_success_mean(), e.time_to_success_mean(), 1e-9) << where;
+    EXPECT_NEAR(a.duration_mean(), e.duration_mean(), 1e-9) << where;
+    EXPECT_NEAR(a.max_force_median(), e.max_force_median(), 1e-9) << where;
+    EXPECT_EQ(a.reflex_triggers(), e.reflex_triggers()) << where;
+    EXPECT_EQ(a.reflex_seated(), e.reflex_seated()) << where;
+    EXPECT_EQ((std::map<std::string, std::uint32_t>(a.outcomes().begin(), a.outcomes().end())),
+              (std::map<std::string, std::uint32_t>(e.outcomes().begin(), e.outcomes().end())))
+        << where;
+  }
+}
+
 TEST_P(EveryStore, StatisticsInTheDatabaseEqualSummariseOverTheRecords) {
   const auto store = open();
   const std::vector<v1::TrialRecord> records = varied_records(1200);
@@ -225,40 +261,49 @@ TEST_P(EveryStore, StatisticsInTheDatabaseEqualSummariseOverTheRecords) {
   requests[6].add_group_by("samples");
   requests[6].mutable_filter()->set_samples(300);
   requests[6].mutable_filter()->set_skill_id("sha256:p");
-  for (std::size_t q = 0; q < requests.size(); ++q) {
-    const v1::StatsReply expected = records::summarise(records, requests[q]);
-    const v1::StatsReply got = store->stats(requests[q]);
-    ASSERT_EQ(got.rows_size(), expected.rows_size()) << "request " << q;
-    EXPECT_EQ(got.trials(), expected.trials()) << "request " << q;
-    EXPECT_EQ(got.group_by_size(), expected.group_by_size());
-    for (int i = 0; i < got.rows_size(); ++i) {
-      const v1::StatsRow& a = got.rows(i);
-      const v1::StatsRow& e = expected.rows(i);
-      const std::string where = "request " + std::to_string(q) + " row " + std::to_string(i);
-      ASSERT_EQ(std::vector<std::string>(a.key().begin(), a.key().end()),
-                std::vector<std::string>(e.key().begin(), e.key().end()))
-          << where;
-      EXPECT_EQ(a.trials(), e.trials()) << where;
-      EXPECT_EQ(a.successes(), e.successes()) << where;
-      EXPECT_DOUBLE_EQ(a.success_rate(), e.success_rate()) << where;
-      EXPECT_DOUBLE_EQ(a.rate_low(), e.rate_low()) << where;
-      EXPECT_DOUBLE_EQ(a.rate_high(), e.rate_high()) << where;
-      EXPECT_NEAR(a.time_to_success_p10(), e.time_to_success_p10(), 1e-9) << where;
-      EXPECT_NEAR(a.time_to_success_median(), e.time_to_success_median(), 1e-9) << where;
-      EXPECT_NEAR(a.time_to_success_p90(), e.time_to_success_p90(), 1e-9) << where;
-      EXPECT_NEAR(a.time_to_success_mean(), e.time_to_success_mean(), 1e-9) << where;
-      EXPECT_NEAR(a.duration_mean(), e.duration_mean(), 1e-9) << where;
-      EXPECT_NEAR(a.max_force_median(), e.max_force_median(), 1e-9) << where;
-      EXPECT_EQ(a.reflex_triggers(), e.reflex_triggers()) << where;
-      EXPECT_EQ(a.reflex_seated(), e.reflex_seated()) << where;
-      EXPECT_EQ((std::map<std::string, std::uint32_t>(a.outcomes().begin(), a.outcomes().end())),
-                (std::map<std::string, std::uint32_t>(e.outcomes().begin(), e.outcomes().end())))
-          << where;
-    }
-  }
+  for (std::size_t q = 0; q < requests.size(); ++q)
+    expect_summarise(*store, records, requests[q], "request " + std::to_string(q));
   v1::StatsRequest unknown;
   unknown.add_group_by("colour");
   EXPECT_THROW(store->stats(unknown), InputError);
+}
+
+// Statistics read hourly rollups for whole hours and raw trials at a range's edges: ranges that
+// start and end mid-hour, on an hour, within one hour, across two partial hours, and open at
+// one end all equal summarise(), as does a trial a rounding error before an hour begins.
+TEST_P(EveryStore, StatisticsOverRangesThatStartAndEndMidHourEqualSummarise) {
+  const auto store = open();
+  std::vector<v1::TrialRecord> records = varied_records(1500);
+  const double hour = 3600.0 * 472223;  // an hour's start just after 1.7e9
+  for (std::size_t i = 0; i < records.size(); ++i)
+    records[i].set_finished_at(hour - 7200 + 41.3 * static_cast<double>(i));  // 17 hours
+  records[3].set_finished_at(std::nextafter(hour, 0.0));
+  records[4].set_finished_at(hour);
+  records[5].set_outcome("dry run");  // counts in no statistic, nor in any rollup
+  records[5].set_success(false);
+  store->insert(records, 1);
+  store->insert({records.begin(), records.begin() + 10}, 2);  // again: nothing changes
+  EXPECT_EQ(sql::hour_of(std::nextafter(hour, 0.0)), 472222);
+  EXPECT_EQ(sql::hour_of(hour), 472223);
+  const std::vector<std::pair<double, double>> ranges = {
+      {hour + 1234.5, hour + 5 * 3600 + 17.25},  // mid-hour to mid-hour
+      {hour, hour + 3 * 3600},                   // on hours
+      {hour + 100, hour + 200},                  // within one hour
+      {hour - 100, hour + 100},                  // two partial hours, no whole one
+      {std::nextafter(hour, 0.0), hour + 1},     // from the trial a rounding error early
+      {hour + 1800, 0},                          // open at the end
+      {0, hour + 1800},                          // open at the start
+  };
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    v1::StatsRequest request;
+    request.add_group_by("planner");
+    request.add_group_by("outcome");
+    request.mutable_filter()->set_since(ranges[i].first);
+    request.mutable_filter()->set_until(ranges[i].second);
+    expect_summarise(*store, records, request, "range " + std::to_string(i));
+    request.mutable_filter()->set_robot_id("robot-2");
+    expect_summarise(*store, records, request, "range " + std::to_string(i) + ", one robot");
+  }
 }
 
 v1::Skill example_skill() {
@@ -409,6 +454,31 @@ TEST(SqliteTrialStore, AVersionOneFileIsMigratedAndItsStatisticsComeFromItsRecor
   EXPECT_EQ(stats.SerializeAsString(), expected.SerializeAsString());
 }
 
+TEST(SqliteTrialStore, AVersionFourFileGetsItsRollupsFromItsTrials) {
+  const std::string path = testing::scratch_directory("TrialStore.Rollups") + "/trials.db";
+  std::vector<v1::TrialRecord> records = varied_records(400);
+  for (std::size_t i = 0; i < records.size(); ++i)
+    records[i].set_finished_at(1.7e9 + 97.0 * static_cast<double>(i));
+  records[7].set_finished_at(std::nextafter(3600.0 * 472223, 0.0));  // a rounding error early
+  { SqliteTrialStore(path).insert(records, 1); }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "DROP TABLE trial_hours; DROP TABLE trial_hour_values; "
+                         "PRAGMA user_version=4;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  SqliteTrialStore store(path);
+  v1::StatsRequest by_planner;
+  by_planner.add_group_by("planner");
+  by_planner.add_group_by("outcome");
+  expect_summarise(store, records, by_planner, "all time");
+  by_planner.mutable_filter()->set_since(3600.0 * 472223);
+  by_planner.mutable_filter()->set_until(1.7e9 + 30000.5);
+  expect_summarise(store, records, by_planner, "from an hour to mid-hour");
+}
+
 // ---- PostgreSQL ----
 
 class PostgresStore : public ::testing::Test {
@@ -433,25 +503,42 @@ TEST_F(PostgresStore, ANewerSchemaIsRefusedWithWhatToDo) {
   }
 }
 
-TEST_F(PostgresStore, AVersionOneDatabaseGetsTheReflexCountsFromItsRecords) {
+TEST_F(PostgresStore, AVersionOneDatabaseGetsTheReflexCountsAndRollupsFromItsRecords) {
   const std::string uri = postgres().create_database("reflex_migration");
   v1::TrialRecord r = record("a", 1, "tshix", 300, true, 5);
   r.set_reflex_triggers(3);
   r.add_triggers();
   r.add_triggers();
   r.add_triggers()->set_seated(true);
+  std::vector<v1::TrialRecord> records = varied_records(400);
+  for (std::size_t i = 0; i < records.size(); ++i)
+    records[i].set_finished_at(1.7e9 + 97.0 * static_cast<double>(i));
+  records[7].set_finished_at(std::nextafter(3600.0 * 472223, 0.0));  // a rounding error early
   { PostgresTrialStore(uri).insert({r}, 1); }
-  // Back to version 1 as it was: without the columns, without the migration's record.
+  { PostgresTrialStore(uri).insert(records, 1); }
+  records.push_back(r);
+  // Back to version 1 as it was: without the columns and the rollups, without the migrations'
+  // records.
   ASSERT_EQ(testing::run_process({"/usr/bin/psql", uri, "-q", "-c",
                                   "ALTER TABLE trials DROP COLUMN reflex_triggers, DROP COLUMN "
-                                  "reflex_seated; DELETE FROM seek_schema WHERE version = 2"})
+                                  "reflex_seated; DROP TABLE trial_hours, trial_hour_values; "
+                                  "DELETE FROM seek_schema WHERE version >= 2"})
                 .exit_code,
             0);
   PostgresTrialStore store(uri);
-  const v1::StatsReply stats = store.stats({});
+  v1::StatsRequest one_robot;
+  one_robot.mutable_filter()->set_robot_id("a");
+  const v1::StatsReply stats = store.stats(one_robot);
   ASSERT_EQ(stats.rows_size(), 1);
   EXPECT_EQ(stats.rows(0).reflex_triggers(), 3u);
   EXPECT_EQ(stats.rows(0).reflex_seated(), 1u);
+  v1::StatsRequest by_planner;
+  by_planner.add_group_by("planner");
+  by_planner.add_group_by("outcome");
+  expect_summarise(store, records, by_planner, "all time");
+  by_planner.mutable_filter()->set_since(3600.0 * 472223);
+  by_planner.mutable_filter()->set_until(1.7e9 + 30000.5);
+  expect_summarise(store, records, by_planner, "from an hour to mid-hour");
 }
 
 TEST_F(PostgresStore, AggregatorsStartingTogetherMigrateOnce) {

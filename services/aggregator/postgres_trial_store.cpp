@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <pqxx/pqxx>
+#include <set>
 #include <stdexcept>
 
 #include "services/aggregator/trial_sql.h"
@@ -120,6 +121,31 @@ StoredSkill skill_row(const pqxx::row& row) {
   return {row[0].c_str(), row[1].as<std::uint32_t>(), row[2].as<double>(), bytes_of(row[3])};
 }
 
+// bytea in its text form ("\\x" and hex), so that a statement's parameters are all text.
+std::string bytea_text(const std::string& bytes) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string text = "\\x";
+  text.reserve(2 + 2 * bytes.size());
+  for (const char byte : bytes) {
+    const auto b = static_cast<unsigned char>(byte);
+    text += kHex[b >> 4];
+    text += kHex[b & 15];
+  }
+  return text;
+}
+
+// Rows in multi-row statements of at most kBatchRows; `statement` gives the text for n rows.
+void upsert_rows(pqxx::work& tx, const std::vector<std::vector<sql::Value>>& rows,
+                 std::string (*statement)(int)) {
+  for (std::size_t at = 0; at < rows.size(); at += sql::kBatchRows) {
+    const std::size_t n = std::min<std::size_t>(sql::kBatchRows, rows.size() - at);
+    std::vector<std::string> texts;
+    for (std::size_t i = at; i < at + n; ++i)
+      for (std::string& text : as_text(rows[i])) texts.push_back(std::move(text));
+    tx.exec_params(statement(static_cast<int>(n)), pqxx::prepare::make_dynamic_params(texts));
+  }
+}
+
 void fill_reflex_counts(pqxx::work& tx) {
   for (const pqxx::row& row : tx.exec("SELECT trial_id, record FROM trials")) {
     v1::TrialRecord r;
@@ -220,23 +246,34 @@ PostgresTrialStore::~PostgresTrialStore() = default;
 
 std::vector<bool> PostgresTrialStore::insert(const std::vector<v1::TrialRecord>& records,
                                              double received_at) {
-  const std::string statement = std::string("INSERT INTO trials (") + sql::kInsertColumns +
-                                ") VALUES " + sql::kInsertParameters +
-                                " ON CONFLICT (trial_id) DO NOTHING";
   return with_connection([&](pqxx::connection& c) {
     pqxx::work tx(c);
-    std::vector<bool> added;
-    for (const v1::TrialRecord& r : records) {
-      std::vector<sql::Value> values = sql::insert_values(r, received_at);
-      const pqxx::binarystring record(std::get<std::string>(values.back()));
-      values.pop_back();
-      const std::vector<std::string> texts = as_text(values);
-      added.push_back(tx.exec_params(statement, pqxx::prepare::make_dynamic_params(texts), record)
-                          .affected_rows() == 1);
-      if (!added.back() || !records::counts_in_statistics(r.outcome())) continue;
-      run(tx, {sql::hour_upsert(), sql::hour_upsert_values(r)});
-      for (auto& row : sql::value_upsert_values(r)) run(tx, {sql::value_upsert(), std::move(row)});
+    // Multi-row statements: a round trip per kBatchRows rows, not per row.
+    std::set<std::string> stored;  // the trial ids this transaction stored
+    for (std::size_t at = 0; at < records.size(); at += sql::kBatchRows) {
+      const std::size_t n = std::min<std::size_t>(sql::kBatchRows, records.size() - at);
+      std::vector<std::string> texts;
+      for (std::size_t i = at; i < at + n; ++i) {
+        std::vector<sql::Value> values = sql::insert_values(records[i], received_at);
+        values.back() = bytea_text(std::get<std::string>(values.back()));
+        for (std::string& text : as_text(values)) texts.push_back(std::move(text));
+      }
+      const pqxx::result rows =
+          tx.exec_params(sql::insert_trials(static_cast<int>(n)) +
+                             " ON CONFLICT (trial_id) DO NOTHING RETURNING trial_id",
+                         pqxx::prepare::make_dynamic_params(texts));
+      for (const pqxx::row& row : rows) stored.insert(row[0].c_str());
     }
+    // A trial id twice in one batch was stored once: the first is the new one.
+    std::vector<bool> added;
+    std::vector<const v1::TrialRecord*> new_trials;
+    for (const v1::TrialRecord& r : records) {
+      added.push_back(stored.erase(r.trial_id()) > 0);
+      if (added.back()) new_trials.push_back(&r);
+    }
+    const sql::RollupRows rollups = sql::rollup_rows(new_trials);
+    upsert_rows(tx, rollups.hours, sql::hour_upsert);
+    upsert_rows(tx, rollups.values, sql::value_upsert);
     tx.commit();
     return added;
   });

@@ -182,24 +182,25 @@ std::vector<bool> SqliteTrialStore::insert(const std::vector<v1::TrialRecord>& r
   try {
     // Rolled back by the destructor unless committed.
     SQLite::Transaction transaction(*db_, SQLite::TransactionBehavior::IMMEDIATE);
-    SQLite::Statement insert(*db_, std::string("INSERT OR IGNORE INTO trials (") +
-                                       sql::kInsertColumns + ") VALUES " + sql::kInsertParameters);
-    SQLite::Statement hour(*db_, sql::hour_upsert());
-    SQLite::Statement value(*db_, sql::value_upsert());
-    const auto run = [](SQLite::Statement& statement, const std::vector<sql::Value>& values) {
-      bind_all(statement, values);
-      statement.exec();
-      statement.reset();
-    };
+    SQLite::Statement insert(*db_, sql::insert_trials(1) + " ON CONFLICT (trial_id) DO NOTHING");
     std::vector<bool> added;
+    std::vector<const v1::TrialRecord*> new_trials;
     for (const v1::TrialRecord& r : records) {
       const std::vector<sql::Value> values = sql::insert_values(r, received_at);
       bind_all(insert, values, values.size());
       added.push_back(insert.exec() == 1);
       insert.reset();
-      if (!added.back() || !records::counts_in_statistics(r.outcome())) continue;
-      run(hour, sql::hour_upsert_values(r));
-      for (const auto& row : sql::value_upsert_values(r)) run(value, row);
+      if (added.back()) new_trials.push_back(&r);
+    }
+    const sql::RollupRows rollups = sql::rollup_rows(new_trials);
+    for (const auto& [text, rows] : {std::pair{sql::hour_upsert(1), &rollups.hours},
+                                     std::pair{sql::value_upsert(1), &rollups.values}}) {
+      SQLite::Statement upsert(*db_, text);
+      for (const std::vector<sql::Value>& row : *rows) {
+        bind_all(upsert, row);
+        upsert.exec();
+        upsert.reset();
+      }
     }
     transaction.commit();
     return added;

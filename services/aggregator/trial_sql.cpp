@@ -58,6 +58,18 @@ std::string positions(int from, int to) {
   return out;
 }
 
+// "($1,...,$c),($c+1,...)": `rows` tuples of `columns` parameters.
+std::string tuples(int rows, int columns) {
+  std::string out;
+  for (int r = 0; r < rows; ++r) {
+    out += r ? ",(" : "(";
+    for (int c = 1; c <= columns; ++c)
+      out += (c > 1 ? ",$" : "$") + std::to_string(r * columns + c);
+    out += ")";
+  }
+  return out;
+}
+
 std::string joined(const std::vector<std::string>& terms, const std::string& separator) {
   std::string out;
   for (const std::string& term : terms) out += (out.empty() ? "" : separator) + term;
@@ -136,12 +148,12 @@ CREATE INDEX IF NOT EXISTS trials_by_label ON trials (label, finished_at);
 CREATE INDEX IF NOT EXISTS trials_by_family ON trials (skill_family, finished_at);
 )sql";
 
-const char* const kInsertColumns =
-    "trial_id, robot_id, campaign, skill_id, planner, samples, label, skill_family, success, "
-    "outcome, feed_forward, time_to_success, duration, max_force, finished_at, received_at, "
-    "reflex_triggers, reflex_seated, record";
-const char* const kInsertParameters =
-    "($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14,$15,$16,$17,$18,$19)";
+std::string insert_trials(int rows) {
+  return std::string("INSERT INTO trials (trial_id, ") + kKeyColumns +
+         ", time_to_success, duration, max_force, finished_at, received_at, reflex_triggers, "
+         "reflex_seated, record) VALUES " +
+         tuples(rows, kKeyColumnCount + 9);
+}
 
 std::vector<Value> insert_values(const v1::TrialRecord& r, double received_at) {
   std::vector<Value> values{r.trial_id()};
@@ -210,51 +222,65 @@ std::string rollup_tables(Dialect dialect) {
          kKeyColumns + ", value));\n";
 }
 
-const std::string& hour_upsert() {
-  static const std::string text =
-      std::string("INSERT INTO trial_hours (") + kKeyColumns +
-      ", hour, trials, successes, duration_sum, time_to_success_sum, reflex_triggers, "
-      "reflex_seated) VALUES ($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14,$15,$16,$17) "
-      "ON CONFLICT (hour, " +
-      kKeyColumns +
-      ") DO UPDATE SET trials = trial_hours.trials + excluded.trials, "
-      "successes = trial_hours.successes + excluded.successes, "
-      "duration_sum = trial_hours.duration_sum + excluded.duration_sum, "
-      "time_to_success_sum = trial_hours.time_to_success_sum + excluded.time_to_success_sum, "
-      "reflex_triggers = trial_hours.reflex_triggers + excluded.reflex_triggers, "
-      "reflex_seated = trial_hours.reflex_seated + excluded.reflex_seated";
-  return text;
+std::string hour_upsert(int rows) {
+  return std::string("INSERT INTO trial_hours (") + kKeyColumns +
+         ", hour, trials, successes, duration_sum, time_to_success_sum, reflex_triggers, "
+         "reflex_seated) VALUES " +
+         tuples(rows, kKeyColumnCount + 7) + " ON CONFLICT (hour, " + kKeyColumns +
+         ") DO UPDATE SET trials = trial_hours.trials + excluded.trials, "
+         "successes = trial_hours.successes + excluded.successes, "
+         "duration_sum = trial_hours.duration_sum + excluded.duration_sum, "
+         "time_to_success_sum = trial_hours.time_to_success_sum + excluded.time_to_success_sum, "
+         "reflex_triggers = trial_hours.reflex_triggers + excluded.reflex_triggers, "
+         "reflex_seated = trial_hours.reflex_seated + excluded.reflex_seated";
 }
 
-const std::string& value_upsert() {
-  static const std::string text =
-      std::string("INSERT INTO trial_hour_values (") + kKeyColumns +
-      ", hour, quantity, value, trials) VALUES ($1,$2,$3,$4,$5,$6,$7,$8,$9,$10,$11,$12,$13,$14) "
-      "ON CONFLICT (quantity, hour, " +
-      kKeyColumns + ", value) DO UPDATE SET trials = trial_hour_values.trials + excluded.trials";
-  return text;
+std::string value_upsert(int rows) {
+  return std::string("INSERT INTO trial_hour_values (") + kKeyColumns +
+         ", hour, quantity, value, trials) VALUES " + tuples(rows, kKeyColumnCount + 4) +
+         " ON CONFLICT (quantity, hour, " + kKeyColumns +
+         ", value) DO UPDATE SET trials = trial_hour_values.trials + excluded.trials";
 }
 
-std::vector<Value> hour_upsert_values(const v1::TrialRecord& r) {
-  std::vector<Value> values = key_values(r);
-  values.insert(values.end(),
-                {hour_of(r.finished_at()), std::int64_t{1}, static_cast<std::int64_t>(r.success()),
-                 r.duration(), r.success() ? r.time_to_success() : 0.0,
-                 static_cast<std::int64_t>(r.reflex_triggers()),
-                 static_cast<std::int64_t>(records::reflex_seated(r))});
-  return values;
-}
-
-std::vector<std::vector<Value>> value_upsert_values(const v1::TrialRecord& r) {
-  std::vector<std::vector<Value>> rows;
-  const auto row = [&](Quantity quantity, double value) {
-    std::vector<Value> values = key_values(r);
-    values.insert(values.end(), {hour_of(r.finished_at()), static_cast<std::int64_t>(quantity),
-                                 value, std::int64_t{1}});
-    rows.push_back(std::move(values));
+RollupRows rollup_rows(const std::vector<const v1::TrialRecord*>& added) {
+  struct HourSums {
+    std::int64_t trials = 0, successes = 0;
+    double duration = 0, time_to_success = 0;
+    std::int64_t reflex_triggers = 0, reflex_seated = 0;
   };
-  if (r.success()) row(Quantity::kTimeToSuccess, r.time_to_success());
-  row(Quantity::kMaxForce, r.max_force());
+  // Keyed by the key columns and the hour (then the quantity and value): one upsert row each, as
+  // one statement may not update a row twice.
+  std::map<std::vector<Value>, HourSums> hours;
+  std::map<std::vector<Value>, std::int64_t> values;
+  for (const v1::TrialRecord* r : added) {
+    if (!records::counts_in_statistics(r->outcome())) continue;
+    std::vector<Value> key = key_values(*r);
+    key.emplace_back(hour_of(r->finished_at()));
+    HourSums& h = hours[key];
+    ++h.trials;
+    h.successes += r->success();
+    h.duration += r->duration();
+    h.time_to_success += r->success() ? r->time_to_success() : 0.0;
+    h.reflex_triggers += r->reflex_triggers();
+    h.reflex_seated += records::reflex_seated(*r);
+    const auto count = [&](Quantity quantity, double value) {
+      std::vector<Value> at = key;
+      at.insert(at.end(), {static_cast<std::int64_t>(quantity), value});
+      ++values[at];
+    };
+    if (r->success()) count(Quantity::kTimeToSuccess, r->time_to_success());
+    count(Quantity::kMaxForce, r->max_force());
+  }
+  RollupRows rows;
+  for (const auto& [key, h] : hours) {
+    std::vector<Value>& row = rows.hours.emplace_back(key);
+    row.insert(row.end(), {h.trials, h.successes, h.duration, h.time_to_success, h.reflex_triggers,
+                           h.reflex_seated});
+  }
+  for (const auto& [key, trials] : values) {
+    std::vector<Value>& row = rows.values.emplace_back(key);
+    row.emplace_back(trials);
+  }
   return rows;
 }
 

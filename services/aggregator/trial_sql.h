@@ -33,10 +33,12 @@ struct Query {
 // The indexes that fit TrialFilter's filters and the time range, for both stores.
 extern const char* const kIndexes;
 
-// The stored columns besides `record`, in insert order, and their values for a record; the
-// record's bytes are the last parameter ($19).
-extern const char* const kInsertColumns;
-extern const char* const kInsertParameters;  // "($1, ..., $19)", one per column
+// Rows per multi-row statement: PostgreSQL takes at most 65535 parameters in one.
+constexpr int kBatchRows = 1000;
+
+// "INSERT INTO trials (...) VALUES" with `rows` tuples of parameters, and a record's values for
+// one tuple; its bytes are the tuple's last.
+std::string insert_trials(int rows);
 std::vector<Value> insert_values(const v1::TrialRecord& record, double received_at);
 
 // " WHERE ..." for the filter's set fields and `also` (nothing when there are none).
@@ -63,11 +65,15 @@ enum class Dialect { kSqlite, kPostgres };
 
 // The rollups' tables (PostgreSQL's text columns sort bytewise, as SQLite's do).
 std::string rollup_tables(Dialect dialect);
-// The upserts adding one new trial that counts to the rollups, and their values.
-const std::string& hour_upsert();
-const std::string& value_upsert();
-std::vector<Value> hour_upsert_values(const v1::TrialRecord& record);
-std::vector<std::vector<Value>> value_upsert_values(const v1::TrialRecord& record);
+// What new trials add to the rollups: one row per key and hour for trial_hours, one per key,
+// hour, quantity and value for trial_hour_values, summed over those of the trials that count.
+struct RollupRows {
+  std::vector<std::vector<Value>> hours, values;
+};
+RollupRows rollup_rows(const std::vector<const v1::TrialRecord*>& added);
+// The upserts adding `rows` of them.
+std::string hour_upsert(int rows);
+std::string value_upsert(int rows);
 // The rollups filled from the stored trials (a migration, or a benchmark's generated rows).
 std::string rollup_backfill(Dialect dialect);
 

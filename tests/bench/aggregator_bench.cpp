@@ -171,6 +171,24 @@ BENCHMARK(BM_StatsOneRobot)
     ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 
+// Whole records as a fleet sends them: trial i of 32 robots, planners in turn.
+seek::v1::TrialRecord bench_record(std::int64_t i, const std::string& prefix = "robot-") {
+  const char* planners[] = {"tshix", "ergodic", "spiral", "random_walk"};
+  seek::v1::TrialRecord r;
+  r.set_robot_id(prefix + std::to_string(i % 32));
+  r.set_trial_id(r.robot_id() + "/1/" + std::to_string(i));
+  r.set_campaign(1 + i % 10);
+  r.set_planner(planners[i % 4]);
+  if (i % 4 == 0) r.mutable_options()->mutable_tshix()->set_samples(i % 8 == 0 ? 300 : 100);
+  r.set_success(i % 5 != 0);
+  r.set_outcome(r.success() ? "success" : "plan exhausted");
+  r.set_time_to_success(r.success() ? 1.0 + static_cast<double>(i * 7919 % 600) / 10.0 : 0);
+  r.set_duration(70);
+  r.set_max_force(static_cast<double>(30 + i % 20));
+  r.set_finished_at(1.7e9 + static_cast<double>(i));
+  return r;
+}
+
 // What GetStats did before the stores counted in SQL: read and parse every record, then group.
 // The records must be whole for this, so these stores are filled through insert().
 std::string whole_records(std::int64_t n) {
@@ -182,21 +200,8 @@ std::string whole_records(std::int64_t n) {
              .string();
   seek::aggregate::SqliteTrialStore store(path);
   std::vector<seek::v1::TrialRecord> batch;
-  const char* planners[] = {"tshix", "ergodic", "spiral", "random_walk"};
   for (std::int64_t i = 0; i < n; ++i) {
-    seek::v1::TrialRecord r;
-    r.set_robot_id("robot-" + std::to_string(i % 32));
-    r.set_trial_id(r.robot_id() + "/1/" + std::to_string(i));
-    r.set_campaign(1 + i % 10);
-    r.set_planner(planners[i % 4]);
-    if (i % 4 == 0) r.mutable_options()->mutable_tshix()->set_samples(i % 8 == 0 ? 300 : 100);
-    r.set_success(i % 5 != 0);
-    r.set_outcome(r.success() ? "success" : "plan exhausted");
-    r.set_time_to_success(r.success() ? 1.0 + static_cast<double>(i * 7919 % 600) / 10.0 : 0);
-    r.set_duration(70);
-    r.set_max_force(static_cast<double>(30 + i % 20));
-    r.set_finished_at(1.7e9 + static_cast<double>(i));
-    batch.push_back(std::move(r));
+    batch.push_back(bench_record(i));
     if (batch.size() == 5000) {
       store.insert(batch, 1.7e9);
       batch.clear();
@@ -204,6 +209,35 @@ std::string whole_records(std::int64_t n) {
   }
   return path;
 }
+
+// Ingest: batches of new trials (the fleet listener stores each batch it takes in one
+// transaction), trials and rollups, into a store that grows as it runs.
+void BM_Insert(benchmark::State& state) {
+  const auto backend = static_cast<Backend>(state.range(0));
+  const std::int64_t batch_size = state.range(1);
+  static int run = 0;
+  const std::string tag = std::to_string(getpid()) + "_" + std::to_string(++run);
+  const std::string where = backend == kSqlite ? (std::filesystem::temp_directory_path() /
+                                                  ("seek_aggregator_bench_ingest_" + tag + ".db"))
+                                                     .string()
+                                               : postgres().create_database("ingest_" + tag);
+  const auto store = seek::aggregate::open_trial_store(where);
+  std::int64_t next = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<seek::v1::TrialRecord> batch;
+    for (std::int64_t i = 0; i < batch_size; ++i) batch.push_back(bench_record(next++));
+    state.ResumeTiming();
+    store->insert(batch, 1.7e9);
+  }
+  state.SetItemsProcessed(state.iterations() * batch_size);
+  state.SetLabel(backend == kSqlite ? "SQLite" : "PostgreSQL");
+  if (backend == kSqlite) std::filesystem::remove(where);
+}
+BENCHMARK(BM_Insert)
+    ->ArgsProduct({{kSqlite, kPostgres}, {1, 32, 500}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3);
 
 void BM_SummariseEveryRecord(benchmark::State& state) {
   seek::aggregate::SqliteTrialStore store(whole_records(state.range(0)));

@@ -96,13 +96,24 @@ TEST_P(EveryStore, StoresEachTrialOnceAndKeepsItAcrossReopening) {
     v1::TrialRecord again = record("a", 1, "tshix", 300, false, 99);
     EXPECT_EQ(store->insert({again, record("a", 3, "ergodic", 0, true, 12)}, 101),
               (std::vector<bool>{false, true}));
-    EXPECT_EQ(store->count(), 3);
+    // Twice in one batch: the first is stored, and counted once in the statistics.
+    EXPECT_EQ(
+        store->insert(
+            {record("a", 4, "spiral", 0, true, 13), record("a", 4, "spiral", 0, false, 14)}, 102),
+        (std::vector<bool>{true, false}));
+    v1::StatsRequest spiral;
+    spiral.mutable_filter()->set_planner("spiral");
+    const v1::StatsReply stats = store->stats(spiral);
+    ASSERT_EQ(stats.rows_size(), 1);
+    EXPECT_EQ(stats.rows(0).trials(), 1u);
+    EXPECT_EQ(stats.rows(0).successes(), 1u);
+    EXPECT_EQ(store->count(), 4);
     EXPECT_TRUE(store->reachable());
   }
   const auto reopened = open();
-  EXPECT_EQ(reopened->count(), 3);
+  EXPECT_EQ(reopened->count(), 4);
   const auto all = reopened->select({});
-  ASSERT_EQ(all.size(), 3u);
+  ASSERT_EQ(all.size(), 4u);
   EXPECT_EQ(all[0].trial_id(), "a/1/1");
   EXPECT_TRUE(all[0].success());  // the first one stored, not the republication
   EXPECT_EQ(all[0].finished_at(), 10);

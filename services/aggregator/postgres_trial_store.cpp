@@ -190,48 +190,73 @@ void migrate(pqxx::connection& connection, const std::string& store) {
 }  // namespace
 
 template <class Work>
-auto PostgresTrialStore::with_connection(Work&& work) const {
-  std::lock_guard lock(mutex_);
-  if (!connection_) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now < next_attempt_) {
-      throw std::runtime_error(
-          fmt::format("PostgreSQL {} is unreachable ({}); the next attempt is in {:.1f} s", name_,
-                      last_error_, std::chrono::duration<double>(next_attempt_ - now).count()));
-    }
-    try {
-      connection_ = std::make_unique<Connection>(uri_);
-      if (backoff_.count() > 0) spdlog::info("reconnected to PostgreSQL {}", name_);
-      backoff_ = std::chrono::milliseconds(0);
-    } catch (const pqxx::broken_connection& e) {
-      backoff_ =
-          std::clamp(backoff_ * 2, std::chrono::milliseconds(100), std::chrono::milliseconds(5000));
-      next_attempt_ = now + backoff_;
-      last_error_ = one_line(e.what());
-      throw std::runtime_error("cannot connect to PostgreSQL " + name_ + ": " + last_error_);
-    }
+auto PostgresTrialStore::with_connection(Use use, Work&& work) const {
+  if (use == Use::kWrite) {
+    std::lock_guard lock(writer_.mutex);
+    return on_slot(writer_, use, work);
+  }
+  const unsigned first = next_reader_.fetch_add(1);
+  for (unsigned i = 0; i < readers_.size(); ++i) {
+    Slot& slot = readers_[(first + i) % readers_.size()];
+    std::unique_lock lock(slot.mutex, std::try_to_lock);
+    if (lock.owns_lock()) return on_slot(slot, use, work);
+  }
+  Slot& slot = readers_[first % readers_.size()];  // all busy: wait in turn
+  std::lock_guard lock(slot.mutex);
+  return on_slot(slot, use, work);
+}
+
+void PostgresTrialStore::connect(Slot& slot) const {
+  std::lock_guard lock(backoff_mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_attempt_) {
+    throw std::runtime_error(
+        fmt::format("PostgreSQL {} is unreachable ({}); the next attempt is in {:.1f} s", name_,
+                    last_error_, std::chrono::duration<double>(next_attempt_ - now).count()));
   }
   try {
-    return work(connection_->connection);
+    slot.connection = std::make_unique<Connection>(uri_);
+    if (backoff_.count() > 0) spdlog::info("reconnected to PostgreSQL {}", name_);
+    backoff_ = std::chrono::milliseconds(0);
   } catch (const pqxx::broken_connection& e) {
-    connection_.reset();
+    backoff_ =
+        std::clamp(backoff_ * 2, std::chrono::milliseconds(100), std::chrono::milliseconds(5000));
+    next_attempt_ = now + backoff_;
     last_error_ = one_line(e.what());
-    throw std::runtime_error("lost the connection to PostgreSQL " + name_ + ": " + last_error_);
-  } catch (const pqxx::in_doubt_error& e) {
-    connection_.reset();
-    throw std::runtime_error("PostgreSQL " + name_ +
-                             ": the connection went during a commit, which may not have "
-                             "landed: " +
-                             e.what());
-  } catch (const pqxx::sql_error& e) {
-    throw std::runtime_error("PostgreSQL " + name_ + ": " + e.what());
+    throw std::runtime_error("cannot connect to PostgreSQL " + name_ + ": " + last_error_);
+  }
+}
+
+template <class Work>
+auto PostgresTrialStore::on_slot(Slot& slot, Use use, Work&& work) const {
+  // A read on a connection that was open may find it broken once; it tries again.
+  for (int attempt = 0;; ++attempt) {
+    const bool was_open = slot.connection != nullptr;
+    if (!was_open) connect(slot);
+    try {
+      return work(slot.connection->connection);
+    } catch (const pqxx::broken_connection& e) {
+      slot.connection.reset();
+      if (use == Use::kRead && was_open && attempt == 0) continue;
+      std::lock_guard lock(backoff_mutex_);
+      last_error_ = one_line(e.what());
+      throw std::runtime_error("lost the connection to PostgreSQL " + name_ + ": " + last_error_);
+    } catch (const pqxx::in_doubt_error& e) {
+      slot.connection.reset();
+      throw std::runtime_error("PostgreSQL " + name_ +
+                               ": the connection went during a commit, which may not have "
+                               "landed: " +
+                               e.what());
+    } catch (const pqxx::sql_error& e) {
+      throw std::runtime_error("PostgreSQL " + name_ + ": " + e.what());
+    }
   }
 }
 
 PostgresTrialStore::PostgresTrialStore(const std::string& uri)
     : uri_(uri), name_(without_password(uri)) {
   try {
-    with_connection([&](pqxx::connection& c) {
+    with_connection(Use::kWrite, [&](pqxx::connection& c) {
       migrate(c, name_);
       return 0;
     });
@@ -246,7 +271,7 @@ PostgresTrialStore::~PostgresTrialStore() = default;
 
 std::vector<bool> PostgresTrialStore::insert(const std::vector<v1::TrialRecord>& records,
                                              double received_at) {
-  return with_connection([&](pqxx::connection& c) {
+  return with_connection(Use::kWrite, [&](pqxx::connection& c) {
     pqxx::work tx(c);
     // Multi-row statements: a round trip per kBatchRows rows, not per row.
     std::set<std::string> stored;  // the trial ids this transaction stored
@@ -282,7 +307,7 @@ std::vector<bool> PostgresTrialStore::insert(const std::vector<v1::TrialRecord>&
 std::vector<v1::TrialRecord> PostgresTrialStore::select(const v1::TrialFilter& filter,
                                                         std::uint32_t limit) const {
   const sql::Query q = sql::select_records(filter, limit);
-  return with_connection([&](pqxx::connection& c) {
+  return with_connection(Use::kRead, [&](pqxx::connection& c) {
     pqxx::read_transaction tx(c);
     std::vector<v1::TrialRecord> records;
     for (const pqxx::row& row : run(tx, q)) {
@@ -301,7 +326,7 @@ v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const 
   const sql::Query times = sql::value_counts(request, sql::Quantity::kTimeToSuccess);
   const sql::Query forces = sql::value_counts(request, sql::Quantity::kMaxForce);
   sql::GroupCollector groups;
-  with_connection([&](pqxx::connection& c) {
+  with_connection(Use::kRead, [&](pqxx::connection& c) {
     pqxx::read_transaction tx(c);
     for (const pqxx::row& row : run(tx, totals)) {
       sql::GroupCollector::OutcomeTotals o;
@@ -325,7 +350,7 @@ v1::StatsReply PostgresTrialStore::stats(const v1::StatsRequest& request) const 
 }
 
 std::int64_t PostgresTrialStore::count() const {
-  return with_connection([&](pqxx::connection& c) {
+  return with_connection(Use::kRead, [&](pqxx::connection& c) {
     pqxx::read_transaction tx(c);
     return tx.exec1("SELECT count(*) FROM trials")[0].as<std::int64_t>();
   });
@@ -333,7 +358,7 @@ std::int64_t PostgresTrialStore::count() const {
 
 bool PostgresTrialStore::reachable() const {
   try {
-    return with_connection([&](pqxx::connection& c) {
+    return with_connection(Use::kRead, [&](pqxx::connection& c) {
       pqxx::nontransaction tx(c);
       tx.exec1("SELECT 1");
       return true;
@@ -346,7 +371,7 @@ bool PostgresTrialStore::reachable() const {
 StoredSkill PostgresTrialStore::add_skill(const std::string& family, const std::string& skill_id,
                                           const std::string& parent_id, const std::string& skill,
                                           double now) {
-  return with_connection([&](pqxx::connection& c) {
+  return with_connection(Use::kWrite, [&](pqxx::connection& c) {
     pqxx::work tx(c);
     // Versions are numbered per family: publishers of one family take turns.
     tx.exec_params("SELECT pg_advisory_xact_lock(hashtext($1))", family);
@@ -369,7 +394,7 @@ StoredSkill PostgresTrialStore::add_skill(const std::string& family, const std::
 }
 
 std::vector<StoredSkill> PostgresTrialStore::skills(const std::string& family) const {
-  return with_connection([&](pqxx::connection& c) {
+  return with_connection(Use::kRead, [&](pqxx::connection& c) {
     pqxx::read_transaction tx(c);
     const pqxx::result rows = family.empty()
                                   ? tx.exec(
@@ -387,7 +412,7 @@ std::vector<StoredSkill> PostgresTrialStore::skills(const std::string& family) c
 
 std::optional<StoredSkill> PostgresTrialStore::skill(const std::string& family,
                                                      std::uint32_t version) const {
-  return with_connection([&](pqxx::connection& c) -> std::optional<StoredSkill> {
+  return with_connection(Use::kRead, [&](pqxx::connection& c) -> std::optional<StoredSkill> {
     pqxx::read_transaction tx(c);
     const pqxx::result rows = version == 0
                                   ? tx.exec_params(

@@ -7,10 +7,19 @@
 // if it did land. Schema: the seek_schema table lists the migrations applied; they run under
 // an advisory lock, so aggregators starting together migrate once.
 //
+// Connections: one for writes (insert, add_skill) and a small pool for reads (statistics,
+// listings, the registry's reads), so that the dashboard's and gRPC's reads never queue behind
+// the fleet listener's writes. Readers take a free connection, else wait for one in turn; each
+// is opened when first needed. Thread-safe.
+//
 // Connection loss: a broken connection is dropped and every call after it reconnects, no more
-// often than a backoff that doubles from 0.1 s to 5 s; until then calls throw and reachable()
-// is false. Thread-safe: one connection behind a mutex.
+// often than a backoff (shared by the connections) that doubles from 0.1 s to 5 s; until then
+// calls throw and reachable() is false. A read that finds its connection broken (the server
+// restarted since it was last used) reconnects and runs once more; a write does not: its
+// batch stays unacknowledged and is sent again.
 
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <mutex>
@@ -22,8 +31,10 @@ namespace seek::aggregate {
 
 class PostgresTrialStore final : public TrialStore {
  public:
-  // 1: trials (with the columns statistics count on), skills, the filters' indexes.
+  // 1: trials (with the columns statistics count on), skills, the filters' indexes; 2: the
+  // reflex counts; 3: the hourly rollups statistics read.
   static constexpr int kSchemaVersion = 3;
+  static constexpr int kReadConnections = 3;
 
   // Connects and migrates. Throws std::runtime_error naming the server and what to do.
   explicit PostgresTrialStore(const std::string& uri);
@@ -45,18 +56,30 @@ class PostgresTrialStore final : public TrialStore {
   std::optional<StoredSkill> skill(const std::string& family, std::uint32_t version) const override;
 
  private:
-  // Runs `work` on the connection, (re)connecting first if it is due; a failure to reach the
-  // server drops the connection and becomes std::runtime_error naming the server.
   struct Connection;  // the pqxx::connection
+  struct Slot {
+    std::mutex mutex;
+    std::unique_ptr<Connection> connection;
+  };
+  enum class Use { kWrite, kRead };
+  // Runs `work` on a connection for the use, (re)connecting first if it is due; a failure to
+  // reach the server drops the connection and becomes std::runtime_error naming the server.
   template <class Work>
-  auto with_connection(Work&& work) const;
+  auto with_connection(Use use, Work&& work) const;
+  template <class Work>
+  auto on_slot(Slot& slot, Use use, Work&& work) const;
+  // Opens the slot's connection, unless the server's backoff says not yet.
+  void connect(Slot& slot) const;
 
   std::string uri_, name_;
-  mutable std::mutex mutex_;
-  mutable std::unique_ptr<Connection> connection_;
+  // When the server may next be tried: one backoff for all connections.
+  mutable std::mutex backoff_mutex_;
   mutable std::chrono::steady_clock::time_point next_attempt_{};
   mutable std::chrono::milliseconds backoff_{0};
   mutable std::string last_error_;
+  mutable Slot writer_;
+  mutable std::array<Slot, kReadConnections> readers_;
+  mutable std::atomic<unsigned> next_reader_{0};
 };
 
 }  // namespace seek::aggregate

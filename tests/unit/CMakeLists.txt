@@ -72,4 +72,4 @@ seek_add_test(telemetry_tests LABEL unit
 
 seek_add_test(trial_store_tests LABEL unit
   SOURCES aggregator/trial_store_test.cpp
-  DEPS SQLite::SQLite3 seek_aggregator seek_records seek_convert seek_base seek_test_process)
+  DEPS SQLite::SQLite3 PkgConfig::pqxx seek_aggregator seek_records seek_convert seek_base seek_test_process)

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <pqxx/pqxx>
 #include <random>
 #include <thread>
 
@@ -589,6 +590,74 @@ TEST_F(PostgresStore, NoServerIsAClearErrorNamingItWithoutThePassword) {
 }
 
 // It stops the server and starts it again.
+// Reads run on their own connections: while a write waits on a lock another session holds
+// against writes, statistics, listings and the registry still answer.
+TEST_F(PostgresStore, ReadsDoNotQueueBehindAWriteThatWaits) {
+  const std::string uri = postgres().create_database("read_pool");
+  PostgresTrialStore store(uri);
+  store.insert({record("a", 1, "tshix", 300, true, 1)}, 1);
+  pqxx::connection holder(uri);
+  pqxx::work hold(holder);
+  hold.exec("LOCK TABLE trials IN EXCLUSIVE MODE");  // writes wait; reads do not
+  std::atomic<bool> written{false};
+  std::thread writer([&] {
+    store.insert({record("a", 2, "tshix", 300, true, 2)}, 2);
+    written = true;
+  });
+  pqxx::connection watcher(uri);
+  ASSERT_TRUE(testing::eventually(
+      [&] {
+        pqxx::nontransaction w(watcher);
+        return w.exec1(
+                    "SELECT count(*) FROM pg_stat_activity WHERE wait_event_type = 'Lock' "
+                    "AND query LIKE 'INSERT INTO trials%'")[0]
+                   .as<int>() == 1;
+      },
+      std::chrono::seconds(10), "the insert waiting on the lock"));
+  for (int i = 0; i < PostgresTrialStore::kReadConnections + 1; ++i) {
+    EXPECT_EQ(store.count(), 1);
+    EXPECT_EQ(store.stats({}).trials(), 1u);
+    EXPECT_EQ(store.select({}).size(), 1u);
+    EXPECT_TRUE(store.skills("").empty());
+  }
+  EXPECT_FALSE(written);
+  hold.commit();
+  writer.join();
+  EXPECT_TRUE(written);
+  EXPECT_EQ(store.count(), 2);
+}
+
+// A server restart breaks every open connection: each read connection reconnects on its next
+// use and answers, rather than failing once per connection.
+TEST_F(PostgresStore, ReadsAnswerAfterARestartOnEveryConnection) {
+  testing::PostgresServer& server = postgres();
+  const std::string uri = server.create_database("restart_reads");
+  PostgresTrialStore store(uri);
+  store.insert({record("a", 1, "tshix", 300, true, 1)}, 1);
+  // Open every read connection.
+  pqxx::connection holder(uri);
+  {
+    pqxx::work hold(holder);
+    hold.exec("LOCK TABLE trials IN ACCESS EXCLUSIVE MODE");  // reads wait: each takes a connection
+    std::vector<std::thread> readers;
+    for (int i = 0; i < PostgresTrialStore::kReadConnections; ++i)
+      readers.emplace_back([&] { store.count(); });
+    pqxx::connection watcher(uri);
+    ASSERT_TRUE(testing::eventually(
+        [&] {
+          pqxx::nontransaction w(watcher);
+          return w.exec1("SELECT count(*) FROM pg_stat_activity WHERE wait_event_type = 'Lock'")[0]
+                     .as<int>() == PostgresTrialStore::kReadConnections;
+        },
+        std::chrono::seconds(10), "every read connection waiting"));
+    hold.commit();
+    for (std::thread& t : readers) t.join();
+  }
+  server.stop();
+  server.start();
+  for (int i = 0; i < PostgresTrialStore::kReadConnections; ++i) EXPECT_EQ(store.count(), 1);
+}
+
 TEST_F(PostgresStore, AServerGoingAwayIsUnreachableUntilItIsBackAndNothingIsClaimed) {
   testing::PostgresServer& server = postgres();
   const std::string uri = server.create_database("going_away");

@@ -36,7 +36,7 @@ find_package(nanoflann REQUIRED)
 find_package(prometheus-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(pqxx REQUIRED IMPORTED_TARGET libpqxx)  # Debian ships no CMake package for 6.4
-find_package(civetweb CONFIG REQUIRED)
+pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)  # HTTPS that links OpenSSL 3
 if(SEEK_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -16,9 +16,10 @@ packages=(
   libmujoco-dev libqhull-dev
   # command lines, logs, storage, metrics, hashing
   libcli11-dev libspdlog-dev libsqlite3-dev libsqlitecpp-dev prometheus-cpp-dev libssl-dev
-  # the shared trial store (PostgreSQL through libpqxx; the tests start a real server) and the
-  # dashboard's HTTP server
-  libpqxx-dev postgresql libcivetweb-dev
+  # the shared trial store (PostgreSQL through libpqxx; the tests start a real server), the
+  # dashboard's HTTP(S) server and client (cpp-httplib, on OpenSSL 3), and civetweb, which
+  # prometheus-cpp's metrics endpoint serves with
+  libpqxx-dev postgresql libcpp-httplib-dev libcivetweb-dev
   # tests: TLS certificates made at test time, the metrics endpoint read over HTTP, the
   # dashboard in a real browser
   openssl curl chromium fonts-liberation

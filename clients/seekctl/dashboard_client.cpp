@@ -1,8 +1,8 @@
 #include "clients/seekctl/dashboard_client.h"
 
-#include <civetweb.h>
 #include <google/protobuf/struct.pb.h>
 
+#include <csignal>
 #include <string>
 #include <vector>
 
@@ -10,22 +10,35 @@
 #include "services/base/number_format.h"
 #include "services/planner/convert/json.h"
 
+// Last: it includes <resolv.h>, whose _res macro breaks Eigen's headers included after it.
+#include <httplib.h>  // NOLINT(llvm-include-order)
+
 namespace seek::cli {
 namespace {
 
-std::string encoded(const std::string& value) {
-  std::vector<char> out(3 * value.size() + 1);
-  mg_url_encode(value.c_str(), out.data(), out.size());
-  return out.data();
+std::string failure(httplib::Error error) {
+  switch (error) {
+    case httplib::Error::Connection:
+      return "no connection";
+    case httplib::Error::Read:
+    case httplib::Error::Write:
+      return "the connection closed mid-request";
+    case httplib::Error::SSLConnection:
+      return "the TLS handshake failed: the server may want a client certificate";
+    case httplib::Error::SSLLoadingCerts:
+      return "the TLS files do not load";
+    case httplib::Error::SSLServerVerification:
+      return "the server's certificate does not verify against --tls-ca";
+    default:
+      return httplib::to_string(error);
+  }
 }
 
 }  // namespace
 
 std::string filter_query(const v1::TrialFilter& f) {
-  std::string query;
-  auto add = [&](const char* name, const std::string& value) {
-    query += (query.empty() ? "" : "&") + std::string(name) + "=" + encoded(value);
-  };
+  httplib::Params params;
+  auto add = [&](const char* name, const std::string& value) { params.emplace(name, value); };
   if (!f.skill_id().empty()) add("skill", f.skill_id());
   if (!f.planner().empty()) add("planner", f.planner());
   if (!f.robot_id().empty()) add("robot", f.robot_id());
@@ -35,50 +48,44 @@ std::string filter_query(const v1::TrialFilter& f) {
   if (f.campaign() != 0) add("campaign", std::to_string(f.campaign()));
   if (f.since() > 0) add("since", format_fixed(f.since(), 6));
   if (f.until() > 0) add("until", format_fixed(f.until(), 6));
-  return query;
+  const std::string query = httplib::append_query_params("", params);  // "?a=1&b=2", encoded
+  return query.empty() ? query : query.substr(1);
 }
 
-void read_dashboard(const std::string& address, const std::string& path, const std::string& query,
-                    double timeout, google::protobuf::Message* reply) {
-  static const bool initialised = mg_init_library(0) != 0;
-  (void)initialised;
-  const auto colon = address.rfind(':');
-  const std::string host = colon == std::string::npos ? address : address.substr(0, colon);
-  const int port = colon == std::string::npos ? 80 : std::atoi(address.c_str() + colon + 1);
-  char error[256] = "";
-  mg_connection* connection = mg_connect_client(host.c_str(), port, 0, error, sizeof error);
-  if (connection == nullptr) {
-    throw RemoteError("cannot reach seek-aggregator's dashboard at " + address + " (" + error +
-                      "); is it running with --http?");
-  }
+void read_dashboard(const RemoteOptions& options, const std::string& path, const std::string& query,
+                    google::protobuf::Message* reply) {
+  // With --tls-ca the dashboard is HTTPS, as the aggregator serves it with --tls-cert.
+  const bool tls = !options.tls_ca.empty();
+  // A server that refuses the handshake closes the socket: OpenSSL's write(2) to it would raise
+  // SIGPIPE and end seekctl without a word.
+  std::signal(SIGPIPE, SIG_IGN);
+  const std::string origin = (tls ? "https://" : "http://") + options.dashboard;
+  httplib::Client client(origin, options.tls_cert, options.tls_key);
+  if (tls) client.set_ca_cert_path(options.tls_ca.c_str());
+  const auto seconds = static_cast<time_t>(options.timeout);
+  const auto micros = static_cast<time_t>((options.timeout - static_cast<double>(seconds)) * 1e6);
+  client.set_connection_timeout(seconds, micros);
+  client.set_read_timeout(seconds, micros);
   const std::string target = path + (query.empty() ? "" : "?" + query);
-  mg_printf(connection, "GET %s HTTP/1.0\r\nHost: %s\r\n\r\n", target.c_str(), address.c_str());
-  std::string body;
-  int status = 0;
-  if (mg_get_response(connection, error, sizeof error, static_cast<int>(timeout * 1000)) >= 0) {
-    status = mg_get_response_info(connection)->status_code;
-    char buffer[8192];
-    for (int n; (n = mg_read(connection, buffer, sizeof buffer)) > 0;)
-      body.append(buffer, static_cast<std::size_t>(n));
+  const httplib::Result result = client.Get(target);
+  if (!result) {
+    throw RemoteError("cannot read " + origin + target + " (" + failure(result.error()) +
+                      "); is seek-aggregator running with --http" +
+                      (tls ? ", and do --tls-ca, --tls-cert and --tls-key fit it?" : "?"));
   }
-  mg_close_connection(connection);
-  if (status == 0) {
-    throw RemoteError("seek-aggregator's dashboard at " + address + " did not answer " + target +
-                      " (" + error + ")");
-  }
-  if (status != 200) {
+  if (result->status != 200) {
     google::protobuf::Struct problem;
-    std::string message = body;
+    std::string message = result->body;
     try {
-      convert::from_json(body, "the dashboard's reply", &problem);
+      convert::from_json(result->body, "the dashboard's reply", &problem);
       message = problem.fields().at("error").string_value();
     } catch (const std::exception&) {
       // not JSON: the body as it came
     }
-    throw RemoteError("seek-aggregator's dashboard answered " + std::to_string(status) + " to " +
-                      target + ": " + message);
+    throw RemoteError("seek-aggregator's dashboard answered " + std::to_string(result->status) +
+                      " to " + target + ": " + message);
   }
-  convert::from_json(body, "http://" + address + target, reply);
+  convert::from_json(result->body, origin + target, reply);
 }
 
 }  // namespace seek::cli

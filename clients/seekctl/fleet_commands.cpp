@@ -37,7 +37,7 @@ struct RobotsArguments {
 void run_robots(const RobotsArguments& args) {
   v1::ListRobotsReply reply;
   if (!args.remote.dashboard.empty()) {
-    read_dashboard(args.remote.dashboard, "/api/robots", "", args.remote.timeout, &reply);
+    read_dashboard(args.remote, "/api/robots", "", &reply);
   } else {
     reply = call<v1::Aggregator>(args.remote, &v1::Aggregator::Stub::ListRobots,
                                  v1::ListRobotsRequest(), "ListRobots");
@@ -73,9 +73,9 @@ void run_trials(const TrialsArguments& args) {
   v1::ListTrialsReply reply;
   if (!args.remote.dashboard.empty()) {
     const std::string filter = filter_query(args.filter);
-    read_dashboard(args.remote.dashboard, "/api/trials",
+    read_dashboard(args.remote, "/api/trials",
                    "limit=" + std::to_string(args.limit) + (filter.empty() ? "" : "&" + filter),
-                   args.remote.timeout, &reply);
+                   &reply);
   } else {
     reply =
         call<v1::Aggregator>(args.remote, &v1::Aggregator::Stub::ListTrials, request, "ListTrials");

@@ -156,9 +156,8 @@ v1::StatsReply remote_stats(const StatsArguments& args, const v1::StatsRequest& 
     for (const std::string& k : request.group_by()) keys += (keys.empty() ? "" : ",") + k;
     const std::string filter = filter_query(request.filter());
     v1::StatsReply reply;
-    read_dashboard(args.remote.dashboard, "/api/stats",
-                   "group_by=" + keys + (filter.empty() ? "" : "&" + filter), args.remote.timeout,
-                   &reply);
+    read_dashboard(args.remote, "/api/stats",
+                   "group_by=" + keys + (filter.empty() ? "" : "&" + filter), &reply);
     return reply;
   }
   return call<v1::Aggregator>(args.remote, &v1::Aggregator::Stub::GetStats, request, "GetStats");

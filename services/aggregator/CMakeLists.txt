@@ -35,6 +35,6 @@ seek_add_library(seek_aggregator
           skill_registry.cpp fleet_listener.cpp dashboard.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp aggregator_server.cpp
   DEPS seek_dashboard_query seek_records seek_telemetry seek_rpc seek_proto prometheus-cpp::core
-  PRIVATE_DEPS SQLiteCpp PkgConfig::pqxx civetweb::civetweb-cpp seek_plot seek_convert
+  PRIVATE_DEPS SQLiteCpp PkgConfig::pqxx PkgConfig::httplib OpenSSL::SSL seek_plot seek_convert
                seek_base spdlog::spdlog)
 seek_add_executable(seek-aggregator SOURCES main.cpp DEPS seek_aggregator seek_rpc seek_telemetry seek_base CLI11::CLI11)

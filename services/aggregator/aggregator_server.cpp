@@ -140,8 +140,16 @@ AggregatorServer::AggregatorServer(const AggregatorOptions& options)
                                             kAggregatorServiceName, metrics_.registry(),
                                             "seek-aggregator")) {
   if (!options.dashboard.listen.empty()) {
-    dashboard_ = std::make_unique<Dashboard>(options.dashboard, *store_,
-                                             [this] { return listener_->robots(); });
+    // The dashboard is served as the gRPC service is: with its certificate, client CA and
+    // access list.
+    DashboardOptions dashboard = options.dashboard;
+    if (!options.tls_certificate_pem.empty()) {
+      dashboard.tls = DashboardTls{options.tls_certificate_pem, options.tls_private_key_pem,
+                                   options.tls_client_ca_pem};
+      dashboard.access_list = options.access_list;
+    }
+    dashboard_ =
+        std::make_unique<Dashboard>(dashboard, *store_, [this] { return listener_->robots(); });
   }
   if (is_postgresql_uri(options.database)) store_watch_ = std::thread([this] { watch_store(); });
 }

@@ -1,10 +1,15 @@
 #include "services/aggregator/dashboard.h"
 
-#include <CivetServer.h>
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
+#include <openssl/pem.h>
+#include <openssl/ssl.h>
+#include <openssl/x509.h>
 #include <spdlog/spdlog.h>
+#include <sys/socket.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -16,6 +21,9 @@
 #include "services/records/statistics.h"
 #include "services/records/trace_csv.h"
 
+// Last: it includes <resolv.h>, whose _res macro breaks Eigen's headers included after it.
+#include <httplib.h>  // NOLINT(llvm-include-order)
+
 namespace seek::aggregate {
 namespace {
 
@@ -25,32 +33,13 @@ struct Reply {
   std::string body;
 };
 
-const char* reason(int status) {
-  switch (status) {
-    case 200:
-      return "OK";
-    case 400:
-      return "Bad Request";
-    case 404:
-      return "Not Found";
-    case 500:
-      return "Internal Server Error";
-    case 503:
-      return "Service Unavailable";
-    default:
-      return "Error";
-  }
-}
-
-void send(mg_connection* connection, const Reply& reply) {
+void send(httplib::Response& response, const Reply& reply) {
   // The page fetches only from its own origin; nothing is cached, every poll is fresh.
-  mg_printf(connection,
-            "HTTP/1.1 %d %s\r\nContent-Type: %s\r\nContent-Length: %zu\r\n"
-            "Cache-Control: no-store\r\nX-Content-Type-Options: nosniff\r\n"
-            "Content-Security-Policy: default-src 'self'; img-src 'self' data:\r\n"
-            "Connection: close\r\n\r\n",
-            reply.status, reason(reply.status), reply.type.c_str(), reply.body.size());
-  mg_write(connection, reply.body.data(), reply.body.size());
+  response.status = reply.status;
+  response.set_header("Cache-Control", "no-store");
+  response.set_header("X-Content-Type-Options", "nosniff");
+  response.set_header("Content-Security-Policy", "default-src 'self'; img-src 'self' data:");
+  response.set_content(reply.body, reply.type.c_str());
 }
 
 std::string content_type(const std::string& path) {
@@ -77,50 +66,96 @@ Reply error(int status, const std::string& message) {
 }
 
 // A query parameter's value, or nullopt when the query lacks it.
-std::optional<std::string> parameter(mg_connection* connection, const std::string& name) {
-  const mg_request_info* info = mg_get_request_info(connection);
-  if (info->query_string == nullptr) return std::nullopt;
-  std::string value(4096, '\0');
-  const int n = mg_get_var(info->query_string, std::strlen(info->query_string), name.c_str(),
-                           value.data(), value.size());
-  if (n == -2) throw InputError(name, "is over 4096 characters");
-  if (n < 0) return std::nullopt;
-  value.resize(static_cast<std::size_t>(n));
+std::optional<std::string> parameter(const httplib::Request& request, const std::string& name) {
+  if (!request.has_param(name.c_str())) return std::nullopt;
+  std::string value = request.get_param_value(name.c_str());
+  if (value.size() > 4096) throw InputError(name, "is over 4096 characters");
   return value;
+}
+
+template <class T, void (*Free)(T*)>
+struct OpenSslFree {
+  void operator()(T* p) const { Free(p); }
+};
+using Bio = std::unique_ptr<BIO, OpenSslFree<BIO, BIO_free_all>>;
+using Certificate = std::unique_ptr<X509, OpenSslFree<X509, X509_free>>;
+
+Bio memory_bio(const std::string& pem) {
+  return Bio(BIO_new_mem_buf(pem.data(), static_cast<int>(pem.size())));
+}
+
+// The server's certificate chain and key, and the CA whose clients it admits, from PEM.
+bool configure_tls(SSL_CTX& context, const DashboardTls& tls) {
+  Bio chain = memory_bio(tls.certificate_pem);
+  Certificate leaf(PEM_read_bio_X509(chain.get(), nullptr, nullptr, nullptr));
+  if (!leaf || SSL_CTX_use_certificate(&context, leaf.get()) != 1) return false;
+  while (X509* extra = PEM_read_bio_X509(chain.get(), nullptr, nullptr, nullptr))
+    SSL_CTX_add_extra_chain_cert(&context, extra);  // the context owns it now
+  Bio key_bio = memory_bio(tls.private_key_pem);
+  EVP_PKEY* key = PEM_read_bio_PrivateKey(key_bio.get(), nullptr, nullptr, nullptr);
+  const bool key_ok = key && SSL_CTX_use_PrivateKey(&context, key) == 1;
+  EVP_PKEY_free(key);
+  if (!key_ok || SSL_CTX_check_private_key(&context) != 1) return false;
+  SSL_CTX_set_min_proto_version(&context, TLS1_2_VERSION);
+  if (tls.client_ca_pem.empty()) return true;
+  X509_STORE* store = SSL_CTX_get_cert_store(&context);
+  Bio ca = memory_bio(tls.client_ca_pem);
+  int authorities = 0;
+  while (Certificate c{PEM_read_bio_X509(ca.get(), nullptr, nullptr, nullptr)}) {
+    if (X509_STORE_add_cert(store, c.get()) != 1) return false;
+    ++authorities;
+  }
+  SSL_CTX_set_verify(&context, SSL_VERIFY_PEER | SSL_VERIFY_FAIL_IF_NO_PEER_CERT, nullptr);
+  return authorities > 0;
+}
+
+// The common name of the client's certificate, or "" (plaintext, or TLS without one).
+std::string client_identity(const httplib::Request& request) {
+  if (request.ssl == nullptr) return "";
+  const Certificate peer(SSL_get1_peer_certificate(request.ssl));
+  if (!peer) return "";
+  char name[256] = "";
+  if (X509_NAME_get_text_by_NID(X509_get_subject_name(peer.get()), NID_commonName, name,
+                                sizeof name) < 0)
+    return "";
+  return name;
 }
 
 }  // namespace
 
 struct Dashboard::Handlers {
-  class Route : public CivetHandler {
-   public:
-    explicit Route(std::function<Reply(mg_connection*)> serve) : serve_(std::move(serve)) {}
-    bool handleGet(CivetServer*, mg_connection* connection) override {
-      Reply reply;
-      try {
-        reply = serve_(connection);
-      } catch (const InputError& e) {
-        reply = error(400, e.what());
-      } catch (const std::runtime_error& e) {
-        reply =
-            error(503, std::string("the trial store cannot be read now (") + e.what() + "); retry");
-      } catch (const std::exception& e) {
-        spdlog::error("dashboard: {}", e.what());
-        reply = error(500, e.what());
-      }
-      send(connection, reply);
-      return true;
-    }
+  using Serve = Reply (Handlers::*)(const httplib::Request&) const;
 
-   private:
-    std::function<Reply(mg_connection*)> serve_;
-  };
+  // A route's reply, or the error its exception stands for.
+  Reply answer(Serve serve, const httplib::Request& request) const {
+    try {
+      return (this->*serve)(request);
+    } catch (const InputError& e) {
+      return error(400, e.what());
+    } catch (const std::runtime_error& e) {
+      return error(503,
+                   std::string("the trial store cannot be read now (") + e.what() + "); retry");
+    } catch (const std::exception& e) {
+      spdlog::error("dashboard: {}", e.what());
+      return error(500, e.what());
+    }
+  }
+
+  // With client certificates: the access list's `statistics` class may read.
+  std::optional<Reply> refusal(const httplib::Request& request) const {
+    if (!options.access_list) return std::nullopt;
+    const grpc::Status status = options.access_list->check(
+        client_identity(request), rpc::CallClass::kStatistics, request.path.c_str());
+    if (status.ok()) return std::nullopt;
+    return error(status.error_code() == grpc::StatusCode::UNAUTHENTICATED ? 401 : 403,
+                 status.error_message());
+  }
 
   Handlers(const DashboardOptions& o, const TrialStore& s, RobotsSource r)
       : options(o), store(s), robots(std::move(r)) {}
 
-  Reply page(mg_connection* connection) const {
-    const std::string uri = mg_get_request_info(connection)->local_uri;
+  Reply page(const httplib::Request& request) const {
+    const std::string& uri = request.path;
     for (const Asset& asset : dashboard_assets()) {
       if (uri == asset.path || (uri == "/" && asset.path == std::string("/index.html")))
         return {200, content_type(asset.path), std::string(asset.content)};
@@ -128,7 +163,7 @@ struct Dashboard::Handlers {
     return error(404, "no page " + uri + "; the dashboard is at /");
   }
 
-  Reply about(mg_connection*) const {
+  Reply about(const httplib::Request&) const {
     google::protobuf::Struct body;
     (*body.mutable_fields())["store"].set_string_value(store.name());
     (*body.mutable_fields())["version"].set_string_value(SEEK_VERSION);
@@ -140,29 +175,29 @@ struct Dashboard::Handlers {
     return {200, "application/json", json_of(body)};
   }
 
-  Reply robots_json(mg_connection*) const {
+  Reply robots_json(const httplib::Request&) const {
     v1::ListRobotsReply reply;
     for (auto& r : robots()) *reply.add_robots() = std::move(r);
     return {200, "application/json", json_of(reply)};
   }
 
-  Reply stats_json(mg_connection* connection) const {
-    const v1::StatsRequest request = stats_request_from_query(
-        [&](const std::string& name) { return parameter(connection, name); });
+  Reply stats_json(const httplib::Request& http) const {
+    const v1::StatsRequest request =
+        stats_request_from_query([&](const std::string& name) { return parameter(http, name); });
     return {200, "application/json", json_of(store.stats(request))};
   }
 
-  Reply trials_json(mg_connection* connection) const {
-    const v1::ListTrialsRequest request = trials_request_from_query(
-        [&](const std::string& name) { return parameter(connection, name); });
+  Reply trials_json(const httplib::Request& http) const {
+    const v1::ListTrialsRequest request =
+        trials_request_from_query([&](const std::string& name) { return parameter(http, name); });
     v1::ListTrialsReply reply;
     for (auto& r : store.select(request.filter(), request.limit()))
       *reply.add_trials() = std::move(r);
     return {200, "application/json", json_of(reply)};
   }
 
-  Reply trace(mg_connection* connection) const {
-    const std::optional<std::string> trial = parameter(connection, "trial");
+  Reply trace(const httplib::Request& request) const {
+    const std::optional<std::string> trial = parameter(request, "trial");
     if (!trial || trial->empty()) throw InputError("trial", "is missing: name the trial id");
     if (options.traces.empty()) {
       return error(404,
@@ -181,43 +216,74 @@ struct Dashboard::Handlers {
   DashboardOptions options;
   const TrialStore& store;
   RobotsSource robots;
-  std::vector<std::unique_ptr<Route>> routes;
 };
 
 Dashboard::Dashboard(const DashboardOptions& options, const TrialStore& store, RobotsSource robots)
     : handlers_(std::make_unique<Handlers>(options, store, std::move(robots))) {
-  const std::vector<std::string> settings = {
-      "listening_ports", options.listen, "num_threads", "4", "request_timeout_ms", "10000"};
-  CivetCallbacks callbacks;  // civetweb's own complaints go to the log, not nowhere
-  callbacks.log_message = [](const mg_connection*, const char* message) {
-    spdlog::warn("dashboard: {}", message);
-    return 1;
-  };
-  try {
-    server_ = std::make_unique<CivetServer>(settings, &callbacks);
-  } catch (const CivetException& e) {
-    throw std::runtime_error("cannot serve the dashboard on " + options.listen + " (" + e.what() +
-                             "); choose another address with --http");
+  // A client that goes away mid-reply must be a failed write, not the aggregator's end: OpenSSL
+  // writes with write(2), which raises SIGPIPE (plain sockets are sent with MSG_NOSIGNAL).
+  std::signal(SIGPIPE, SIG_IGN);
+  if (options.tls) {
+    const DashboardTls tls = *options.tls;
+    auto https = std::make_unique<httplib::SSLServer>(
+        [tls](SSL_CTX& context) { return configure_tls(context, tls); });
+    if (!https->is_valid()) {
+      throw std::runtime_error(
+          "cannot serve the dashboard over TLS: its certificate, key or "
+          "client CA does not load (check --tls-cert, --tls-key and "
+          "--tls-client-ca)");
+    }
+    server_ = std::move(https);
+  } else {
+    server_ = std::make_unique<httplib::Server>();
   }
-  auto route = [&](const std::string& uri, Reply (Handlers::*serve)(mg_connection*) const) {
-    Handlers* h = handlers_.get();
-    h->routes.push_back(std::make_unique<Handlers::Route>(
-        [h, serve](mg_connection* connection) { return (h->*serve)(connection); }));
-    server_->addHandler(uri, h->routes.back().get());
+  Handlers* h = handlers_.get();
+  server_->set_pre_routing_handler(
+      [h](const httplib::Request& request, httplib::Response& response) {
+        const std::optional<Reply> refused = h->refusal(request);
+        if (!refused) return httplib::Server::HandlerResponse::Unhandled;
+        send(response, *refused);
+        return httplib::Server::HandlerResponse::Handled;
+      });
+  const auto route = [&](const std::string& pattern, Handlers::Serve serve) {
+    server_->Get(pattern, [h, serve](const httplib::Request& request, httplib::Response& response) {
+      send(response, h->answer(serve, request));
+    });
   };
-  route("/", &Handlers::page);
   route("/api/about", &Handlers::about);
   route("/api/robots", &Handlers::robots_json);
   route("/api/stats", &Handlers::stats_json);
   route("/api/trials", &Handlers::trials_json);
   route("/trace.svg", &Handlers::trace);
-  const std::vector<int> ports = server_->getListeningPorts();
-  address_ = options.listen.substr(0, options.listen.rfind(':')) + ":" +
-             std::to_string(ports.empty() ? 0 : ports.front());
+  route("/.*", &Handlers::page);  // the page and its assets; 404 for anything else
+  server_->set_read_timeout(10, 0);
+  server_->set_write_timeout(10, 0);
+  // SO_REUSEADDR (a restart binds through TIME_WAIT) but not cpp-httplib's default
+  // SO_REUSEPORT, with which a second aggregator would share the port instead of being told.
+  server_->set_socket_options([](socket_t socket) {
+    int yes = 1;
+    setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+
+  const auto colon = options.listen.rfind(':');
+  const std::string host = options.listen.substr(0, colon);
+  const int wanted = colon == std::string::npos ? 0 : std::atoi(options.listen.c_str() + colon + 1);
+  const int port = wanted == 0 ? server_->bind_to_any_port(host.c_str())
+                               : (server_->bind_to_port(host.c_str(), wanted) ? wanted : -1);
+  if (port <= 0) {
+    throw std::runtime_error("cannot serve the dashboard on " + options.listen +
+                             " (the address is in use or not this host's); choose another "
+                             "address with --http");
+  }
+  address_ = host + ":" + std::to_string(port);
+  thread_ = std::thread([this] { server_->listen_after_bind(); });
+  // Until its loop runs: a stop() before that would be missed, and the loop run on unstopped.
+  while (!server_->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 Dashboard::~Dashboard() {
-  server_.reset();  // stops its threads before the handlers go
+  server_->stop();  // ends listen_after_bind and its worker threads before the handlers go
+  if (thread_.joinable()) thread_.join();
 }
 
 }  // namespace seek::aggregate

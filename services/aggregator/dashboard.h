@@ -12,23 +12,39 @@
 //
 // JSON is protobuf's JSON mapping with the proto field names, so what seekctl and gRPC clients
 // see is what the page sees. A bad parameter is 400 with {"error": "..."} naming it; a store
-// that cannot be read is 503. Served by civetweb on its own threads.
+// that cannot be read is 503. Served by cpp-httplib on its own threads: HTTPS with the
+// aggregator's certificate when it has one, and then, given the fleet's client CA, only to
+// clients with a certificate it signed whom the access list lets read (`statistics`): 401
+// without a certificate, 403 for one the list does not admit.
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "seek/v1/aggregator.pb.h"
 #include "services/aggregator/trial_store.h"
+#include "services/rpc/access_list.h"
 
-class CivetServer;
+namespace httplib {
+class Server;
+}
 
 namespace seek::aggregate {
+
+struct DashboardTls {
+  std::string certificate_pem, private_key_pem;  // the server's
+  std::string client_ca_pem;                     // set: clients must present a certificate
+};
 
 struct DashboardOptions {
   std::string listen;  // HOST:PORT; port 0 picks one
   std::string traces;  // the agents' trace folder (trace_<trial>.csv); empty: no trace figures
+  std::optional<DashboardTls> tls;  // unset: plaintext
+  // Who may read (needs client certificates); null: every client TLS admitted.
+  std::shared_ptr<const rpc::AccessList> access_list;
 };
 
 class Dashboard {
@@ -46,7 +62,8 @@ class Dashboard {
  private:
   struct Handlers;  // the routes and what they read
   std::unique_ptr<Handlers> handlers_;
-  std::unique_ptr<CivetServer> server_;
+  std::unique_ptr<httplib::Server> server_;
+  std::thread thread_;
   std::string address_;
 };
 

@@ -33,9 +33,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--http", options.dashboard.listen,
                  "Serve the dashboard and its JSON (/api/robots, /api/stats, /api/trials) on\n"
-                 "HOST:PORT, or on 127.0.0.1:PORT given a port alone; off by default. Anything\n"
-                 "but loopback shows the fleet to the network; with --tls-cert, loopback only\n"
-                 "(the dashboard is plaintext)")
+                 "HOST:PORT, or on 127.0.0.1:PORT given a port alone; off by default. With\n"
+                 "--tls-cert it is HTTPS, for clients the access list lets read (statistics);\n"
+                 "without, plaintext on loopback only")
       ->envname("SEEK_AGGREGATOR_HTTP");
   app.add_option("--traces", options.dashboard.traces,
                  "The agents' trace folder (seek-agent --trace): the dashboard draws a trial's\n"
@@ -51,17 +51,16 @@ int main(int argc, char** argv) {
       options.dashboard.listen.find(':') == std::string::npos) {
     options.dashboard.listen = "127.0.0.1:" + options.dashboard.listen;
   }
-  // Debian 12's civetweb cannot serve HTTPS (it calls SSL_get_peer_certificate, which OpenSSL 3
-  // no longer exports, and crashes at the first handshake): a secured aggregator keeps its
-  // plaintext dashboard off the network.
+  // Plaintext shows the fleet to whoever can reach the port: only on loopback. With --tls-cert
+  // the dashboard is HTTPS (and, with --tls-client-ca, for the access list's readers only).
   const std::string& http = options.dashboard.listen;
   const bool loopback = http.rfind("127.", 0) == 0 || http.rfind("localhost:", 0) == 0 ||
                         http.rfind("[::1]:", 0) == 0;
-  if (!flags.tls_cert.empty() && !http.empty() && !loopback) {
+  if (flags.tls_cert.empty() && !http.empty() && !loopback) {
     std::fprintf(stderr,
-                 "seek-aggregator: error: --http %s: the dashboard is plaintext HTTP, and with "
-                 "--tls-cert it is served on loopback only; use --http 127.0.0.1:PORT and reach "
-                 "it through an SSH tunnel (ssh -L PORT:127.0.0.1:PORT this-host)\n",
+                 "seek-aggregator: error: --http %s: without --tls-cert the dashboard is "
+                 "plaintext HTTP and is served on loopback only; give --tls-cert and --tls-key "
+                 "(and --tls-client-ca) to serve it over HTTPS, or use --http 127.0.0.1:PORT\n",
                  http.c_str());
     return 2;
   }
@@ -77,7 +76,9 @@ int main(int argc, char** argv) {
             server.store().count(), server.store().name(),
             options.metrics_listen.empty() ? "off"
                                            : "on http://" + server.metrics_address() + "/metrics",
-            server.dashboard_address().empty() ? "off"
-                                               : "on http://" + server.dashboard_address() + "/");
+            server.dashboard_address().empty()
+                ? "off"
+                : "on " + std::string(flags.tls_cert.empty() ? "http" : "https") +
+                      "://" + server.dashboard_address() + "/");
       });
 }

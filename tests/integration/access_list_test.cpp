@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "seek/v1/aggregator.grpc.pb.h"
@@ -191,14 +192,60 @@ TEST_F(AccessListTest, AServiceRefusesToStartWithAnAccessListButNoClientCertific
       << result.err;
 }
 
-// Debian 12's civetweb cannot serve HTTPS, so a secured aggregator keeps its plaintext
-// dashboard on loopback.
-TEST_F(AccessListTest, ASecuredAggregatorKeepsItsPlaintextDashboardOffTheNetwork) {
-  const testing::ProcessResult result = testing::run_process(
+// A secured aggregator serves its dashboard over HTTPS with its own certificate, off loopback
+// too, to the fleet's clients whom the access list lets read; seekctl reads it with the same TLS
+// options it gives gRPC.
+TEST_F(AccessListTest, ASecuredAggregatorServesItsDashboardOverHttpsToReadersOnTheList) {
+  const ServiceProcess secured(
       with_tls("seek-aggregator", "aggregator",
-               {"--db", dir_ + "/open.db", "--http", "0.0.0.0:0", "--fleet", "access-test"}));
+               {"--db", dir_ + "/https.db", "--http", "0.0.0.0:0", "--fleet", "access-https",
+                "--dds-config", testing::dds_test_config()}),
+      dir_ + "/https.log");
+  const std::optional<std::string> port =
+      secured.find_in_log("dashboard on https://0\\.0\\.0\\.0:([0-9]+)/");
+  ASSERT_TRUE(port) << "no HTTPS dashboard in " << dir_ << "/https.log";
+  const auto robots = [&](const std::string& client, bool certificate) {
+    const std::string folder = pki_ + "/members/" + client;
+    std::vector<std::string> args = {testing::binary("seekctl"),
+                                     "robots",
+                                     "--dashboard",
+                                     "127.0.0.1:" + *port,
+                                     "--timeout",
+                                     "10",
+                                     "--tls-ca",
+                                     folder + "/identity_ca.pem"};
+    if (certificate) {
+      args.insert(args.end(),
+                  {"--tls-cert", folder + "/cert.pem", "--tls-key", folder + "/key.pem"});
+    }
+    return testing::run_process(args);
+  };
+  const auto viewer = robots("viewer", true);
+  EXPECT_EQ(viewer.exit_code, 0) << viewer.err;
+  const auto stranger = robots("stranger", true);
+  EXPECT_EQ(stranger.exit_code, 1);
+  EXPECT_NE(stranger.err.find("answered 403"), std::string::npos) << stranger.err;
+  EXPECT_NE(stranger.err.find("stranger"), std::string::npos) << stranger.err;
+  // Without a client certificate the handshake itself is refused.
+  const auto anonymous = robots("viewer", false);
+  EXPECT_EQ(anonymous.exit_code, 1);
+  EXPECT_NE(anonymous.err.find("cannot read https://127.0.0.1:" + *port), std::string::npos)
+      << anonymous.err;
+  // Plaintext to the HTTPS port gets no dashboard.
+  const auto plaintext = testing::run_process({testing::binary("seekctl"), "robots", "--dashboard",
+                                               "127.0.0.1:" + *port, "--timeout", "10"});
+  EXPECT_EQ(plaintext.exit_code, 1) << plaintext.out;
+}
+
+// Without TLS the dashboard is plaintext, and stays on loopback.
+TEST_F(AccessListTest, APlaintextDashboardStaysOnLoopback) {
+  const testing::ProcessResult result = testing::run_process(
+      {testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--metrics", "off", "--db",
+       dir_ + "/open.db", "--http", "0.0.0.0:0", "--fleet", "access-test"});
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.err.find("with --tls-cert it is served on loopback only"), std::string::npos)
+  EXPECT_NE(result.err.find("without --tls-cert the dashboard is plaintext HTTP and is served on "
+                            "loopback only"),
+            std::string::npos)
       << result.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/open.db"));
 }

@@ -1,4 +1,4 @@
-// seek-aggregator's dashboard. Its JSON on a real civetweb server on loopback answers as the
+// seek-aggregator's dashboard. Its JSON on a real cpp-httplib server on loopback answers as the
 // gRPC service does and names a bad parameter; then the page in a real browser (headless
 // Chromium) against a seek-aggregator process fed by a campaign (seek-agent against seek-sim,
 // and simulated agents): the rendered DOM lists the robots and draws rates with intervals, and
@@ -131,7 +131,7 @@ TEST(Dashboard, ItsJsonIsWhatTheGrpcServiceAnswersAndABadParameterIsNamed) {
   const auto nothing =
       testing::run_process({testing::binary("seekctl"), "robots", "--dashboard", "127.0.0.1:1"});
   EXPECT_EQ(nothing.exit_code, 1);
-  EXPECT_NE(nothing.err.find("is it running with --http?"), std::string::npos) << nothing.err;
+  EXPECT_NE(nothing.err.find("running with --http?"), std::string::npos) << nothing.err;
 
   // Bad input: 400 naming the parameter; unknown pages and missing traces: 404 saying why.
   const Http samples = get(base + "/api/stats?samples=many");

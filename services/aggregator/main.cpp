@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
                                            : "on http://" + server.metrics_address() + "/metrics",
             server.dashboard_address().empty()
                 ? "off"
-                : "on " + std::string(flags.tls_cert.empty() ? "http" : "https") +
-                      "://" + server.dashboard_address() + "/");
+                : "on " + std::string(flags.tls_cert.empty() ? "http" : "https") + "://" +
+                      server.dashboard_address() + "/");
       });
 }

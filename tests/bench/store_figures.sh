@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # The trial stores under a fleet, and the dashboard over it: what the store issue's note reports.
-#   1. ingest: 32 simulated agents (fleet_load, real Cyclone DDS on loopback) publishing outcomes
+#   1. ingest: AGENTS simulated agents (default 32; fleet_load, real Cyclone DDS on loopback) publishing outcomes
 #      at two offered rates into seek-aggregator with SQLite, then with PostgreSQL (a throwaway
 #      server): outcomes acknowledged per second, acknowledgement latency p50 and p99;
-#   2. the dashboard with 32 live robots: each JSON endpoint's time as curl sees it (median of
+#   2. the dashboard with AGENTS live robots: each JSON endpoint's time as curl sees it (median of
 #      20), and headless Chromium in real time (no virtual time), the page's own measurements
 #      read over the DevTools protocol (dashboard_timing.mjs, node 20): first contentful paint,
 #      first full render (data drawn), mean update (fetch + draw).
 # It measures and asserts nothing.
-#   tests/bench/store_figures.sh [BUILD_DIR] [SECONDS]
+#   tests/bench/store_figures.sh [BUILD_DIR] [SECONDS] [AGENTS]
 set -euo pipefail
 build=${1:-build}
 seconds=${2:-20}
+agents=${3:-32}
 bin="$build/bin"
 config="$(cd "$(dirname "$0")/../../deploy/cyclonedds" && pwd)/loopback.xml"
 work=$(mktemp -d /tmp/seek-store-figures-XXXXXX)
@@ -41,7 +42,7 @@ start_aggregator() {
   dashboard=$(sed -n 's|.*dashboard on http://\([0-9.:]*\)/.*|\1|p' "$log")
 }
 
-echo "== ingest: 32 agents, $seconds s per run"
+echo "== ingest: $agents agents, $seconds s per run"
 printf '%-11s %-16s %-14s %-10s %-10s %s\n' store "offered /s" "acked /s" "p50 ms" "p99 ms" missing
 run=0
 for store in sqlite postgresql; do
@@ -50,22 +51,22 @@ for store in sqlite postgresql; do
     fleet="store-figures-$run"
     if [[ $store == sqlite ]]; then db="$work/trials-$run.db"; else db="$postgres"; fi
     start_aggregator "$db" "$fleet"
-    out=$("$bin/fleet_load" --agents 32 --state-rate 100 --seconds "$seconds" --outcome-period "$period" \
+    out=$("$bin/fleet_load" --agents "$agents" --state-rate 100 --seconds "$seconds" --outcome-period "$period" \
       --folder "$work/agents-$run" --robot-prefix "r$run-" --fleet "$fleet" --dds-config "$config" \
       --ack-timeout 60 --aggregator "$aggregator" --aggregator-pid "$aggregator_pid" 2>&1 || true)
     published=$(sed -n 's/^outcomes: \([0-9]*\) published, \([0-9]*\) acknowledged, \([0-9]*\) missing/\1 \2 \3/p' <<<"$out")
     latency=$(sed -n 's/^acknowledgement latency.*p50 \([0-9.]*\) ms, p99 \([0-9.]*\) ms.*/\1 \2/p' <<<"$out")
     read -r sent acked missing <<<"$published"
     read -r p50 p99 <<<"$latency"
-    printf '%-11s %-16s %-14s %-10s %-10s %s\n' "$store" "$(awk "BEGIN{printf \"%.0f\", 32/$period}")" \
+    printf '%-11s %-16s %-14s %-10s %-10s %s\n' "$store" "$(awk "BEGIN{printf \"%.0f\", $agents/$period}")" \
       "$(awk "BEGIN{printf \"%.0f\", $acked/$seconds}")" "$p50" "$p99" "$missing"
     kill "$aggregator_pid"; wait "$aggregator_pid" 2>/dev/null || true
   done
 done
 
-echo "== the dashboard with 32 live robots (PostgreSQL store)"
+echo "== the dashboard with $agents live robots (PostgreSQL store)"
 start_aggregator "$postgres" store-figures-dashboard
-"$bin/fleet_load" --agents 32 --state-rate 100 --seconds 60 --outcome-period 0.5 --folder "$work/agents-dash" \
+"$bin/fleet_load" --agents "$agents" --state-rate 100 --seconds 60 --outcome-period 0.5 --folder "$work/agents-dash" \
   --robot-prefix live- --fleet store-figures-dashboard --dds-config "$config" --ack-timeout 30 >/dev/null 2>&1 &
 children+=($!)
 sleep 5

@@ -48,9 +48,10 @@ enum Shape { kInterleaved = 0, kFleet = 1 };
 // The trials, as SQL both stores read: 32 robots, TSHIX at 100 or 300 samples, 80 % successes
 // with times spread over 1-61 s (0.1 s apart), peak forces of 30-49 N, one trial a second.
 std::string fill_sql(std::int64_t n, Shape shape) {
-  // `c`: what selects skill, planner, samples, label and feed-forward; the campaign is 1 + c.
+  // `c` numbers the campaign (1 + c); `k` selects skill, planner, samples, label and
+  // feed-forward: per campaign in a fleet, per trial when interleaved.
   const std::string c = shape == kFleet ? "(i / 32 / 200)" : "(i % 10)";
-  const std::string planner = shape == kFleet ? c : "i";
+  const std::string k = shape == kFleet ? c : "i";
   return "WITH RECURSIVE n(i) AS (SELECT CAST(0 AS BIGINT) UNION ALL SELECT i + 1 FROM n WHERE "
          "i + 1 < " +
          std::to_string(n) +
@@ -58,16 +59,15 @@ std::string fill_sql(std::int64_t n, Shape shape) {
          "skill_family, success, outcome, feed_forward, time_to_success, duration, max_force, "
          "finished_at, received_at, record) SELECT "
          "'robot-' || (i % 32) || '/1/' || i, 'robot-' || (i % 32), 1 + " +
-         c + ", CASE WHEN " + (shape == kFleet ? c : "i") +
-         " % 3 = 0 THEN 'sha256:socket' ELSE 'sha256:peg' END, CASE " + planner +
+         c + ", CASE WHEN " + k + " % 3 = 0 THEN 'sha256:socket' ELSE 'sha256:peg' END, CASE " + k +
          " % 4 WHEN 0 THEN 'tshix' WHEN 1 THEN 'ergodic' WHEN 2 THEN 'spiral' "
          "ELSE 'random_walk' END, CASE WHEN " +
-         planner + " % 4 = 0 THEN (CASE WHEN " + planner +
-         " % 8 = 0 THEN 300 ELSE 100 END) ELSE 0 END, CASE WHEN " + (shape == kFleet ? c : "i") +
+         k + " % 4 = 0 THEN (CASE WHEN " + k +
+         " % 8 = 0 THEN 300 ELSE 100 END) ELSE 0 END, CASE WHEN " + k +
          " % 2 = 1 THEN 'table1' ELSE 'table2' END, '', " +
          "CASE WHEN i % 5 = 0 THEN 0 ELSE 1 END, "
          "CASE WHEN i % 5 = 0 THEN 'plan exhausted' ELSE 'success' END, CASE WHEN " +
-         (shape == kFleet ? c : "i") +
+         k +
          " % 7 = 0 THEN 0 ELSE 1 END, "
          "CASE WHEN i % 5 = 0 THEN 0 ELSE 1.0 + ((i * 7919) % 600) / 10.0 END, 70, 30 + i % 20, "
          "1.7e9 + i, 1.7e9, '' FROM n";

@@ -248,6 +248,28 @@ void expect_summarise(const TrialStore& store, const std::vector<v1::TrialRecord
   }
 }
 
+// 400 varied trials 97 s apart, one of them a rounding error before an hour begins.
+std::vector<v1::TrialRecord> records_over_eleven_hours() {
+  std::vector<v1::TrialRecord> records = varied_records(400);
+  for (std::size_t i = 0; i < records.size(); ++i)
+    records[i].set_finished_at(1.7e9 + 97.0 * static_cast<double>(i));
+  records[7].set_finished_at(std::nextafter(3600.0 * 472223, 0.0));
+  return records;
+}
+
+// After a migration filled the rollups: statistics over all time, and from an hour to mid-hour,
+// equal summarise().
+void expect_rollups_equal_summarise(const TrialStore& store,
+                                    const std::vector<v1::TrialRecord>& records) {
+  v1::StatsRequest by_planner;
+  by_planner.add_group_by("planner");
+  by_planner.add_group_by("outcome");
+  expect_summarise(store, records, by_planner, "all time");
+  by_planner.mutable_filter()->set_since(3600.0 * 472223);
+  by_planner.mutable_filter()->set_until(1.7e9 + 30000.5);
+  expect_summarise(store, records, by_planner, "from an hour to mid-hour");
+}
+
 TEST_P(EveryStore, StatisticsInTheDatabaseEqualSummariseOverTheRecords) {
   const auto store = open();
   const std::vector<v1::TrialRecord> records = varied_records(1200);
@@ -468,10 +490,7 @@ TEST(SqliteTrialStore, AVersionOneFileIsMigratedAndItsStatisticsComeFromItsRecor
 
 TEST(SqliteTrialStore, AVersionFourFileGetsItsRollupsFromItsTrials) {
   const std::string path = testing::scratch_directory("TrialStore.Rollups") + "/trials.db";
-  std::vector<v1::TrialRecord> records = varied_records(400);
-  for (std::size_t i = 0; i < records.size(); ++i)
-    records[i].set_finished_at(1.7e9 + 97.0 * static_cast<double>(i));
-  records[7].set_finished_at(std::nextafter(3600.0 * 472223, 0.0));  // a rounding error early
+  std::vector<v1::TrialRecord> records = records_over_eleven_hours();
   { SqliteTrialStore(path).insert(records, 1); }
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
@@ -482,13 +501,7 @@ TEST(SqliteTrialStore, AVersionFourFileGetsItsRollupsFromItsTrials) {
             SQLITE_OK);
   sqlite3_close(db);
   SqliteTrialStore store(path);
-  v1::StatsRequest by_planner;
-  by_planner.add_group_by("planner");
-  by_planner.add_group_by("outcome");
-  expect_summarise(store, records, by_planner, "all time");
-  by_planner.mutable_filter()->set_since(3600.0 * 472223);
-  by_planner.mutable_filter()->set_until(1.7e9 + 30000.5);
-  expect_summarise(store, records, by_planner, "from an hour to mid-hour");
+  expect_rollups_equal_summarise(store, records);
 }
 
 // ---- PostgreSQL ----
@@ -522,10 +535,7 @@ TEST_F(PostgresStore, AVersionOneDatabaseGetsTheReflexCountsAndRollupsFromItsRec
   r.add_triggers();
   r.add_triggers();
   r.add_triggers()->set_seated(true);
-  std::vector<v1::TrialRecord> records = varied_records(400);
-  for (std::size_t i = 0; i < records.size(); ++i)
-    records[i].set_finished_at(1.7e9 + 97.0 * static_cast<double>(i));
-  records[7].set_finished_at(std::nextafter(3600.0 * 472223, 0.0));  // a rounding error early
+  std::vector<v1::TrialRecord> records = records_over_eleven_hours();
   { PostgresTrialStore(uri).insert({r}, 1); }
   { PostgresTrialStore(uri).insert(records, 1); }
   records.push_back(r);
@@ -544,13 +554,7 @@ TEST_F(PostgresStore, AVersionOneDatabaseGetsTheReflexCountsAndRollupsFromItsRec
   ASSERT_EQ(stats.rows_size(), 1);
   EXPECT_EQ(stats.rows(0).reflex_triggers(), 3u);
   EXPECT_EQ(stats.rows(0).reflex_seated(), 1u);
-  v1::StatsRequest by_planner;
-  by_planner.add_group_by("planner");
-  by_planner.add_group_by("outcome");
-  expect_summarise(store, records, by_planner, "all time");
-  by_planner.mutable_filter()->set_since(3600.0 * 472223);
-  by_planner.mutable_filter()->set_until(1.7e9 + 30000.5);
-  expect_summarise(store, records, by_planner, "from an hour to mid-hour");
+  expect_rollups_equal_summarise(store, records);
 }
 
 TEST_F(PostgresStore, AggregatorsStartingTogetherMigrateOnce) {
@@ -590,6 +594,22 @@ TEST_F(PostgresStore, NoServerIsAClearErrorNamingItWithoutThePassword) {
 }
 
 // It stops the server and starts it again.
+// Whether, within 10 s, `n` sessions of the database wait on a lock, running a query LIKE
+// `query`.
+bool lock_waiters(const std::string& uri, const std::string& query, int n) {
+  pqxx::connection watcher(uri);
+  return testing::eventually(
+      [&] {
+        pqxx::nontransaction w(watcher);
+        return w.exec_params1(
+                    "SELECT count(*) FROM pg_stat_activity WHERE wait_event_type = "
+                    "'Lock' AND query LIKE $1",
+                    query)[0]
+                   .as<int>() == n;
+      },
+      std::chrono::seconds(10), "sessions waiting on a lock");
+}
+
 // Reads run on their own connections: while a write waits on a lock another session holds
 // against writes, statistics, listings and the registry still answer.
 TEST_F(PostgresStore, ReadsDoNotQueueBehindAWriteThatWaits) {
@@ -604,16 +624,7 @@ TEST_F(PostgresStore, ReadsDoNotQueueBehindAWriteThatWaits) {
     store.insert({record("a", 2, "tshix", 300, true, 2)}, 2);
     written = true;
   });
-  pqxx::connection watcher(uri);
-  ASSERT_TRUE(testing::eventually(
-      [&] {
-        pqxx::nontransaction w(watcher);
-        return w.exec1(
-                    "SELECT count(*) FROM pg_stat_activity WHERE wait_event_type = 'Lock' "
-                    "AND query LIKE 'INSERT INTO trials%'")[0]
-                   .as<int>() == 1;
-      },
-      std::chrono::seconds(10), "the insert waiting on the lock"));
+  ASSERT_TRUE(lock_waiters(uri, "INSERT INTO trials%", 1)) << "the insert waits on the lock";
   for (int i = 0; i < PostgresTrialStore::kReadConnections + 1; ++i) {
     EXPECT_EQ(store.count(), 1);
     EXPECT_EQ(store.stats({}).trials(), 1u);
@@ -642,14 +653,8 @@ TEST_F(PostgresStore, ReadsAnswerAfterARestartOnEveryConnection) {
     std::vector<std::thread> readers;
     for (int i = 0; i < PostgresTrialStore::kReadConnections; ++i)
       readers.emplace_back([&] { store.count(); });
-    pqxx::connection watcher(uri);
-    ASSERT_TRUE(testing::eventually(
-        [&] {
-          pqxx::nontransaction w(watcher);
-          return w.exec1("SELECT count(*) FROM pg_stat_activity WHERE wait_event_type = 'Lock'")[0]
-                     .as<int>() == PostgresTrialStore::kReadConnections;
-        },
-        std::chrono::seconds(10), "every read connection waiting"));
+    ASSERT_TRUE(lock_waiters(uri, "%", PostgresTrialStore::kReadConnections))
+        << "every read connection waits on the lock";
     hold.commit();
     for (std::thread& t : readers) t.join();
   }

@@ -20,6 +20,8 @@ packages=(
   # dashboard's HTTP(S) server and client (cpp-httplib, on OpenSSL 3), and civetweb, which
   # prometheus-cpp's metrics endpoint serves with
   libpqxx-dev postgresql libcpp-httplib-dev libcivetweb-dev
+  # the replicated trial store's failover test: Patroni, the orchestrator, over etcd
+  patroni etcd-server
   # tests: TLS certificates made at test time, the metrics endpoint read over HTTP, the
   # dashboard in a real browser
   openssl curl chromium fonts-liberation

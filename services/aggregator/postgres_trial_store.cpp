@@ -64,16 +64,50 @@ ALTER TABLE trials ADD COLUMN reflex_triggers BIGINT NOT NULL DEFAULT 0,
 // Any number; the key of the advisory lock aggregators migrate under.
 constexpr long kMigrationLock = 0x5eec;
 
-// postgresql://user:secret@host/db -> postgresql://user@host/db, for logs and errors.
+// postgresql://user:secret@host/db?sslpassword=x -> postgresql://user@host/db, for logs and
+// errors: no password of the URI is ever shown.
 std::string without_password(const std::string& uri) {
   const auto scheme = uri.find("://");
   if (scheme == std::string::npos) return uri;
-  const auto at = uri.find('@', scheme + 3);
-  const auto slash = uri.find('/', scheme + 3);
-  if (at == std::string::npos || (slash != std::string::npos && slash < at)) return uri;
-  const auto colon = uri.find(':', scheme + 3);
-  if (colon == std::string::npos || colon > at) return uri;
-  return uri.substr(0, colon) + uri.substr(at);
+  std::string shown = uri;
+  const auto at = shown.find('@', scheme + 3);
+  const auto path = shown.find_first_of("/?", scheme + 3);
+  const auto colon = shown.find(':', scheme + 3);
+  if (at != std::string::npos && (path == std::string::npos || at < path) && colon < at)
+    shown.erase(colon, at - colon);
+  // Query parameters (password, sslpassword) go whole.
+  const auto query = shown.find('?');
+  if (query == std::string::npos) return shown;
+  std::string kept;
+  std::size_t start = query + 1;
+  while (start <= shown.size()) {
+    const auto end = std::min(shown.find('&', start), shown.size());
+    const std::string parameter = shown.substr(start, end - start);
+    const std::string key = parameter.substr(0, parameter.find('='));
+    const bool secret = key.size() >= 8 && key.compare(key.size() - 8, 8, "password") == 0;
+    if (!secret && !parameter.empty()) kept += (kept.empty() ? "" : "&") + parameter;
+    start = end + 1;
+  }
+  return shown.substr(0, query) + (kept.empty() ? "" : "?" + kept);
+}
+
+// The hosts a URI names, as libpq tries them: "a:5432, b:5433", or libpq's default.
+std::string hosts_of(const std::string& uri) {
+  const auto scheme = uri.find("://");
+  if (scheme == std::string::npos) return uri;
+  auto start = scheme + 3;
+  const auto path = uri.find_first_of("/?", start);
+  const auto at = uri.find('@', start);
+  if (at != std::string::npos && (path == std::string::npos || at < path)) start = at + 1;
+  std::string hosts = uri.substr(start, path == std::string::npos ? path : path - start);
+  if (hosts.empty()) return "the local socket";
+  std::string listed;
+  for (std::size_t from = 0; from <= hosts.size();) {
+    const auto comma = std::min(hosts.find(',', from), hosts.size());
+    listed += (listed.empty() ? "" : ", ") + hosts.substr(from, comma - from);
+    from = comma + 1;
+  }
+  return listed;
 }
 
 // libpq's messages span lines ("...refused\n\tIs the server running..."); logs want one.
@@ -223,7 +257,10 @@ void PostgresTrialStore::connect(Slot& slot) const {
         std::clamp(backoff_ * 2, std::chrono::milliseconds(100), std::chrono::milliseconds(5000));
     next_attempt_ = now + backoff_;
     last_error_ = one_line(e.what());
-    throw std::runtime_error("cannot connect to PostgreSQL " + name_ + ": " + last_error_);
+    // With target_session_attrs=read-write, a host that answers but is a standby is refused
+    // too: during a failover no host may be the primary yet.
+    throw std::runtime_error(fmt::format("cannot connect to PostgreSQL {} (hosts tried: {}): {}",
+                                         name_, hosts_of(name_), last_error_));
   }
 }
 

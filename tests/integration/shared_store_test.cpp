@@ -3,6 +3,9 @@
 // SIGKILL mid-campaign: every journalled outcome is stored exactly once and every agent still
 // gets its acknowledgements, from the survivor. Then the server itself goes away: the
 // aggregator reports NOT_SERVING, acknowledges nothing, and catches up once it is back.
+// Last, a replicated store (Patroni, a primary and its synchronous standby) loses its primary
+// mid-campaign: the standby is promoted, the aggregators follow their multi-host URI to it,
+// and every journalled outcome is on the new primary exactly once.
 
 #include <grpcpp/create_channel.h>
 #include <gtest/gtest.h>
@@ -20,6 +23,7 @@
 #include "tests/support/eventually.h"
 #include "tests/support/fleet_pki.h"
 #include "tests/support/journalled.h"
+#include "tests/support/patroni_cluster.h"
 #include "tests/support/postgres_server.h"
 #include "tests/support/process.h"
 
@@ -200,6 +204,66 @@ TEST_F(SharedStore, InASecureFleetKillingOneOfTwoAggregatorsLosesAndDuplicatesNo
       eventually([&] { return (stored = testing::stored_trial_ids(second.address())) == expected; },
                  20s, "every journalled outcome stored once"))
       << "stored " << stored.size() << ", journalled " << expected.size();
+}
+
+TEST(ReplicatedStore, LosingThePrimaryMidCampaignLosesAndDuplicatesNothing) {
+  if (const auto why = testing::PatroniCluster::unavailable()) GTEST_SKIP() << *why;
+  const std::string dir = testing::scratch_directory("ReplicatedStore.Failover");
+  const std::string config = testing::dds_test_config();
+  testing::PatroniCluster cluster("seek-failover", 2);
+  ASSERT_TRUE(eventually([&] { return cluster.replicating(); }, 90s,
+                         "a primary and its synchronous standby", testing::PatroniCluster::kPoll))
+      << cluster.log(0) << cluster.log(1);
+  const int primary = cluster.leader();
+  const int standby = 1 - primary;
+  // Commits wait for the standby: it is named in synchronous_standby_names and streams in sync.
+  EXPECT_EQ(cluster.query(primary, "postgres", "SHOW synchronous_standby_names"),
+            "\"" + cluster.name(standby) + "\"\n");
+  EXPECT_EQ(cluster.query(primary, "postgres",
+                          "SELECT application_name, sync_state FROM pg_stat_replication"),
+            cluster.name(standby) + "|sync\n");
+  const std::string uri = cluster.create_database("fleet");
+
+  // A standby alone is no primary: a clear refusal naming it.
+  const auto refused = testing::run_process(
+      {testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--db",
+       cluster.node_uri(standby, "fleet") + "?target_session_attrs=read-write"});
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.err.find("session is read-only"), std::string::npos) << refused.err;
+
+  ServiceProcess a(aggregator_args(uri, "aggregator-a", config), dir + "/a.log");
+  ServiceProcess b(aggregator_args(uri, "aggregator-b", config), dir + "/b.log");
+  ASSERT_FALSE(a.address().empty()) << a.log();
+  ASSERT_FALSE(b.address().empty()) << b.log();
+  BackgroundProcess load(load_args(dir + "/agents", 8, 20, config), dir + "/load.log");
+  ASSERT_TRUE(eventually([&] { return testing::stored_trial_ids(a.address()).size() >= 60; }, 30s,
+                         "60 outcomes stored"))
+      << a.log();
+
+  const auto killed = std::chrono::steady_clock::now();
+  cluster.kill_node(primary);
+  // How long the aggregators were NOT_SERVING: from the kill until both serve again.
+  ASSERT_TRUE(eventually([&] { return !healthy(a.address()); }, 10s, "NOT_SERVING", 100ms))
+      << a.log();
+  ASSERT_TRUE(eventually([&] { return healthy(a.address()) && healthy(b.address()); }, 60s,
+                         "both aggregators SERVING on the new primary", 100ms))
+      << a.log() << cluster.log(standby);
+  const double not_serving =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  EXPECT_EQ(cluster.leader(), standby);
+
+  EXPECT_EQ(load.wait(), 0) << load.log();  // every outcome acknowledged once stored
+  const std::multiset<std::string> expected = testing::journalled_trial_ids(dir + "/agents");
+  EXPECT_EQ(testing::stored_trial_ids(a.address()), expected);
+  // On the new primary itself: every journalled outcome, each once.
+  const std::string counted =
+      cluster.query(standby, "fleet", "SELECT count(*), count(DISTINCT trial_id) FROM trials");
+  EXPECT_EQ(counted,
+            std::to_string(expected.size()) + "|" + std::to_string(expected.size()) + "\n");
+  std::cout << "outcomes: " << expected.size() << " journalled, "
+            << counted.substr(0, counted.find('|'))
+            << " on the new primary; NOT_SERVING for at most " << not_serving
+            << " s after the primary was killed\n";
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 # What tests share, each piece with only the layers it needs.
 seek_add_library(seek_test_process
   HEADERS process.h background_process.h eventually.h tls_certificates.h postgres_server.h
+    patroni_cluster.h
     fleet_pki.h
   SOURCES process.cpp tls_certificates.cpp
   DEPS GTest::gtest)

@@ -22,6 +22,35 @@
 
 namespace seek::testing {
 
+// A TCP port on 127.0.0.1 that nothing listens on now.
+inline int free_tcp_port() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof address;
+  bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
+  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+  close(fd);
+  return ntohs(address.sin_port);
+}
+
+// PostgreSQL's programs refuse root. As root, they run as the `postgres` user the package
+// made (setpriv execs, so signals reach the program itself), in folders given to that user;
+// unprivileged, both are no-ops.
+inline void give_to_postgres_user(const std::string& folder) {
+  if (geteuid() != 0) return;
+  const passwd* user = getpwnam("postgres");
+  if (user == nullptr || chown(folder.c_str(), user->pw_uid, user->pw_gid) != 0)
+    throw std::runtime_error("cannot give " + folder + " to the postgres user");
+}
+inline std::vector<std::string> as_postgres_user(std::vector<std::string> args) {
+  if (geteuid() == 0)
+    args.insert(args.begin(),
+                {"/usr/bin/setpriv", "--reuid=postgres", "--regid=postgres", "--init-groups"});
+  return args;
+}
+
 class PostgresServer {
  public:
   static constexpr const char* kBin = "/usr/lib/postgresql/15/bin";
@@ -44,18 +73,12 @@ class PostgresServer {
     folder_ = pattern;
     data_ = folder_ + "/data";
     log_ = folder_ + "/" + name + ".log";
-    if (geteuid() == 0) {
-      const passwd* user = getpwnam("postgres");
-      if (chown(folder_.c_str(), user->pw_uid, user->pw_gid) != 0)
-        throw std::runtime_error("cannot give " + folder_ + " to the postgres user");
-      // setpriv execs: signals reach the server itself.
-      as_user_ = {"/usr/bin/setpriv", "--reuid=postgres", "--regid=postgres", "--init-groups"};
-    }
+    give_to_postgres_user(folder_);
     const ProcessResult init =
         run_process(command({std::string(kBin) + "/initdb", "-D", data_, "-U", "seek",
                              "--auth=trust", "-E", "UTF8", "--no-sync"}));
     if (init.exit_code != 0) throw std::runtime_error("initdb failed:\n" + init.out + init.err);
-    port_ = free_port();
+    port_ = free_tcp_port();
     start();
   }
   ~PostgresServer() {
@@ -113,23 +136,11 @@ class PostgresServer {
 
  private:
   std::vector<std::string> command(std::vector<std::string> args) const {
-    args.insert(args.begin(), as_user_.begin(), as_user_.end());
-    return args;
-  }
-  static int free_port() {
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    socklen_t length = sizeof address;
-    bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-    getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-    close(fd);
-    return ntohs(address.sin_port);
+    return as_postgres_user(std::move(args));
   }
 
   std::string folder_, data_, log_;
-  std::vector<std::string> as_user_, settings_;
+  std::vector<std::string> settings_;
   int port_ = 0;
   std::unique_ptr<BackgroundProcess> process_;
 };

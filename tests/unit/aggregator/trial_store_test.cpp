@@ -593,6 +593,40 @@ TEST_F(PostgresStore, NoServerIsAClearErrorNamingItWithoutThePassword) {
   }
 }
 
+TEST_F(PostgresStore, AMultiHostUriWithoutAPrimaryNamesEveryHostTriedAndNoPassword) {
+  testing::PostgresServer& server = postgres();
+  const std::string first = "127.0.0.1:" + std::to_string(server.port() + 1);
+  const std::string second = "127.0.0.1:" + std::to_string(server.port() + 2);
+  const std::string uri = "postgresql://seek:secret@" + first + "," + second +
+                          "/none?sslpassword=hidden&target_session_attrs=read-write";
+  try {
+    PostgresTrialStore store(uri);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("hosts tried: " + first + ", " + second), std::string::npos) << what;
+    EXPECT_NE(what.find("?target_session_attrs=read-write"), std::string::npos) << what;
+    EXPECT_EQ(what.find("secret"), std::string::npos) << what;
+    EXPECT_EQ(what.find("hidden"), std::string::npos) << what;
+  }
+  // A host that answers but does not take writes is no primary either (a standby; here a
+  // server in read-only mode, which libpq's check reads the same way).
+  const std::string read_only = server.create_database("read_only");
+  ASSERT_EQ(testing::run_process({"/usr/bin/psql", read_only, "-qc",
+                                  "ALTER DATABASE read_only SET default_transaction_read_only=on"})
+                .exit_code,
+            0);
+  try {
+    PostgresTrialStore store(read_only + "?target_session_attrs=read-write");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("read-only"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hosts tried: 127.0.0.1:" + std::to_string(server.port())),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // It stops the server and starts it again.
 // Whether, within 10 s, `n` sessions of the database wait on a lock, running a query LIKE
 // `query`.

@@ -7,8 +7,41 @@
 #include <cstdio>
 
 #include "services/aggregator/aggregator_server.h"
+#include "services/aggregator/trial_store.h"
 #include "services/rpc/host_flags.h"
 #include "services/telemetry/fleet_flags.h"
+
+namespace {
+
+int check_store_rollups(const std::string& database) {
+  try {
+    const auto store = seek::aggregate::open_trial_store(database);
+    const std::int64_t trials = store->count();
+    const seek::aggregate::RollupCheck check = store->check_rollups();
+    if (check.agreed()) {
+      std::printf(
+          "seek-aggregator: the rollups of %s agree with its %lld trial(s): %lld hour "
+          "row(s), %lld value row(s)\n",
+          store->name().c_str(), static_cast<long long>(trials),
+          static_cast<long long>(check.hour_rows), static_cast<long long>(check.value_rows));
+      return 0;
+    }
+    std::printf(
+        "seek-aggregator: the rollups of %s disagreed with its %lld trial(s) in %lld hour "
+        "row(s) and %lld value row(s): rebuilt from the trials, now %lld hour row(s) and "
+        "%lld value row(s)\n",
+        store->name().c_str(), static_cast<long long>(trials),
+        static_cast<long long>(check.hour_rows_wrong),
+        static_cast<long long>(check.value_rows_wrong), static_cast<long long>(check.hour_rows),
+        static_cast<long long>(check.value_rows));
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "seek-aggregator: error: --check-rollups: %s\n", e.what());
+    return 3;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -41,12 +74,19 @@ int main(int argc, char** argv) {
                  "The agents' trace folder (seek-agent --trace): the dashboard draws a trial's\n"
                  "trace figure from it")
       ->check(CLI::ExistingDirectory);
+  bool check_rollups = false;
+  app.add_flag("--check-rollups", check_rollups,
+               "Check the store's hourly rollups (what statistics read) against its stored\n"
+               "trials, rebuild them if they disagree, and exit without serving: 0 they agreed,\n"
+               "1 they disagreed and were rebuilt, 3 the store could not be checked. Safe beside\n"
+               "running aggregators: their inserts wait for the check's transaction");
   seek::telemetry::add_fleet_flags(app, options.listener.fleet);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (check_rollups) return check_store_rollups(options.database);
   if (!options.dashboard.listen.empty() &&
       options.dashboard.listen.find(':') == std::string::npos) {
     options.dashboard.listen = "127.0.0.1:" + options.dashboard.listen;

@@ -393,6 +393,24 @@ std::int64_t PostgresTrialStore::count() const {
   });
 }
 
+RollupCheck PostgresTrialStore::check_rollups() {
+  return with_connection(Use::kWrite, [&](pqxx::connection& c) {
+    pqxx::work tx(c);
+    // SHARE: reads go on, every aggregator's inserts wait until the rebuild is committed.
+    tx.exec("LOCK TABLE trials IN SHARE MODE");
+    tx.exec(sql::expected_rollups(sql::Dialect::kPostgres));
+    RollupCheck check;
+    check.hour_rows_wrong = tx.exec1(sql::disagreeing_hour_rows())[0].as<std::int64_t>();
+    check.value_rows_wrong = tx.exec1(sql::disagreeing_value_rows())[0].as<std::int64_t>();
+    if (!check.agreed()) tx.exec(sql::rebuild_rollups());
+    check.hour_rows = tx.exec1("SELECT count(*) FROM expected_hours")[0].as<std::int64_t>();
+    check.value_rows = tx.exec1("SELECT count(*) FROM expected_hour_values")[0].as<std::int64_t>();
+    tx.exec("DROP TABLE expected_hours; DROP TABLE expected_hour_values");
+    tx.commit();
+    return check;
+  });
+}
+
 bool PostgresTrialStore::reachable() const {
   try {
     return with_connection(Use::kRead, [&](pqxx::connection& c) {

@@ -46,6 +46,7 @@ class PostgresTrialStore final : public TrialStore {
                                       std::uint32_t limit = 0) const override;
   v1::StatsReply stats(const v1::StatsRequest& request) const override;
   std::int64_t count() const override;
+  RollupCheck check_rollups() override;
   bool reachable() const override;
   const std::string& name() const override { return name_; }
 

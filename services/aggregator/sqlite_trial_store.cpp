@@ -273,6 +273,26 @@ std::int64_t SqliteTrialStore::count() const {
   }
 }
 
+RollupCheck SqliteTrialStore::check_rollups() {
+  std::lock_guard lock(mutex_);
+  try {
+    // IMMEDIATE: the write lock from the start, so no insert lands between check and rebuild.
+    SQLite::Transaction transaction(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+    db_->exec(sql::expected_rollups(sql::Dialect::kSqlite));
+    RollupCheck check;
+    check.hour_rows_wrong = db_->execAndGet(sql::disagreeing_hour_rows()).getInt64();
+    check.value_rows_wrong = db_->execAndGet(sql::disagreeing_value_rows()).getInt64();
+    if (!check.agreed()) db_->exec(sql::rebuild_rollups());
+    check.hour_rows = db_->execAndGet("SELECT count(*) FROM expected_hours").getInt64();
+    check.value_rows = db_->execAndGet("SELECT count(*) FROM expected_hour_values").getInt64();
+    db_->exec("DROP TABLE expected_hours; DROP TABLE expected_hour_values");
+    transaction.commit();
+    return check;
+  } catch (const SQLite::Exception& e) {
+    rethrow(path_, e);
+  }
+}
+
 StoredSkill SqliteTrialStore::add_skill(const std::string& family, const std::string& skill_id,
                                         const std::string& parent_id, const std::string& skill,
                                         double now) {

@@ -284,7 +284,7 @@ RollupRows rollup_rows(const std::vector<const v1::TrialRecord*>& added) {
   return rows;
 }
 
-std::string rollup_backfill(Dialect dialect) {
+std::string rollup_backfill(Dialect dialect, const std::string& hours, const std::string& values) {
   // hour_of() in SQL. SQLite's CAST truncates toward zero: the floor, for times after 1970.
   const std::string hour = dialect == Dialect::kPostgres
                                ? "CAST(floor(finished_at / 3600) AS BIGINT)"
@@ -293,18 +293,66 @@ std::string rollup_backfill(Dialect dialect) {
   const std::string keys = std::string(kKeyColumns) + ", ";
   const std::string by_key_and_hour = " GROUP BY " + positions(1, kKeyColumnCount + 1);
   const std::string value_groups = by_key_and_hour + ", " + std::to_string(kKeyColumnCount + 3);
-  return "INSERT INTO trial_hours (" + keys +
+  return "INSERT INTO " + hours + " (" + keys +
          "hour, trials, successes, duration_sum, time_to_success_sum, reflex_triggers, "
          "reflex_seated) SELECT " +
          keys + hour +
          ", count(*), sum(success), sum(duration), "
          "sum(CASE WHEN success = 1 THEN time_to_success ELSE 0 END), sum(reflex_triggers), "
          "sum(reflex_seated)" +
-         counting + by_key_and_hour + ";\nINSERT INTO trial_hour_values (" + keys +
+         counting + by_key_and_hour + ";\nINSERT INTO " + values + " (" + keys +
          "hour, quantity, value, trials) SELECT " + keys + hour + ", 0, time_to_success, count(*)" +
-         counting + " AND success = 1" + value_groups + ";\nINSERT INTO trial_hour_values (" +
-         keys + "hour, quantity, value, trials) SELECT " + keys + hour +
-         ", 1, max_force, count(*)" + counting + value_groups + ";\n";
+         counting + " AND success = 1" + value_groups + ";\nINSERT INTO " + values + " (" + keys +
+         "hour, quantity, value, trials) SELECT " + keys + hour + ", 1, max_force, count(*)" +
+         counting + value_groups + ";\n";
+}
+
+std::string expected_rollups(Dialect dialect) {
+  return "DROP TABLE IF EXISTS expected_hours;\nDROP TABLE IF EXISTS expected_hour_values;\n"
+         "CREATE TEMP TABLE expected_hours AS SELECT * FROM trial_hours WHERE 1 = 0;\n"
+         "CREATE TEMP TABLE expected_hour_values AS SELECT * FROM trial_hour_values WHERE 1 = "
+         "0;\n" +
+         rollup_backfill(dialect, "expected_hours", "expected_hour_values");
+}
+
+namespace {
+
+// Rows of `a` that `b` lacks, in the columns given.
+std::string rows_missing(const std::string& columns, const std::string& a, const std::string& b) {
+  return "SELECT " + columns + " FROM " + a + " EXCEPT SELECT " + columns + " FROM " + b;
+}
+
+// The keys in either table that the other lacks or holds otherwise: a row that differs counts
+// once.
+std::string disagreeing(const std::string& key, const std::string& columns, const std::string& kept,
+                        const std::string& expected) {
+  return "SELECT count(*) FROM (SELECT " + key + " FROM (" + rows_missing(columns, kept, expected) +
+         ") AS extra UNION SELECT " + key + " FROM (" + rows_missing(columns, expected, kept) +
+         ") AS missing) AS d";
+}
+
+}  // namespace
+
+std::string disagreeing_hour_rows() {
+  const std::string key = std::string(kKeyColumns) + ", hour";
+  // Sums rounded to the microsecond: NUMERIC, which both databases round alike.
+  return disagreeing(key,
+                     key +
+                         ", trials, successes, reflex_triggers, reflex_seated, "
+                         "round(CAST(duration_sum AS NUMERIC), 6) AS d, "
+                         "round(CAST(time_to_success_sum AS NUMERIC), 6) AS t",
+                     "trial_hours", "expected_hours");
+}
+
+std::string disagreeing_value_rows() {
+  const std::string key = std::string(kKeyColumns) + ", hour, quantity, value";
+  return disagreeing(key, key + ", trials", "trial_hour_values", "expected_hour_values");
+}
+
+std::string rebuild_rollups() {
+  return "DELETE FROM trial_hours;\nDELETE FROM trial_hour_values;\n"
+         "INSERT INTO trial_hours SELECT * FROM expected_hours;\n"
+         "INSERT INTO trial_hour_values SELECT * FROM expected_hour_values;\n";
 }
 
 Query group_outcome_totals(const v1::StatsRequest& request) {

@@ -74,8 +74,19 @@ RollupRows rollup_rows(const std::vector<const v1::TrialRecord*>& added);
 // The upserts adding `rows` of them.
 std::string hour_upsert(int rows);
 std::string value_upsert(int rows);
-// The rollups filled from the stored trials (a migration, or a benchmark's generated rows).
-std::string rollup_backfill(Dialect dialect);
+// The rollups filled from the stored trials (a migration, or a benchmark's generated rows),
+// into the tables named (temporary ones, for a check).
+std::string rollup_backfill(Dialect dialect, const std::string& hours = "trial_hours",
+                            const std::string& values = "trial_hour_values");
+
+// seek-aggregator --check-rollups: the rollups as the stored trials give them go into the
+// temporary tables expected_hours and expected_hour_values. Each count query gives how many
+// keys disagree: a row missing on either side, or different (sums compared to 1e-6 s, since
+// additions in another order round apart). rebuild replaces the kept rollups with those.
+std::string expected_rollups(Dialect dialect);
+std::string disagreeing_hour_rows();
+std::string disagreeing_value_rows();
+std::string rebuild_rollups();
 
 // Per group and outcome: the keys (k0, k1, ...), the outcome ("unknown" when empty), trials,
 // successes, sum of durations, sum of the successes' times to success, reflex triggers, seated

@@ -30,6 +30,14 @@ struct StoredSkill {
   std::string skill;
 };
 
+// What check_rollups() found: rows of the kept rollups that disagreed with the stored trials
+// (missing, extra or different), and the rows the rebuilt rollups hold.
+struct RollupCheck {
+  std::int64_t hour_rows = 0, value_rows = 0;
+  std::int64_t hour_rows_wrong = 0, value_rows_wrong = 0;
+  bool agreed() const { return hour_rows_wrong == 0 && value_rows_wrong == 0; }
+};
+
 class TrialStore {
  public:
   virtual ~TrialStore() = default;
@@ -48,6 +56,11 @@ class TrialStore {
   virtual v1::StatsReply stats(const v1::StatsRequest& request) const = 0;
 
   virtual std::int64_t count() const = 0;
+
+  // Recomputes the rollups statistics read from the stored trials, counts the rows where the
+  // kept ones disagree, and, if any do, replaces them: one transaction, with inserts held off
+  // until it ends.
+  virtual RollupCheck check_rollups() = 0;
 
   // False while the database cannot be reached (a PostgreSQL server down or cut off); true
   // again once it is, after reconnecting.

@@ -206,6 +206,34 @@ TEST_F(SharedStore, InASecureFleetKillingOneOfTwoAggregatorsLosesAndDuplicatesNo
       << "stored " << stored.size() << ", journalled " << expected.size();
 }
 
+TEST_F(SharedStore, CheckingTheRollupsExitsByWhatItFound) {
+  testing::PostgresServer postgres("check_rollups");
+  const std::string uri = postgres.create_database("fleet");
+  const auto check = [&](const std::string& db) {
+    return testing::run_process(
+        {testing::binary("seek-aggregator"), "--check-rollups", "--db", db});
+  };
+  const auto agreed = check(uri);  // migrates the new database, then checks it
+  EXPECT_EQ(agreed.exit_code, 0) << agreed.err;
+  EXPECT_NE(agreed.out.find("agree with its 0 trial(s)"), std::string::npos) << agreed.out;
+  ASSERT_EQ(testing::run_process({"/usr/bin/psql", uri, "-qc",
+                                  "INSERT INTO trial_hours VALUES ('r', 1, 's', 'tshix', 300, '', "
+                                  "'', 1, 'success', 1, 472222, 1, 1, 30, 30, 0, 0)"})
+                .exit_code,
+            0);
+  const auto rebuilt = check(uri);
+  EXPECT_EQ(rebuilt.exit_code, 1) << rebuilt.err;
+  EXPECT_NE(rebuilt.out.find("in 1 hour row(s) and 0 value row(s): rebuilt"), std::string::npos)
+      << rebuilt.out;
+  EXPECT_EQ(check(uri).exit_code, 0);
+  postgres.stop();
+  const auto unreachable = check(uri);
+  EXPECT_EQ(unreachable.exit_code, 3);
+  EXPECT_NE(unreachable.err.find("hosts tried: 127.0.0.1:" + std::to_string(postgres.port())),
+            std::string::npos)
+      << unreachable.err;
+}
+
 TEST(ReplicatedStore, LosingThePrimaryMidCampaignLosesAndDuplicatesNothing) {
   if (const auto why = testing::PatroniCluster::unavailable()) GTEST_SKIP() << *why;
   const std::string dir = testing::scratch_directory("ReplicatedStore.Failover");

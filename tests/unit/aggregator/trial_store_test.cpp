@@ -348,6 +348,60 @@ v1::Skill example_skill() {
   return skill;
 }
 
+// SQL run on the store behind the store's back.
+void tamper(Backend backend, const std::string& location, const std::string& sql) {
+  if (backend == Backend::kPostgres) {
+    const auto run = testing::run_process({"/usr/bin/psql", location, "-q", "-c", sql});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    return;
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(location.c_str(), &db), SQLITE_OK);
+  char* error = nullptr;
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error), SQLITE_OK) << error;
+  sqlite3_free(error);
+  sqlite3_close(db);
+}
+
+TEST_P(EveryStore, CheckingTheRollupsFindsEachDisagreeingRowAndRebuildsThem) {
+  const auto store = open();
+  const std::vector<v1::TrialRecord> records = records_over_eleven_hours();
+  // In batches: the rollups' sums are added up in another order than a rebuild's.
+  for (std::size_t at = 0; at < records.size(); at += 7) {
+    const auto end = records.begin() + static_cast<long>(std::min(at + 7, records.size()));
+    store->insert({records.begin() + static_cast<long>(at), end}, 1);
+  }
+  const RollupCheck kept = store->check_rollups();
+  EXPECT_TRUE(kept.agreed()) << kept.hour_rows_wrong << " hour rows, " << kept.value_rows_wrong
+                             << " value rows";
+  EXPECT_GT(kept.hour_rows, 11);
+  EXPECT_GT(kept.value_rows, kept.hour_rows);
+
+  // One hour row counts a success too many, one covers an hour with no trials, and one value
+  // row is gone.
+  const std::string one_key =
+      "(hour, robot_id, campaign, skill_id, planner, samples, label, skill_family, success, "
+      "outcome, feed_forward) IN (SELECT hour, robot_id, campaign, skill_id, planner, samples, "
+      "label, skill_family, success, outcome, feed_forward FROM ";
+  tamper(GetParam(), location_,
+         "UPDATE trial_hours SET successes = successes + 1 WHERE " + one_key +
+             "trial_hours ORDER BY hour LIMIT 1)");
+  tamper(GetParam(), location_,
+         "INSERT INTO trial_hours SELECT robot_id, campaign, skill_id, planner, samples, label, "
+         "skill_family, success, outcome, feed_forward, 7, trials, successes, duration_sum, "
+         "time_to_success_sum, reflex_triggers, reflex_seated FROM trial_hours LIMIT 1");
+  tamper(GetParam(), location_,
+         "DELETE FROM trial_hour_values WHERE quantity = 1 AND " + one_key +
+             "trial_hour_values WHERE quantity = 1 ORDER BY hour DESC LIMIT 1)");
+  const RollupCheck found = store->check_rollups();
+  EXPECT_EQ(found.hour_rows_wrong, 2);
+  EXPECT_GE(found.value_rows_wrong, 1);  // every value row of the key and hour
+  EXPECT_EQ(found.hour_rows, kept.hour_rows);
+  EXPECT_EQ(found.value_rows, kept.value_rows);
+  expect_rollups_equal_summarise(*store, records);
+  EXPECT_TRUE(store->check_rollups().agreed());
+}
+
 TEST_P(EveryStore, TheSkillRegistryNumbersAFamilysVersionsAndPublishesIdempotently) {
   v1::SkillVersion first, second;
   {

@@ -58,7 +58,10 @@ int main(int argc, char** argv) {
                             "127.0.0.1:9465");
   app.add_option("--db", options.database,
                  "The trial store: a SQLite file (created if missing) or a PostgreSQL URI,\n"
-                 "postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE (migrated at start)")
+                 "postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE (migrated at start). A\n"
+                 "replicated store names every node, HOST1:PORT1,HOST2:PORT2, with\n"
+                 "?target_session_attrs=read-write: the primary is found, and found again after\n"
+                 "a failover. TLS: &sslmode=verify-full&sslrootcert=CA.pem")
       ->envname("SEEK_AGGREGATOR_DB")
       ->capture_default_str();
   app.add_option("--id", options.listener.aggregator_id,

@@ -36,13 +36,13 @@ inline int free_tcp_port() {
 }
 
 // PostgreSQL's programs refuse root. As root, they run as the `postgres` user the package
-// made (setpriv execs, so signals reach the program itself), in folders given to that user;
+// made (setpriv execs, so signals reach the program itself), with files given to that user;
 // unprivileged, both are no-ops.
-inline void give_to_postgres_user(const std::string& folder) {
+inline void give_to_postgres_user(const std::string& path) {
   if (geteuid() != 0) return;
   const passwd* user = getpwnam("postgres");
-  if (user == nullptr || chown(folder.c_str(), user->pw_uid, user->pw_gid) != 0)
-    throw std::runtime_error("cannot give " + folder + " to the postgres user");
+  if (user == nullptr || chown(path.c_str(), user->pw_uid, user->pw_gid) != 0)
+    throw std::runtime_error("cannot give " + path + " to the postgres user");
 }
 inline std::vector<std::string> as_postgres_user(std::vector<std::string> args) {
   if (geteuid() == 0)
@@ -118,6 +118,22 @@ class PostgresServer {
     kill(process_->pid(), SIGINT);
     process_->wait();
     process_.reset();
+  }
+
+  // Serves TLS from now on (restarting): the certificate and key are copied into the server's
+  // folder, the key readable by the server's user alone, as PostgreSQL requires.
+  void use_tls(const std::string& certificate, const std::string& key) {
+    namespace fs = std::filesystem;
+    const std::string cert_copy = folder_ + "/server.pem", key_copy = folder_ + "/server.key";
+    fs::copy_file(certificate, cert_copy, fs::copy_options::overwrite_existing);
+    fs::copy_file(key, key_copy, fs::copy_options::overwrite_existing);
+    fs::permissions(key_copy, fs::perms::owner_read | fs::perms::owner_write);
+    give_to_postgres_user(cert_copy);
+    give_to_postgres_user(key_copy);
+    settings_.insert(settings_.end(),
+                     {"ssl=on", "ssl_cert_file=" + cert_copy, "ssl_key_file=" + key_copy});
+    stop();
+    start();
   }
 
   // A new, empty database and its URI.

@@ -6,6 +6,7 @@
 
 #include "services/aggregator/trial_store.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -27,6 +28,7 @@
 #include "tests/support/eventually.h"
 #include "tests/support/postgres_server.h"
 #include "tests/support/process.h"
+#include "tests/support/tls_certificates.h"
 
 namespace seek::aggregate {
 namespace {
@@ -679,6 +681,42 @@ TEST_F(PostgresStore, AMultiHostUriWithoutAPrimaryNamesEveryHostTriedAndNoPasswo
               std::string::npos)
         << e.what();
   }
+}
+
+TEST_F(PostgresStore, ConnectsOverTlsVerifyingTheServersCertificateAndName) {
+  const std::string pki = testing::scratch_directory("TrialStore.Tls");
+  const std::string other = testing::scratch_directory("TrialStore.TlsOther");
+  ASSERT_EQ(testing::make_tls_certificates(pki), "");
+  ASSERT_EQ(testing::make_tls_certificates(other), "");
+  testing::PostgresServer server("tls");
+  server.use_tls(pki + "/server.pem", pki + "/server.key");
+  const std::string uri = server.create_database("fleet");
+  const std::string verified = uri + "?sslmode=verify-full&sslrootcert=" + pki + "/ca.pem";
+  {
+    PostgresTrialStore store(verified);
+    store.insert({record("robot-1", 1, "tshix", 300, true, 1.7e9)}, 1);
+    EXPECT_EQ(store.count(), 1);
+  }
+  const auto session =
+      testing::run_process({"/usr/bin/psql", verified, "-At", "-c",
+                            "SELECT ssl, version FROM pg_stat_ssl WHERE pid = pg_backend_pid()"});
+  EXPECT_EQ(session.out.substr(0, 2), "t|") << session.out << session.err;
+
+  // A certificate the given CA did not sign, and one that names another host, are refused.
+  const auto refusal = [](const std::string& bad) {
+    try {
+      PostgresTrialStore store(bad);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(refusal(uri + "?sslmode=verify-full&sslrootcert=" + other + "/ca.pem"),
+              ::testing::HasSubstr("certificate verify failed"));
+  const std::string elsewhere =
+      "postgresql://seek@fleet-store.invalid:" + std::to_string(server.port()) +
+      "/fleet?hostaddr=127.0.0.1&" + "sslmode=verify-full&sslrootcert=" + pki + "/ca.pem";
+  EXPECT_THAT(refusal(elsewhere), ::testing::HasSubstr("does not match host name"));
 }
 
 // It stops the server and starts it again.

@@ -9,9 +9,11 @@
 #include <sys/socket.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 
 #include "services/aggregator/dashboard_assets.h"
 #include "services/aggregator/dashboard_query.h"
@@ -213,9 +215,80 @@ struct Dashboard::Handlers {
             plot::trace_figure(records::parse_trace_csv(text, file.string()))};
   }
 
+  // The fleet's news, for /api/events: the robots and the newest stored trial, read once a
+  // second by one thread however many pages are open. A new sequence number each time they
+  // change.
+  void publish_news() {
+    std::unique_lock lock(news_mutex);
+    while (!stopping) {
+      lock.unlock();
+      std::string news = read_news();
+      lock.lock();
+      if (news != latest_news) {
+        latest_news = std::move(news);
+        ++news_sequence;
+        news_changed.notify_all();
+      }
+      news_changed.wait_for(lock, kNewsPeriod, [&] { return stopping; });
+    }
+  }
+
+  std::string read_news() const {
+    v1::ListRobotsReply fleet;
+    for (auto& r : robots()) *fleet.add_robots() = std::move(r);
+    google::protobuf::Struct newest;
+    try {
+      const auto trials = store.select(v1::TrialFilter(), 1);
+      (*newest.mutable_fields())["trial_id"].set_string_value(
+          trials.empty() ? "" : trials.front().trial_id());
+    } catch (const std::runtime_error& e) {
+      (*newest.mutable_fields())["error"].set_string_value(e.what());
+    }
+    return "{\"robots\":" + json_of(fleet) + ",\"newest\":" + json_of(newest) + "}";
+  }
+
+  // One page's stream: each news once (the latest at once), and a comment line when there has
+  // been none for kHeartbeat, so that a page gone away is noticed by the failed write.
+  bool stream_news(std::uint64_t& seen, httplib::DataSink& sink) {
+    std::string message;
+    {
+      std::unique_lock lock(news_mutex);
+      news_changed.wait_for(lock, kHeartbeat, [&] { return stopping || news_sequence != seen; });
+      if (stopping) {
+        sink.done();  // the stream's last chunk: the page sees it end, not break
+        return true;
+      }
+      if (news_sequence != seen) {
+        seen = news_sequence;
+        message = "id: " + std::to_string(seen) + "\nevent: fleet\ndata: " + latest_news + "\n\n";
+      } else {
+        message = ": no news\n\n";
+      }
+    }
+    return sink.write(message.data(), message.size());
+  }
+
+  void stop_news() {
+    {
+      std::lock_guard lock(news_mutex);
+      stopping = true;
+    }
+    news_changed.notify_all();
+    if (news_thread.joinable()) news_thread.join();
+  }
+
+  static constexpr std::chrono::seconds kNewsPeriod{1};
+  static constexpr std::chrono::seconds kHeartbeat{15};
+
   DashboardOptions options;
   const TrialStore& store;
   RobotsSource robots;
+  std::mutex news_mutex;
+  std::condition_variable news_changed;
+  std::string latest_news;
+  std::uint64_t news_sequence = 0;
+  bool stopping = false;
+  std::thread news_thread;
 };
 
 Dashboard::Dashboard(const DashboardOptions& options, const TrialStore& store, RobotsSource robots)
@@ -255,7 +328,18 @@ Dashboard::Dashboard(const DashboardOptions& options, const TrialStore& store, R
   route("/api/stats", &Handlers::stats_json);
   route("/api/trials", &Handlers::trials_json);
   route("/trace.svg", &Handlers::trace);
+  // Server-sent events: the page is told of news instead of polling for it.
+  server_->Get("/api/events", [h](const httplib::Request&, httplib::Response& response) {
+    response.set_header("Cache-Control", "no-store");
+    response.set_chunked_content_provider(
+        "text/event-stream",
+        [h, seen = std::uint64_t{0}](std::size_t, httplib::DataSink& sink) mutable {
+          return h->stream_news(seen, sink);
+        });
+  });
   route("/.*", &Handlers::page);  // the page and its assets; 404 for anything else
+  // A worker per open page (its event stream) and per request: kWorkers pages at once.
+  server_->new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
   server_->set_read_timeout(10, 0);
   server_->set_write_timeout(10, 0);
   // SO_REUSEADDR (a restart binds through TIME_WAIT) but not cpp-httplib's default
@@ -276,13 +360,15 @@ Dashboard::Dashboard(const DashboardOptions& options, const TrialStore& store, R
                              "address with --http");
   }
   address_ = host + ":" + std::to_string(port);
+  h->news_thread = std::thread([h] { h->publish_news(); });
   thread_ = std::thread([this] { server_->listen_after_bind(); });
   // Until its loop runs: a stop() before that would be missed, and the loop run on unstopped.
   while (!server_->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 Dashboard::~Dashboard() {
-  server_->stop();  // ends listen_after_bind and its worker threads before the handlers go
+  handlers_->stop_news();  // the event streams end, so that their workers can be joined
+  server_->stop();         // ends listen_after_bind and its worker threads before the handlers go
   if (thread_.joinable()) thread_.join();
 }
 

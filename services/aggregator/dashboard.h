@@ -2,7 +2,11 @@
 // seek-aggregator's dashboard: a page for people running a fleet, and the same data as JSON.
 //
 //   /                     the page (HTML, CSS and script embedded in the binary: no CDN, no
-//                         framework, works offline); it polls the JSON below every second
+//                         framework, works offline); it follows /api/events and reads the
+//                         JSON below when the fleet has news (/?snapshot: once, then not)
+//   /api/events           server-sent events: `fleet` with the robots (as /api/robots) and the
+//                         newest stored trial, at once and then whenever they change (read
+//                         once a second, for every page by one thread)
 //   /api/robots           ListRobots as JSON: alive, current trial, phase, link, last outcome
 //   /api/stats            GetStats as JSON; ?group_by=planner,samples and the TrialFilter
 //                         fields as parameters (skill, planner, robot, samples, campaign, label,
@@ -55,6 +59,9 @@ class Dashboard {
   ~Dashboard();
   Dashboard(const Dashboard&) = delete;
   Dashboard& operator=(const Dashboard&) = delete;
+
+  // Requests served at once; each open page holds one for its event stream.
+  static constexpr std::size_t kWorkers = 32;
 
   // HOST:PORT it listens on (the port it bound when asked for 0).
   const std::string& address() const { return address_; }

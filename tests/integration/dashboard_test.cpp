@@ -1,8 +1,10 @@
 // seek-aggregator's dashboard. Its JSON on a real cpp-httplib server on loopback answers as the
-// gRPC service does and names a bad parameter; then the page in a real browser (headless
-// Chromium) against a seek-aggregator process fed by a campaign (seek-agent against seek-sim,
-// and simulated agents): the rendered DOM lists the robots and draws rates with intervals, and
-// a screenshot stays in the test's scratch folder.
+// gRPC service does and names a bad parameter, and its event stream brings each news once.
+// Then the page over HTTPS in a real browser (headless Chromium, trusting the server's key)
+// against a seek-aggregator process fed by a campaign (seek-agent against seek-sim, and
+// simulated agents): the rendered DOM lists the robots and draws rates with intervals, and a
+// screenshot stays in the test's scratch folder. A browser without the client certificate a
+// dashboard asks for is refused.
 
 #include "services/aggregator/dashboard.h"
 
@@ -13,7 +15,9 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <regex>
+#include <thread>
 
 #include "services/aggregator/aggregator_server.h"
 #include "services/aggregator/sqlite_trial_store.h"
@@ -22,6 +26,7 @@
 #include "tests/support/dds_config.h"
 #include "tests/support/eventually.h"
 #include "tests/support/process.h"
+#include "tests/support/tls_certificates.h"
 
 namespace seek::aggregate {
 namespace {
@@ -34,9 +39,13 @@ struct Http {
   std::string body;
 };
 
-Http get(const std::string& url) {
-  const auto r = testing::run_process(
-      {"/usr/bin/curl", "-s", "--max-time", "10", "-w", "\n%{http_code}", url});
+// `curl`: more of curl's options (a CA to trust, a client certificate).
+Http get(const std::string& url, const std::vector<std::string>& curl = {}) {
+  std::vector<std::string> args = {"/usr/bin/curl", "-s", "--max-time", "10", "-w",
+                                   "\n%{http_code}"};
+  args.insert(args.end(), curl.begin(), curl.end());
+  args.push_back(url);
+  const auto r = testing::run_process(args);
   const auto split = r.out.rfind('\n');
   if (split == std::string::npos) return {};
   return {std::atoi(r.out.c_str() + split + 1), r.out.substr(0, split)};
@@ -148,6 +157,37 @@ TEST(Dashboard, ItsJsonIsWhatTheGrpcServiceAnswersAndABadParameterIsNamed) {
   EXPECT_NE(trace.body.find("--traces"), std::string::npos) << trace.body;
 }
 
+TEST(Dashboard, ItsEventStreamBringsTheRobotsAtOnceAndThenEachNewTrial) {
+  const std::string dir = testing::scratch_directory("Dashboard.Events");
+  SqliteTrialStore store(dir + "/trials.db");
+  store.insert({record(1)}, 1);
+  DashboardOptions options;
+  options.listen = "127.0.0.1:0";
+  auto dashboard = std::make_unique<Dashboard>(options, store, [] {
+    v1::RobotStatus robot;
+    robot.set_robot_id("cell-a");
+    robot.set_alive(true);
+    return std::vector<v1::RobotStatus>{robot};
+  });
+  testing::BackgroundProcess stream(
+      {"/usr/bin/curl", "-sN", "http://" + dashboard->address() + "/api/events"},
+      dir + "/events.txt");
+  // At once: the robots and the newest trial.
+  stream.await_log(
+      "id: 1\nevent: fleet\ndata: \\{\"robots\":\\{\"robots\":\\[\\{\"robot_id\":\"cell-a\"");
+  EXPECT_NE(stream.log().find("\"newest\":{\"trial_id\":\"cell-a/1/1\"}"), std::string::npos)
+      << stream.log();
+  // A trial stored is news, within the stream's second.
+  store.insert({record(2)}, 1);
+  stream.await_log("id: 2\nevent: fleet\ndata: .*\"newest\":\\{\"trial_id\":\"cell-b/1/2\"\\}");
+  // Nothing new, no event: the next one is only a heartbeat, 15 s on.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_EQ(stream.log().find("id: 3"), std::string::npos) << stream.log();
+  // The dashboard stops with a page still following it, and the page sees the stream end.
+  dashboard.reset();
+  EXPECT_EQ(stream.wait(), 0);
+}
+
 TEST(Dashboard, AnAddressInUseIsAClearError) {
   AggregatorOptions options;
   options.listen = "127.0.0.1:0";
@@ -167,20 +207,45 @@ TEST(Dashboard, AnAddressInUseIsAClearError) {
   }
 }
 
-TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampaign) {
-  const std::string chromium = "/usr/bin/chromium";
-  if (!std::filesystem::exists(chromium)) GTEST_SKIP() << "chromium is not installed";
+const std::string kChromium = "/usr/bin/chromium";
+
+// Headless Chromium trusting the server's key alone (by its SPKI hash, as
+// --ignore-certificate-errors-spki-list takes it), with its own profile.
+std::vector<std::string> headless_chromium(const std::string& profile,
+                                           const std::string& server_certificate) {
+  const testing::ProcessResult spki = testing::run_process(
+      {"/bin/sh", "-c",
+       "openssl x509 -in '" + server_certificate +
+           "' -pubkey -noout | openssl pkey -pubin -outform der | openssl dgst -sha256 -binary "
+           "| openssl enc -base64"});
+  if (spki.exit_code != 0 || spki.out.size() < 40)
+    throw std::runtime_error("cannot hash the server's key: " + spki.err);
+  return {kChromium,
+          "--headless",
+          "--no-sandbox",
+          "--disable-gpu",
+          "--user-data-dir=" + profile,
+          "--window-size=1300,1300",
+          "--virtual-time-budget=5000",
+          "--ignore-certificate-errors-spki-list=" + spki.out.substr(0, spki.out.find('\n'))};
+}
+
+TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampaignOverHttps) {
+  if (!std::filesystem::exists(kChromium)) GTEST_SKIP() << "chromium is not installed";
   const std::string dir = testing::scratch_directory("DashboardInABrowser.Campaign");
   const std::string config = testing::dds_test_config();
   const std::string traces = dir + "/traces";
   std::filesystem::create_directories(traces);
+  const std::string tls = dir + "/tls";
+  ASSERT_EQ(testing::make_tls_certificates(tls), "");
   testing::ServiceProcess aggregator(
       {testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--metrics", "off", "--db",
-       dir + "/trials.db", "--http", "127.0.0.1:0", "--traces", traces, "--fleet",
-       "dashboard-browser", "--dds-config", config},
+       dir + "/trials.db", "--http", "127.0.0.1:0", "--traces", traces, "--tls-cert",
+       tls + "/server.pem", "--tls-key", tls + "/server.key", "--fleet", "dashboard-browser",
+       "--dds-config", config},
       dir + "/aggregator.log");
   const std::string dashboard =
-      aggregator.await_log("dashboard on http://(127\\.0\\.0\\.1:[0-9]+)/");
+      aggregator.await_log("dashboard on https://(127\\.0\\.0\\.1:[0-9]+)/");
   // Simulated agents first (more robots, more outcomes), then a real cell: its trials are the
   // newest, so the recent trials list them.
   testing::BackgroundProcess load(
@@ -200,15 +265,11 @@ TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampa
       testing::sim_args(agent.fri_port(), 2, 0.0, 0.003, 0.002, dir + "/sim"), dir + "/sim.log");
   EXPECT_EQ(agent.wait(), 0) << agent.log();
 
-  const std::string url = "http://" + dashboard + "/";
-  const std::vector<std::string> browser = {chromium,
-                                            "--headless",
-                                            "--no-sandbox",
-                                            "--disable-gpu",
-                                            "--user-data-dir=" + dir + "/profile",
-                                            "--window-size=1300,1300",
-                                            "--virtual-time-budget=5000"};
-  auto with = [&](std::vector<std::string> args, const std::string& last) {
+  // A snapshot: the page draws the first news of its event stream and closes it (Chromium's
+  // virtual time stands still while a stream is open).
+  const std::string url = "https://" + dashboard + "/?snapshot";
+  const auto with = [&](std::vector<std::string> args, const std::string& last) {
+    const auto browser = headless_chromium(dir + "/profile", tls + "/server.pem");
     args.insert(args.begin(), browser.begin(), browser.end());
     args.push_back(last);
     args.push_back(url);
@@ -250,7 +311,7 @@ TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampa
   ASSERT_TRUE(
       std::regex_search(dom.out, link, std::regex("/trace\\.svg\\?trial=cell-real%2F[0-9]+%2F1")))
       << dom.out;
-  const Http figure = get("http://" + dashboard + link[0].str());
+  const Http figure = get("https://" + dashboard + link[0].str(), {"--cacert", tls + "/ca.pem"});
   EXPECT_EQ(figure.status, 200) << figure.body;
   EXPECT_NE(figure.body.find("<svg"), std::string::npos);
   EXPECT_EQ(dom.out.find("class=\"stale\""), std::string::npos) << "the page lost its server";
@@ -261,6 +322,33 @@ TEST(DashboardInABrowser, ListsTheRobotsAndDrawsRatesWithIntervalsFromALiveCampa
   EXPECT_GT(std::filesystem::file_size(screenshot), 10000u);
   std::cout << "screenshot: " << screenshot << "\n";
   EXPECT_EQ(sim.wait(), 0);
+}
+
+// With the fleet's client CA, a browser without a client certificate gets no dashboard: the
+// handshake is refused. A client with one reads it.
+TEST(DashboardInABrowser, WithoutAClientCertificateTheBrowserIsRefused) {
+  if (!std::filesystem::exists(kChromium)) GTEST_SKIP() << "chromium is not installed";
+  const std::string dir = testing::scratch_directory("DashboardInABrowser.Refused");
+  const std::string tls = dir + "/tls";
+  ASSERT_EQ(testing::make_tls_certificates(tls), "");
+  testing::ServiceProcess aggregator(
+      {testing::binary("seek-aggregator"), "--listen", "127.0.0.1:0", "--metrics", "off", "--db",
+       dir + "/trials.db", "--http", "127.0.0.1:0", "--tls-cert", tls + "/server.pem", "--tls-key",
+       tls + "/server.key", "--tls-client-ca", tls + "/ca.pem", "--fleet", "dashboard-refused",
+       "--dds-config", testing::dds_test_config()},
+      dir + "/aggregator.log");
+  const std::string url =
+      "https://" + aggregator.await_log("dashboard on https://(127\\.0\\.0\\.1:[0-9]+)/") + "/";
+  std::vector<std::string> args = headless_chromium(dir + "/profile", tls + "/server.pem");
+  args.insert(args.end(), {"--dump-dom", url});
+  const testing::ProcessResult dom = testing::run_process(args);
+  EXPECT_EQ(dom.out.find("<table id=\"robots\""), std::string::npos) << dom.out;
+  EXPECT_EQ(dom.out.find("seek fleet"), std::string::npos) << dom.out;
+  EXPECT_NE(get(url, {"--cacert", tls + "/ca.pem"}).status, 200);
+  const Http admitted = get(url, {"--cacert", tls + "/ca.pem", "--cert", tls + "/client.pem",
+                                  "--key", tls + "/client.key"});
+  EXPECT_EQ(admitted.status, 200);
+  EXPECT_NE(admitted.body.find("<table id=\"robots\""), std::string::npos);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 namespace seek::testing {
 
 std::string make_tls_certificates(const std::string& dir) {
-  const std::string script = "set -e; cd '" + dir +
+  const std::string script = "set -e; mkdir -p '" + dir + "'; cd '" + dir +
                              "';"
                              "openssl req -x509 -newkey rsa:2048 -nodes -keyout ca.key -out ca.pem "
                              "-days 1 -subj /CN=seek-test-ca 2>/dev/null;"

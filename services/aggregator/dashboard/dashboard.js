@@ -1,9 +1,8 @@
-// seek fleet dashboard: polls seek-aggregator's JSON every second and draws the robots, the
-// success rates with their Wilson intervals, time to success and the recent trials. No
-// framework and nothing fetched from elsewhere; the figures are SVG drawn here.
+// seek fleet dashboard: follows seek-aggregator's event stream (/api/events) and draws the
+// robots it brings, then reads the success rates with their Wilson intervals, time to success
+// and the recent trials whenever a new trial is stored. No framework and nothing fetched from
+// elsewhere; the figures are SVG drawn here.
 "use strict";
-
-const kPeriodMs = 1000;
 const kSvg = "http://www.w3.org/2000/svg";
 
 const timing = { updates: 0, totalMs: 0, firstRenderMs: null };
@@ -197,19 +196,37 @@ function grouping() {
   return [...document.querySelectorAll("#grouping input:checked")].map((i) => i.value).join(",");
 }
 
-async function refresh() {
-  const started = performance.now();
+// The statistics and recent trials: read again when a trial is stored or the grouping changes.
+async function refreshTrials() {
+  const [stats, trials] = await Promise.all([
+    json("/api/stats?group_by=" + encodeURIComponent(grouping())),
+    json("/api/trials?limit=20"),
+  ]);
+  renderRates(stats);
+  renderTimes(stats);
+  renderTrials(trials.trials);
+  fleet.trials = stats.trials;
+}
+
+const fleet = { robots: 0, trials: 0, newest: null };
+
+function showStale(message) {
   const status = document.getElementById("status");
+  status.className = "stale";
+  status.textContent = `cannot read the aggregator (${message}); reconnecting`;
+}
+
+// One `fleet` event: its robots drawn at once, the trials read if a new one was stored.
+async function update(news) {
+  const started = performance.now();
   try {
-    const [robots, stats, trials] = await Promise.all([
-      json("/api/robots"),
-      json("/api/stats?group_by=" + encodeURIComponent(grouping())),
-      json("/api/trials?limit=20"),
-    ]);
-    renderRobots(robots.robots);
-    renderRates(stats);
-    renderTimes(stats);
-    renderTrials(trials.trials);
+    renderRobots(news.robots.robots);
+    fleet.robots = news.robots.robots.length;
+    if (news.newest.error) throw new Error(news.newest.error);
+    if (news.newest.trial_id !== fleet.newest) {
+      await refreshTrials();
+      fleet.newest = news.newest.trial_id;
+    }
     const took = performance.now() - started;
     timing.updates += 1;
     timing.totalMs += took;
@@ -218,12 +235,12 @@ async function refresh() {
     document.body.dataset.firstRenderMs = timing.firstRenderMs.toFixed(1);
     document.body.dataset.updates = timing.updates;
     document.body.dataset.updateMeanMs = (timing.totalMs / timing.updates).toFixed(2);
+    const status = document.getElementById("status");
     status.className = "";
-    status.textContent = `${stats.trials} trials · ${robots.robots.length} robots · updated ` +
+    status.textContent = `${fleet.trials} trials · ${fleet.robots} robots · updated ` +
                          `${new Date().toLocaleTimeString()} in ${took.toFixed(0)} ms`;
   } catch (e) {
-    status.className = "stale";
-    status.textContent = `cannot read the aggregator (${e.message}); retrying every second`;
+    showStale(e.message);
   }
 }
 
@@ -235,9 +252,20 @@ async function start() {
   } catch (e) {
     document.getElementById("about").textContent = "seek-aggregator (unreachable)";
   }
-  document.getElementById("grouping").addEventListener("change", refresh);
-  await refresh();
-  setInterval(refresh, kPeriodMs);
+  document.getElementById("grouping").addEventListener("change", () => {
+    refreshTrials().catch((e) => showStale(e.message));
+  });
+  // The browser reconnects a lost stream by itself; the page says so meanwhile. With
+  // ?snapshot the page draws the fleet once and stops following it (a screenshot, a print).
+  const snapshot = new URLSearchParams(location.search).has("snapshot");
+  const events = new EventSource("/api/events");
+  let updating = Promise.resolve();
+  events.addEventListener("fleet", (event) => {
+    const news = JSON.parse(event.data);
+    updating = updating.then(() => update(news));  // in order, one at a time
+    if (snapshot) updating.then(() => events.close());
+  });
+  events.addEventListener("error", () => showStale("the event stream was cut"));
 }
 
 start();

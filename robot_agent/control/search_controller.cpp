@@ -5,18 +5,9 @@
 #include <numbers>
 
 namespace seek::control {
-namespace {
-
-Eigen::Vector2d rotate(const Eigen::Vector2d& v, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
-
-}  // namespace
-
 ToolVector SearchController::to_base(const ToolVector& search) const {
   ToolVector base;
-  base.head<2>() = origin_.head<2>() + rotate(search.head<2>(), origin_[3]);
+  base.head<2>() = origin_.head<2>() + turned(search.head<2>(), origin_[3]);
   base[2] = origin_[2] + search[2];
   base[3] = origin_[3] + search[3];
   return base;
@@ -24,7 +15,7 @@ ToolVector SearchController::to_base(const ToolVector& search) const {
 
 ToolVector SearchController::to_search(const ToolVector& base) const {
   ToolVector search;
-  search.head<2>() = rotate(base.head<2>() - origin_.head<2>(), -origin_[3]);
+  search.head<2>() = turned(base.head<2>() - origin_.head<2>(), -origin_[3]);
   search[2] = base[2] - origin_[2];
   search[3] = std::remainder(base[3] - origin_[3], 2 * std::numbers::pi);
   return search;
@@ -37,7 +28,7 @@ ImpedanceCommand SearchController::command(const ExecutablePlan::Sample& sample,
   c.damping = ToolVector::Constant(settings_.damping);
 
   // Stiffness: along the planar motion, or the same in every direction.
-  const Eigen::Vector2d velocity = rotate(sample.velocity.head<2>(), origin_[3]);
+  const Eigen::Vector2d velocity = turned(sample.velocity.head<2>(), origin_[3]);
   if (velocity.norm() > 1e-5) last_direction_ = velocity.normalized();
   if (settings_.motion_aligned_stiffness) {
     const double extra = settings_.stiffness_along - settings_.stiffness_perpendicular;
@@ -57,7 +48,7 @@ ImpedanceCommand SearchController::command(const ExecutablePlan::Sample& sample,
   c.setpoint[2] = contact_[2] - press / settings_.stiffness_z;
   // Superposed wrench: the plan's feed-forward in base axes.
   if (settings_.feed_forward) {
-    c.wrench.head<2>() = rotate(sample.wrench.head<2>(), origin_[3]);
+    c.wrench.head<2>() = turned(sample.wrench.head<2>(), origin_[3]);
     c.wrench[3] = sample.wrench[3];
   }
   return c;

@@ -446,8 +446,7 @@ TrialRunner::Answer TrialRunner::taring(const RobotState& state) {
   const bool still = (state.pose.head<3>() - tare_from_).norm() <= tare.max_motion;
   if (noise <= tare.max_noise && still) {
     // The offset in the sensor's frame: the reading arrives in base axes, turned by rz.
-    const double c = std::cos(state.pose[3]), sn = std::sin(state.pose[3]);
-    tare_ << c * mean[0] + sn * mean[1], -sn * mean[0] + c * mean[1], mean[2], mean[3];
+    tare_ << turned(mean.head<2>(), -state.pose[3]), mean[2], mean[3];
     record_.tared = true;
     record_.tare = tare_;
     force_.reset();  // the untared readings of the window are not the trial's force
@@ -601,9 +600,7 @@ CycleAnswer TrialRunner::cycle(const RobotState& measured, double dt) {
   phase_time_ += dt;
   // Every reading of a trial is tared (zero until its tare is taken).
   RobotState state = measured;
-  const double c = std::cos(measured.pose[3]), sn = std::sin(measured.pose[3]);
-  state.wrench[0] -= c * tare_[0] - sn * tare_[1];
-  state.wrench[1] -= sn * tare_[0] + c * tare_[1];
+  state.wrench.head<2>() -= turned(tare_.head<2>(), measured.pose[3]);
   state.wrench[2] -= tare_[2];
   state.wrench[3] -= tare_[3];
   const bool commanding = state.fri_state == fri::State::kCommand;

@@ -14,8 +14,7 @@ RobotState robot_state_of(const fri::Measurement& m) {
   s.commanded = tool_pose_of(m.commanded_cartesian_pose);
   // estExtTcpFT is in the tool frame: rotate forces and torques into base axes.
   const auto& w = m.estimated_external_wrench;  // [Fx Fy Fz Tz Ty Tx]
-  const double c = std::cos(s.pose[3]), sn = std::sin(s.pose[3]);
-  s.wrench = {c * w[0] - sn * w[1], sn * w[0] + c * w[1], w[2], w[3]};
+  s.wrench << turned({w[0], w[1]}, s.pose[3]), w[2], w[3];
   s.program = static_cast<fri::ProgramState>(m.krl.ints[fri::krl::kProgramState]);
   s.trial = m.krl.ints[fri::krl::kTrial];
   s.trials = m.krl.ints[fri::krl::kTrials];
@@ -38,10 +37,10 @@ void encode(const CycleAnswer& answer, double measured_rz, fri::Command* out) {
       static_cast<float>(command.damping[2]), static_cast<float>(command.damping[3]),
       static_cast<float>(command.damping[3]), static_cast<float>(command.damping[3])};
   // Base-axis force into the tool frame (rotated by -rz).
-  const double c = std::cos(measured_rz), s = std::sin(measured_rz);
   const ToolVector& w = command.wrench;
-  out->additional_wrench = {static_cast<float>(c * w[0] + s * w[1]),
-                            static_cast<float>(-s * w[0] + c * w[1]),
+  const Eigen::Vector2d planar = turned(w.head<2>(), -measured_rz);
+  out->additional_wrench = {static_cast<float>(planar.x()),
+                            static_cast<float>(planar.y()),
                             static_cast<float>(w[2]),
                             static_cast<float>(w[3]),
                             0,

@@ -5,6 +5,7 @@
 // axes.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "services/fri/handshake.h"
 #include "services/fri/packets.h"
@@ -12,6 +13,12 @@
 namespace seek::control {
 
 using ToolVector = Eigen::Vector4d;  // x, y, z, rz  or  Fx, Fy, Fz, Tz
+
+// A planar vector turned by `angle` about z: from the tool's or the search frame's axes into the
+// base's, or back with -angle.
+inline Eigen::Vector2d turned(const Eigen::Vector2d& v, double angle) {
+  return Eigen::Rotation2Dd(angle) * v;
+}
 
 // What one measurement says, in seek's terms.
 struct RobotState {

@@ -21,6 +21,7 @@
 #include "robot_agent/agent/fri_trace.h"
 #include "robot_agent/agent/plan_client.h"
 #include "robot_agent/agent/realtime_io.h"
+#include "robot_agent/agent/skill_admission.h"
 #include "robot_agent/agent/spsc_queue.h"
 #include "robot_agent/agent/telemetry_publisher.h"
 #include "robot_agent/control/trial_runner.h"
@@ -38,6 +39,7 @@ struct AgentSettings {
   control::TrialSettings trial;
   std::string skill_id;
   std::uint32_t skill_version = 0;  // the registry's number for it (its signature's); 0: none
+  SkillTrust skill_trust;           // who vouches for skills here (unset when recording)
   std::string planner_name;
   std::string fri_thread_choice;  // the FRI thread defaults settle() chose, and why (logged)
 };

@@ -240,8 +240,8 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
       throw InputError(source + ": " + e.where(), e.detail());
     }
     s.skill_id = skill->id;
-    check_skill_signature(skill_trust(c.telemetry().credentials(), c.allow_unsigned_skills()),
-                          message, c.skill_family(), source);
+    s.skill_trust = skill_trust(c.telemetry().credentials(), c.allow_unsigned_skills());
+    check_skill_signature(s.skill_trust, message, c.skill_family(), source);
     s.skill_version = message.signature().version();
     check_skill_forces(*skill, s.trial.force_limit, source);
     // The demonstrators' press, where the configuration leaves it: the press while searching,

@@ -146,8 +146,7 @@ std::unique_ptr<seek::agent::PlanClient> plan_client(const seek::agent::AgentSet
   options.skill_family = settings.config.skill_family();
   options.force_limit = settings.trial.force_limit;
   options.registry = settings.config.skill_registry();
-  options.skill_trust = seek::agent::skill_trust(settings.config.telemetry().credentials(),
-                                                 settings.config.allow_unsigned_skills());
+  options.skill_trust = settings.skill_trust;  // read once, when the skill was checked
   options.skill_version = settings.skill_version;
   const auto& t = settings.config.registry_tls();
   options.registry_tls = {t.ca(), t.cert(), t.key()};

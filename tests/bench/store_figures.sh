@@ -1,18 +1,22 @@
 #!/usr/bin/env bash
 # The trial stores under a fleet, and the dashboard over it: what the store issue's note reports.
 #   1. ingest: AGENTS simulated agents (default 32; fleet_load, real Cyclone DDS on loopback) publishing outcomes
-#      at two offered rates into seek-aggregator with SQLite, then with PostgreSQL (a throwaway
+#      at offered rates (each agent one outcome every PERIOD s, default 0.1 and 0.032) into
+#      seek-aggregator on each of STORES (default "sqlite postgresql"; PostgreSQL is a throwaway
 #      server): outcomes acknowledged per second, acknowledgement latency p50 and p99;
 #   2. the dashboard with AGENTS live robots: each JSON endpoint's time as curl sees it (median of
 #      20), and headless Chromium in real time (no virtual time), the page's own measurements
 #      read over the DevTools protocol (dashboard_timing.mjs, node 20): first contentful paint,
 #      first full render (data drawn), mean update (fetch + draw).
 # It measures and asserts nothing.
-#   tests/bench/store_figures.sh [BUILD_DIR] [SECONDS] [AGENTS]
+#   tests/bench/store_figures.sh [BUILD_DIR] [SECONDS] [AGENTS] [PERIODS] [STORES]
+# e.g. the ingest ceiling on PostgreSQL: store_figures.sh build 20 32 "0.008 0.004" postgresql
 set -euo pipefail
 build=${1:-build}
 seconds=${2:-20}
 agents=${3:-32}
+periods=${4:-0.1 0.032}
+stores=${5:-sqlite postgresql}
 bin="$build/bin"
 config="$(cd "$(dirname "$0")/../../deploy/cyclonedds" && pwd)/loopback.xml"
 work=$(mktemp -d /tmp/seek-store-figures-XXXXXX)
@@ -45,8 +49,8 @@ start_aggregator() {
 echo "== ingest: $agents agents, $seconds s per run"
 printf '%-11s %-16s %-14s %-10s %-10s %s\n' store "offered /s" "acked /s" "p50 ms" "p99 ms" missing
 run=0
-for store in sqlite postgresql; do
-  for period in 0.1 0.032; do
+for store in $stores; do
+  for period in $periods; do
     run=$((run + 1))
     fleet="store-figures-$run"
     if [[ $store == sqlite ]]; then db="$work/trials-$run.db"; else db="$postgres"; fi

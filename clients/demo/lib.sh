@@ -20,6 +20,9 @@ seek_fail() {
   exit 1
 }
 
+# The end of a log on one line: an error and its advice ("Run with --help ...").
+seek_last_words() { tail -2 "$1" | tr '\n' ' '; }
+
 seek_step() { printf '\n== %s\n' "$1"; }
 
 seek_require_binaries() {
@@ -96,7 +99,7 @@ seek_teach() {
   # A simulator that fails leaves the agent waiting for a controller: stop it, and say why.
   wait "$sim" || {
     kill "$agent" 2>/dev/null
-    seek_fail "seek-sim (teaching $name) failed: $(tail -1 "$seek_logs/$name-sim.log")"
+    seek_fail "seek-sim (teaching $name) failed: $(seek_last_words "$seek_logs/$name-sim.log")"
   }
   wait "$agent" || seek_fail "seek-agent (recording $name) failed (see $seek_logs/$name-agent.log)"
   ls "$folder"/*.csv >/dev/null 2>&1 || seek_fail "no demonstration was recorded for $name"
@@ -134,14 +137,26 @@ seek_campaign() {
   local port
   port=$(seek_fri_port)
   mkdir -p "$(dirname "$seek_logs/$name")"
-  "${seek_sim_prefix[@]}" "$seek_bin/seek-sim" --remote "127.0.0.1:$port" "${sim_args[@]}" 2>&1 \
-    | tee "$seek_logs/$name-sim.log" | grep --line-buffered '^trial' | sed -u "s|^|  $name: |" &
+  # The simulator's own status ($! is seek-sim, not the filter of its lines).
+  "${seek_sim_prefix[@]}" "$seek_bin/seek-sim" --remote "127.0.0.1:$port" "${sim_args[@]}" \
+    > >(tee "$seek_logs/$name-sim.log" | grep --line-buffered '^trial' | sed -u "s|^|  $name: |") 2>&1 &
   local sim=$!
   seek_children+=($sim)
   "$seek_bin/seek-agent" --fri-listen "127.0.0.1:$port" --planner "$seek_planner_address" --fri-spin 200 "${agent_args[@]}" \
-    "${seek_agent_tls[@]}" \
-    >"$seek_logs/$name-agent.log" 2>&1 || seek_fail "seek-agent ($name) failed"
-  wait "$sim" || true  # the pipeline's status is sed's: the trial lines were shown
+    "${seek_agent_tls[@]}" >"$seek_logs/$name-agent.log" 2>&1 &
+  local agent=$!
+  seek_children+=($agent)
+  # Whichever ends first: either one failing leaves the other waiting for it (an agent for a
+  # controller, a controller for its remote), so it is stopped and the run says why.
+  local finished status=0
+  wait -n -p finished "$sim" "$agent" || status=$?
+  if [[ "$finished" == "$sim" ]]; then
+    ((status == 0)) || { kill "$agent" 2>/dev/null; seek_fail "seek-sim ($name) failed: $(seek_last_words "$seek_logs/$name-sim.log")"; }
+    wait "$agent" || seek_fail "seek-agent ($name) failed (see $seek_logs/$name-agent.log)"
+  else
+    ((status == 0)) || seek_fail "seek-agent ($name) failed (see $seek_logs/$name-agent.log)"
+    wait "$sim" || seek_fail "seek-sim ($name) failed: $(seek_last_words "$seek_logs/$name-sim.log")"
+  fi
 }
 
 # seek_secure_fleet PKI_DIR: the fleet's PKI made with deploy/pki/seek-pki (a planner and an

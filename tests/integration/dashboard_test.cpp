@@ -340,7 +340,7 @@ TEST(DashboardInABrowser, WithoutAClientCertificateTheBrowserIsRefused) {
   const std::string url =
       "https://" + aggregator.await_log("dashboard on https://(127\\.0\\.0\\.1:[0-9]+)/") + "/";
   std::vector<std::string> args = headless_chromium(dir + "/profile", tls + "/server.pem");
-  args.insert(args.end(), {"--dump-dom", url});
+  args.insert(args.end(), {"--dump-dom", url + "?snapshot"});
   const testing::ProcessResult dom = testing::run_process(args);
   EXPECT_EQ(dom.out.find("<table id=\"robots\""), std::string::npos) << dom.out;
   EXPECT_EQ(dom.out.find("seek fleet"), std::string::npos) << dom.out;

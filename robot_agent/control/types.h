@@ -5,7 +5,7 @@
 // axes.
 
 #include <Eigen/Core>
-#include <Eigen/Geometry>
+#include <cmath>
 
 #include "services/fri/handshake.h"
 #include "services/fri/packets.h"
@@ -16,8 +16,11 @@ using ToolVector = Eigen::Vector4d;  // x, y, z, rz  or  Fx, Fy, Fz, Tz
 
 // A planar vector turned by `angle` about z: from the tool's or the search frame's axes into the
 // base's, or back with -angle.
+// Written out rather than Eigen::Rotation2D, whose product may fuse multiply-adds where the
+// target has FMA: the same plan and trial must be the same bits on every machine.
 inline Eigen::Vector2d turned(const Eigen::Vector2d& v, double angle) {
-  return Eigen::Rotation2Dd(angle) * v;
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
 }
 
 // What one measurement says, in seek's terms.

@@ -241,7 +241,7 @@ struct Dashboard::Handlers {
       const auto trials = store.select(v1::TrialFilter(), 1);
       (*newest.mutable_fields())["trial_id"].set_string_value(
           trials.empty() ? "" : trials.front().trial_id());
-    } catch (const std::runtime_error& e) {
+    } catch (const std::exception& e) {  // on this thread, uncaught would end the aggregator
       (*newest.mutable_fields())["error"].set_string_value(e.what());
     }
     return "{\"robots\":" + json_of(fleet) + ",\"newest\":" + json_of(newest) + "}";
@@ -255,7 +255,8 @@ struct Dashboard::Handlers {
       std::unique_lock lock(news_mutex);
       news_changed.wait_for(lock, kHeartbeat, [&] { return stopping || news_sequence != seen; });
       if (stopping) {
-        sink.done();  // the stream's last chunk: the page sees it end, not break
+        lock.unlock();  // a slow page's last write must not hold the others up
+        sink.done();    // the stream's last chunk: the page sees it end, not break
         return true;
       }
       if (news_sequence != seen) {

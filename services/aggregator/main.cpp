@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 
 #include "services/aggregator/aggregator_server.h"
 #include "services/aggregator/trial_store.h"
@@ -14,6 +15,13 @@
 namespace {
 
 int check_store_rollups(const std::string& database) {
+  if (!seek::aggregate::is_postgresql_uri(database) && !std::filesystem::exists(database)) {
+    std::fprintf(stderr,
+                 "seek-aggregator: error: --check-rollups: there is no store %s to check; give "
+                 "--db the aggregator's SQLite file or PostgreSQL URI\n",
+                 database.c_str());
+    return 3;
+  }
   try {
     const auto store = seek::aggregate::open_trial_store(database);
     const std::int64_t trials = store->count();
@@ -82,7 +90,8 @@ int main(int argc, char** argv) {
                "Check the store's hourly rollups (what statistics read) against its stored\n"
                "trials, rebuild them if they disagree, and exit without serving: 0 they agreed,\n"
                "1 they disagreed and were rebuilt, 3 the store could not be checked. Safe beside\n"
-               "running aggregators: their inserts wait for the check's transaction");
+               "running aggregators: their inserts wait for the check's transaction (on SQLite\n"
+               "up to its 5 s busy timeout, after which the batch is sent again)");
   seek::telemetry::add_fleet_flags(app, options.listener.fleet);
   try {
     app.parse(argc, argv);

@@ -64,19 +64,27 @@ ALTER TABLE trials ADD COLUMN reflex_triggers BIGINT NOT NULL DEFAULT 0,
 // Any number; the key of the advisory lock aggregators migrate under.
 constexpr long kMigrationLock = 0x5eec;
 
+// Where a URI's user info ends: libpq ends it at the first '@' before any '/', so a password
+// may hold '?' or ':'. npos when the URI has none.
+std::size_t user_info_end(const std::string& uri, std::size_t authority) {
+  const auto end = uri.find_first_of("@/", authority);
+  return end != std::string::npos && uri[end] == '@' ? end : std::string::npos;
+}
+
 // postgresql://user:secret@host/db?sslpassword=x -> postgresql://user@host/db, for logs and
 // errors: no password of the URI is ever shown.
 std::string without_password(const std::string& uri) {
   const auto scheme = uri.find("://");
   if (scheme == std::string::npos) return uri;
   std::string shown = uri;
-  const auto at = shown.find('@', scheme + 3);
-  const auto path = shown.find_first_of("/?", scheme + 3);
-  const auto colon = shown.find(':', scheme + 3);
-  if (at != std::string::npos && (path == std::string::npos || at < path) && colon < at)
-    shown.erase(colon, at - colon);
-  // Query parameters (password, sslpassword) go whole.
-  const auto query = shown.find('?');
+  const auto authority = scheme + 3;
+  if (const auto at = user_info_end(shown, authority); at != std::string::npos) {
+    const auto colon = shown.find(':', authority);
+    if (colon < at) shown.erase(colon, at - colon);
+  }
+  // Query parameters (password, sslpassword) go whole. The query starts after the hosts.
+  const auto after_user = user_info_end(shown, authority);
+  const auto query = shown.find('?', after_user == std::string::npos ? authority : after_user + 1);
   if (query == std::string::npos) return shown;
   std::string kept;
   std::size_t start = query + 1;
@@ -96,9 +104,8 @@ std::string hosts_of(const std::string& uri) {
   const auto scheme = uri.find("://");
   if (scheme == std::string::npos) return uri;
   auto start = scheme + 3;
+  if (const auto at = user_info_end(uri, start); at != std::string::npos) start = at + 1;
   const auto path = uri.find_first_of("/?", start);
-  const auto at = uri.find('@', start);
-  if (at != std::string::npos && (path == std::string::npos || at < path)) start = at + 1;
   std::string hosts = uri.substr(start, path == std::string::npos ? path : path - start);
   if (hosts.empty()) return "the local socket";
   std::string listed;
@@ -405,7 +412,7 @@ RollupCheck PostgresTrialStore::check_rollups() {
     if (!check.agreed()) tx.exec(sql::rebuild_rollups());
     check.hour_rows = tx.exec1("SELECT count(*) FROM expected_hours")[0].as<std::int64_t>();
     check.value_rows = tx.exec1("SELECT count(*) FROM expected_hour_values")[0].as<std::int64_t>();
-    tx.exec("DROP TABLE expected_hours; DROP TABLE expected_hour_values");
+    tx.exec("DROP TABLE pg_temp.expected_hours; DROP TABLE pg_temp.expected_hour_values");
     tx.commit();
     return check;
   });

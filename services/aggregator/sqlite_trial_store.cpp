@@ -285,7 +285,7 @@ RollupCheck SqliteTrialStore::check_rollups() {
     if (!check.agreed()) db_->exec(sql::rebuild_rollups());
     check.hour_rows = db_->execAndGet("SELECT count(*) FROM expected_hours").getInt64();
     check.value_rows = db_->execAndGet("SELECT count(*) FROM expected_hour_values").getInt64();
-    db_->exec("DROP TABLE expected_hours; DROP TABLE expected_hour_values");
+    db_->exec("DROP TABLE temp.expected_hours; DROP TABLE temp.expected_hour_values");
     transaction.commit();
     return check;
   } catch (const SQLite::Exception& e) {

@@ -308,7 +308,10 @@ std::string rollup_backfill(Dialect dialect, const std::string& hours, const std
 }
 
 std::string expected_rollups(Dialect dialect) {
-  return "DROP TABLE IF EXISTS expected_hours;\nDROP TABLE IF EXISTS expected_hour_values;\n"
+  // Named in the temporary schema, so that no permanent table of the name can be dropped.
+  const std::string temp = dialect == Dialect::kPostgres ? "pg_temp." : "temp.";
+  return "DROP TABLE IF EXISTS " + temp + "expected_hours;\nDROP TABLE IF EXISTS " + temp +
+         "expected_hour_values;\n"
          "CREATE TEMP TABLE expected_hours AS SELECT * FROM trial_hours WHERE 1 = 0;\n"
          "CREATE TEMP TABLE expected_hour_values AS SELECT * FROM trial_hour_values WHERE 1 = "
          "0;\n" +

@@ -226,6 +226,10 @@ TEST_F(SharedStore, CheckingTheRollupsExitsByWhatItFound) {
   EXPECT_NE(rebuilt.out.find("in 1 hour row(s) and 0 value row(s): rebuilt"), std::string::npos)
       << rebuilt.out;
   EXPECT_EQ(check(uri).exit_code, 0);
+  const auto missing = check("/nonexistent/trials.db");
+  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_NE(missing.err.find("there is no store /nonexistent/trials.db"), std::string::npos)
+      << missing.err;
   postgres.stop();
   const auto unreachable = check(uri);
   EXPECT_EQ(unreachable.exit_code, 3);

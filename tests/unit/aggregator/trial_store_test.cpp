@@ -665,6 +665,18 @@ TEST_F(PostgresStore, AMultiHostUriWithoutAPrimaryNamesEveryHostTriedAndNoPasswo
     EXPECT_EQ(what.find("secret"), std::string::npos) << what;
     EXPECT_EQ(what.find("hidden"), std::string::npos) << what;
   }
+  // libpq ends the user info at the first '@': a password may hold '?' and ':'.
+  try {
+    PostgresTrialStore store("postgresql://seek:pa?s:s@" + first + "/none");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find("pa?s"), std::string::npos) << what;
+    EXPECT_EQ(what.find("s:s"), std::string::npos) << what;
+    EXPECT_NE(what.find("postgresql://seek@" + first + "/none (hosts tried: " + first + ")"),
+              std::string::npos)
+        << what;
+  }
   // A host that answers but does not take writes is no primary either (a standby; here a
   // server in read-only mode, which libpq's check reads the same way).
   const std::string read_only = server.create_database("read_only");

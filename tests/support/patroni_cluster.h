@@ -119,10 +119,7 @@ class PatroniCluster {
   }
   // Creates a database on the primary (replicated to the standbys) and returns uri(database).
   std::string create_database(const std::string& database) const {
-    const ProcessResult made = run_process(
-        {"/usr/bin/psql", uri("postgres"), "-q", "-c", "CREATE DATABASE \"" + database + "\""});
-    if (made.exit_code != 0)
-      throw std::runtime_error("CREATE DATABASE " + database + ": " + made.err);
+    create_postgres_database(uri("postgres"), database);
     return uri(database);
   }
   // psql -At on one node: the rows, '|' between columns.

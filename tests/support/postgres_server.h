@@ -51,6 +51,15 @@ inline std::vector<std::string> as_postgres_user(std::vector<std::string> args) 
   return args;
 }
 
+// CREATE DATABASE through `admin_uri` (the server's postgres database); throws with psql's
+// error.
+inline void create_postgres_database(const std::string& admin_uri, const std::string& database) {
+  const ProcessResult made =
+      run_process({"/usr/bin/psql", admin_uri, "-q", "-c", "CREATE DATABASE \"" + database + "\""});
+  if (made.exit_code != 0)
+    throw std::runtime_error("CREATE DATABASE " + database + ": " + made.err);
+}
+
 class PostgresServer {
  public:
   static constexpr const char* kBin = "/usr/lib/postgresql/15/bin";
@@ -138,10 +147,7 @@ class PostgresServer {
 
   // A new, empty database and its URI.
   std::string create_database(const std::string& database) const {
-    const ProcessResult made = run_process(
-        {"/usr/bin/psql", uri("postgres"), "-q", "-c", "CREATE DATABASE \"" + database + "\""});
-    if (made.exit_code != 0)
-      throw std::runtime_error("CREATE DATABASE " + database + ": " + made.err);
+    create_postgres_database(uri("postgres"), database);
     return uri(database);
   }
   std::string uri(const std::string& database) const {

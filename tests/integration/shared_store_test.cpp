@@ -249,11 +249,17 @@ TEST(ReplicatedStore, LosingThePrimaryMidCampaignLosesAndDuplicatesNothing) {
   const int primary = cluster.leader();
   const int standby = 1 - primary;
   // Commits wait for the standby: it is named in synchronous_standby_names and streams in sync.
-  EXPECT_EQ(cluster.query(primary, "postgres", "SHOW synchronous_standby_names"),
-            "\"" + cluster.name(standby) + "\"\n");
-  EXPECT_EQ(cluster.query(primary, "postgres",
-                          "SELECT application_name, sync_state FROM pg_stat_replication"),
-            cluster.name(standby) + "|sync\n");
+  // Patroni sets both moments after it reports the standby in sync: each is waited for.
+  const auto settles = [&](const std::string& sql, const std::string& expected) {
+    std::string found;
+    EXPECT_TRUE(
+        eventually([&] { return (found = cluster.query(primary, "postgres", sql)) == expected; },
+                   10s, sql, testing::PatroniCluster::kPoll))
+        << "found " << found << ", expected " << expected;
+  };
+  settles("SHOW synchronous_standby_names", "\"" + cluster.name(standby) + "\"\n");
+  settles("SELECT application_name, sync_state FROM pg_stat_replication",
+          cluster.name(standby) + "|sync\n");
   const std::string uri = cluster.create_database("fleet");
 
   // A standby alone is no primary: a clear refusal naming it.

@@ -4,6 +4,7 @@
 # A program's folder includes only libraries (tests/layers).
 add_subdirectory(base)
 add_subdirectory(fri)
+add_subdirectory(kinematics)
 add_subdirectory(records)
 add_subdirectory(demonstration)
 add_subdirectory(rpc)

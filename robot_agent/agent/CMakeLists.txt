@@ -4,7 +4,7 @@ seek_add_library(seek_agent
     realtime_io.h realtime_thread.h skill_admission.h spsc_queue.h telemetry_publisher.h
   SOURCES plan_client.cpp flight_recorder.cpp fri_cycle.cpp fri_trace.cpp realtime_io.cpp realtime_thread.cpp
     agent.cpp config.cpp options.cpp skill_admission.cpp telemetry_publisher.cpp
-  DEPS seek_records seek_telemetry seek_control seek_fri seek_plan seek_learn seek_rpc seek_proto
+  DEPS seek_records seek_telemetry seek_control seek_fri seek_kinematics seek_plan seek_learn seek_rpc seek_proto
     CLI11::CLI11
   PRIVATE_DEPS seek_convert seek_demonstration seek_base spdlog::spdlog gRPC::grpc++)
 seek_add_executable(seek-agent SOURCES main.cpp

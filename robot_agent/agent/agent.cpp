@@ -281,9 +281,13 @@ void Agent::handle(const AgentEvent& event) {
     refused->set_limit(control::config_key(e.refusal.limit));
     refused->set_value(e.refusal.value);
     refused->set_bound(e.refusal.bound);
-    spdlog::warn("trial {}: plan {} refused before it ran: waypoint {} at {:.4f} is past {} {:.4f}",
-                 id, e.refusal.plan, e.refusal.waypoint, e.refusal.value,
-                 control::config_key(e.refusal.limit), e.refusal.bound);
+    const int joint = e.refusal.joint;
+    if (joint >= 0) refused->set_joint(static_cast<std::uint32_t>(joint + 1));
+    spdlog::warn(
+        "trial {}: plan {} refused before it ran: waypoint {}{} at {:.4f} is past {} {:.4f}", id,
+        e.refusal.plan, e.refusal.waypoint,
+        joint >= 0 ? ", joint A" + std::to_string(joint + 1) : std::string(), e.refusal.value,
+        control::config_key(e.refusal.limit), e.refusal.bound);
   }
   r->set_reflex_triggers(static_cast<std::uint32_t>(e.triggers));
   for (int i = 0; i < std::min(e.triggers, control::kMaxRecordedTriggers); ++i) {

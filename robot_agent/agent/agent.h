@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -37,6 +38,7 @@ struct AgentSettings {
   control::ControllerSettings controller;
   control::CommandLimits limits;
   control::TrialSettings trial;
+  std::optional<kinematics::PathLimits> arm;  // unset: plans are not walked through the arm
   std::string skill_id;
   std::uint32_t skill_version = 0;  // the registry's number for it (its signature's); 0: none
   SkillTrust skill_trust;           // who vouches for skills here (unset when recording)

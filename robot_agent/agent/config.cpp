@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "robot_agent/agent/options.h"
@@ -218,6 +219,10 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
   s.fri_thread_choice = choose_fri_thread(c);
   s.controller = controller_of(c);
   s.trial = trial_of(c);
+  if (!c.arm().disabled()) {
+    s.arm = kinematics::PathLimits{c.arm().joint_margin() * std::numbers::pi / 180,
+                                   c.arm().speed_share(), c.arm().singular_margin()};
+  }
   const v1::ControllerConfig& k = c.controller();
   const v1::ReflexConfig& r = c.reflex();
   control::ReflexSettings& reflex = s.trial.reflex;

@@ -145,6 +145,7 @@ std::unique_ptr<seek::agent::PlanClient> plan_client(const seek::agent::AgentSet
   options.plan_folder = settings.config.plan_folder();
   options.skill_family = settings.config.skill_family();
   options.force_limit = settings.trial.force_limit;
+  options.arm = settings.arm;
   options.registry = settings.config.skill_registry();
   options.skill_trust = settings.skill_trust;  // read once, when the skill was checked
   options.skill_version = settings.skill_version;

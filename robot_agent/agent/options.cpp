@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -32,6 +33,7 @@ std::vector<AgentOption> make_table() {
   const control::SafetyEnvelope envelope;
   const control::TareSettings tare;
   const control::DryRunSettings dry_run;
+  const kinematics::PathLimits arm;
   const PlanClientOptions client;
   const TelemetrySettings telemetry;
   const double last_core = static_cast<double>(sysconf(_SC_NPROCESSORS_ONLN) - 1);
@@ -199,6 +201,21 @@ std::vector<AgentOption> make_table() {
       number("dry_run.contact_force", "--dry-run-contact-force", safety,
              "In the air: the plan met something, and the dry run ends at the force limit",
              dry_run.contact_force, 0.5, 20, "N"),
+
+      toggle("arm.disabled", "--no-arm-check", safety,
+             "Do not walk plans through the LWR4+'s kinematics before they run (a robot that is "
+             "not an LWR4+)"),
+      number("arm.joint_margin", "--joint-margin", safety,
+             "Kept from each joint's range (A2, A4, A6 +-120, the others +-170 deg): a plan "
+             "whose walk comes closer is refused before it runs",
+             arm.joint_margin * 180 / std::numbers::pi, 0, 30, "deg"),
+      number("arm.speed_share", "--joint-speed-share", safety,
+             "Of each axis's speed (110-204 deg/s) a plan's step may need, or it is refused",
+             arm.speed_share, 0.05, 1, ""),
+      number("arm.singular_margin", "--singular-margin", safety,
+             "Least smallest singular value of the arm's Jacobian (rotation rows scaled by the "
+             "0.39 m forearm) along a plan, or it is refused; the cell's home posture has 0.20",
+             arm.singular_margin, 0, 0.3, "m/rad"),
 
       number("envelope.max_tool_speed", "--max-tool-speed", safety,
              "Of the measured tool, low-passed over 5 ms: faster ends the trial (a pose that "

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "services/base/error.h"
 #include "services/planner/convert/json.h"
@@ -218,6 +219,25 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::executable(
   return out;
 }
 
+void PlanClient::check_arm(const control::PlanRequest& request,
+                           control::ExecutablePlan& plan) const {
+  if (!options_.arm) return;
+  control::walk_through_arm(request, *options_.arm, &plan);
+  const kinematics::PathVerdict& v = plan.arm;
+  if (v.limit == kinematics::PathLimit::kNone) {
+    spdlog::debug(
+        "trial {}: plan {} walked through the arm: {:.1f} deg of joint range left at least, "
+        "singular margin {:.3f} m/rad at least",
+        request.trial, plan.plan_id.data(), v.least_range_left * 180 / std::numbers::pi,
+        v.least_singular_margin);
+  } else {
+    spdlog::warn(
+        "trial {}: plan {} would take the arm to its {} at waypoint {}{}: {:.4g} (limit {:.4g})",
+        request.trial, plan.plan_id.data(), kinematics::to_string(v.limit), v.waypoint,
+        v.joint >= 0 ? " (A" + std::to_string(v.joint + 1) + ")" : std::string(), v.value, v.bound);
+  }
+}
+
 v1::SearchPlan PlanClient::fetch(const control::PlanRequest& request, std::size_t replica,
                                  double deadline) {
   v1::PlanOptions options = options_.options;
@@ -287,6 +307,7 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::plan_for(const control::Pla
       const v1::SearchPlan message = fetch(request, replica, deadline);
       if (planners_) planners_->succeeded(replica);
       std::unique_ptr<control::ExecutablePlan> plan = executable(message);
+      check_arm(request, *plan);
       if (!options_.plan_folder.empty()) keep(message);
       remember_travelled(message);
       if (request.continuation == 0 && options_.reuse_last_plan) last_first_plan_ = message;
@@ -319,7 +340,9 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::plan_for(const control::Pla
         "(reuse_last_plan)",
         request.trial, attempt, waited(), why, last_first_plan_->id());
     remember_travelled(*last_first_plan_);
-    return executable(*last_first_plan_);
+    std::unique_ptr<control::ExecutablePlan> plan = executable(*last_first_plan_);
+    check_arm(request, *plan);
+    return plan;
   }
   spdlog::error("trial {}: no plan after {} attempts in {:.0f} s ({}); giving the trial up",
                 request.trial, attempt, waited(), why);

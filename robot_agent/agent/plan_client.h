@@ -24,6 +24,7 @@
 #include "seek/v1/plan.pb.h"
 #include "seek/v1/planner.grpc.pb.h"
 #include "seek/v1/skill.pb.h"
+#include "services/kinematics/path_check.h"
 #include "services/planner/learn/skill.h"
 #include "services/planner/plan/continuation.h"
 #include "services/rpc/client_channel.h"
@@ -57,6 +58,9 @@ struct PlanClientOptions {
   // Continuations plan the posterior after the plans run so far (plan/continuation.h) instead
   // of the skill's distribution again.
   std::optional<plan::DetectionModel> bayes_detection;
+  // Walk every plan through the LWR4+'s kinematics from the joints of its request
+  // (kinematics/path_check.h); unset: a robot that is not an LWR4+.
+  std::optional<kinematics::PathLimits> arm;
 };
 
 // The newest version of a skill family from the registry; throws std::runtime_error if it
@@ -87,6 +91,8 @@ class PlanClient {
   std::uint64_t seed_for(int trial, int continuation) const;
   // The plan (as the loop will run it) for a planner reply; throws on a plan it cannot run.
   std::unique_ptr<control::ExecutablePlan> executable(const v1::SearchPlan& plan) const;
+  // The plan walked through the arm from where `request` found it (plan.arm), if options.arm.
+  void check_arm(const control::PlanRequest& request, control::ExecutablePlan& plan) const;
   // A search-frame pose in the skill's motion coordinates (as found_position records it).
   std::vector<double> motion_coordinates(const control::ToolVector& search) const;
   std::uint64_t calls() const { return calls_.load(); }

@@ -2,5 +2,5 @@
 seek_add_library(seek_control
   HEADERS search_controller.h trajectory.h trial_runner.h types.h
   SOURCES types.cpp trajectory.cpp search_controller.cpp trial_runner.cpp
-  DEPS seek_fri Eigen3::Eigen
+  DEPS seek_fri seek_kinematics Eigen3::Eigen
   PRIVATE_DEPS seek_base)

@@ -5,12 +5,17 @@
 #include <numbers>
 
 namespace seek::control {
-ToolVector SearchController::to_base(const ToolVector& search) const {
+
+ToolVector to_base(const ToolVector& origin, const ToolVector& search) {
   ToolVector base;
-  base.head<2>() = origin_.head<2>() + turned(search.head<2>(), origin_[3]);
-  base[2] = origin_[2] + search[2];
-  base[3] = origin_[3] + search[3];
+  base.head<2>() = origin.head<2>() + turned(search.head<2>(), origin[3]);
+  base[2] = origin[2] + search[2];
+  base[3] = origin[3] + search[3];
   return base;
+}
+
+ToolVector SearchController::to_base(const ToolVector& search) const {
+  return control::to_base(origin_, search);
 }
 
 ToolVector SearchController::to_search(const ToolVector& base) const {

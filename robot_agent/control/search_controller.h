@@ -41,6 +41,9 @@ struct CommandLimits : fri::ImpedanceRanges {
   double max_force = 100, max_torque = 10;
 };
 
+// A search-frame pose in the base frame, the search frame's origin at `origin` (base frame).
+ToolVector to_base(const ToolVector& origin, const ToolVector& search);
+
 class SearchController {
  public:
   explicit SearchController(const ControllerSettings& settings) : settings_(settings) {}

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "robot_agent/control/types.h"
+#include "services/kinematics/path_check.h"
 
 namespace seek::control {
 
@@ -42,6 +43,9 @@ struct ExecutablePlan {
   std::uint64_t seed = 0;
   int trial = 0;  // the request it answers: a trial ended since drops it
   int continuation = 0;
+  // The plan walked through the arm's kinematics when it was built (off the loop): the loop
+  // refuses it before it moves along it if the walk found a limit.
+  kinematics::PathVerdict arm;
 
   struct Sample {
     ToolVector pose;

@@ -23,10 +23,30 @@ const char* config_key(EnvelopeLimit limit) {
       return "envelope.y_max";
     case EnvelopeLimit::kToolSpeed:
       return "envelope.max_tool_speed";
+    case EnvelopeLimit::kJointRange:
+      return "arm.joint_margin";
+    case EnvelopeLimit::kJointSpeed:
+      return "arm.speed_share";
+    case EnvelopeLimit::kSingularMargin:
+      return "arm.singular_margin";
+    case EnvelopeLimit::kReach:
+      return "arm.reach";
     case EnvelopeLimit::kNone:
       break;
   }
   return "";
+}
+
+void walk_through_arm(const PlanRequest& request, const kinematics::PathLimits& limits,
+                      ExecutablePlan* plan) {
+  ExecutablePlan::Matrix targets(plan->size(), 4);
+  Eigen::VectorXd t(plan->size());
+  for (Eigen::Index i = 0; i < plan->size(); ++i) {
+    targets.row(i) = to_base(request.origin, plan->waypoint(i)).transpose();
+    t[i] = plan->time(i);
+  }
+  const kinematics::Joints joints = Eigen::Map<const kinematics::Joints>(request.joints.data());
+  plan->arm = kinematics::check_path(joints, request.pose, t, targets, limits);
 }
 
 const char* to_string(Phase phase) {
@@ -83,7 +103,8 @@ void TrialRunner::begin_trial(const RobotState& state) {
   if (settings_.recording) {
     phase_ = Phase::kReady;  // no plan: straight to command mode
   } else {
-    io_.request_plan({trial_, 0, ToolVector::Zero()});
+    // Command mode begins where the tool holds now: the search frame's origin.
+    io_.request_plan({trial_, 0, ToolVector::Zero(), state.pose, state.pose, state.joints});
     phase_ = Phase::kAwaitingPlan;
   }
 }
@@ -107,7 +128,8 @@ void TrialRunner::start_plan(ExecutablePlan* plan) {
   // runs, so the robot does not hold, pressing, while a planner thinks, and what it is asked
   // for does not depend on how long planning took.
   if (continuations_ < settings_.max_continuations)
-    io_.request_plan({trial_, continuations_ + 1, plan->end_pose()});
+    io_.request_plan({trial_, continuations_ + 1, plan->end_pose(), controller_.origin(),
+                      measured_pose_, measured_joints_});
   if (record_.plans == 0) {
     record_.skill_id = plan->skill_id;
     record_.seed = plan->seed;
@@ -178,11 +200,11 @@ bool TrialRunner::plan_leaves_envelope(const ExecutablePlan& plan) {
   const double max_speed = settings_.dry_run.enabled
                                ? std::min(e.max_tool_speed, settings_.dry_run.max_speed)
                                : e.max_tool_speed;
-  const auto refuse = [&](Eigen::Index i, EnvelopeLimit limit, double value, double bound) {
-    record_.refusal = {record_.plans - 1, i, limit, value, bound};
-    finish(limit == EnvelopeLimit::kToolSpeed ? fri::TrialOutcome::kSpeedLimit
-                                              : fri::TrialOutcome::kOutsideWorkspace,
-           true);
+  const auto refuse = [&](Eigen::Index i, EnvelopeLimit limit, double value, double bound,
+                          int joint = -1) {
+    record_.refusal = {record_.plans - 1, i, limit, value, bound, joint};
+    const bool speed = limit == EnvelopeLimit::kToolSpeed || limit == EnvelopeLimit::kJointSpeed;
+    finish(speed ? fri::TrialOutcome::kSpeedLimit : fri::TrialOutcome::kOutsideWorkspace, true);
     return true;
   };
   // Bounded work: the plan's hull vertices, not every waypoint (the hull is found off this
@@ -196,6 +218,15 @@ bool TrialRunner::plan_leaves_envelope(const ExecutablePlan& plan) {
   }
   if (plan.max_speed() > max_speed)
     return refuse(plan.fastest_waypoint(), EnvelopeLimit::kToolSpeed, plan.max_speed(), max_speed);
+  const kinematics::PathVerdict& arm = plan.arm;
+  const EnvelopeLimit arm_limit =
+      arm.limit == kinematics::PathLimit::kJointRange    ? EnvelopeLimit::kJointRange
+      : arm.limit == kinematics::PathLimit::kJointSpeed  ? EnvelopeLimit::kJointSpeed
+      : arm.limit == kinematics::PathLimit::kSingularity ? EnvelopeLimit::kSingularMargin
+      : arm.limit == kinematics::PathLimit::kUnreachable ? EnvelopeLimit::kReach
+                                                         : EnvelopeLimit::kNone;
+  if (arm_limit != EnvelopeLimit::kNone)
+    return refuse(arm.waypoint, arm_limit, arm.value, arm.bound, arm.joint);
   return false;
 }
 
@@ -598,6 +629,8 @@ TrialRunner::Answer TrialRunner::answer(const RobotState& state, double dt) {
 
 CycleAnswer TrialRunner::cycle(const RobotState& measured, double dt) {
   phase_time_ += dt;
+  measured_pose_ = measured.pose;
+  measured_joints_ = measured.joints;
   // Every reading of a trial is tared (zero until its tare is taken).
   RobotState state = measured;
   state.wrench.head<2>() -= turned(tare_.head<2>(), measured.pose[3]);

@@ -47,6 +47,7 @@
 #include "services/fri/controller_fault.h"
 #include "services/fri/handshake.h"
 #include "services/fri/peak_force.h"
+#include "services/kinematics/path_check.h"
 
 namespace seek::control {
 
@@ -100,7 +101,18 @@ struct TareSettings {
 };
 
 // The limit of the envelope a plan would cross, and its configuration key ("envelope.x_max").
-enum class EnvelopeLimit { kNone, kXMin, kXMax, kYMin, kYMax, kToolSpeed };
+enum class EnvelopeLimit {
+  kNone,
+  kXMin,
+  kXMax,
+  kYMin,
+  kYMax,
+  kToolSpeed,
+  kJointRange,  // the arm's (kinematics::PathLimit)
+  kJointSpeed,
+  kSingularMargin,
+  kReach
+};
 const char* config_key(EnvelopeLimit limit);
 
 // A plan refused before the tool moved along it: the earliest of its outermost waypoints (its
@@ -109,8 +121,11 @@ struct PlanRefusal {
   int plan = -1;  // which of the trial's plans (0: the first); -1: none refused
   Eigen::Index waypoint = 0;
   EnvelopeLimit limit = EnvelopeLimit::kNone;
-  double value = 0;  // the waypoint's coordinate (m, base frame) or the speed to it (m/s)
+  // The waypoint's coordinate (m, base frame) or the speed to it (m/s); for the arm's limits,
+  // as kinematics::PathVerdict has it (rad, rad/s, m/rad, m).
+  double value = 0;
   double bound = 0;  // the limit's
+  int joint = -1;    // 0..6 (A1..A7) for a joint's limit
 };
 
 // The dry run of a plan, the first day's first motion (seek-agent --dry-run): after the touch
@@ -171,7 +186,18 @@ struct PlanRequest {
   int trial = 0;
   int continuation = 0;
   ToolVector start = ToolVector::Zero();  // search frame
+  // Where the arm is when the plan is asked for, for its kinematic walk: the search frame's
+  // origin (base frame; for a first plan, the pose command mode will begin at), the measured
+  // tool pose and joints.
+  ToolVector origin = ToolVector::Zero();
+  ToolVector pose = ToolVector::Zero();
+  std::array<double, fri::kJoints> joints{};
 };
+
+// The plan walked through the LWR4+'s kinematics from where `request` found the arm, into
+// plan->arm (the loop refuses a plan whose walk met a limit). Off the loop: it allocates.
+void walk_through_arm(const PlanRequest& request, const kinematics::PathLimits& limits,
+                      ExecutablePlan* plan);
 
 // A trial's plans: the first and up to 100 continuations (the agent's limit).
 inline constexpr int kMaxPlansPerTrial = 101;
@@ -336,6 +362,8 @@ class TrialRunner {
   int unchanged_samples_ = 0;
   double bad_link_time_ = 0;
   fri::PeakForce force_;
+  ToolVector measured_pose_ = ToolVector::Zero();  // this cycle's, for a plan request
+  std::array<double, fri::kJoints> measured_joints_{};
   ImpedanceCommand last_command_;
   ImpedanceCommand seating_command_;
   bool reflex_armed_ = true;  // re-armed once the tool is back near the surface

@@ -15,6 +15,8 @@ RobotState robot_state_of(const fri::Measurement& m) {
   // estExtTcpFT is in the tool frame: rotate forces and torques into base axes.
   const auto& w = m.estimated_external_wrench;  // [Fx Fy Fz Tz Ty Tx]
   s.wrench << turned({w[0], w[1]}, s.pose[3]), w[2], w[3];
+  for (int j = 0; j < fri::kJoints; ++j)
+    s.joints[static_cast<std::size_t>(j)] = m.measured_joint_position[static_cast<std::size_t>(j)];
   s.program = static_cast<fri::ProgramState>(m.krl.ints[fri::krl::kProgramState]);
   s.trial = m.krl.ints[fri::krl::kTrial];
   s.trials = m.krl.ints[fri::krl::kTrials];

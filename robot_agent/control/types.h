@@ -5,6 +5,7 @@
 // axes.
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 
 #include "services/fri/handshake.h"
@@ -33,6 +34,7 @@ struct RobotState {
   ToolVector pose = ToolVector::Zero();       // measured
   ToolVector commanded = ToolVector::Zero();  // cmdCartPos: what the controller holds or tracks
   ToolVector wrench = ToolVector::Zero();     // the environment's wrench on the tool, base axes
+  std::array<double, fri::kJoints> joints{};  // measured, rad (A1..A7)
   fri::ProgramState program = fri::ProgramState::kIdle;
   int trial = 0;
   int trials = 0;

@@ -66,12 +66,15 @@ const char* operator_advice(fri::TrialOutcome outcome) {
       return "The measured tool moved faster than envelope.max_tool_speed, or its measured pose "
              "jumped: check the robot's kinematics and encoders, and what hit the tool. If the "
              "record has a plan_refusal, a plan asked for more before it ran and nothing moved "
-             "along it: plan slower (the skill's speed) or raise the limit if the cell allows.";
+             "along it (the tool's speed, or arm.speed_share of a joint's axis speed): plan "
+             "slower (the skill's speed) or raise the limit if the cell allows.";
     case fri::TrialOutcome::kOutsideWorkspace:
       return "The measured tool left the cell's workspace box (envelope.*_min, *_max), or a "
-             "plan would have (the record's plan_refusal names its outermost waypoint past the "
-             "limit; nothing moved along it): check the box against the fixture, and the plan "
-             "(seekctl plot plan).";
+             "plan would have, or would have taken the arm within arm.joint_margin of a joint's "
+             "range, near a singularity or out of reach (the record's plan_refusal names the "
+             "waypoint, the limit and the joint; nothing moved along it): check the box against "
+             "the fixture, the arm's posture at the start (a turned A7 leaves a 3-D skill's "
+             "turns less room), and the plan (seekctl plot plan).";
     case fri::TrialOutcome::kSensorFault:
       return "The force/torque reading stopped changing while the tool slid in contact (a frozen "
              "sensor, blind to the force limit), or would not hold steady for the tare before "

@@ -75,21 +75,13 @@ void KrcController::measure(fri::Measurement* m, std::uint16_t sequence, double 
   m->robot.warning = 0;
 
   const ToolVector pose = cell_.pose();
-  // A Cartesian robot: the "joints" are x, y, z, rz.
-  m->measured_joint_position = {static_cast<float>(pose[0]),
-                                static_cast<float>(pose[1]),
-                                static_cast<float>(pose[2]),
-                                static_cast<float>(pose[3]),
-                                0,
-                                0,
-                                0};
-  m->commanded_joint_position = {static_cast<float>(commanded_[0]),
-                                 static_cast<float>(commanded_[1]),
-                                 static_cast<float>(commanded_[2]),
-                                 static_cast<float>(commanded_[3]),
-                                 0,
-                                 0,
-                                 0};
+  // The joints of the LWR4+ holding the tool (arm.h): what a KRC reports.
+  const kinematics::Joints& measured = measured_arm_.follow(pose);
+  const kinematics::Joints& commanded = commanded_arm_.follow(commanded_);
+  for (int j = 0; j < fri::kJoints; ++j) {
+    m->measured_joint_position[static_cast<std::size_t>(j)] = static_cast<float>(measured[j]);
+    m->commanded_joint_position[static_cast<std::size_t>(j)] = static_cast<float>(commanded[j]);
+  }
   m->commanded_joint_offset = {};
   m->measured_cartesian_pose = frame_of(pose);
   m->commanded_cartesian_pose = frame_of(commanded_);

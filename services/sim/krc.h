@@ -24,6 +24,7 @@
 #include "services/fri/controller_fault.h"
 #include "services/fri/link_statistics.h"
 #include "services/fri/packets.h"
+#include "services/sim/arm.h"
 #include "services/sim/cell.h"
 #include "services/sim/wrist_sensor.h"
 
@@ -132,6 +133,7 @@ class KrcController {
   bool resting_ = false;
   ToolVector external_force_ = ToolVector::Zero();
   WristSensor sensor_;
+  ReportedArm measured_arm_, commanded_arm_;        // the LWR4+'s joints for the two poses
   ToolVector commanded_ = ToolVector::Zero();       // the commanded pose (cmdCartPos)
   ToolVector commanded_step_ = ToolVector::Zero();  // its change over the last answered period
   double missing_time_ = 0;                         // s of answers missing in a row

@@ -22,6 +22,8 @@ seek_add_executable(fleet_load NO_INSTALL SOURCES fleet_load.cpp
 seek_add_benchmark(aggregator_bench SOURCES aggregator_bench.cpp
                    DEPS seek_aggregator seek_records seek_base seek_test_process SQLite::SQLite3)
 seek_add_benchmark(sim_bench SOURCES sim_bench.cpp DEPS seek_sim)
+seek_add_benchmark(kinematics_bench SOURCES kinematics_bench.cpp
+                   DEPS seek_kinematics seek_sim seek_plan seek_learn seek_base seek_test_example_skill)
 seek_add_executable(scratch_postgres NO_INSTALL SOURCES scratch_postgres.cpp DEPS seek_test_process)
 # A measurement, not a Google Benchmark: the reflex's catch radius against the calibrated cell.
 seek_add_executable(reflex_catch NO_INSTALL SOURCES reflex_catch.cpp DEPS seek_test_control_loop seek_control seek_records seek_base)

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <memory>
+#include <numbers>
+#include <optional>
 
 #include "robot_agent/control/trial_runner.h"
 #include "services/sim/krc.h"
@@ -139,8 +141,10 @@ struct Refused {
   double travel;  // m the tool moved in the plane from where the plan began
 };
 
-Refused refused(std::unique_ptr<ExecutablePlan> plan, const TrialSettings& settings) {
+Refused refused(std::unique_ptr<ExecutablePlan> plan, const TrialSettings& settings,
+                std::optional<kinematics::PathLimits> arm = std::nullopt) {
   ControlLoop loop(away_from_the_hole(), settings);
+  loop.io.arm = arm;
   loop.io.offer(plan.get());
   Eigen::Vector2d from = Eigen::Vector2d::Zero();
   double travel = 0;
@@ -183,6 +187,41 @@ TEST(SafetyEnvelope, APlanFasterThanTheToolSpeedLimitIsRefusedBeforeItRuns) {
   EXPECT_LE(r.refusal.waypoint, 5);
   EXPECT_NEAR(r.refusal.value, 0.24, 1e-6);
   EXPECT_LT(r.travel, 0.0005);
+}
+
+// The plan turns the tool 3.5 rad about z over 35 s. The arm seek-sim reports (an LWR4+,
+// services/sim/arm.h) turns A7 the other way with it, past its 170 deg range less the 5 deg
+// margin: walked through the arm from the joints of its request, as the plan client does, the
+// plan is refused before the tool moves along it, naming A7 and the first waypoint past it.
+TEST(SafetyEnvelope, APlanThatWouldTakeAJointPastItsRangeIsRefusedBeforeItRuns) {
+  const Refused r =
+      refused(straight_plan(ToolVector(0, 0, 0, 3.5), 35.0), one_plan(), kinematics::PathLimits{});
+  EXPECT_EQ(r.outcome, fri::TrialOutcome::kOutsideWorkspace);
+  EXPECT_EQ(r.refusal.limit, EnvelopeLimit::kJointRange);
+  EXPECT_STREQ(config_key(r.refusal.limit), "arm.joint_margin");
+  EXPECT_EQ(r.refusal.joint, 6);
+  EXPECT_DOUBLE_EQ(std::abs(r.refusal.bound), 165 * std::numbers::pi / 180);
+  // Waypoints every 10 ms, 0.001 rad apart: the turn at the refusal is past 165 deg (A1, A3 and
+  // A5 take some of it) and short of 3.5 rad.
+  EXPECT_GT(static_cast<double>(r.refusal.waypoint) * 0.001, 165 * std::numbers::pi / 180);
+  EXPECT_LT(r.refusal.waypoint, 3500);
+  EXPECT_LT(r.travel, 0.0005);
+}
+
+// The same turn with the walk off (a robot that is not an LWR4+) is not refused: seek-sim's
+// cell, a Cartesian robot, runs it.
+TEST(SafetyEnvelope, APlanIsNotWalkedThroughTheArmWhenTheCheckIsOff) {
+  const Refused r = refused(straight_plan(ToolVector(0, 0, 0, 3.5), 12.0), one_plan());
+  EXPECT_EQ(r.outcome, fri::TrialOutcome::kPlanExhausted);
+  EXPECT_EQ(r.refusal.limit, EnvelopeLimit::kNone);
+}
+
+// A search's plan a few millimetres across is walked and passes.
+TEST(SafetyEnvelope, ASearchPlanWalkedThroughTheArmRuns) {
+  const Refused r = refused(straight_plan(ToolVector(0.012, 0, 0, 0.3), 4.0), one_plan(),
+                            kinematics::PathLimits{});
+  EXPECT_EQ(r.outcome, fri::TrialOutcome::kPlanExhausted);
+  EXPECT_EQ(r.refusal.limit, EnvelopeLimit::kNone);
 }
 
 // The dry run: after the touch the tool lifts 5 mm and runs the whole plan in the air, without

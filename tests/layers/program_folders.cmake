@@ -4,9 +4,9 @@
 #   cmake -DSOURCE_DIR=<tree> -P program_folders.cmake
 cmake_minimum_required(VERSION 3.25)
 set(programs robot_agent services/aggregator services/sim services/planner/server clients/seekctl)
-set(libraries services/base services/records services/fri services/demonstration services/rpc
-    services/telemetry services/planner/learn services/planner/plan services/planner/convert
-    services/plot)
+set(libraries services/base services/records services/fri services/kinematics
+    services/demonstration services/rpc services/telemetry services/planner/learn
+    services/planner/plan services/planner/convert services/plot)
 
 # The listed folder `file` lies in, or "" for none.
 function(tier_folder_of file out)

@@ -5,6 +5,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include "robot_agent/control/trial_runner.h"
 #include "services/sim/campaign.h"
@@ -25,6 +26,8 @@ class FixedIo : public control::TrialIo {
       plan->trial = last_request.trial;
       plan->continuation = last_request.continuation;
     }
+    // As the plan client walks a plan it fetched (this allocates: only tests that set it).
+    if (arm) control::walk_through_arm(last_request, *arm, plan);
     return plan;
   }
   bool planner_gave_up(int) override { return gave_up; }
@@ -50,6 +53,7 @@ class FixedIo : public control::TrialIo {
   std::array<control::ExecutablePlan*, 8> plans{};
   int count = 0, next = 0, requests = 0, retired = 0, event_count = 0, samples = 0;
   bool gave_up = false;
+  std::optional<kinematics::PathLimits> arm;  // walk each plan through the arm when taken
   control::PlanRequest last_request;
   std::array<control::TrialEvent, 64> events{};
   control::RecordingSample last_sample;

@@ -47,10 +47,14 @@ seek_add_test(fri_tests LABEL unit
   SOURCES fri/packets_test.cpp fri/link_statistics_test.cpp fri/udp_test.cpp
   DEPS seek_fri)
 
+seek_add_test(kinematics_tests LABEL unit
+  SOURCES kinematics/lwr4_test.cpp
+  DEPS seek_kinematics)
+
 seek_add_test(sim_tests LABEL unit
   SOURCES sim/cell_test.cpp sim/krc_test.cpp sim/program_move_test.cpp sim/fault_injection_test.cpp
-          sim/wrist_sensor_test.cpp
-  DEPS seek_sim seek_fri seek_learn)
+          sim/wrist_sensor_test.cpp sim/arm_test.cpp
+  DEPS seek_kinematics seek_sim seek_fri seek_learn)
 
 # The control laws alone: no simulator (the loop against the cell is an integration test).
 seek_add_test(control_tests LABEL unit

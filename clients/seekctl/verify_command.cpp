@@ -125,8 +125,7 @@ std::string disagreement(const Pair& p, double force_tolerance) {
     return "the journal's outcome '" + r.outcome() + "' is not the '" + t.agent_outcome() +
            "' the simulator received";
   }
-  const double tolerance =
-      std::max(force_tolerance, records::peak_force_relative_tolerance(r) * t.max_force());
+  const double tolerance = records::peak_force_tolerance(r, t, force_tolerance);
   if (std::abs(r.max_force() - t.max_force()) > tolerance) {
     std::string text = "peak force " + format_fixed(r.max_force(), 2) + " N in the journal, " +
                        format_fixed(t.max_force(), 2) + " N in the truth";

@@ -17,11 +17,12 @@ class PeakForce {
   void reset() { filtered_ = peak_ = 0; }
   // One sample, `dt` s after the last.
   void add(double force, double dt) {
-    const double alpha = dt / (dt + 1.0 / (2 * std::numbers::pi * kCutoffHz));
-    filtered_ += alpha * (force - filtered_);
+    filtered_ += alpha(dt) * (force - filtered_);
     peak_ = std::max(peak_, filtered_);
   }
   double filtered() const { return filtered_; }
+  // How far one sample `dt` after the last moves the filtered force, per newton between them.
+  static double alpha(double dt) { return dt / (dt + 1.0 / (2 * std::numbers::pi * kCutoffHz)); }
   double peak() const { return peak_; }
 
  private:

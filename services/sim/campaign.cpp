@@ -81,6 +81,7 @@ void RobotProgram::track(KrcController& krc) {
                                    std::hypot(pose[0] - scene_.hole[0], pose[1] - scene_.hole[1]));
   force_.add(krc.measured_force(), krc.period());
   current_.max_force = force_.peak();
+  current_.max_raw_force = std::max(current_.max_raw_force, krc.measured_force());
   const double distance = std::hypot(pose[0] - scene_.hole[0], pose[1] - scene_.hole[1]);
   if (depth >= kDipDepth) {
     if (!in_dip_) current_.dips.push_back({trial_time_, trial_time_, depth, distance, false});

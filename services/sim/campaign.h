@@ -73,7 +73,8 @@ struct TrialTruth {
   bool inserted = false;              // seated to the engagement depth for 50 ms
   double time_to_insertion = 0;
   double duration = 0;
-  double max_force = 0;  // fri::PeakForce of the measured force, as the agent computes it
+  double max_force = 0;      // fri::PeakForce of the measured force, as the agent computes it
+  double max_raw_force = 0;  // N, its highest single sample
   double min_distance = 1e9;
   double max_depth = 0;
   std::string reason;

@@ -57,6 +57,7 @@ std::string truth_line(const seek::sim::TrialTruth& t, const seek::sim::Scene& s
   m.set_time_to_insertion(t.time_to_insertion);
   m.set_duration(t.duration);
   m.set_max_force(t.max_force);
+  m.set_max_raw_force(t.max_raw_force);
   m.set_min_distance(t.min_distance);
   m.set_max_depth(t.max_depth);
   m.set_reason(t.reason);

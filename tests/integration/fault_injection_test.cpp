@@ -86,8 +86,7 @@ TEST_P(FaultInjection, HasItsExpectedOutcomeAndTheRobotNeverReceivesABadCommand)
     EXPECT_EQ(t.agent_outcome(), r.outcome()) << "trial " << t.trial();
     // Both low-pass the same force, the agent without the measurements the link lost: the
     // peaks agree as seekctl verify asks.
-    EXPECT_NEAR(r.max_force(), t.max_force(),
-                std::max(0.5, records::peak_force_relative_tolerance(r) * t.max_force()))
+    EXPECT_NEAR(r.max_force(), t.max_force(), records::peak_force_tolerance(r, t, 0.5))
         << "trial " << t.trial() << ", " << r.timing().missed() << " measurements missed";
     const bool link_fault = t.reason() == "link fault";
     if (c.expected == Expected::kSafeStop && i == 0) {

@@ -87,6 +87,12 @@ TEST(SeekctlVerify, APeakForceOverLostMeasurementsMayDifferMore) {
       verify(dir + "/missed.journal", altered_truth(dir, seated_force, "\"max_force\":45"));
   EXPECT_EQ(far.exit_code, 2);
   EXPECT_THAT(far.err, HasSubstr("(the agent missed 600 of 29379 measurements)"));
+  // Where the truth knows the force's highest sample (60 N), one lost sample could have moved
+  // the agent's filter by alpha = 0.158 (1 ms at 30 Hz) of it, 9.5 N, more: 45 N agrees.
+  const auto chattering =
+      verify(dir + "/missed.journal",
+             altered_truth(dir, seated_force, "\"max_force\":45,\"max_raw_force\":60"));
+  EXPECT_EQ(chattering.exit_code, 0) << chattering.err;
 }
 
 TEST(SeekctlVerify, MissingAndMalformedTruthAreNamed) {

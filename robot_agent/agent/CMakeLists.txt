@@ -6,6 +6,6 @@ seek_add_library(seek_agent
     agent.cpp config.cpp options.cpp skill_admission.cpp telemetry_publisher.cpp
   DEPS seek_records seek_telemetry seek_control seek_fri seek_kinematics seek_plan seek_learn seek_rpc seek_proto
     CLI11::CLI11
-  PRIVATE_DEPS seek_convert seek_demonstration seek_base spdlog::spdlog gRPC::grpc++)
+  PRIVATE_DEPS seek_convert seek_plot seek_demonstration seek_base spdlog::spdlog gRPC::grpc++)
 seek_add_executable(seek-agent SOURCES main.cpp
                     DEPS seek_agent seek_convert seek_learn seek_telemetry seek_rpc seek_base seek_proto CLI11::CLI11 spdlog::spdlog)

@@ -146,6 +146,12 @@ std::unique_ptr<seek::agent::PlanClient> plan_client(const seek::agent::AgentSet
   options.skill_family = settings.config.skill_family();
   options.force_limit = settings.trial.force_limit;
   options.arm = settings.arm;
+  const seek::v1::DryRunConfig& dry_run = settings.config.dry_run();
+  options.figure_folder = !dry_run.figures().empty()       ? dry_run.figures()
+                          : settings.trial.dry_run.enabled ? "seek-dry-run"
+                                                           : "";
+  options.box_min = settings.trial.envelope.box_min.head<2>();
+  options.box_max = settings.trial.envelope.box_max.head<2>();
   options.registry = settings.config.skill_registry();
   options.skill_trust = settings.skill_trust;  // read once, when the skill was checked
   options.skill_version = settings.skill_version;

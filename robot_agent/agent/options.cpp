@@ -198,6 +198,10 @@ std::vector<AgentOption> make_table() {
       number("dry_run.max_speed", "--dry-run-max-speed", safety,
              "A plan faster is refused before it runs (T1 allows 0.25)", dry_run.max_speed, 0.001,
              0.25, "m/s"),
+      text("dry_run.figures", "--plan-figures", safety,
+           "Draw each plan over the fixture frame, with the arm's joints along it, as "
+           "DIR/trial-N-plan-ID.svg before it runs (default seek-dry-run in a dry run; set "
+           "without --dry-run, every plan is drawn)"),
       number("dry_run.contact_force", "--dry-run-contact-force", safety,
              "In the air: the plan met something, and the dry run ends at the force limit",
              dry_run.contact_force, 0.5, 20, "N"),

@@ -13,6 +13,7 @@
 #include "services/planner/convert/plan_convert.h"
 #include "services/planner/convert/skill_convert.h"
 #include "services/planner/plan/planner.h"
+#include "services/plot/figures.h"
 #include "services/rpc/bounded_call.h"
 #include "services/rpc/call_metrics.h"
 
@@ -221,20 +222,76 @@ std::unique_ptr<control::ExecutablePlan> PlanClient::executable(
 
 void PlanClient::check_arm(const control::PlanRequest& request,
                            control::ExecutablePlan& plan) const {
-  if (!options_.arm) return;
-  control::walk_through_arm(request, *options_.arm, &plan);
+  kinematics::JointPath walked;
+  const bool drawing = !options_.figure_folder.empty();
+  if (options_.arm) {
+    control::walk_through_arm(request, *options_.arm, &plan, drawing ? &walked : nullptr);
+    const kinematics::PathVerdict& v = plan.arm;
+    if (v.limit == kinematics::PathLimit::kNone) {
+      spdlog::debug(
+          "trial {}: plan {} walked through the arm: {:.1f} deg of joint range left at least, "
+          "singular margin {:.3f} m/rad at least",
+          request.trial, plan.plan_id.data(), v.least_range_left * 180 / std::numbers::pi,
+          v.least_singular_margin);
+    } else {
+      spdlog::warn(
+          "trial {}: plan {} would take the arm to its {} at waypoint {}{}: {:.4g} (limit {:.4g})",
+          request.trial, plan.plan_id.data(), kinematics::to_string(v.limit), v.waypoint,
+          v.joint >= 0 ? " (A" + std::to_string(v.joint + 1) + ")" : std::string(), v.value,
+          v.bound);
+    }
+  }
+  if (drawing) draw(request, plan, walked);
+}
+
+void PlanClient::draw(const control::PlanRequest& request, const control::ExecutablePlan& plan,
+                      const kinematics::JointPath& walked) const {
+  plot::DryRunView view;
+  const std::string id(plan.plan_id.data());
+  view.title =
+      "trial " + std::to_string(request.trial) + ", plan " + id.substr(0, 16) +
+      (request.continuation > 0 ? " (continuation " + std::to_string(request.continuation) + ")"
+                                : std::string());
+  view.t.resize(plan.size());
+  view.path.resize(plan.size(), 2);
+  for (Eigen::Index i = 0; i < plan.size(); ++i) {
+    view.t[i] = plan.time(i);
+    view.path.row(i) = control::to_base(request.origin, plan.waypoint(i)).head<2>().transpose();
+  }
+  view.origin = request.origin.head<2>();
+  view.box_min = options_.box_min;
+  view.box_max = options_.box_max;
+  view.joints = walked;
+  if (options_.arm) {
+    for (int j = 0; j < kinematics::kJoints; ++j)
+      view.usable.push_back(kinematics::range(j) - options_.arm->joint_margin);
+  }
   const kinematics::PathVerdict& v = plan.arm;
-  if (v.limit == kinematics::PathLimit::kNone) {
-    spdlog::debug(
-        "trial {}: plan {} walked through the arm: {:.1f} deg of joint range left at least, "
-        "singular margin {:.3f} m/rad at least",
-        request.trial, plan.plan_id.data(), v.least_range_left * 180 / std::numbers::pi,
-        v.least_singular_margin);
+  if (!options_.arm) {
+    view.verdict = "not walked through the arm";
+  } else if (v.limit == kinematics::PathLimit::kNone) {
+    view.verdict = fmt::format(
+        "walked: {:.0f} deg of joint range left at least, singular margin "
+        "{:.2f} m/rad",
+        v.least_range_left * 180 / std::numbers::pi, v.least_singular_margin);
   } else {
-    spdlog::warn(
-        "trial {}: plan {} would take the arm to its {} at waypoint {}{}: {:.4g} (limit {:.4g})",
-        request.trial, plan.plan_id.data(), kinematics::to_string(v.limit), v.waypoint,
-        v.joint >= 0 ? " (A" + std::to_string(v.joint + 1) + ")" : std::string(), v.value, v.bound);
+    view.refused_at = v.waypoint;
+    view.verdict =
+        fmt::format("refused at waypoint {}: {}{}", v.waypoint, kinematics::to_string(v.limit),
+                    v.joint >= 0 ? " of A" + std::to_string(v.joint + 1) : "");
+  }
+  const std::filesystem::path file =
+      std::filesystem::path(options_.figure_folder) /
+      ("trial-" + std::to_string(request.trial) + "-plan-" + id + ".svg");
+  std::error_code ec;
+  std::filesystem::create_directories(file.parent_path(), ec);
+  std::ofstream out(file);
+  out << plot::dry_run_figure(view);
+  if (!out.flush()) {
+    spdlog::warn("cannot draw plan {} in {}", id, file.string());
+  } else {
+    spdlog::info("trial {}: plan {} drawn over the fixture frame in {}", request.trial, id,
+                 file.string());
   }
 }
 

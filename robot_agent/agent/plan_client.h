@@ -10,6 +10,7 @@
 // freed, so the loop never allocates or frees.
 
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -61,6 +62,11 @@ struct PlanClientOptions {
   // Walk every plan through the LWR4+'s kinematics from the joints of its request
   // (kinematics/path_check.h); unset: a robot that is not an LWR4+.
   std::optional<kinematics::PathLimits> arm;
+  // Draw each plan over the fixture frame, with its joints along it, as <folder>/trial-<n>-
+  // plan-<id>.svg (the dry run's figure); empty: don't. The workspace box goes on it.
+  std::string figure_folder;
+  Eigen::Vector2d box_min = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector2d box_max = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
 };
 
 // The newest version of a skill family from the registry; throws std::runtime_error if it
@@ -92,6 +98,7 @@ class PlanClient {
   // The plan (as the loop will run it) for a planner reply; throws on a plan it cannot run.
   std::unique_ptr<control::ExecutablePlan> executable(const v1::SearchPlan& plan) const;
   // The plan walked through the arm from where `request` found it (plan.arm), if options.arm.
+  // Draws it too, with figure_folder.
   void check_arm(const control::PlanRequest& request, control::ExecutablePlan& plan) const;
   // A search-frame pose in the skill's motion coordinates (as found_position records it).
   std::vector<double> motion_coordinates(const control::ToolVector& search) const;
@@ -109,6 +116,8 @@ class PlanClient {
   // Every replica in turn, then backoff, until a plan or the patience runs out.
   std::unique_ptr<control::ExecutablePlan> plan_for(const control::PlanRequest& request);
   void keep(const v1::SearchPlan& plan) const;
+  void draw(const control::PlanRequest& request, const control::ExecutablePlan& plan,
+            const kinematics::JointPath& walked) const;
   // A plan this trial runs, for the posterior of its continuations (bayes only).
   void remember_travelled(const v1::SearchPlan& plan);
   // Between trials: the family's newest version, if it changed and this robot may run it.

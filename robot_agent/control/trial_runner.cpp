@@ -38,7 +38,7 @@ const char* config_key(EnvelopeLimit limit) {
 }
 
 void walk_through_arm(const PlanRequest& request, const kinematics::PathLimits& limits,
-                      ExecutablePlan* plan) {
+                      ExecutablePlan* plan, kinematics::JointPath* walked) {
   ExecutablePlan::Matrix targets(plan->size(), 4);
   Eigen::VectorXd t(plan->size());
   for (Eigen::Index i = 0; i < plan->size(); ++i) {
@@ -46,7 +46,7 @@ void walk_through_arm(const PlanRequest& request, const kinematics::PathLimits& 
     t[i] = plan->time(i);
   }
   const kinematics::Joints joints = Eigen::Map<const kinematics::Joints>(request.joints.data());
-  plan->arm = kinematics::check_path(joints, request.pose, t, targets, limits);
+  plan->arm = kinematics::check_path(joints, request.pose, t, targets, limits, walked);
 }
 
 const char* to_string(Phase phase) {

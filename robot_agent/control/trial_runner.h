@@ -196,8 +196,9 @@ struct PlanRequest {
 
 // The plan walked through the LWR4+'s kinematics from where `request` found the arm, into
 // plan->arm (the loop refuses a plan whose walk met a limit). Off the loop: it allocates.
+// `walked`, if given, gets the joints along it.
 void walk_through_arm(const PlanRequest& request, const kinematics::PathLimits& limits,
-                      ExecutablePlan* plan);
+                      ExecutablePlan* plan, kinematics::JointPath* walked = nullptr);
 
 // A trial's plans: the first and up to 100 continuations (the agent's limit).
 inline constexpr int kMaxPlansPerTrial = 101;

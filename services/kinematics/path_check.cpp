@@ -39,7 +39,8 @@ const char* to_string(PathLimit limit) {
 PathVerdict check_path(
     const Joints& joints, const Eigen::Vector4d& start, const Eigen::VectorXd& t,
     const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>& targets,
-    const PathLimits& limits) {
+    const PathLimits& limits, JointPath* walked) {
+  if (walked) walked->resize(targets.rows(), kJoints);
   PathVerdict v;
   v.least_range_left = std::numeric_limits<double>::infinity();
   v.least_singular_margin = std::numeric_limits<double>::infinity();
@@ -52,12 +53,14 @@ PathVerdict check_path(
     v.value = value;
     v.bound = bound;
     v.end = q;
+    if (walked) walked->conservativeResize(i + 1, kJoints);
     return v;
   };
   for (Eigen::Index i = 0; i < targets.rows(); ++i) {
     const Joints before = q;
     // Getting to the first waypoint may take many steps; later ones are close to the last.
     const Reach r = solve(flange_for(at, start, targets.row(i).transpose()), q, i == 0 ? 200 : 20);
+    if (walked) walked->row(i) = q.transpose();
     const double miss = std::max(r.position_error, r.rotation_error);
     if (miss > limits.reach) return refuse(PathLimit::kUnreachable, i, -1, miss, limits.reach);
     for (int j = 0; j < kJoints; ++j) {

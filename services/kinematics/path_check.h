@@ -40,12 +40,15 @@ struct PathVerdict {
   Joints end = Joints::Zero();  // the joints at the last waypoint walked
 };
 
+using JointPath = Eigen::Matrix<double, Eigen::Dynamic, kJoints, Eigen::RowMajor>;
+
 // `targets` are the tool poses (x, y, z, rz rows, the base frame), reached at times `t` (s);
 // `start` is the tool pose measured with `joints`. The first target may be away from the
-// start (the walk gets there without a speed check); every later step is checked.
+// start (the walk gets there without a speed check); every later step is checked. `walked`,
+// if given, gets the joints at each waypoint walked (up to the refusal).
 PathVerdict check_path(
     const Joints& joints, const Eigen::Vector4d& start, const Eigen::VectorXd& t,
     const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>& targets,
-    const PathLimits& limits = {});
+    const PathLimits& limits = {}, JointPath* walked = nullptr);
 
 }  // namespace seek::kinematics

@@ -313,6 +313,68 @@ std::string trace_figure(const records::Trace& trace) {
   return figure.svg();
 }
 
+std::string dry_run_figure(const DryRunView& view) {
+  Figure figure(figure_width(2), kFigureHeight, view.title);
+  const Eigen::VectorXd x = view.path.col(0) * 1000, y = view.path.col(1) * 1000;
+  Range xr = Range::of(x).include({view.origin.x() * 1000, view.origin.x() * 1000});
+  Range yr = Range::of(y).include({view.origin.y() * 1000, view.origin.y() * 1000});
+  // The box's bounded sides that lie near the plan (within a plan's span) are drawn.
+  const auto near = [](double side, const Range& r) {
+    return std::isfinite(side) && side > r.lo - r.span() && side < r.hi + r.span();
+  };
+  const Eigen::Vector2d lo = view.box_min * 1000, hi = view.box_max * 1000;
+  for (const double side : {lo.x(), hi.x()})
+    if (near(side, xr)) xr = xr.include({side, side});
+  for (const double side : {lo.y(), hi.y()})
+    if (near(side, yr)) yr = yr.include({side, side});
+  xr = xr.padded(0.06);
+  yr = yr.padded(0.06);
+  Panel& path =
+      figure.add_panel(panel_left(0), kTop, kPanelWidth, kPanelHeight, xr, yr,
+                       "the plan over the fixture frame", "x (mm, base)", "y (mm, base)", true);
+  const Style box{"#d62728", 1.2, 0.9, true};
+  bool boxed = false;
+  const auto side = [&](double ax, double ay, double bx, double by) {
+    Eigen::VectorXd sx(2), sy(2);
+    sx << ax, bx;
+    sy << ay, by;
+    path.line(sx, sy, box, boxed ? "" : "workspace box");
+    boxed = true;
+  };
+  for (const double s : {lo.x(), hi.x()})
+    if (near(s, xr)) side(s, yr.lo, s, yr.hi);
+  for (const double s : {lo.y(), hi.y()})
+    if (near(s, yr)) side(xr.lo, s, xr.hi, s);
+  path.line(x, y, {palette(0), 1.2}, "plan");
+  path.markers(point(view.origin.x() * 1000), point(view.origin.y() * 1000), {"#000000"}, 4,
+               "search frame's origin");
+  if (view.refused_at >= 0 && view.refused_at < x.size()) {
+    path.markers(point(x[view.refused_at]), point(y[view.refused_at]), {"#d62728"}, 5,
+                 "first waypoint refused");
+  }
+  path.note(view.verdict);
+
+  const Eigen::Index walked = view.joints.rows();
+  const Eigen::VectorXd t = walked > 0 ? Eigen::VectorXd(view.t.head(walked)) : view.t;
+  Panel& joints = figure.add_panel(
+      panel_left(1), kTop, kPanelWidth, kPanelHeight, Range::of(t).padded(0.02), {-110, 110},
+      "the arm's joints along it", "t (s)", "of the range less the margin (%)");
+  Eigen::VectorXd ends(2), limit(2);
+  ends << t[0], t[walked > 0 ? walked - 1 : 0];
+  for (const double at : {-100.0, 100.0}) {
+    limit.setConstant(at);
+    joints.line(ends, limit, {"#d62728", 1.0, 0.9, true}, at > 0 ? "limit" : "");
+  }
+  for (int j = 0; walked > 0 && j < static_cast<int>(view.joints.cols()); ++j) {
+    const double usable = view.usable[static_cast<std::size_t>(j)];
+    // The palette has six colours: A7, the tool's own turn, in black.
+    joints.line(t, view.joints.col(j) * (100 / usable), {j < 6 ? palette(j) : "#000000", 1.1},
+                "A" + std::to_string(j + 1));
+  }
+  if (walked == 0) joints.note("not walked through the arm (--no-arm-check)");
+  return figure.svg();
+}
+
 std::string success_figure(const std::vector<SuccessGroup>& groups, const std::string& title) {
   Figure figure(figure_width(2), kFigureHeight, title);
   const double n = static_cast<double>(groups.size());

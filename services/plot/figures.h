@@ -33,6 +33,24 @@ std::string plan_figure(const plan::SearchPlan& plan, const learn::Skill* skill)
 // setpoint.
 std::string trace_figure(const records::Trace& trace);
 
+// What a dry run will do, drawn before the arm moves (seek-agent --dry-run): the plan's path over
+// the fixture frame with the workspace box and the search frame's origin, and each joint along
+// the plan as the walk through the arm found it (kinematics/path_check.h), as a share of its
+// range less the margin; a refused plan marks its first waypoint past a limit.
+struct DryRunView {
+  std::string title;              // "trial 3, plan 5f2c..."
+  Eigen::VectorXd t;              // s, a waypoint each
+  Eigen::MatrixXd path;           // rows of base x, y (m)
+  Eigen::Vector2d origin{0, 0};   // the search frame's origin, base x, y (m)
+  Eigen::Vector2d box_min{0, 0};  // the workspace box in x, y (m); infinite sides unbounded
+  Eigen::Vector2d box_max{0, 0};
+  Eigen::MatrixXd joints;        // rows walked (from the first waypoint) x 7, rad
+  std::vector<double> usable;    // per joint: its range less the margin, rad
+  Eigen::Index refused_at = -1;  // the waypoint refused, or -1
+  std::string verdict;           // what the walk found, in words
+};
+std::string dry_run_figure(const DryRunView& view);
+
 // One group of trials as seekctl stats counts them.
 struct SuccessGroup {
   std::string label;  // the group's key values, e.g. "tshix 300 on"

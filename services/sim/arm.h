@@ -3,7 +3,9 @@
 // LWR4+, and seek-agent walks its plans through them (kinematics/path_check.h). So the cell's
 // tool is held by an LWR4+ mounted `origin` below and behind the cell's origin, the tool upright
 // with the flange `tool_length` above its centre, and its joints follow the tool by the
-// minimum-norm motion (damped least squares from the last period's joints).
+// minimum-norm motion (damped least squares from the last period's joints). The Cartesian
+// poses stay in the cell's frame, as a KRC reports them in the BASE frame it was given ($BASE,
+// here the cell's) rather than the arm's foot.
 //
 // The mounting is seek's choice, not the paper's (it gives no layout): the part 0.54 m in front
 // of the base and 0.26 m above its foot puts the arm at q = (0, -30, 0, 90, 0, -60, 0) deg with

@@ -106,9 +106,9 @@ TEST(AgentProcess, PlannerSimAndAgentRunTrialsOnLoopback) {
 TEST(AgentProcess, ADryRunRunsThePlanInTheAirAndNothingSeats) {
   const std::string dir = testing::scratch_directory("AgentProcess.DryRun");
   const std::string journal = dir + "/journal.jsonl";
-  AgentProcess agent(
-      {"--skill", skill_file(), "--journal", journal, "--samples", "100", "--dry-run"},
-      dir + "/agent.log");
+  AgentProcess agent({"--skill", skill_file(), "--journal", journal, "--samples", "100",
+                      "--dry-run", "--plan-figures", dir + "/figures"},
+                     dir + "/agent.log");
   Process sim(sim_args(agent.fri_port(), 2, 0.0, 0.0, 0.001, dir + "/sim"), dir + "/sim.log");
   EXPECT_EQ(agent.wait(), 0) << read_file(dir + "/agent.log");
   EXPECT_EQ(sim.wait(), 0);
@@ -120,6 +120,15 @@ TEST(AgentProcess, ADryRunRunsThePlanInTheAirAndNothingSeats) {
     EXPECT_EQ(r.plans(), 1u);
     EXPECT_EQ(r.reflex_triggers(), 0u);
     EXPECT_EQ(r.tare_size(), 4);
+    // Its plan drawn over the fixture frame before it ran, walked through the arm and passed.
+    ASSERT_EQ(r.plan_ids_size(), 1);
+    const std::string trial = r.trial_id().substr(r.trial_id().rfind('/') + 1);
+    const std::string figure =
+        read_file(dir + "/figures/trial-" + trial + "-plan-" + r.plan_ids(0) + ".svg");
+    EXPECT_THAT(figure, HasSubstr("the plan over the fixture frame"));
+    EXPECT_THAT(figure, HasSubstr("walked: "));
+    EXPECT_THAT(figure, HasSubstr(">A7<"));
+    EXPECT_FALSE(r.has_plan_refusal());
   }
   const testing::ProcessResult verified =
       testing::run_process({testing::binary("seekctl"), "verify", "--journal", journal, "--truth",

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <sstream>
 
 #include "services/base/error.h"
@@ -88,6 +89,38 @@ TEST(Figures, AreDeterministicFiniteAndWellFormed) {
   EXPECT_THAT(p, HasSubstr("feed-forward fx,fy"));
   EXPECT_EQ(a, skill_figure(skill, {}, {}));
   EXPECT_EQ(p, plan_figure(search, &skill));
+}
+
+// The dry run's figure: a 10 mm line, the box bounded on the right only (its other sides
+// unbounded, not drawn), a refusal at waypoint 40 of 50 with the joints walked up to it.
+TEST(Figures, TheDryRunFigureDrawsTheBoxsBoundedSidesAndMarksARefusal) {
+  DryRunView view;
+  view.title = "trial 1, plan abc";
+  view.t = Eigen::VectorXd::LinSpaced(50, 0, 4.9);
+  view.path.resize(50, 2);
+  view.path.col(0) = Eigen::VectorXd::LinSpaced(50, 0.54, 0.55);
+  view.path.col(1).setZero();
+  view.origin = {0.54, 0};
+  view.box_min = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
+  view.box_max = {0.548, std::numeric_limits<double>::infinity()};
+  view.joints = Eigen::MatrixXd::Zero(41, 7);
+  view.joints.col(6) = Eigen::VectorXd::LinSpaced(41, 0, -2.88);
+  view.usable.assign(7, 2.8);
+  view.refused_at = 40;
+  view.verdict = "refused at waypoint 40: joint range of A7";
+  const std::string svg = dry_run_figure(view);
+  EXPECT_THAT(svg, HasSubstr("the plan over the fixture frame"));
+  EXPECT_THAT(svg, HasSubstr("workspace box"));
+  EXPECT_THAT(svg, HasSubstr("first waypoint refused"));
+  EXPECT_THAT(svg, HasSubstr("refused at waypoint 40: joint range of A7"));
+  EXPECT_THAT(svg, HasSubstr(">A7<"));
+  EXPECT_THAT(svg, Not(HasSubstr("nan")));
+  EXPECT_THAT(svg, Not(HasSubstr("inf")));
+  EXPECT_EQ(svg, dry_run_figure(view));
+  // Not walked (--no-arm-check): the joints' panel says so.
+  view.joints.resize(0, 7);
+  view.refused_at = -1;
+  EXPECT_THAT(dry_run_figure(view), HasSubstr("not walked through the arm"));
 }
 
 TEST(Figures, SuccessFigureLabelsEveryGroupAndSkipsTimesWithoutSuccesses) {

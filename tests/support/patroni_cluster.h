@@ -51,32 +51,16 @@ class PatroniCluster {
     char pattern[] = "/tmp/seek-patroni-XXXXXX";
     if (mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot make a folder under /tmp");
     folder_ = pattern;
-    give_to_postgres_user(folder_);
-    start_etcd();
-    for (int i = 0; i < nodes; ++i) {
-      Node node;
-      node.name = scope + "-" + std::to_string(i);
-      node.folder = folder_ + "/" + node.name;
-      node.postgres_port = free_tcp_port();
-      node.rest_port = free_tcp_port();
-      std::filesystem::create_directories(node.folder);
-      give_to_postgres_user(node.folder);
-      nodes_.push_back(std::move(node));
-    }
-    // The first node bootstraps the cluster alone; the others then clone it.
-    for (std::size_t i = 0; i < nodes_.size(); ++i) {
-      start_node(i);
-      if (i == 0 && !eventually([&] { return leader() == 0; }, std::chrono::seconds(60),
-                                "the first node leads", kPoll)) {
-        throw std::runtime_error("Patroni did not bootstrap in 60 s:\n" + log(0));
-      }
+    // A cluster that fails to come up takes down what it started: its postmasters are not this
+    // process's children, and would outlive a half-built cluster.
+    try {
+      start(scope, nodes);
+    } catch (...) {
+      shut_down();
+      throw;
     }
   }
-  ~PatroniCluster() {
-    for (std::size_t i = 0; i < nodes_.size(); ++i) stop_node(i, SIGINT);
-    etcd_.reset();
-    std::filesystem::remove_all(folder_);
-  }
+  ~PatroniCluster() { shut_down(); }
   PatroniCluster(const PatroniCluster&) = delete;
   PatroniCluster& operator=(const PatroniCluster&) = delete;
 
@@ -197,6 +181,36 @@ class PatroniCluster {
            "\n"
            "watchdog:\n"
            "  mode: off\n";
+  }
+
+  // etcd, then the nodes: the first bootstraps, the others clone it.
+  void start(const std::string& scope, int nodes) {
+    give_to_postgres_user(folder_);
+    start_etcd();
+    for (int i = 0; i < nodes; ++i) {
+      Node node;
+      node.name = scope + "-" + std::to_string(i);
+      node.folder = folder_ + "/" + node.name;
+      node.postgres_port = free_tcp_port();
+      node.rest_port = free_tcp_port();
+      std::filesystem::create_directories(node.folder);
+      give_to_postgres_user(node.folder);
+      nodes_.push_back(std::move(node));
+    }
+    // The first node bootstraps the cluster alone; the others then clone it.
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      start_node(i);
+      if (i == 0 && !eventually([&] { return leader() == 0; }, std::chrono::seconds(60),
+                                "the first node leads", kPoll)) {
+        throw std::runtime_error("Patroni did not bootstrap in 60 s:\n" + log(0));
+      }
+    }
+  }
+
+  void shut_down() {
+    for (std::size_t i = 0; i < nodes_.size(); ++i) stop_node(i, SIGINT);
+    etcd_.reset();
+    std::filesystem::remove_all(folder_);
   }
 
   void start_node(std::size_t i) {

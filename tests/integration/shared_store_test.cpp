@@ -250,17 +250,20 @@ TEST(ReplicatedStore, LosingThePrimaryMidCampaignLosesAndDuplicatesNothing) {
   const int standby = 1 - primary;
   // Commits wait for the standby: it is named in synchronous_standby_names and streams in sync.
   // Patroni sets both moments after it reports the standby in sync: each is waited for.
-  const auto settles = [&](const std::string& sql, const std::string& expected) {
+  const auto settles = [&](int node, const std::string& sql, const std::string& expected) {
     std::string found;
     EXPECT_TRUE(
-        eventually([&] { return (found = cluster.query(primary, "postgres", sql)) == expected; },
-                   10s, sql, testing::PatroniCluster::kPoll))
+        eventually([&] { return (found = cluster.query(node, "postgres", sql)) == expected; }, 10s,
+                   sql, testing::PatroniCluster::kPoll))
         << "found " << found << ", expected " << expected;
   };
-  settles("SHOW synchronous_standby_names", "\"" + cluster.name(standby) + "\"\n");
-  settles("SELECT application_name, sync_state FROM pg_stat_replication",
+  settles(primary, "SHOW synchronous_standby_names", "\"" + cluster.name(standby) + "\"\n");
+  settles(primary, "SELECT application_name, sync_state FROM pg_stat_replication",
           cluster.name(standby) + "|sync\n");
   const std::string uri = cluster.create_database("fleet");
+  // A synchronous commit waits for the standby to flush the database's creation, not to replay
+  // it: it is there to connect to once replayed.
+  settles(standby, "SELECT datname FROM pg_database WHERE datname = 'fleet'", "fleet\n");
 
   // A standby alone is no primary: a clear refusal naming it.
   const auto refused = testing::run_process(

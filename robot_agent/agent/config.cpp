@@ -10,6 +10,7 @@
 
 #include "robot_agent/agent/options.h"
 #include "robot_agent/agent/skill_admission.h"
+#include "robot_agent/agent/task_frame.h"
 #include "services/base/error.h"
 #include "services/fri/udp.h"
 #include "services/planner/convert/json.h"
@@ -219,6 +220,24 @@ AgentSettings settle(v1::AgentConfig c, learn::Skill* skill, const v1::Skill* sk
   s.fri_thread_choice = choose_fri_thread(c);
   s.controller = controller_of(c);
   s.trial = trial_of(c);
+  if (const std::optional<TaskFrame> frame = task_frame_of(c.task_frame())) {
+    s.controller.frame_yaw = frame->yaw();
+    // The fixture must be inside the box the trials may use.
+    const char* axes[] = {"x", "y", "z"};
+    for (int i = 0; i < 3; ++i) {
+      const double at = frame->origin[i];
+      const auto& e = s.trial.envelope;
+      const bool below = at < e.box_min[i];
+      const bool above = at > e.box_max[i];
+      if (!below && !above) continue;
+      throw InputError(std::string("envelope.") + axes[i] + (below ? "_min" : "_max"),
+                       std::string("the workspace box must contain the fixture: the taught "
+                                   "frame's origin is at ") +
+                           axes[i] + " = " + std::to_string(at) + " m, " +
+                           (below ? "below " : "above ") +
+                           std::to_string(below ? e.box_min[i] : e.box_max[i]) + " m");
+    }
+  }
   if (!c.arm().disabled()) {
     s.arm = kinematics::PathLimits{c.arm().joint_margin() * std::numbers::pi / 180,
                                    c.arm().speed_share(), c.arm().singular_margin()};

@@ -206,6 +206,15 @@ std::vector<AgentOption> make_table() {
              "In the air: the plan met something, and the dry run ends at the force limit",
              dry_run.contact_force, 0.5, 20, "N"),
 
+      text("task_frame.origin", "--frame-origin", safety,
+           "The fixture frame's origin, taught: x,y,z in the base frame (m); with --frame-x-point "
+           "and --frame-plane-point, plans run in the fixture's axes"),
+      text("task_frame.on_x", "--frame-x-point", safety,
+           "A point on the fixture frame's +x axis, taught: x,y,z (m), at least 20 mm from the "
+           "origin"),
+      text("task_frame.in_plane", "--frame-plane-point", safety,
+           "A point in the fixture's plane on its +y side, taught: x,y,z (m), at least 20 mm "
+           "off the x axis"),
       toggle("arm.disabled", "--no-arm-check", safety,
              "Do not walk plans through the LWR4+'s kinematics before they run (a robot that is "
              "not an LWR4+)"),

@@ -256,7 +256,8 @@ void PlanClient::draw(const control::PlanRequest& request, const control::Execut
   view.path.resize(plan.size(), 2);
   for (Eigen::Index i = 0; i < plan.size(); ++i) {
     view.t[i] = plan.time(i);
-    view.path.row(i) = control::to_base(request.origin, plan.waypoint(i)).head<2>().transpose();
+    view.path.row(i) =
+        control::to_base(request.origin, request.yaw, plan.waypoint(i)).head<2>().transpose();
   }
   view.origin = request.origin.head<2>();
   view.box_min = options_.box_min;

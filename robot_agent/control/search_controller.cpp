@@ -6,21 +6,21 @@
 
 namespace seek::control {
 
-ToolVector to_base(const ToolVector& origin, const ToolVector& search) {
+ToolVector to_base(const ToolVector& origin, double yaw, const ToolVector& search) {
   ToolVector base;
-  base.head<2>() = origin.head<2>() + turned(search.head<2>(), origin[3]);
+  base.head<2>() = origin.head<2>() + turned(search.head<2>(), yaw);
   base[2] = origin[2] + search[2];
   base[3] = origin[3] + search[3];
   return base;
 }
 
 ToolVector SearchController::to_base(const ToolVector& search) const {
-  return control::to_base(origin_, search);
+  return control::to_base(origin_, yaw_, search);
 }
 
 ToolVector SearchController::to_search(const ToolVector& base) const {
   ToolVector search;
-  search.head<2>() = turned(base.head<2>() - origin_.head<2>(), -origin_[3]);
+  search.head<2>() = turned(base.head<2>() - origin_.head<2>(), -yaw_);
   search[2] = base[2] - origin_[2];
   search[3] = std::remainder(base[3] - origin_[3], 2 * std::numbers::pi);
   return search;
@@ -33,7 +33,7 @@ ImpedanceCommand SearchController::command(const ExecutablePlan::Sample& sample,
   c.damping = ToolVector::Constant(settings_.damping);
 
   // Stiffness: along the planar motion, or the same in every direction.
-  const Eigen::Vector2d velocity = turned(sample.velocity.head<2>(), origin_[3]);
+  const Eigen::Vector2d velocity = turned(sample.velocity.head<2>(), yaw_);
   if (velocity.norm() > 1e-5) last_direction_ = velocity.normalized();
   if (settings_.motion_aligned_stiffness) {
     const double extra = settings_.stiffness_along - settings_.stiffness_perpendicular;
@@ -53,7 +53,7 @@ ImpedanceCommand SearchController::command(const ExecutablePlan::Sample& sample,
   c.setpoint[2] = contact_[2] - press / settings_.stiffness_z;
   // Superposed wrench: the plan's feed-forward in base axes.
   if (settings_.feed_forward) {
-    c.wrench.head<2>() = turned(sample.wrench.head<2>(), origin_[3]);
+    c.wrench.head<2>() = turned(sample.wrench.head<2>(), yaw_);
     c.wrench[3] = sample.wrench[3];
   }
   return c;

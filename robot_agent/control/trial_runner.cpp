@@ -42,7 +42,7 @@ void walk_through_arm(const PlanRequest& request, const kinematics::PathLimits& 
   ExecutablePlan::Matrix targets(plan->size(), 4);
   Eigen::VectorXd t(plan->size());
   for (Eigen::Index i = 0; i < plan->size(); ++i) {
-    targets.row(i) = to_base(request.origin, plan->waypoint(i)).transpose();
+    targets.row(i) = to_base(request.origin, request.yaw, plan->waypoint(i)).transpose();
     t[i] = plan->time(i);
   }
   const kinematics::Joints joints = Eigen::Map<const kinematics::Joints>(request.joints.data());
@@ -104,7 +104,9 @@ void TrialRunner::begin_trial(const RobotState& state) {
     phase_ = Phase::kReady;  // no plan: straight to command mode
   } else {
     // Command mode begins where the tool holds now: the search frame's origin.
-    io_.request_plan({trial_, 0, ToolVector::Zero(), state.pose, state.pose, state.joints});
+    io_.request_plan({trial_, 0, ToolVector::Zero(), state.pose,
+                      controller_.settings().frame_yaw.value_or(state.pose[3]), state.pose,
+                      state.joints});
     phase_ = Phase::kAwaitingPlan;
   }
 }
@@ -129,7 +131,7 @@ void TrialRunner::start_plan(ExecutablePlan* plan) {
   // for does not depend on how long planning took.
   if (continuations_ < settings_.max_continuations)
     io_.request_plan({trial_, continuations_ + 1, plan->end_pose(), controller_.origin(),
-                      measured_pose_, measured_joints_});
+                      controller_.yaw(), measured_pose_, measured_joints_});
   if (record_.plans == 0) {
     record_.skill_id = plan->skill_id;
     record_.seed = plan->seed;

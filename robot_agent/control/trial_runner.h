@@ -190,6 +190,7 @@ struct PlanRequest {
   // origin (base frame; for a first plan, the pose command mode will begin at), the measured
   // tool pose and joints.
   ToolVector origin = ToolVector::Zero();
+  double yaw = 0;  // of the search frame's x axis (SearchController::yaw)
   ToolVector pose = ToolVector::Zero();
   std::array<double, fri::kJoints> joints{};
 };

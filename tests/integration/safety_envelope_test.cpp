@@ -224,6 +224,37 @@ TEST(SafetyEnvelope, ASearchPlanWalkedThroughTheArmRuns) {
   EXPECT_EQ(r.refusal.limit, EnvelopeLimit::kNone);
 }
 
+// A taught fixture frame turned 30 degrees: the plan's 12 mm along its x are commanded along
+// the frame's x in the base frame, not the base's. (The tool itself lags the setpoint more
+// across the base's y: FRI's stiffness is diagonal in base axes, and the motion-aligned
+// stiffness projected onto them is 1200 N/m in x but 600 in y against the same friction.)
+TEST(TaskFrame, APlanAlongTheFramesXIsCommandedAlongItInTheBaseFrame) {
+  ControllerSettings controller;
+  controller.frame_yaw = 30 * std::numbers::pi / 180;
+  ControlLoop loop(away_from_the_hole(), one_plan(), controller);
+  auto plan = straight_plan(ToolVector(0.012, 0, 0, 0), 4.0);
+  loop.io.offer(plan.get());
+  Eigen::Vector2d from = Eigen::Vector2d::Zero(), to = Eigen::Vector2d::Zero();
+  Eigen::Vector2d tool_from = Eigen::Vector2d::Zero(), tool_to = Eigen::Vector2d::Zero();
+  bool began = false;
+  loop.sensor = [&](RobotState& s) {
+    if (loop.runner.phase() != Phase::kRunning) return;
+    if (!began) {
+      from = loop.last_setpoint.head<2>();
+      tool_from = s.pose.head<2>();
+    }
+    began = true;
+    to = loop.last_setpoint.head<2>();
+    tool_to = s.pose.head<2>();
+  };
+  ASSERT_TRUE(loop.run_trial(20000));
+  EXPECT_EQ(loop.io.outcome()->outcome, fri::TrialOutcome::kPlanExhausted);
+  const Eigen::Vector2d commanded = to - from, moved = tool_to - tool_from;
+  EXPECT_NEAR(commanded.norm(), 0.012, 0.0005);
+  EXPECT_NEAR(std::atan2(commanded.y(), commanded.x()), 30 * std::numbers::pi / 180, 0.01);
+  EXPECT_NEAR(std::atan2(moved.y(), moved.x()), 30 * std::numbers::pi / 180, 0.2);
+}
+
 // The dry run: after the touch the tool lifts 5 mm and runs the whole plan in the air, without
 // a press, and the trial ends as a dry run.
 TEST(DryRun, ThePlanRunsInTheAirAboveTheTouchedSurfaceAndEndsAsADryRun) {

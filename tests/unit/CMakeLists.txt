@@ -63,6 +63,7 @@ seek_add_test(control_tests LABEL unit
 
 seek_add_test(agent_tests LABEL unit
   SOURCES agent/config_test.cpp agent/fri_cycle_test.cpp agent/options_test.cpp
+          agent/task_frame_test.cpp
   DEPS seek_agent seek_convert seek_telemetry seek_base seek_proto seek_test_process)
 
 seek_add_test(plot_tests LABEL unit

@@ -134,6 +134,26 @@ TEST(AgentConfig, AnEnvelopeBoxThatHoldsNothingIsRefused) {
   EXPECT_EQ(s.trial.envelope.max_tool_speed, 0.2);
 }
 
+// A taught fixture frame turns the plans' axes; the workspace box must contain its origin.
+TEST(AgentConfig, ATaughtFrameTurnsThePlansAndMustBeInsideTheWorkspaceBox) {
+  v1::AgentConfig c = example();
+  c.mutable_task_frame()->set_origin("0.54,0,0.26");
+  c.mutable_task_frame()->set_on_x("0.58,0.04,0.26");  // 45 degrees
+  c.mutable_task_frame()->set_in_plane("0.5,0.04,0.26");
+  learn::Skill skill;
+  const AgentSettings s = settle(c, &skill);
+  ASSERT_TRUE(s.controller.frame_yaw.has_value());
+  EXPECT_NEAR(*s.controller.frame_yaw, std::atan(1.0), 1e-12);
+  c.mutable_envelope()->set_x_max(0.5);
+  EXPECT_EQ(error_of(c), "envelope.x_max");
+  c.mutable_envelope()->set_x_max(0.6);
+  c.mutable_envelope()->set_z_min(0.3);
+  EXPECT_EQ(error_of(c), "envelope.z_min");
+  c.mutable_envelope()->clear_z_min();
+  c.mutable_task_frame()->set_on_x("0.55,0,0.26");  // 10 mm: too close
+  EXPECT_EQ(error_of(c), "task_frame.on_x");
+}
+
 TEST(AgentConfig, PlannerReplicasAreCheckedAtStartByReplica) {
   v1::AgentConfig c = example();
   c.set_planner("10.0.0.2:50051, 10.0.0.3:50051");

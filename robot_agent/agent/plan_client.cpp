@@ -228,17 +228,11 @@ void PlanClient::check_arm(const control::PlanRequest& request,
     control::walk_through_arm(request, *options_.arm, &plan, drawing ? &walked : nullptr);
     const kinematics::PathVerdict& v = plan.arm;
     if (v.limit == kinematics::PathLimit::kNone) {
-      spdlog::debug(
-          "trial {}: plan {} walked through the arm: {:.1f} deg of joint range left at least, "
-          "singular margin {:.3f} m/rad at least",
-          request.trial, plan.plan_id.data(), v.least_range_left * 180 / std::numbers::pi,
-          v.least_singular_margin);
+      spdlog::debug("trial {}: plan {} {}", request.trial, plan.plan_id.data(),
+                    kinematics::describe(v));
     } else {
-      spdlog::warn(
-          "trial {}: plan {} would take the arm to its {} at waypoint {}{}: {:.4g} (limit {:.4g})",
-          request.trial, plan.plan_id.data(), kinematics::to_string(v.limit), v.waypoint,
-          v.joint >= 0 ? " (A" + std::to_string(v.joint + 1) + ")" : std::string(), v.value,
-          v.bound);
+      spdlog::warn("trial {}: plan {} would take the arm past its limits, {}", request.trial,
+                   plan.plan_id.data(), kinematics::describe(v));
     }
   }
   if (drawing) draw(request, plan, walked);
@@ -267,20 +261,8 @@ void PlanClient::draw(const control::PlanRequest& request, const control::Execut
     for (int j = 0; j < kinematics::kJoints; ++j)
       view.usable.push_back(kinematics::range(j) - options_.arm->joint_margin);
   }
-  const kinematics::PathVerdict& v = plan.arm;
-  if (!options_.arm) {
-    view.verdict = "not walked through the arm";
-  } else if (v.limit == kinematics::PathLimit::kNone) {
-    view.verdict = fmt::format(
-        "walked: {:.0f} deg of joint range left at least, singular margin "
-        "{:.2f} m/rad",
-        v.least_range_left * 180 / std::numbers::pi, v.least_singular_margin);
-  } else {
-    view.refused_at = v.waypoint;
-    view.verdict =
-        fmt::format("refused at waypoint {}: {}{}", v.waypoint, kinematics::to_string(v.limit),
-                    v.joint >= 0 ? " of A" + std::to_string(v.joint + 1) : "");
-  }
+  view.verdict = options_.arm ? kinematics::describe(plan.arm) : "not walked through the arm";
+  if (plan.arm.limit != kinematics::PathLimit::kNone) view.refused_at = plan.arm.waypoint;
   const std::filesystem::path file =
       std::filesystem::path(options_.figure_folder) /
       ("trial-" + std::to_string(request.trial) + "-plan-" + id + ".svg");

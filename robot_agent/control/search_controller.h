@@ -58,8 +58,10 @@ class SearchController {
   // The trial's search frame: the tool's pose when command mode began.
   void set_origin(const ToolVector& origin) {
     origin_ = contact_ = origin;
-    yaw_ = settings_.frame_yaw.value_or(origin[3]);
+    yaw_ = yaw_at(origin);
   }
+  // The search frame's yaw for an origin: the taught frame's, or the tool's rz there.
+  double yaw_at(const ToolVector& origin) const { return settings_.frame_yaw.value_or(origin[3]); }
   const ToolVector& origin() const { return origin_; }
   double yaw() const { return yaw_; }  // the search frame's x axis from the base's
   // The surface's height, found by touching it at the start.

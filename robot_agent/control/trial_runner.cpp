@@ -104,9 +104,8 @@ void TrialRunner::begin_trial(const RobotState& state) {
     phase_ = Phase::kReady;  // no plan: straight to command mode
   } else {
     // Command mode begins where the tool holds now: the search frame's origin.
-    io_.request_plan({trial_, 0, ToolVector::Zero(), state.pose,
-                      controller_.settings().frame_yaw.value_or(state.pose[3]), state.pose,
-                      state.joints});
+    io_.request_plan({trial_, 0, ToolVector::Zero(), state.pose, controller_.yaw_at(state.pose),
+                      state.pose, state.joints});
     phase_ = Phase::kAwaitingPlan;
   }
 }

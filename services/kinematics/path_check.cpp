@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace seek::kinematics {
@@ -34,6 +35,21 @@ const char* to_string(PathLimit limit) {
       return "unreachable";
   }
   return "?";
+}
+
+std::string describe(const PathVerdict& v) {
+  char text[160];
+  if (v.limit == PathLimit::kNone) {
+    std::snprintf(text, sizeof text,
+                  "walked: %.0f deg of joint range left at least, singular margin %.2f m/rad",
+                  v.least_range_left * 180 / std::numbers::pi, v.least_singular_margin);
+  } else {
+    const std::string joint = v.joint >= 0 ? " of A" + std::to_string(v.joint + 1) : "";
+    std::snprintf(text, sizeof text, "refused at waypoint %ld: %s%s (%.4g past %.4g)",
+                  static_cast<long>(v.waypoint), to_string(v.limit), joint.c_str(), v.value,
+                  v.bound);
+  }
+  return text;
 }
 
 PathVerdict check_path(

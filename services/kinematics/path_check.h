@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <numbers>
+#include <string>
 
 #include "services/kinematics/lwr4.h"
 
@@ -50,5 +51,10 @@ PathVerdict check_path(
     const Joints& joints, const Eigen::Vector4d& start, const Eigen::VectorXd& t,
     const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>& targets,
     const PathLimits& limits = {}, JointPath* walked = nullptr);
+
+// The verdict in words, for logs and figures: "walked: 27 deg of joint range left at least,
+// singular margin 0.20 m/rad" or "refused at waypoint 288: joint range of A7 (-2.88 past
+// -2.88)".
+std::string describe(const PathVerdict& verdict);
 
 }  // namespace seek::kinematics
